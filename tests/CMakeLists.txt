@@ -1,0 +1,10 @@
+include(GoogleTest)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_subdirectory(core)
+
+# Script checks (Python unittest), run by CTest like every other test.
+add_test(NAME tools.check_layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py)
+add_test(NAME tools.robot_models_match_reference
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/robot_models_test.py)
+set_tests_properties(tools.robot_models_match_reference PROPERTIES ENVIRONMENT "NOMO_SHARED_DIR=${NOMO_SHARED_DIR}")
