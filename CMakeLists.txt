@@ -36,6 +36,7 @@ endif()
 
 # Layers, bottom up (../shared/docs/architecture.md). A folder joins when its first code arrives.
 add_subdirectory(core)
+add_subdirectory(simserver_client)
 
 if(NOMO_BUILD_TESTS)
   add_subdirectory(tests)

@@ -2,6 +2,7 @@ include(GoogleTest)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_subdirectory(core)
+add_subdirectory(simserver_client)
 
 # Script checks (Python unittest), run by CTest like every other test.
 add_test(NAME tools.check_layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py)

@@ -1,0 +1,17 @@
+# nomo::simserver_client, layer 1: the rcssserver3d wire protocol both ways. Third-party: Boost.Asio.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+nomo_add_library(simserver_client
+  SOURCES
+    src/action_codec.cc
+    src/agent_link.cc
+    src/framing.cc
+    src/number_format.cc
+    src/perception_decoder.cc
+    src/perception_formatter.cc
+    src/replay_channel.cc
+    src/sexp.cc
+    src/tcp_connection.cc
+  PUBLIC_DEPS nomo::core
+  PRIVATE_DEPS Boost::headers Threads::Threads)

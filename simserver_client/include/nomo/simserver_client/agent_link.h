@@ -1,0 +1,48 @@
+#pragma once
+// The agent's side of a server connection: perceptions in, actions out, over any MessageChannel
+// (live TCP or replay). In sync mode every reply ends with (syn), so the server can step; in real-time
+// mode the server steps on its own at 50 Hz and (syn) is left out.
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "nomo/core/action.h"
+#include "nomo/core/perception.h"
+#include "nomo/core/robot_model.h"
+#include "nomo/simserver_client/action_codec.h"
+#include "nomo/simserver_client/channel.h"
+#include "nomo/simserver_client/perception_codec.h"
+
+namespace nomo::wire {
+
+enum class ServerMode { kRealTime, kSync };
+
+class AgentLink {
+ public:
+  AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, ServerMode mode);
+
+  // Sends (scene ...) then (init ...) in one message, as the server needs them before anything else
+  // (a late scene freezes a sync-mode server).
+  Status CreateRobot(int unum, const std::string& team_name);
+
+  // Receives and decodes the next perception. On success the perception is valid until the next call.
+  Result<const Perception*> ReceivePerception(std::chrono::milliseconds timeout);
+
+  // Encodes and sends this cycle's actions; in sync mode (syn) is appended last, always.
+  Status SendActions(const Actions& actions);
+
+  MessageChannel& channel() { return *channel_; }
+  const RobotModel& model() const { return model_; }
+  ServerMode mode() const { return mode_; }
+
+ private:
+  std::unique_ptr<MessageChannel> channel_;
+  RobotModel model_;
+  ServerMode mode_;
+  PerceptionDecoder decoder_;
+  Perception perception_;
+  std::string out_;
+};
+
+}  // namespace nomo::wire

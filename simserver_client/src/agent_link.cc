@@ -1,0 +1,39 @@
+#include "nomo/simserver_client/agent_link.h"
+
+namespace nomo::wire {
+
+AgentLink::AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, ServerMode mode)
+    : channel_(std::move(channel)), model_(std::move(model)), mode_(mode) {
+  out_.reserve(1024);
+}
+
+Status AgentLink::CreateRobot(int unum, const std::string& team_name) {
+  Actions a;
+  a.scene = SceneRequest{model_.scene, model_.type};
+  a.init = InitRequest{unum, team_name};
+  // No (syn) here: the server ignores a syn sent before the robot exists.
+  out_.clear();
+  if (auto s = EncodeActions(a, model_, out_); !s) return s;
+  return channel_->Send(out_);
+}
+
+Result<const Perception*> AgentLink::ReceivePerception(std::chrono::milliseconds timeout) {
+  const Received r = channel_->Receive(timeout);
+  if (r.status != ReceiveStatus::kMessage) return Error{r.error};
+  if (auto s = decoder_.Decode(r.payload, perception_); !s) return Error{"perception: " + s.error().message};
+  return &perception_;
+}
+
+Status AgentLink::SendActions(const Actions& actions) {
+  out_.clear();
+  if (mode_ == ServerMode::kSync && !actions.syn) {
+    Actions with_syn = actions;
+    with_syn.syn = true;
+    if (auto s = EncodeActions(with_syn, model_, out_); !s) return s;
+  } else {
+    if (auto s = EncodeActions(actions, model_, out_); !s) return s;
+  }
+  return channel_->Send(out_);
+}
+
+}  // namespace nomo::wire
