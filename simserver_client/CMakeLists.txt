@@ -7,6 +7,8 @@ nomo_add_library(simserver_client
     src/action_codec.cc
     src/agent_link.cc
     src/framing.cc
+    src/monitor_client.cc
+    src/monitor_scene.cc
     src/number_format.cc
     src/perception_decoder.cc
     src/perception_formatter.cc

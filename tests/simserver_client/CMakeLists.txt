@@ -2,6 +2,7 @@ nomo_add_test(nomo_simserver_client_test
   SOURCES
     action_codec_test.cc
     framing_test.cc
+    monitor_scene_test.cc
     perception_codec_test.cc
     replay_channel_test.cc
     sexp_test.cc
