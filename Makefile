@@ -3,8 +3,10 @@
 PRESET ?= release
 BUILD_DIR := build/$(PRESET)
 JOBS ?= 2
+# Seconds of libFuzzer on the wire codecs during `make test` (clang, ASan + UBSan).
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test bench format check-layering clean
+.PHONY: all deps configure build test fuzz bench format check-layering clean
 
 all: build
 
@@ -19,7 +21,11 @@ build: configure
 
 test: build
 	@python3 tools/check_layering.py .
+	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)
 
 bench: build
 	@set -e; for b in $(BUILD_DIR)/bench/nomo-bench-*; do \

@@ -1,11 +1,15 @@
-include(GoogleTest)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(NOMO_BUILD_TESTS)
+  include(GoogleTest)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(simserver_client)
 
-# Script checks (Python unittest), run by CTest like every other test.
-add_test(NAME tools.check_layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py)
-add_test(NAME tools.robot_models_match_reference
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/robot_models_test.py)
-set_tests_properties(tools.robot_models_match_reference PROPERTIES ENVIRONMENT "NOMO_SHARED_DIR=${NOMO_SHARED_DIR}")
+if(NOMO_BUILD_TESTS)
+  # Script checks (Python unittest), run by CTest like every other test.
+  add_test(NAME tools.check_layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py)
+  add_test(NAME tools.robot_models_match_reference
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/robot_models_test.py)
+  set_tests_properties(tools.robot_models_match_reference PROPERTIES ENVIRONMENT "NOMO_SHARED_DIR=${NOMO_SHARED_DIR}")
+endif()

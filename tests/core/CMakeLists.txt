@@ -1,3 +1,4 @@
+if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_core_test
   SOURCES
     angles_test.cc
@@ -9,3 +10,4 @@ nomo_add_test(nomo_core_test
     robot_model_test.cc
     sim_clock_test.cc
   DEPS nomo::core)
+endif()

@@ -1,3 +1,4 @@
+if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_simserver_client_test
   SOURCES
     action_codec_test.cc
@@ -8,3 +9,8 @@ nomo_add_test(nomo_simserver_client_test
     sexp_test.cc
     tcp_connection_test.cc
   DEPS nomo::simserver_client)
+endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-protocol SOURCES protocol_bench.cc DEPS nomo::simserver_client)
+endif()
