@@ -38,6 +38,10 @@ endif()
 # Layers, bottom up (../shared/docs/architecture.md). A folder joins when its first code arrives.
 add_subdirectory(core)
 add_subdirectory(simserver_client)
+add_subdirectory(simserver)
+if(NOT NOMO_FUZZ)
+  add_subdirectory(tools)
+endif()
 
 if(NOMO_BUILD_TESTS OR NOMO_BUILD_BENCHMARKS)
   add_subdirectory(tests)

@@ -1,0 +1,6 @@
+if(NOMO_BUILD_TESTS)
+nomo_add_test(nomo_simserver_test
+  SOURCES
+    physics_validation_test.cc
+  DEPS nomo::simserver)
+endif()
