@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 
 nomo_add_library(simserver
   SOURCES
+    src/agent_server.cc
     src/experiment.cc
     src/physics_world.cc
     src/sim_ball.cc

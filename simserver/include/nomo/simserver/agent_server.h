@@ -1,0 +1,67 @@
+#pragma once
+// The agent side of the embedded simulator: TCP on 127.0.0.1:3100 by default, the rcssserver3d
+// protocol and connection life cycle (scene -> robot, init -> team and uniform, beam, perceptions
+// every cycle, actions with the real server's latency, robot removed on disconnect), in sync mode
+// (the world waits for every agent's (syn)) or real-time mode (50 Hz).
+//
+// Better than the real server at the edges: simultaneous connects do not hang the world (robots are
+// created one per cycle, at distinct spots), an agent that does not sync within the timeout is warned
+// about and then dropped, a bogus length prefix closes that connection with a log line, and
+// non-numeric joint arguments are rejected with a warning instead of read as 0.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nomo/core/error.h"
+#include "nomo/core/game_state.h"
+#include "nomo/core/robot_model.h"
+#include "nomo/simserver/simulation.h"
+
+namespace nomo::sim {
+
+struct AgentServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 3100;  // 0 = pick a free port (tests)
+  bool sync_mode = false;
+  bool real_time = true;  // pace cycles at 50 Hz of wall time
+  // Sync mode: an agent silent this long is warned about; twice this long, it is dropped.
+  std::chrono::milliseconds sync_timeout{2000};
+  std::uint64_t seed = 1;  // beam noise and every other random draw
+  std::size_t max_frame_bytes = 1u << 20;
+  std::string config_dir;  // robots/typeT.toml
+};
+
+enum class LogLevel { kInfo, kWarning, kError };
+using LogSink = std::function<void(LogLevel, const std::string&)>;
+
+class AgentServer {
+ public:
+  // Binds and listens; an error if the port is taken or the models cannot be loaded.
+  static Result<std::unique_ptr<AgentServer>> Create(const AgentServerOptions& options, LogSink log = {});
+  ~AgentServer();
+
+  int port() const;
+  // Runs one cycle: read and realise actions (waiting for every agent in sync mode), send the
+  // perceptions built last cycle, step the world, build the next perceptions.
+  void RunCycle();
+  // Cycles until `stop` returns true (checked once per cycle).
+  void Run(const std::function<bool()>& stop);
+
+  Simulation& simulation();
+  GameState& game();
+  std::size_t agent_count() const;     // connections that created a robot
+  std::size_t connection_count() const;
+  std::int64_t cycles() const;
+
+ private:
+  struct Impl;
+  explicit AgentServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nomo::sim

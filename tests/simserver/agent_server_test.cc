@@ -1,0 +1,325 @@
+#include "nomo/simserver/agent_server.h"
+
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "nomo/core/angles.h"
+#include "nomo/simserver_client/agent_link.h"
+#include "nomo/simserver_client/framing.h"
+#include "nomo/simserver_client/tcp_connection.h"
+
+namespace nomo::sim {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Runs an AgentServer in its own thread; the test talks to it over TCP like an agent.
+class ServerThread {
+ public:
+  explicit ServerThread(AgentServerOptions options = {}) {
+    options.port = 0;
+    options.config_dir = NOMO_CONFIG_DIR;
+    auto server = AgentServer::Create(options, [this](LogLevel, const std::string& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      log_.push_back(m);
+    });
+    if (!server) {
+      ADD_FAILURE() << server.error().message;
+      return;
+    }
+    server_ = std::move(server).value();
+    thread_ = std::thread([this] { server_->Run([this] { return stop_.load(); }); });
+  }
+  ~ServerThread() { Stop(); }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  int port() const { return server_->port(); }
+  AgentServer& server() { return *server_; }
+  std::vector<std::string> log() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return log_;
+  }
+  bool LogContains(const std::string& s) {
+    for (const auto& l : log()) {
+      if (l.find(s) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<AgentServer> server_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::vector<std::string> log_;
+};
+
+std::unique_ptr<wire::TcpConnection> Connect(int port) {
+  wire::ConnectOptions o;
+  o.port = port;
+  auto c = wire::TcpConnection::Connect(o);
+  if (!c) ADD_FAILURE() << c.error().message;
+  return c ? std::move(c).value() : nullptr;
+}
+
+RobotModel Model(int type) { return *LoadRobotModel(NOMO_CONFIG_DIR, type); }
+
+AgentServerOptions SyncOptions() {
+  AgentServerOptions o;
+  o.sync_mode = true;
+  o.real_time = false;
+  o.sync_timeout = 300ms;
+  return o;
+}
+
+TEST(AgentServerTest, LifeCycleSceneInitPerceptionsDisconnect) {
+  ServerThread st(SyncOptions());
+  {
+    wire::AgentLink link(Connect(st.port()), Model(4), wire::ServerMode::kSync);
+    ASSERT_TRUE(link.CreateRobot(0, "NomoFC").ok());
+    auto p = link.ReceivePerception(2000ms);
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    EXPECT_EQ((*p)->game.unum, 1);  // the first GS after init carries unum and team
+    EXPECT_EQ((*p)->game.side, Side::kLeft);
+    EXPECT_EQ((*p)->joint_angle_rad.Count(), 24u);  // type 4 has toes
+    EXPECT_EQ((*p)->game.play_mode, PlayMode::kBeforeKickOff);
+    const double first_time = (*p)->server_time_s;
+    ASSERT_TRUE(link.SendActions({}).ok());
+    auto q = link.ReceivePerception(2000ms);
+    ASSERT_TRUE(q.ok());
+    EXPECT_FALSE((*q)->game.unum.has_value());  // only once
+    EXPECT_NEAR((*q)->server_time_s - first_time, 0.02, 1e-9);
+    for (int i = 0; i < 30; ++i) {
+      ASSERT_TRUE(link.SendActions({}).ok());
+      ASSERT_TRUE(link.ReceivePerception(2000ms).ok());
+    }
+    EXPECT_TRUE(st.LogContains("is NomoFC (left) number 1"));
+  }
+  std::this_thread::sleep_for(100ms);  // the server sees the EOF
+  st.Stop();
+  EXPECT_EQ(st.server().agent_count(), 0u);
+  EXPECT_TRUE(st.server().simulation().robots().empty());  // robot removed on disconnect
+}
+
+// Runs one lock-step agent loop per thread: in sync mode every agent must answer every perception.
+void RunAgents(int count, const std::function<void(int)>& agent) {
+  std::vector<std::thread> threads;
+  for (int i = 0; i < count; ++i) threads.emplace_back(agent, i);
+  for (auto& t : threads) t.join();
+}
+
+TEST(AgentServerTest, InitPositionsAndTeams) {
+  ServerThread st(SyncOptions());
+  std::array<std::optional<int>, 2> unum;
+  std::array<std::optional<Side>, 2> side;
+  RunAgents(2, [&](int i) {
+    wire::AgentLink link(Connect(st.port()), Model(i), wire::ServerMode::kSync);
+    ASSERT_TRUE(link.CreateRobot(i == 0 ? 3 : 0, i == 0 ? "Alpha" : "Beta").ok());
+    if (i == 1) std::this_thread::sleep_for(50ms);  // Alpha is the first team seen: Left
+    for (int n = 0; n < 15; ++n) {
+      auto p = link.ReceivePerception(2000ms);
+      ASSERT_TRUE(p.ok()) << p.error().message;
+      if ((*p)->game.unum) {
+        unum[static_cast<std::size_t>(i)] = (*p)->game.unum;
+        side[static_cast<std::size_t>(i)] = (*p)->game.side;
+      }
+      ASSERT_TRUE(link.SendActions({}).ok());
+    }
+  });
+  EXPECT_EQ(unum[0], 3);
+  EXPECT_EQ(side[0], Side::kLeft);
+  EXPECT_EQ(unum[1], 1);
+  EXPECT_EQ(side[1], Side::kRight);
+  st.Stop();
+}
+
+TEST(AgentServerTest, InitMovesToTheTeamsPosition) {
+  ServerThread st(SyncOptions());
+  wire::AgentLink a(Connect(st.port()), Model(0), wire::ServerMode::kSync);
+  ASSERT_TRUE(a.CreateRobot(3, "Alpha").ok());
+  for (int n = 0; n < 3; ++n) {
+    ASSERT_TRUE(a.ReceivePerception(2000ms).ok());
+    ASSERT_TRUE(a.SendActions({}).ok());
+  }
+  st.Stop();
+  const Eigen::Vector3d torso = st.server().simulation().robots().begin()->second->TorsoPose().translation();
+  // Left number 3 at (-14.2, 9.2 - 2 * 1.2).
+  EXPECT_NEAR(torso.x(), -14.2, 0.02);
+  EXPECT_NEAR(torso.y(), 6.8, 0.02);
+}
+
+TEST(AgentServerTest, CommandsActWithTheRealServersLatency) {
+  ServerThread st(SyncOptions());
+  wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
+  ASSERT_TRUE(link.CreateRobot(1, "NomoFC").ok());
+  std::vector<double> head_deg;
+  for (int n = 0; n < 8; ++n) {
+    auto p = link.ReceivePerception(2000ms);
+    ASSERT_TRUE(p.ok());
+    head_deg.push_back(RadToDeg((*p)->joint_angle_rad[JointId::kHeadYaw]));
+    Actions a;
+    a.joint_velocity_rad_s.Set(JointId::kHeadYaw, n == 3 ? 1.0 : 0.0);  // one cycle of 1 rad/s
+    ASSERT_TRUE(link.SendActions(a).ok());
+  }
+  // Sent after perception 3: perception 4 unchanged, perception 5 shows 1 rad/s x 0.02 s = 1.146 deg.
+  EXPECT_NEAR(head_deg[4], 0.0, 1e-9);
+  EXPECT_NEAR(head_deg[5], 1.15, 0.006);
+  EXPECT_NEAR(head_deg[6], 1.15, 0.006);  // the zero command after it holds the joint
+}
+
+std::vector<std::string> RecordRun(std::uint64_t seed) {
+  AgentServerOptions o = SyncOptions();
+  o.seed = seed;
+  ServerThread st(o);
+  auto conn = Connect(st.port());
+  wire::TcpConnection* raw = conn.get();
+  wire::AgentLink link(std::move(conn), Model(0), wire::ServerMode::kSync);
+  (void)raw;
+  EXPECT_TRUE(link.CreateRobot(1, "NomoFC").ok());
+  std::vector<std::string> messages;
+  wire::PerceptionDecoder unused;
+  for (int n = 0; n < 120; ++n) {
+    const wire::Received r = link.channel().Receive(2000ms);
+    EXPECT_EQ(r.status, wire::ReceiveStatus::kMessage);
+    if (r.status != wire::ReceiveStatus::kMessage) break;
+    messages.emplace_back(r.payload);
+    Actions a;
+    if (n == 1) a.beam = BeamRequest{-3.0, 2.0, 0.5};
+    a.joint_velocity_rad_s.Set(JointId::kLHipPitch, n < 40 ? 1.5 : -0.5);
+    a.joint_velocity_rad_s.Set(JointId::kRShoulderPitch, std::sin(n * 0.2));
+    EXPECT_TRUE(link.SendActions(a).ok());
+  }
+  return messages;
+}
+
+TEST(AgentServerTest, SameSeedSameInputsSamePerceptionBytes) {
+  const auto a = RecordRun(7);
+  const auto b = RecordRun(7);
+  ASSERT_EQ(a.size(), 120u);
+  ASSERT_EQ(b.size(), 120u);
+  int differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+  EXPECT_EQ(differ, 0);
+  EXPECT_NE(a[0].find("(time (now 0.02))"), std::string::npos) << a[0].substr(0, 40);  // no free-running
+  const auto c = RecordRun(8);  // another beam noise draw
+  ASSERT_EQ(c.size(), 120u);
+  differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != c[i];
+  EXPECT_GT(differ, 20);
+}
+
+TEST(AgentServerTest, BeamWithNoiseOnlyBeforeKickOff) {
+  ServerThread st(SyncOptions());
+  wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
+  ASSERT_TRUE(link.CreateRobot(2, "NomoFC").ok());
+  for (int n = 0; n < 5; ++n) {
+    ASSERT_TRUE(link.ReceivePerception(2000ms).ok());
+    Actions a;
+    if (n == 0) a.beam = BeamRequest{-5.0, 1.0, DegToRad(30.0)};
+    ASSERT_TRUE(link.SendActions(a).ok());
+  }
+  st.Stop();
+  const Pose3 torso = st.server().simulation().robots().begin()->second->TorsoPose();
+  EXPECT_NEAR(torso.translation().x(), -5.0, 0.05 + 0.01);
+  EXPECT_NEAR(torso.translation().y(), 1.0, 0.05 + 0.01);
+  // Facing 30 deg left of the opponent goal: the model's forward axis (+y) points that way.
+  const Eigen::Vector3d forward = torso.Rotate(Eigen::Vector3d::UnitY());
+  EXPECT_NEAR(RadToDeg(std::atan2(forward.y(), forward.x())), 30.0, 10.0 + 0.5);
+}
+
+TEST(AgentServerTest, SilentAgentIsWarnedThenDroppedOthersGoOn) {
+  ServerThread st(SyncOptions());
+  int got = 0;
+  RunAgents(2, [&](int i) {
+    wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
+    ASSERT_TRUE(link.CreateRobot(i + 1, "NomoFC").ok());
+    if (i == 1) {
+      ASSERT_TRUE(link.ReceivePerception(2000ms).ok());  // then never answers
+      std::this_thread::sleep_for(1500ms);
+      return;
+    }
+    for (int n = 0; n < 40; ++n) {
+      auto p = link.ReceivePerception(3000ms);
+      ASSERT_TRUE(p.ok()) << p.error().message;
+      ++got;
+      ASSERT_TRUE(link.SendActions({}).ok());
+    }
+  });
+  EXPECT_EQ(got, 40);
+  EXPECT_TRUE(st.LogContains("no (syn) for 300 ms"));
+  EXPECT_TRUE(st.LogContains("no (syn) within 600 ms; dropped"));
+}
+
+TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {
+  ServerThread st(SyncOptions());
+  // What the real server waits on forever: a message without its length prefix, on a raw socket.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<std::uint16_t>(st.port()));
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  const std::string raw = "(scene rsg/agent/nao/nao.rsg)";
+  ASSERT_EQ(::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL), static_cast<ssize_t>(raw.size()));
+  wire::AgentLink good(Connect(st.port()), Model(0), wire::ServerMode::kSync);
+  ASSERT_TRUE(good.CreateRobot(1, "NomoFC").ok());
+  for (int n = 0; n < 20; ++n) {
+    ASSERT_TRUE(good.ReceivePerception(2000ms).ok());
+    ASSERT_TRUE(good.SendActions({}).ok());
+  }
+  char c;
+  EXPECT_EQ(::recv(fd, &c, 1, 0), 0);  // closed by the server
+  ::close(fd);
+  EXPECT_TRUE(st.LogContains("frame header announces 678650725 bytes"));
+}
+
+TEST(AgentServerTest, NonNumericJointArgumentIsRejectedNotZero) {
+  ServerThread st(SyncOptions());
+  auto conn = Connect(st.port());
+  ASSERT_TRUE(conn->Send("(scene rsg/agent/nao/nao_hetero.rsg 0)(init (unum 1)(teamname NomoFC))").ok());
+  double last = 0.0;
+  for (int n = 0; n < 10; ++n) {
+    const wire::Received r = conn->Receive(2000ms);
+    ASSERT_EQ(r.status, wire::ReceiveStatus::kMessage);
+    wire::PerceptionDecoder d;
+    Perception p;
+    ASSERT_TRUE(d.Decode(r.payload, p).ok());
+    last = p.joint_angle_rad[JointId::kHeadYaw];
+    ASSERT_TRUE(conn->Send(n == 0 ? "(he1 2.0)(syn)" : "(he1 abc)(syn)").ok());
+  }
+  // (he1 2.0) keeps acting: the bad commands did not reset it to 0 as atof would.
+  EXPECT_GT(RadToDeg(last), 10.0);
+  EXPECT_TRUE(st.LogContains("he1: velocity must be one number"));
+}
+
+TEST(AgentServerTest, SimultaneousConnectsDoNotHangTheWorld) {
+  ServerThread st(SyncOptions());
+  std::atomic<int> finished{0};
+  // Eight agents at the same moment, scene only: their robots stay unregistered, in the air.
+  RunAgents(8, [&](int) {
+    auto c = Connect(st.port());
+    ASSERT_TRUE(c->Send("(scene rsg/agent/nao/nao_hetero.rsg 0)(syn)").ok());
+    for (int n = 0; n < 30; ++n) {
+      const wire::Received r = c->Receive(3000ms);
+      ASSERT_EQ(r.status, wire::ReceiveStatus::kMessage) << "cycle " << n << ": " << r.error;
+      ASSERT_TRUE(c->Send("(syn)").ok());
+    }
+    ++finished;
+  });
+  EXPECT_EQ(finished.load(), 8);
+  st.Stop();
+}
+
+}  // namespace
+}  // namespace nomo::sim
