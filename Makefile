@@ -6,7 +6,7 @@ JOBS ?= 2
 # Seconds of libFuzzer on the wire codecs during `make test` (clang, ASan + UBSan).
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test fuzz bench format check-layering clean
+.PHONY: all deps configure build test fuzz bench match physics-report format check-layering clean
 
 all: build
 
@@ -23,6 +23,19 @@ test: build
 	@python3 tools/check_layering.py .
 	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The most complete end-to-end job so far: the embedded simulator with one scripted robot over TCP,
+# then every real-server physics experiment replayed and compared.
+match: build
+	@$(BUILD_DIR)/bin/nomo-sim demo --seconds 10
+	@$(MAKE) --no-print-directory physics-report
+
+physics-report: build
+	@mkdir -p $(BUILD_DIR)/physics
+	@set -e; for f in ../shared/traces/physics/*.jsonl; do \
+	  n=$$(basename $$f .jsonl); v=""; [ "$$n" = E5_ball_roll ] && v="--ball-vel 3 0 0"; \
+	  $(BUILD_DIR)/bin/nomo-sim replay $$f --out $(BUILD_DIR)/physics/$$n.jsonl $$v >/dev/null; done
+	@/usr/bin/python3 tools/compare_physics.py ../shared/traces/physics $(BUILD_DIR)/physics --plots docs/physics
 
 fuzz: deps
 	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)

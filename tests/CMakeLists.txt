@@ -14,3 +14,8 @@ if(NOMO_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/robot_models_test.py)
   set_tests_properties(tools.robot_models_match_reference PROPERTIES ENVIRONMENT "NOMO_SHARED_DIR=${NOMO_SHARED_DIR}")
 endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.nomo_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_sim_cli_test.sh
+           $<TARGET_FILE:nomo-sim> ${NOMO_SHARED_DIR})
+endif()

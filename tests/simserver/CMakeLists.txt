@@ -5,3 +5,7 @@ nomo_add_test(nomo_simserver_test
     physics_validation_test.cc
   DEPS nomo::simserver)
 endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-sim SOURCES sim_bench.cc DEPS nomo::simserver)
+endif()

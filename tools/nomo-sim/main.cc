@@ -1,17 +1,121 @@
 // nomo-sim: the embedded rcssserver3d-compatible simulator.
 //   nomo-sim [--agent-port 3100] [--sync] ...       serve agents (see --help)
 //   nomo-sim replay EXPERIMENT.jsonl --out RESULT.jsonl
+//   nomo-sim demo [--seconds 10]                     a scripted robot, end to end over TCP
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
+#include <thread>
 
+#include "nomo/core/angles.h"
 #include "nomo/core/robot_model.h"
+#include "nomo/simserver/agent_server.h"
 #include "nomo/simserver/experiment.h"
+#include "nomo/simserver_client/agent_link.h"
+#include "nomo/simserver_client/tcp_connection.h"
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+void PrintLog(nomo::sim::LogLevel level, const std::string& message) {
+  const char* tag = level == nomo::sim::LogLevel::kInfo ? "info" : level == nomo::sim::LogLevel::kWarning ? "warning" : "error";
+  std::fprintf(stderr, "nomo-sim: %s: %s\n", tag, message.c_str());
+}
+
+int RunServer(const nomo::sim::AgentServerOptions& options, long max_cycles) {
+  auto server = nomo::sim::AgentServer::Create(options, PrintLog);
+  if (!server) {
+    std::fprintf(stderr, "nomo-sim: %s\n", server.error().message.c_str());
+    return 1;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::fprintf(stderr, "nomo-sim: agents on %s:%d, %s mode%s\n", options.host.c_str(), (*server)->port(),
+               options.sync_mode ? "sync" : "real-time", options.sync_mode && !options.real_time ? " (as fast as possible)" : "");
+  (*server)->Run([&] { return g_stop.load() || (max_cycles > 0 && (*server)->cycles() >= max_cycles); });
+  std::fprintf(stderr, "nomo-sim: stopped after %lld cycles\n", static_cast<long long>((*server)->cycles()));
+  return 0;
+}
+
+// A scripted robot over TCP against an in-process server: connect, beam, stand, then squat with a P
+// controller on its own joint readings (the E2 experiment's schedule), printing ground truth.
+int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
+  using namespace std::chrono_literals;
+  options.port = 0;
+  options.sync_mode = true;
+  options.real_time = false;
+  auto server = nomo::sim::AgentServer::Create(options, PrintLog);
+  if (!server) {
+    std::fprintf(stderr, "nomo-sim demo: %s\n", server.error().message.c_str());
+    return 1;
+  }
+  const int port = (*server)->port();
+  std::atomic<bool> agent_failed{false};
+  std::atomic<bool> done{false};
+  std::thread agent([&] {
+    nomo::wire::ConnectOptions co;
+    co.port = port;
+    auto conn = nomo::wire::TcpConnection::Connect(co);
+    auto model = nomo::LoadRobotModel(options.config_dir, 0);
+    if (!conn || !model) {
+      agent_failed = true;
+      done = true;
+      return;
+    }
+    nomo::wire::AgentLink link(std::move(conn).value(), *model, nomo::wire::ServerMode::kSync);
+    if (!link.CreateRobot(1, "NomoFC").ok()) agent_failed = true;
+    const int cycles = static_cast<int>(seconds / 0.02);
+    for (int n = 0; n < cycles && !agent_failed; ++n) {
+      auto p = link.ReceivePerception(5000ms);
+      if (!p.ok()) {
+        std::fprintf(stderr, "nomo-sim demo: agent: %s\n", p.error().message.c_str());
+        agent_failed = true;
+        break;
+      }
+      const double t = n * 0.02;
+      const double s = t > 1.0 ? (1.0 - std::cos(nomo::kPi * (t - 1.0))) / 2.0 : 0.0;  // 0.5 Hz squat after 1 s
+      const double a = nomo::DegToRad(30.0) * s;
+      nomo::Actions act;
+      if (n == 1) act.beam = nomo::BeamRequest{-5.0, 0.0, 0.0};
+      using J = nomo::JointId;
+      const std::pair<J, double> targets[] = {{J::kLHipPitch, a}, {J::kRHipPitch, a}, {J::kLKneePitch, -2 * a},
+                                              {J::kRKneePitch, -2 * a}, {J::kLAnklePitch, a}, {J::kRAnklePitch, a}};
+      for (const auto& j : model->joints) act.joint_velocity_rad_s.Set(j.id, 0.0);
+      for (const auto& [id, target] : targets) act.joint_velocity_rad_s.Set(id, 10.0 * (target - (*p)->joint_angle_rad[id]));
+      if (!link.SendActions(act).ok()) agent_failed = true;
+    }
+    done = true;
+  });
+  const auto start = std::chrono::steady_clock::now();
+  long last_print = -1;
+  while (!done && !g_stop) {
+    (*server)->RunCycle();
+    const auto& robots = (*server)->simulation().robots();
+    const long second = static_cast<long>((*server)->cycles() / 50);
+    if (!robots.empty() && second != last_print) {
+      last_print = second;
+      const auto torso = robots.begin()->second->TorsoPose().translation();
+      std::printf("t=%5.2f s  torso (%.3f, %.3f, %.3f) m  left knee %7.2f deg\n", (*server)->simulation().clock().seconds(),
+                  torso.x(), torso.y(), torso.z(), nomo::RadToDeg(robots.begin()->second->JointAngle(nomo::JointId::kLKneePitch)));
+    }
+  }
+  for (int i = 0; i < 5; ++i) (*server)->RunCycle();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  server.value().reset();
+  agent.join();
+  std::printf("nomo-sim demo: %lld cycles in %.2f s wall (%.0f cycles/s, %.1fx real time)%s\n",
+              static_cast<long long>(seconds / 0.02), wall, seconds / 0.02 / wall, seconds / wall,
+              agent_failed ? "; the agent FAILED" : "");
+  return agent_failed ? 1 : 0;
+}
 
 int RunReplay(const std::string& input, const std::string& output, const std::string& config_dir, int robot_type,
               const std::vector<double>& ball_vel) {
@@ -62,12 +166,35 @@ int main(int argc, char** argv) {
   replay->add_option("--robot-type", robot_type, "robot type 0-4")->check(CLI::Range(0, 4));
   replay->add_option("--ball-vel", ball_vel, "ball velocity set with the placement, m/s (3 numbers)")->expected(3);
 
+  nomo::sim::AgentServerOptions server;
+  bool sync = false;
+  bool real_time = false;
+  bool no_real_time = false;
+  long cycles = 0;
+  long sync_timeout_ms = 2000;
+  app.add_option("--host", server.host, "address to bind (default 127.0.0.1)");
+  app.add_option("--agent-port", server.port, "agent port")->check(CLI::Range(0, 65535));
+  app.add_flag("--sync", sync, "sync mode: the world waits for every agent's (syn); as fast as possible unless --real-time");
+  app.add_flag("--real-time", real_time, "pace cycles at 50 Hz (the default without --sync)");
+  app.add_flag("--no-real-time", no_real_time, "do not pace cycles");
+  app.add_option("--sync-timeout-ms", sync_timeout_ms, "warn about an agent silent this long; drop it after twice")->check(CLI::Range(10L, 3600000L));
+  app.add_option("--seed", server.seed, "seed for beam noise and every other random draw");
+  app.add_option("--cycles", cycles, "stop after this many cycles (0 = run until SIGINT)")->check(CLI::NonNegativeNumber);
+
+  auto* demo = app.add_subcommand("demo", "one scripted robot over TCP: beam, stand, squat; prints ground truth");
+  double demo_seconds = 10.0;
+  demo->add_option("--seconds", demo_seconds, "simulated seconds")->check(CLI::Range(0.1, 3600.0));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  server.config_dir = config_dir;
+  server.sync_mode = sync;
+  server.real_time = no_real_time ? false : (sync ? real_time : true);
+  server.sync_timeout = std::chrono::milliseconds(sync_timeout_ms);
   if (*replay) return RunReplay(input, output, config_dir, robot_type, ball_vel);
-  std::fprintf(stderr, "nomo-sim: no command given; see --help\n");
-  return 1;
+  if (*demo) return RunDemo(server, demo_seconds);
+  return RunServer(server, cycles);
 }
