@@ -59,6 +59,7 @@ struct Connection {
 }  // namespace
 
 struct AgentServer::Impl {
+  explicit Impl(const AgentServerOptions& o) : options(o), sim(PhysicsConstants{}, o.physics_threads) {}
   AgentServerOptions options;
   LogSink log;
   asio::io_context io;
@@ -401,8 +402,7 @@ AgentServer::AgentServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 AgentServer::~AgentServer() = default;
 
 Result<std::unique_ptr<AgentServer>> AgentServer::Create(const AgentServerOptions& options, LogSink log) {
-  auto impl = std::make_unique<Impl>();
-  impl->options = options;
+  auto impl = std::make_unique<Impl>(options);
   impl->log = std::move(log);
   impl->rng.Seed(options.seed);
   for (int t = 0; t < kRobotTypeCount; ++t) {

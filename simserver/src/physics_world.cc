@@ -36,7 +36,7 @@ void InitOdeOnce() {
 
 }  // namespace
 
-PhysicsWorld::PhysicsWorld(const PhysicsConstants& constants) : constants_(constants) {
+PhysicsWorld::PhysicsWorld(const PhysicsConstants& constants, int island_threads) : constants_(constants) {
   InitOdeOnce();
   // Each thread that steps a world needs ODE's per-thread data; harmless when already allocated.
   dAllocateODEDataForThread(dAllocateMaskAll);
@@ -51,7 +51,14 @@ PhysicsWorld::PhysicsWorld(const PhysicsConstants& constants) : constants_(const
   dWorldSetAutoDisableSteps(world_, constants_.auto_disable_steps);
   dWorldSetAutoDisableTime(world_, 0);
   dWorldSetAutoDisableAverageSamplesCount(world_, 1);
-  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  if (island_threads > 1) {
+    threading_ = dThreadingAllocateMultiThreadedImplementation();
+    pool_ = dThreadingAllocateThreadPool(static_cast<unsigned>(island_threads), 0, dAllocateFlagBasicData, nullptr);
+    dThreadingThreadPoolServeMultiThreadedImplementation(pool_, threading_);
+    dWorldSetStepIslandsProcessingMaxThreadCount(world_, static_cast<unsigned>(island_threads));
+  } else {
+    threading_ = dThreadingAllocateSelfThreadedImplementation();
+  }
   dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
   space_ = dHashSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
@@ -66,6 +73,10 @@ PhysicsWorld::~PhysicsWorld() {
   // Robots and the ball destroy their own geoms and spaces before the world goes.
   dGeomDestroy(ground_);
   dSpaceDestroy(space_);
+  if (pool_) {
+    dThreadingImplementationShutdownProcessing(threading_);
+    dThreadingFreeThreadPool(pool_);
+  }
   dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
   dThreadingFreeImplementation(threading_);
   dWorldDestroy(world_);

@@ -2,7 +2,7 @@
 
 namespace nomo::sim {
 
-Simulation::Simulation(const PhysicsConstants& constants) : physics_(constants) {
+Simulation::Simulation(const PhysicsConstants& constants, int island_threads) : physics_(constants, island_threads) {
   ball_ = std::make_unique<SimBall>(physics_, Eigen::Vector3d(0.0, 0.0, constants.ball_radius_m));
 }
 

@@ -178,9 +178,10 @@ TEST(AgentServerTest, CommandsActWithTheRealServersLatency) {
   EXPECT_NEAR(head_deg[6], 1.15, 0.006);  // the zero command after it holds the joint
 }
 
-std::vector<std::string> RecordRun(std::uint64_t seed) {
+std::vector<std::string> RecordRun(std::uint64_t seed, int physics_threads = 1) {
   AgentServerOptions o = SyncOptions();
   o.seed = seed;
+  o.physics_threads = physics_threads;
   ServerThread st(o);
   auto conn = Connect(st.port());
   wire::TcpConnection* raw = conn.get();
@@ -212,6 +213,11 @@ TEST(AgentServerTest, SameSeedSameInputsSamePerceptionBytes) {
   for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
   EXPECT_EQ(differ, 0);
   EXPECT_NE(a[0].find("(time (now 0.02))"), std::string::npos) << a[0].substr(0, 40);  // no free-running
+  const auto threaded = RecordRun(7, 2);  // islands stepped in parallel: the same bytes
+  ASSERT_EQ(threaded.size(), 120u);
+  differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != threaded[i];
+  EXPECT_EQ(differ, 0);
   const auto c = RecordRun(8);  // another beam noise draw
   ASSERT_EQ(c.size(), 120u);
   differ = 0;

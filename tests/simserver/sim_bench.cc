@@ -48,6 +48,7 @@ void Agent(int port, int index, std::atomic<bool>& stop, std::atomic<int>& ready
 void SyncCycles(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
   AgentServerOptions options;
+  options.physics_threads = static_cast<int>(state.range(1));
   options.port = 0;
   options.sync_mode = true;
   options.real_time = false;
@@ -74,7 +75,8 @@ void SyncCycles(benchmark::State& state) {
   server.value().reset();  // closes the sockets: the agents see EOF
   for (auto& t : agents) t.join();
 }
-BENCHMARK(SyncCycles)->Arg(1)->Arg(11)->Arg(22)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// Args: robots, physics threads.
+BENCHMARK(SyncCycles)->Args({1, 1})->Args({11, 1})->Args({22, 1})->Args({11, 2})->Args({22, 2})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace
 }  // namespace nomo::sim

@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
   replay->add_option("--ball-vel", ball_vel, "ball velocity set with the placement, m/s (3 numbers)")->expected(3);
 
   nomo::sim::AgentServerOptions server;
+  server.physics_threads = 2;  // the 2-core machines this runs on; results are the same with 1
   bool sync = false;
   bool real_time = false;
   bool no_real_time = false;
@@ -178,6 +179,7 @@ int main(int argc, char** argv) {
   app.add_flag("--real-time", real_time, "pace cycles at 50 Hz (the default without --sync)");
   app.add_flag("--no-real-time", no_real_time, "do not pace cycles");
   app.add_option("--sync-timeout-ms", sync_timeout_ms, "warn about an agent silent this long; drop it after twice")->check(CLI::Range(10L, 3600000L));
+  app.add_option("--physics-threads", server.physics_threads, "threads stepping independent robots in parallel")->check(CLI::Range(1, 64));
   app.add_option("--seed", server.seed, "seed for beam noise and every other random draw");
   app.add_option("--cycles", cycles, "stop after this many cycles (0 = run until SIGINT)")->check(CLI::NonNegativeNumber);
 

@@ -42,7 +42,10 @@ struct BallTouch {
 
 class PhysicsWorld {
  public:
-  explicit PhysicsWorld(const PhysicsConstants& constants = {});
+  // `island_threads` > 1 steps independent islands (robots apart from each other, the ball) in
+  // parallel with ODE's built-in thread pool; the results are identical to one thread, islands do
+  // not share state.
+  explicit PhysicsWorld(const PhysicsConstants& constants = {}, int island_threads = 1);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
@@ -73,6 +76,7 @@ class PhysicsWorld {
   dGeomID ground_ = nullptr;
   GeomInfo ground_info_;
   dThreadingImplementationID threading_ = nullptr;
+  dThreadingThreadPoolID pool_ = nullptr;
   std::vector<SensorContact> sensor_contacts_;
   std::vector<BallTouch> ball_touches_;
   std::vector<std::unique_ptr<dJointFeedback>> feedback_pool_;

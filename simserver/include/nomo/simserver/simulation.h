@@ -17,7 +17,7 @@ namespace nomo::sim {
 
 class Simulation {
  public:
-  explicit Simulation(const PhysicsConstants& constants = {});
+  explicit Simulation(const PhysicsConstants& constants = {}, int island_threads = 1);
 
   // (scene ...): the robot appears in its zero pose at the model's start position (0, -1, 1.5).
   SimRobot& AddRobot(const RobotModel& model, const Eigen::Vector3d& torso_in_world_m = {0.0, -1.0, 1.5});
