@@ -9,10 +9,14 @@ nomo_add_library(simserver
   SOURCES
     src/agent_server.cc
     src/experiment.cc
+    src/monitor_stream.cc
     src/physics_world.cc
+    src/referee.cc
+    src/rules.cc
     src/sim_ball.cc
     src/sim_robot.cc
     src/simulation.cc
+    src/vision.cc
   PUBLIC_DEPS nomo::core nomo::simserver_client PkgConfig::ODE
   PRIVATE_DEPS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 # ODE's headers must see the same precision as the Debian library (double).

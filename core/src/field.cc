@@ -79,6 +79,7 @@ Result<FieldGeometry> LoadFieldGeometry(const std::string& file) {
   const double goal_width = goal.Double("width_m", 0.1, width, 2.1);
   const double goal_depth = goal.Double("depth_m", 0.0, 10.0, 0.6);
   const double goal_height = goal.Double("height_m", 0.1, 10.0, 0.8);
+  const double bar = goal.Double("bar_thickness_m", 0.001, 1.0, 0.04);
   ConfigTable penalty = root.Table("penalty_area");
   const double penalty_length = penalty.Double("length_m", 0.0, length / 2.0, 1.8);
   const double penalty_width = penalty.Double("width_m", 0.0, width, 3.9);
@@ -86,9 +87,18 @@ Result<FieldGeometry> LoadFieldGeometry(const std::string& file) {
   ConfigTable circle = root.Table("centre_circle");
   const double radius = circle.Double("radius_m", 0.0, std::min(length, width) / 2.0, 2.0);
   const auto chords = static_cast<int>(circle.Int("chords", 3, 360, 10));
+  ConfigTable walls = root.Table("walls");
+  const double wall_x = walls.Double("x_m", length / 2.0, 1000.0, 24.99);
+  const double wall_y = walls.Double("y_m", width / 2.0, 1000.0, 25.0);
+  const double wall_h = walls.Double("height_m", 0.01, 100.0, 1.0);
   if (auto status = (*doc)->Finish(); !status) return status.error();
-  return MakeFieldGeometry(length, width, goal_width, goal_depth, goal_height, penalty_length, penalty_width, radius,
-                           chords);
+  FieldGeometry f = MakeFieldGeometry(length, width, goal_width, goal_depth, goal_height, penalty_length, penalty_width,
+                                      radius, chords);
+  f.goal_bar_thickness_m = bar;
+  f.wall_x_m = wall_x;
+  f.wall_y_m = wall_y;
+  f.wall_height_m = wall_h;
+  return f;
 }
 
 Pose2 WorldFromTeam(Side side) { return side == Side::kLeft ? Pose2() : Pose2(0.0, 0.0, kPi); }

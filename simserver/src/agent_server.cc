@@ -12,9 +12,13 @@
 #include "nomo/core/angles.h"
 #include "nomo/core/field.h"
 #include "nomo/core/rng.h"
+#include "nomo/simserver/monitor_stream.h"
+#include "nomo/simserver/referee.h"
+#include "nomo/simserver/vision.h"
 #include "nomo/simserver_client/action_codec.h"
 #include "nomo/simserver_client/framing.h"
 #include "nomo/simserver_client/perception_codec.h"
+#include "nomo/simserver_client/sexp.h"
 
 namespace nomo::sim {
 
@@ -24,219 +28,300 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr std::size_t kMaxPendingOutputBytes = 4u << 20;  // a client that stops reading is dropped
-constexpr double kBeamNoiseXyM = 0.05;                    // BeamNoiseXY
-constexpr double kBeamNoiseAngleDeg = 10.0;               // BeamNoiseAngle
-constexpr double kAgentRadiusM = 0.4;                     // AgentRadius: torso height after beam and init
-// Init position of the left team (naosoccersim.rb); y decreases by 1.2 m per uniform number.
+constexpr std::size_t kMaxPendingOutputBytes = 4u << 20;  // a peer that stops reading is dropped
+// The init position of the left team (naosoccersim.rb); y decreases by 1.2 m per uniform number.
 constexpr double kInitXM = -14.2;
 constexpr double kInitYM = 9.2;
 constexpr double kInitStepYM = 1.2;
 
-struct Connection {
-  explicit Connection(tcp::socket s, std::size_t max_frame) : socket(std::move(s)), reader(max_frame) {}
+// One TCP peer (agent or monitor) with framing and a non-blocking output queue.
+struct Peer {
+  Peer(tcp::socket s, std::size_t max_frame) : socket(std::move(s)), reader(max_frame) {}
   tcp::socket socket;
   wire::FrameReader reader;
-  std::string peer;
+  std::string name;
   std::string pending_out;
   bool closed = false;
+};
+
+struct Connection {
+  Connection(tcp::socket s, std::size_t max_frame) : peer(std::move(s), max_frame) {}
+  Peer peer;
 
   std::optional<int> robot_id;
+  bool killed = false;  // (kill ...) by the trainer: keeps getting its last perception
   std::optional<SceneRequest> pending_scene;
   std::optional<InitRequest> pending_init;
   std::optional<BeamRequest> pending_beam;
+  std::optional<std::string> said;  // this cycle's (say ...)
   std::optional<Side> side;
+  std::string team;
   int unum = 0;
+  int robot_type = 0;
   bool announce_uniform = false;
+  std::unique_ptr<VisionSensor> vision;
+  int perceptions_built = 0;
+  int hear_capacity_team = 2;  // agentstate.cpp: max 2, +1 per cycle, -2 per message heard
+  int hear_capacity_opponents = 2;
 
   int perceptions_sent = 0;
   bool synced = false;
-  Clock::time_point waiting_since{};
   bool warned = false;
-  std::string perception;  // built at the end of the last cycle, sent in this one
+  std::string perception;       // built at the end of the last cycle, sent in this one
+  std::string last_perception;  // what a killed agent keeps receiving
+};
+
+struct MonitorPeer {
+  MonitorPeer(tcp::socket s, std::size_t max_frame) : peer(std::move(s), max_frame) {}
+  Peer peer;
+  bool needs_full = true;
 };
 
 }  // namespace
 
 struct AgentServer::Impl {
-  explicit Impl(const AgentServerOptions& o) : options(o), sim(PhysicsConstants{}, o.physics_threads) {}
+  Impl(const AgentServerOptions& o, const FieldGeometry& f, const Rules& r)
+      : options(o), field(f), rules(r), sim(PhysicsConstants{}, o.physics_threads), referee(f, r),
+        monitor_stream(f, r, PhysicsConstants{}) {
+    sim.AddFieldObjects(field);
+  }
   AgentServerOptions options;
+  FieldGeometry field;
+  Rules rules;
   LogSink log;
   asio::io_context io;
   tcp::acceptor acceptor{io};
+  std::optional<tcp::acceptor> monitor_acceptor;
   Simulation sim;
-  GameState game;
+  Referee referee;
+  MonitorStream monitor_stream;
   std::array<std::optional<RobotModel>, kRobotTypeCount> models;
   std::list<Connection> connections;
+  std::list<MonitorPeer> monitors;
   std::array<std::string, 2> team_names;  // Left, Right once known
   Rng rng{1};
   wire::ActionDecoder decoder;
   wire::DecodedActions decoded;
+  wire::SexpParser trainer_parser;
   std::array<char, 64 * 1024> buffer{};
   std::int64_t cycles = 0;
+  bool kill_requested = false;
   Clock::time_point next_cycle = Clock::now();
 
   void Log(LogLevel level, const std::string& msg) {
     if (log) log(level, msg);
   }
 
-  void Accept() {
+  // ---- peers ----
+  void ClosePeer(Peer& p, const std::string& why) {
+    if (p.closed) return;
+    p.closed = true;
+    boost::system::error_code ec;
+    p.socket.close(ec);
+    Log(LogLevel::kInfo, p.name + ": " + why);
+  }
+
+  void Flush(Peer& p) {
+    while (!p.closed && !p.pending_out.empty()) {
+      boost::system::error_code ec;
+      const std::size_t n = p.socket.write_some(asio::buffer(p.pending_out), ec);
+      if (ec == asio::error::would_block || ec == asio::error::try_again) break;
+      if (ec) {
+        ClosePeer(p, "send failed (" + ec.message() + "); disconnected");
+        return;
+      }
+      p.pending_out.erase(0, n);
+    }
+    if (p.pending_out.size() > kMaxPendingOutputBytes) ClosePeer(p, "not reading what it is sent; disconnected");
+  }
+
+  void Send(Peer& p, std::string_view payload) {
+    wire::AppendFrame(payload, p.pending_out);
+    Flush(p);
+  }
+
+  // Reads what is there and hands each message to `on_message`.
+  template <typename F>
+  void Read(Peer& p, F&& on_message) {
+    while (!p.closed) {
+      boost::system::error_code ec;
+      const std::size_t n = p.socket.read_some(asio::buffer(buffer), ec);
+      if (ec == asio::error::would_block || ec == asio::error::try_again) break;
+      if (ec == asio::error::eof) {
+        ClosePeer(p, "disconnected");
+        break;
+      }
+      if (ec) {
+        ClosePeer(p, "read error (" + ec.message() + "); disconnected");
+        break;
+      }
+      p.reader.Append(buffer.data(), n);
+      while (auto frame = p.reader.Next()) on_message(*frame);
+      if (p.reader.error()) {
+        ClosePeer(p, *p.reader.error() + "; connection closed");
+        break;
+      }
+    }
+  }
+
+  template <typename List>
+  void AcceptInto(tcp::acceptor& a, List& list, const char* what) {
     while (true) {
       boost::system::error_code ec;
       tcp::socket s(io);
-      acceptor.accept(s, ec);
-      if (ec) return;  // would_block: nobody waiting
+      a.accept(s, ec);
+      if (ec) return;
       s.non_blocking(true, ec);
       s.set_option(tcp::no_delay(true), ec);
-      Connection& c = connections.emplace_back(std::move(s), options.max_frame_bytes);
-      const auto ep = c.socket.remote_endpoint(ec);
-      c.peer = ec ? "agent" : ep.address().to_string() + ":" + std::to_string(ep.port());
-      Log(LogLevel::kInfo, c.peer + ": connected");
+      auto& c = list.emplace_back(std::move(s), options.max_frame_bytes);
+      const auto ep = c.peer.socket.remote_endpoint(ec);
+      c.peer.name = std::string(what) + " " + (ec ? "?" : ep.address().to_string() + ":" + std::to_string(ep.port()));
+      Log(LogLevel::kInfo, c.peer.name + ": connected");
     }
   }
 
-  void Close(Connection& c, const std::string& why) {
-    if (c.closed) return;
-    c.closed = true;
-    boost::system::error_code ec;
-    c.socket.close(ec);
-    if (c.robot_id) sim.RemoveRobot(*c.robot_id);  // removed at once: the next step no longer has it
+  void Accept() {
+    AcceptInto(acceptor, connections, "agent");
+    if (monitor_acceptor) AcceptInto(*monitor_acceptor, monitors, "monitor");
+  }
+
+  void DropAgent(Connection& c, const std::string& why) {
+    if (c.robot_id) sim.RemoveRobot(*c.robot_id);
     c.robot_id.reset();
-    Log(LogLevel::kInfo, c.peer + ": " + why);
+    ClosePeer(c.peer, why);
   }
 
-  void Flush(Connection& c) {
-    while (!c.closed && !c.pending_out.empty()) {
-      boost::system::error_code ec;
-      const std::size_t n = c.socket.write_some(asio::buffer(c.pending_out), ec);
-      if (ec == asio::error::would_block || ec == asio::error::try_again) break;
-      if (ec) {
-        Close(c, "send failed (" + ec.message() + "); disconnected");
-        return;
-      }
-      c.pending_out.erase(0, n);
+  void ReadAgent(Connection& c) {
+    Read(c.peer, [&](std::string_view m) { Realise(c, m); });
+    if (c.peer.closed && c.robot_id) {
+      sim.RemoveRobot(*c.robot_id);  // the robot leaves with its connection
+      c.robot_id.reset();
     }
-    if (c.pending_out.size() > kMaxPendingOutputBytes) Close(c, "not reading its perceptions; disconnected");
-  }
-
-  void Send(Connection& c, std::string_view payload) {
-    wire::AppendFrame(payload, c.pending_out);
-    Flush(c);
-  }
-
-  // Reads whatever is there and realises it. Returns true if anything arrived.
-  bool Read(Connection& c) {
-    bool any = false;
-    while (!c.closed) {
-      boost::system::error_code ec;
-      const std::size_t n = c.socket.read_some(asio::buffer(buffer), ec);
-      if (ec == asio::error::would_block || ec == asio::error::try_again) break;
-      if (ec == asio::error::eof) {
-        Close(c, "disconnected");
-        break;
-      }
-      if (ec) {
-        Close(c, "read error (" + ec.message() + "); disconnected");
-        break;
-      }
-      any = true;
-      c.reader.Append(buffer.data(), n);
-      while (auto frame = c.reader.Next()) Realise(c, *frame);
-      if (c.reader.error()) {
-        Close(c, *c.reader.error() + "; connection closed");
-        break;
-      }
-    }
-    return any;
   }
 
   void Realise(Connection& c, std::string_view message) {
     decoder.Decode(message, decoded);
-    for (const auto& w : decoded.warnings) Log(LogLevel::kWarning, c.peer + ": " + w);
+    for (const auto& w : decoded.warnings) Log(LogLevel::kWarning, c.peer.name + ": " + w);
     if (decoded.parse_error) {
-      Log(LogLevel::kWarning, c.peer + ": " + decoded.parse_error->ToString() + " (rest of the message ignored)");
+      Log(LogLevel::kWarning, c.peer.name + ": " + decoded.parse_error->ToString() + " (rest of the message ignored)");
     }
     const Actions& a = decoded.actions;
     if (a.scene) {
-      if (c.robot_id || c.pending_scene) {
-        Log(LogLevel::kWarning, c.peer + ": second (scene ...) ignored: one robot per connection");
+      if (c.robot_id || c.pending_scene || c.killed) {
+        Log(LogLevel::kWarning, c.peer.name + ": second (scene ...) ignored: one robot per connection");
       } else {
         c.pending_scene = a.scene;
       }
     }
-    if (a.init) c.pending_init = a.init;  // executed before the next step, after the scene
+    if (a.init) c.pending_init = a.init;
     if (a.beam) c.pending_beam = a.beam;
+    if (a.say && c.side) c.said = a.say;
     if (SimRobot* robot = c.robot_id ? sim.Robot(*c.robot_id) : nullptr) {
-      // Hinge velocities are written to ODE at once, as the real server's effectors do.
       for (std::size_t i = 0; i < kJointCount; ++i) {
-        if (a.joint_velocity_rad_s.present[i]) robot->SetJointVelocity(static_cast<JointId>(i), a.joint_velocity_rad_s.value[i]);
+        if (!a.joint_velocity_rad_s.present[i]) continue;
+        const auto id = static_cast<JointId>(i);
+        // Frozen by the self-collision rule: the effector is disabled.
+        robot->SetJointVelocity(id, referee.JointFrozen(*c.robot_id, id) ? 0.0 : a.joint_velocity_rad_s.value[i]);
       }
     }
     if (a.syn) c.synced = true;
   }
 
   bool NeedsSync(const Connection& c) const {
-    // Deterministic lock-step: every agent that has received a perception is waited for. (The real
-    // server does not wait during the first 4 perception cycles, which makes those timing-dependent.)
-    return !c.closed && c.robot_id && c.perceptions_sent >= 1 && !c.synced;
+    // Deterministic lock-step: every agent with a robot that has received a perception is waited for.
+    return !c.peer.closed && c.robot_id && c.perceptions_sent >= 1 && !c.synced;
+  }
+
+  void ReadMonitors() {
+    for (auto& m : monitors) {
+      Read(m.peer, [&](std::string_view cmd) {
+        const Status s = HandleTrainer(cmd, &m);
+        if (!s) Log(LogLevel::kWarning, m.peer.name + ": " + s.error().message);
+      });
+    }
   }
 
   void ReadAll() {
     Accept();
-    for (auto& c : connections) Read(c);
+    for (auto& c : connections) ReadAgent(c);
+    ReadMonitors();
     if (!options.sync_mode) return;
     const Clock::time_point start = Clock::now();
-    for (auto& c : connections) c.waiting_since = start, c.warned = false;
+    for (auto& c : connections) c.warned = false;
     while (true) {
       std::vector<pollfd> fds;
       std::vector<Connection*> waiting;
       for (auto& c : connections) {
         if (NeedsSync(c)) {
-          fds.push_back(pollfd{c.socket.native_handle(), POLLIN, 0});
+          fds.push_back(pollfd{c.peer.socket.native_handle(), POLLIN, 0});
           waiting.push_back(&c);
         }
       }
       if (waiting.empty()) return;
       fds.push_back(pollfd{acceptor.native_handle(), POLLIN, 0});
+      for (auto& m : monitors) fds.push_back(pollfd{m.peer.socket.native_handle(), POLLIN, 0});
       const auto waited = Clock::now() - start;
       if (waited > 2 * options.sync_timeout) {
-        for (Connection* c : waiting) Close(*c, "no (syn) within " + std::to_string(2 * options.sync_timeout.count()) + " ms; dropped");
+        for (Connection* c : waiting) DropAgent(*c, "no (syn) within " + std::to_string(2 * options.sync_timeout.count()) + " ms; dropped");
         continue;
       }
       if (waited > options.sync_timeout) {
         for (Connection* c : waiting) {
           if (!c->warned) {
             c->warned = true;
-            Log(LogLevel::kWarning, c->peer + ": no (syn) for " + std::to_string(options.sync_timeout.count()) +
+            Log(LogLevel::kWarning, c->peer.name + ": no (syn) for " + std::to_string(options.sync_timeout.count()) +
                                         " ms; it will be dropped if it stays silent");
           }
         }
       }
       ::poll(fds.data(), fds.size(), 50);
       Accept();
-      for (Connection* c : waiting) Read(*c);
+      for (Connection* c : waiting) ReadAgent(*c);
+      ReadMonitors();
     }
   }
 
   void SendPerceptions() {
     for (auto& c : connections) {
-      if (c.closed || c.perception.empty()) continue;
+      if (c.peer.closed) continue;
+      if (c.killed && !c.last_perception.empty()) {
+        Send(c.peer, c.last_perception);  // the real server keeps sending the last one, same time stamp
+        continue;
+      }
+      if (c.perception.empty()) continue;
       c.synced = false;
-      Send(c, c.perception);
+      Send(c.peer, c.perception);
+      c.last_perception = std::move(c.perception);
       c.perception.clear();
       ++c.perceptions_sent;
     }
   }
 
+  // ---- players ----
+  std::vector<Player> Players() const {
+    std::vector<Player> out;
+    for (const auto& c : connections) {
+      if (!c.peer.closed && c.robot_id && c.side) out.push_back(Player{*c.robot_id, *c.side, c.unum, c.robot_type});
+    }
+    return out;
+  }
+
+  Connection* Find(Side side, int unum) {
+    for (auto& c : connections) {
+      if (!c.peer.closed && c.side == side && c.unum == unum && c.robot_id) return &c;
+    }
+    return nullptr;
+  }
+
   int RobotsWithoutTeam() const {
     int n = 0;
-    for (const auto& c : connections) n += (!c.closed && c.robot_id && !c.side) ? 1 : 0;
+    for (const auto& c : connections) n += (!c.peer.closed && c.robot_id && !c.side) ? 1 : 0;
     return n;
   }
 
   bool UnumTaken(Side side, int unum) const {
     return std::any_of(connections.begin(), connections.end(),
-                       [&](const Connection& o) { return !o.closed && o.side == side && o.unum == unum; });
+                       [&](const Connection& o) { return !o.peer.closed && o.side == side && o.unum == unum; });
   }
 
   void ExecuteInit(Connection& c, SimRobot& robot, const InitRequest& init) {
@@ -244,86 +329,87 @@ struct AgentServer::Impl {
     for (int t = 0; t < 2; ++t) {
       if (team_names[static_cast<std::size_t>(t)] == init.team_name) team = t;
     }
-    if (team < 0) {
-      for (int t = 0; t < 2 && team < 0; ++t) {
-        if (team_names[static_cast<std::size_t>(t)].empty()) {
-          team_names[static_cast<std::size_t>(t)] = init.team_name;
-          team = t;
-        }
+    for (int t = 0; t < 2 && team < 0; ++t) {
+      if (team_names[static_cast<std::size_t>(t)].empty()) {
+        team_names[static_cast<std::size_t>(t)] = init.team_name;
+        team = t;
       }
     }
     if (team < 0) {
-      Log(LogLevel::kError, c.peer + ": init refused: two teams play already (" + team_names[0] + ", " + team_names[1] + ")");
+      Log(LogLevel::kError, c.peer.name + ": init refused: two teams play already (" + team_names[0] + ", " + team_names[1] + ")");
       return;
     }
     const Side side = team == 0 ? Side::kLeft : Side::kRight;
     int unum = init.unum;
     if (unum == 0) {
-      for (int u = 1; u <= kMaxUniformNumber && unum == 0; ++u) {
+      for (int u = 1; u <= rules.max_players_per_team && unum == 0; ++u) {
         if (!UnumTaken(side, u)) unum = u;
       }
     }
     if (unum == 0 || UnumTaken(side, unum)) {
-      Log(LogLevel::kError, c.peer + ": init refused: uniform number " + std::to_string(init.unum) + " of team " +
+      Log(LogLevel::kError, c.peer.name + ": init refused: uniform number " + std::to_string(init.unum) + " of team " +
                                 init.team_name + " is taken or the team is full");
       return;
     }
+    std::vector<int> types;
+    for (const auto& o : connections) {
+      if (!o.peer.closed && o.side == side) types.push_back(o.robot_type);
+    }
+    if (auto s = referee.CheckComposition(types, robot.model().type); !s) {
+      Log(LogLevel::kError, c.peer.name + ": init refused: robot type " + std::to_string(robot.model().type) +
+                                " for team " + init.team_name + ": " + s.error().message);
+      return;
+    }
     c.side = side;
+    c.team = init.team_name;
     c.unum = unum;
     c.announce_uniform = true;
-    // The team's init position; orientation is kept.
     const Eigen::Vector2d team_xy(kInitXM, kInitYM - kInitStepYM * (unum - 1));
     const Eigen::Vector2d world_xy = side == Side::kLeft ? team_xy : Eigen::Vector2d(-team_xy.x(), team_xy.y());
-    const Pose3 torso = robot.TorsoPose();
-    robot.Place(Pose3(torso.rotation(), Eigen::Vector3d(world_xy.x(), world_xy.y(), kAgentRadiusM)));
-    Log(LogLevel::kInfo, c.peer + ": is " + init.team_name + " (" + std::string(ToWireString(side)) + ") number " + std::to_string(unum));
+    robot.Place(Pose3(robot.TorsoPose().rotation(), Eigen::Vector3d(world_xy.x(), world_xy.y(), rules.agent_radius_m)));
+    Log(LogLevel::kInfo, c.peer.name + ": is " + init.team_name + " (" + std::string(ToWireString(side)) + ") number " + std::to_string(unum));
   }
 
   void ExecuteBeam(Connection& c, SimRobot& robot, const BeamRequest& beam) {
-    const PlayMode pm = game.play_mode;
-    if (!c.side || (pm != PlayMode::kBeforeKickOff && pm != PlayMode::kGoalLeft && pm != PlayMode::kGoalRight)) {
-      return;  // ignored, as on the real server
-    }
-    const double x = std::clamp(beam.x_m + rng.Uniform(-kBeamNoiseXyM, kBeamNoiseXyM), -15.0, 0.0);
-    const double y = std::clamp(beam.y_m + rng.Uniform(-kBeamNoiseXyM, kBeamNoiseXyM), -10.0, 10.0);
-    const double heading = beam.heading_rad + DegToRad(rng.Uniform(-kBeamNoiseAngleDeg, kBeamNoiseAngleDeg));
+    if (!c.side || !referee.BeamAllowed()) return;  // ignored, as on the real server
+    const double n = rules.beam_noise_xy_m;
+    const double x = std::clamp(beam.x_m + rng.Uniform(-n, n), -field.HalfLength(), 0.0);
+    const double y = std::clamp(beam.y_m + rng.Uniform(-n, n), -field.HalfWidth(), field.HalfWidth());
+    const double heading = beam.heading_rad + DegToRad(rng.Uniform(-rules.beam_noise_angle_deg, rules.beam_noise_angle_deg));
     const Eigen::Vector2d world_xy = TeamToWorld(*c.side, Eigen::Vector2d(x, y));
-    // Heading 0 faces the opponent goal; the model's forward axis is +y, so rotate by -90 deg (left)
-    // or +90 deg (right).
+    // Heading 0 faces the opponent goal; the model's forward axis is +y: rotate by -90 (left) / +90 (right).
     const double yaw = heading + (*c.side == Side::kLeft ? -kPi / 2.0 : kPi / 2.0);
     robot.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())),
-                      Eigen::Vector3d(world_xy.x(), world_xy.y(), kAgentRadiusM)));
+                      Eigen::Vector3d(world_xy.x(), world_xy.y(), rules.agent_radius_m)));
   }
 
   void PrePhysicsRequests() {
     bool created_this_cycle = false;
     for (auto& c : connections) {
-      if (c.closed) continue;
+      if (c.peer.closed) continue;
       if (c.pending_scene && !created_this_cycle) {
         const int type = c.pending_scene->robot_type;
-        if (!models[static_cast<std::size_t>(type)]) {
-          Log(LogLevel::kError, c.peer + ": no model for robot type " + std::to_string(type));
-        } else {
-          // New robots appear in the air at distinct spots, so simultaneous connects cannot pile them
-          // into one huge island (the real server hangs then). One robot per cycle.
-          const double offset = 1.0 * RobotsWithoutTeam();
-          SimRobot& r = sim.AddRobot(*models[static_cast<std::size_t>(type)], Eigen::Vector3d(offset, -1.0, 1.5));
-          c.robot_id = r.id();
-          created_this_cycle = true;
-        }
+        // New robots appear in the air at distinct spots, one per cycle, so simultaneous connects
+        // cannot pile them into one huge island (the real server hangs then).
+        const double offset = 1.0 * RobotsWithoutTeam();
+        SimRobot& r = sim.AddRobot(*models[static_cast<std::size_t>(type)], Eigen::Vector3d(offset, -1.0, 1.5));
+        c.robot_id = r.id();
+        c.robot_type = type;
+        c.vision = std::make_unique<VisionSensor>(VisionNoise{options.vision_noise}, VisionLimits{}, rng);
+        created_this_cycle = true;
         c.pending_scene.reset();
       }
       SimRobot* robot = c.robot_id ? sim.Robot(*c.robot_id) : nullptr;
       if (!robot) {
         if (c.pending_init && !c.pending_scene) {
-          Log(LogLevel::kWarning, c.peer + ": (init ...) before (scene ...) ignored");
+          Log(LogLevel::kWarning, c.peer.name + ": (init ...) before (scene ...) ignored");
           c.pending_init.reset();
         }
         continue;
       }
       if (c.pending_init) {
         if (c.side) {
-          Log(LogLevel::kWarning, c.peer + ": second (init ...) ignored: already registered");
+          Log(LogLevel::kWarning, c.peer.name + ": second (init ...) ignored: already registered");
         } else {
           ExecuteInit(c, *robot, *c.pending_init);
         }
@@ -336,14 +422,65 @@ struct AgentServer::Impl {
     }
   }
 
+  std::vector<VisibleRobot> VisibleRobots() const {
+    std::vector<VisibleRobot> out;
+    static const std::array<const char*, kSeenBodyPartCount> kParts = {"head", "rlowerarm", "llowerarm", "rfoot", "lfoot"};
+    for (const auto& c : connections) {
+      if (c.peer.closed || !c.robot_id || !c.side) continue;
+      const SimRobot* r = sim.Robot(*c.robot_id);
+      if (!r) continue;
+      VisibleRobot v;
+      v.team = c.team;
+      v.unum = c.unum;
+      for (std::size_t k = 0; k < kSeenBodyPartCount; ++k) {
+        v.parts_in_world_m[k] = r->BodyPose(r->model().BodyIndex(kParts[k])).translation();
+      }
+      out.push_back(std::move(v));
+    }
+    return out;
+  }
+
+  // say/hear: at most one message per team per listener every 2 cycles, the first in a cycle wins;
+  // the speaker hears itself ("self"), unlimited.
+  void Hear(Connection& listener, Perception& p, const SimRobot& robot) {
+    if (++listener.hear_capacity_team > 2) listener.hear_capacity_team = 2;
+    if (++listener.hear_capacity_opponents > 2) listener.hear_capacity_opponents = 2;
+    const Eigen::Vector2d me = robot.TorsoPose().translation().head<2>();
+    for (auto& speaker : connections) {
+      if (speaker.peer.closed || !speaker.said || !speaker.robot_id || !speaker.side) continue;
+      const SimRobot* sr = sim.Robot(*speaker.robot_id);
+      if (!sr) continue;
+      HeardMessage h;
+      h.team = speaker.team;
+      h.game_time_s = referee.state().game_time_s;
+      h.message = *speaker.said;
+      if (&speaker == &listener) {
+        h.self = true;
+        p.heard.push_back(std::move(h));
+        continue;
+      }
+      const Eigen::Vector2d d = sr->TorsoPose().translation().head<2>() - me;
+      if (d.norm() > rules.audio_cut_distance_m) continue;
+      int& capacity = speaker.side == listener.side ? listener.hear_capacity_team : listener.hear_capacity_opponents;
+      if (capacity < 2) continue;
+      capacity -= 2;
+      // Direction in the listener's team frame (the right team's is rotated by 180 deg), not its head.
+      const Eigen::Vector2d d_team = WorldToTeam(*listener.side, d);
+      h.direction_rad = std::atan2(d_team.y(), d_team.x());
+      p.heard.push_back(std::move(h));
+    }
+  }
+
   void BuildPerceptions() {
+    const std::vector<VisibleRobot> visible = VisibleRobots();
+    const std::optional<Eigen::Vector3d> ball = sim.ball().Position();
     for (auto& c : connections) {
-      if (c.closed || !c.robot_id) continue;
+      if (c.peer.closed || !c.robot_id) continue;
       SimRobot* robot = sim.Robot(*c.robot_id);
       if (!robot) continue;
       Perception p;
       p.server_time_s = sim.clock().seconds();
-      p.game = game;
+      p.game = referee.state();
       p.game.unum.reset();
       p.game.side.reset();
       if (c.announce_uniform) {
@@ -352,14 +489,214 @@ struct AgentServer::Impl {
         c.announce_uniform = false;
       }
       robot->Sense(p);
+      // Vision every third perception, starting with the first (setInterval 3).
+      if (c.perceptions_built % 3 == 0) {
+        p.vision.emplace();
+        const Pose3 head = robot->BodyPose(robot->model().BodyIndex("head"));
+        c.vision->See(head, field, ball, visible, rng, *p.vision);
+      }
+      if (c.side) Hear(c, p, *robot);
+      ++c.perceptions_built;
       c.perception.clear();
       wire::FormatPerception(p, robot->model(), c.perception);
     }
+    for (auto& c : connections) c.said.reset();
   }
 
+  // ---- monitor and trainer ----
+  std::vector<MonitorRobot> MonitorRobots() const {
+    std::vector<MonitorRobot> out;
+    for (const auto& c : connections) {
+      if (!c.peer.closed && c.robot_id) out.push_back(MonitorRobot{*c.robot_id, c.side, c.unum});
+    }
+    return out;
+  }
+
+  MonitorGame Game() const {
+    return MonitorGame{referee.state(), referee.half(), team_names[0], team_names[1], &referee.fouls()};
+  }
+
+  void SendMonitors(bool step) {
+    if (monitors.empty()) return;
+    const auto robots = MonitorRobots();
+    const bool changed = monitor_stream.SceneChanged(robots);
+    bool any_full = changed;
+    for (auto& m : monitors) any_full |= m.needs_full && !m.peer.closed;
+    if (!step && !any_full) return;
+    if (any_full) {
+      const std::string full = monitor_stream.Full(sim, robots, Game());
+      for (auto& m : monitors) {
+        if (m.peer.closed) continue;
+        Send(m.peer, full);
+        m.needs_full = false;
+      }
+      return;
+    }
+    const std::string partial = monitor_stream.Partial(sim, robots, Game());
+    for (auto& m : monitors) {
+      if (!m.peer.closed) Send(m.peer, partial);
+    }
+  }
+
+  Status HandleTrainer(std::string_view command, MonitorPeer* from) {
+    if (auto err = trainer_parser.Parse(command)) return Error{"trainer command: " + err->ToString()};
+    for (std::size_t i = 0; i < trainer_parser.top_level_count(); ++i) {
+      if (auto s = TrainerPredicate(trainer_parser.top_level(i), from); !s) return s;
+    }
+    return Ok{};
+  }
+
+  static std::optional<Eigen::Vector3d> Vec3(const wire::Sexp& list) {
+    std::array<double, 3> v{};
+    wire::Sexp c = list.first().next();
+    for (auto& x : v) {
+      const auto d = c.is_atom() ? wire::ParseDouble(c.atom()) : std::nullopt;
+      if (!d) return std::nullopt;
+      x = *d;
+      c = c.next();
+    }
+    return Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+
+  static std::optional<Side> TeamOf(std::string_view t) {
+    if (t == "Left" || t == "left") return Side::kLeft;
+    if (t == "Right" || t == "right") return Side::kRight;
+    return std::nullopt;
+  }
+
+  Status TrainerPredicate(const wire::Sexp& p, MonitorPeer* from) {
+    const std::string_view name = p.head();
+    auto bad = [&](const std::string& what) { return Error{"(" + std::string(name) + " ...): " + what}; };
+    if (name == "agent" || name == "kill" || name == "repos" || name == "select") {
+      std::optional<int> unum;
+      std::optional<Side> side;
+      std::optional<Eigen::Vector3d> pos;
+      std::optional<std::array<double, 4>> move;
+      for (wire::Sexp c = p.first().next(); c.valid(); c = c.next()) {
+        const std::string_view key = c.head();
+        const wire::Sexp v = c.first().next();
+        if (key == "unum") {
+          const auto n = v.is_atom() ? wire::ParseInt(v.atom()) : std::nullopt;
+          if (!n) return bad("unum must be an integer");
+          unum = static_cast<int>(*n);
+        } else if (key == "team") {
+          side = v.is_atom() ? TeamOf(v.atom()) : std::nullopt;
+          if (!side) return bad("team must be Left or Right");
+        } else if (key == "pos") {
+          pos = Vec3(c);
+          if (!pos) return bad("pos needs three numbers");
+        } else if (key == "move") {
+          std::array<double, 4> m{};
+          wire::Sexp a = v;
+          for (auto& x : m) {
+            const auto d = a.is_atom() ? wire::ParseDouble(a.atom()) : std::nullopt;
+            if (!d) return bad("move needs X Y Z ANG");
+            x = *d;
+            a = a.next();
+          }
+          move = m;
+        } else if (key == "battery" || key == "temperature") {
+          // AgentState values: not modelled by the embedded simulator (no battery); accepted.
+        } else {
+          return bad("unknown element (" + std::string(key) + " ...)");
+        }
+      }
+      if (name == "select") return Ok{};
+      if (!unum || !side) return bad("needs (unum N) and (team Left|Right)");
+      Connection* c = Find(*side, *unum);
+      if (!c) return bad("no player " + std::to_string(*unum) + " of team " + std::string(ToTrainerString(*side)));
+      SimRobot* robot = sim.Robot(*c->robot_id);
+      if (name == "kill") {
+        sim.RemoveRobot(*c->robot_id);
+        c->robot_id.reset();
+        c->killed = true;
+        return Ok{};
+      }
+      if (name == "repos") {
+        const double x = (*side == Side::kLeft ? -1.0 : 1.0) * 0.6 * (7 - *unum);
+        const double y = (sim.ball().Position().y() > 0 ? -1.0 : 1.0) * (field.HalfWidth() + 0.5);
+        robot->Place(Pose3(robot->TorsoPose().rotation(), Eigen::Vector3d(x, y, rules.agent_radius_m)));
+        return Ok{};
+      }
+      if (move) {
+        const auto& m = *move;
+        robot->Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(m[3]), Eigen::Vector3d::UnitZ())),
+                           Eigen::Vector3d(m[0], m[1], m[2])));
+      } else if (pos) {
+        robot->Place(Pose3(robot->TorsoPose().rotation(), *pos));
+      }
+      return Ok{};
+    }
+    if (name == "ball") {
+      for (wire::Sexp c = p.first().next(); c.valid(); c = c.next()) {
+        const auto v = Vec3(c);
+        if (!v) return bad("expected (pos X Y Z) and optionally (vel X Y Z)");
+        if (c.head() == "pos") {
+          sim.ball().SetPosition(*v);
+        } else if (c.head() == "vel") {
+          sim.ball().SetVelocity(*v);
+        } else {
+          return bad("unknown element (" + std::string(c.head()) + " ...)");
+        }
+      }
+      return Ok{};
+    }
+    const wire::Sexp arg = p.first().next();
+    if (name == "playMode") {
+      const auto mode = arg.is_atom() ? ParsePlayMode(arg.atom()) : std::nullopt;
+      if (!mode || *mode == PlayMode::kUnknown) return bad("unknown play mode");
+      referee.SetPlayMode(*mode, sim);
+      return Ok{};
+    }
+    if (name == "kickOff") {
+      if (!arg.is_atom()) return bad("expected Left, Right or None");
+      if (arg.atom() == "None") {
+        referee.KickOff(std::nullopt, sim);
+        return Ok{};
+      }
+      const auto side = TeamOf(arg.atom());
+      if (!side) return bad("expected Left, Right or None");
+      referee.KickOff(*side, sim);
+      return Ok{};
+    }
+    if (name == "dropBall") {
+      referee.DropBall(sim, Players(), true);
+      return Ok{};
+    }
+    if (name == "time") {
+      const auto t = arg.is_atom() ? wire::ParseDouble(arg.atom()) : std::nullopt;
+      if (!t || *t < 0) return bad("expected a non-negative time");
+      referee.SetGameTime(*t);
+      return Ok{};
+    }
+    if (name == "score") {
+      std::optional<int> l, r;
+      for (wire::Sexp c = arg; c.valid(); c = c.next()) {
+        const wire::Sexp v = c.first().next();
+        const auto n = v.is_atom() ? wire::ParseInt(v.atom()) : std::nullopt;
+        if (!n || *n < 0) return bad("scores must be non-negative integers");
+        if (c.head() == "left") l = static_cast<int>(*n);
+        if (c.head() == "right") r = static_cast<int>(*n);
+      }
+      referee.SetScore(l.value_or(referee.state().score_left), r.value_or(referee.state().score_right));
+      return Ok{};
+    }
+    if (name == "reqfullstate") {
+      if (from) from->needs_full = true;
+      return Ok{};
+    }
+    if (name == "killsim") {
+      kill_requested = true;
+      return Ok{};
+    }
+    if (name == "getAck") return Ok{};  // the real server has no reply path for it either
+    return bad("unknown trainer command");
+  }
+
+  // ---- the cycle ----
   bool AnyRobotOrScene() const {
     return std::any_of(connections.begin(), connections.end(),
-                       [](const Connection& c) { return !c.closed && (c.robot_id || c.pending_scene); });
+                       [](const Connection& c) { return !c.peer.closed && (c.robot_id || c.pending_scene); });
   }
 
   void RunCycle() {
@@ -367,11 +704,16 @@ struct AgentServer::Impl {
       // Unlike the real server, a sync-mode world without agents does not free-run at 100 % CPU: it
       // waits for the first robot, so server time (and every perception) is reproducible.
       Accept();
-      for (auto& c : connections) Read(c);
-      connections.remove_if([](const Connection& c) { return c.closed; });
+      for (auto& c : connections) ReadAgent(c);
+      ReadMonitors();
+      SendMonitors(false);
+      connections.remove_if([](const Connection& c) { return c.peer.closed; });
+      monitors.remove_if([](const MonitorPeer& m) { return m.peer.closed; });
       if (!AnyRobotOrScene()) {
         std::vector<pollfd> fds{pollfd{acceptor.native_handle(), POLLIN, 0}};
-        for (auto& c : connections) fds.push_back(pollfd{c.socket.native_handle(), POLLIN, 0});
+        if (monitor_acceptor) fds.push_back(pollfd{monitor_acceptor->native_handle(), POLLIN, 0});
+        for (auto& c : connections) fds.push_back(pollfd{c.peer.socket.native_handle(), POLLIN, 0});
+        for (auto& m : monitors) fds.push_back(pollfd{m.peer.socket.native_handle(), POLLIN, 0});
         ::poll(fds.data(), fds.size(), 20);
         return;
       }
@@ -380,12 +722,12 @@ struct AgentServer::Impl {
     SendPerceptions();
     PrePhysicsRequests();
     sim.Step();
-    if (game.play_mode != PlayMode::kBeforeKickOff && game.play_mode != PlayMode::kGameOver) {
-      game.game_time_s = std::round((game.game_time_s + kCycleSeconds) * 1e6) / 1e6;
-    }
+    referee.Update(sim, Players());
     BuildPerceptions();
-    connections.remove_if([](const Connection& c) { return c.closed; });
     ++cycles;
+    SendMonitors(cycles % std::max(1, options.monitor_step_cycles) == 0);
+    connections.remove_if([](const Connection& c) { return c.peer.closed; });
+    monitors.remove_if([](const MonitorPeer& m) { return m.peer.closed; });
     if (options.real_time) {
       next_cycle += std::chrono::microseconds(20000);
       const auto now = Clock::now();
@@ -401,8 +743,30 @@ struct AgentServer::Impl {
 AgentServer::AgentServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 AgentServer::~AgentServer() = default;
 
+namespace {
+
+Status Listen(tcp::acceptor& a, const std::string& host, int port) {
+  boost::system::error_code ec;
+  const auto address = asio::ip::make_address(host, ec);
+  if (ec) return Error{"--host " + host + ": not an IP address"};
+  const tcp::endpoint endpoint(address, static_cast<unsigned short>(port));
+  a.open(endpoint.protocol(), ec);
+  if (!ec) a.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) a.bind(endpoint, ec);
+  if (!ec) a.listen(64, ec);
+  if (!ec) a.non_blocking(true, ec);
+  if (ec) return Error{host + ":" + std::to_string(port) + ": cannot listen: " + ec.message()};
+  return Ok{};
+}
+
+}  // namespace
+
 Result<std::unique_ptr<AgentServer>> AgentServer::Create(const AgentServerOptions& options, LogSink log) {
-  auto impl = std::make_unique<Impl>(options);
+  auto field = LoadFieldGeometry(options.config_dir + "/field.toml");
+  if (!field) return field.error();
+  auto rules = LoadRules(options.config_dir + "/rules.toml");
+  if (!rules) return rules.error();
+  auto impl = std::make_unique<Impl>(options, *field, *rules);
   impl->log = std::move(log);
   impl->rng.Seed(options.seed);
   for (int t = 0; t < kRobotTypeCount; ++t) {
@@ -410,31 +774,32 @@ Result<std::unique_ptr<AgentServer>> AgentServer::Create(const AgentServerOption
     if (!model) return model.error();
     impl->models[static_cast<std::size_t>(t)] = std::move(model).value();
   }
-  boost::system::error_code ec;
-  const auto address = asio::ip::make_address(options.host, ec);
-  if (ec) return Error{"--host " + options.host + ": not an IP address"};
-  const tcp::endpoint endpoint(address, static_cast<unsigned short>(options.port));
-  impl->acceptor.open(endpoint.protocol(), ec);
-  if (!ec) impl->acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
-  if (!ec) impl->acceptor.bind(endpoint, ec);
-  if (!ec) impl->acceptor.listen(64, ec);
-  if (!ec) impl->acceptor.non_blocking(true, ec);
-  if (ec) return Error{options.host + ":" + std::to_string(options.port) + ": cannot listen: " + ec.message()};
+  if (auto s = Listen(impl->acceptor, options.host, options.port); !s) return s.error();
+  if (options.monitor_port >= 0) {
+    impl->monitor_acceptor.emplace(impl->io);
+    if (auto s = Listen(*impl->monitor_acceptor, options.host, options.monitor_port); !s) return s.error();
+  }
   return std::unique_ptr<AgentServer>(new AgentServer(std::move(impl)));
 }
 
 int AgentServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+int AgentServer::monitor_port() const {
+  return impl_->monitor_acceptor ? impl_->monitor_acceptor->local_endpoint().port() : -1;
+}
 void AgentServer::RunCycle() { impl_->RunCycle(); }
 void AgentServer::Run(const std::function<bool()>& stop) {
-  while (!stop()) impl_->RunCycle();
+  while (!stop() && !impl_->kill_requested) impl_->RunCycle();
 }
 Simulation& AgentServer::simulation() { return impl_->sim; }
-GameState& AgentServer::game() { return impl_->game; }
+const GameState& AgentServer::game() const { return impl_->referee.state(); }
+Referee& AgentServer::referee() { return impl_->referee; }
+Status AgentServer::TrainerCommand(std::string_view command) { return impl_->HandleTrainer(command, nullptr); }
+bool AgentServer::kill_requested() const { return impl_->kill_requested; }
 std::int64_t AgentServer::cycles() const { return impl_->cycles; }
 std::size_t AgentServer::connection_count() const { return impl_->connections.size(); }
 std::size_t AgentServer::agent_count() const {
   return static_cast<std::size_t>(std::count_if(impl_->connections.begin(), impl_->connections.end(),
-                                                [](const Connection& c) { return !c.closed && c.robot_id; }));
+                                                [](const Connection& c) { return !c.peer.closed && c.robot_id; }));
 }
 
 }  // namespace nomo::sim

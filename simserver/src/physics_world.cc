@@ -1,5 +1,6 @@
 #include "nomo/simserver/physics_world.h"
 
+#include <algorithm>
 #include <array>
 #include <mutex>
 
@@ -115,6 +116,12 @@ void PhysicsWorld::Collide(dGeomID a, dGeomID b) {
   const ContactSurface s = Combine(ia->surface, ib->surface);
   const bool ball_robot = (ia->kind == GeomInfo::Kind::kBall && ib->kind == GeomInfo::Kind::kRobotPart) ||
                           (ib->kind == GeomInfo::Kind::kBall && ia->kind == GeomInfo::Kind::kRobotPart);
+  if (ia->kind == GeomInfo::Kind::kRobotPart && ib->kind == GeomInfo::Kind::kRobotPart) {
+    const std::pair<int, int> pair(std::min(ia->robot, ib->robot), std::max(ia->robot, ib->robot));
+    if (std::find(robot_contacts_.begin(), robot_contacts_.end(), pair) == robot_contacts_.end()) {
+      robot_contacts_.push_back(pair);
+    }
+  }
   if (ball_robot) {
     const GeomInfo* robot_geom = ia->kind == GeomInfo::Kind::kRobotPart ? ia : ib;
     ball_touches_.push_back(BallTouch{robot_geom->robot, robot_geom->body_index});
@@ -172,6 +179,7 @@ void PhysicsWorld::Collide(dGeomID a, dGeomID b) {
 void PhysicsWorld::Step() {
   sensor_contacts_.clear();
   ball_touches_.clear();
+  robot_contacts_.clear();
   feedback_used_ = 0;
   dSpaceCollide(space_, this, &PhysicsWorld::NearCallback);
   dWorldStep(world_, constants_.step_s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "nomo/core/check.h"
 
@@ -73,6 +74,7 @@ SimRobot::SimRobot(PhysicsWorld& world, const RobotModel& model, int id, const E
     info->surface = kRobotSurface;
     world.SetGeomInfo(g, info.get());
     geoms_.push_back(g);
+    geom_body_.push_back(static_cast<int>(i));
     geom_infos_.push_back(std::move(info));
   }
   const PhysicsConstants& c = world.constants();
@@ -214,6 +216,72 @@ void SimRobot::PostPhysics(const std::vector<SensorContact>& contacts) {
     frp.force_in_foot_n = foot.RotationMatrix().transpose() * force_sum[s];
     frp_[s] = frp;
   }
+}
+
+namespace {
+
+// "upperarm" for "rupperarm", ... ; "" for the torso, neck and head.
+std::string Limb(const std::string& name) {
+  if (name.size() < 2 || (name[0] != 'l' && name[0] != 'r')) return {};
+  return name.substr(1);
+}
+
+bool IsArm(const std::string& limb) { return limb == "upperarm" || limb == "lowerarm"; }
+bool IsLeg(const std::string& limb) { return limb == "thigh" || limb == "shank" || limb == "foot" || limb == "toe"; }
+
+}  // namespace
+
+std::vector<JointId> SimRobot::SelfCollisionJoints(double tolerance_m) const {
+  std::vector<JointId> freeze;
+  auto add_limb = [&](const std::string& name) {
+    const std::string limb = Limb(name);
+    const bool left = name[0] == 'l';
+    if (IsArm(limb)) {
+      const JointId first = left ? JointId::kLShoulderPitch : JointId::kRShoulderPitch;
+      for (int k = 0; k < 4; ++k) freeze.push_back(static_cast<JointId>(Index(first) + static_cast<std::size_t>(k)));
+    } else if (IsLeg(limb)) {
+      const JointId first = left ? JointId::kLHipYawPitch : JointId::kRHipYawPitch;
+      for (int k = 0; k < 7; ++k) freeze.push_back(static_cast<JointId>(Index(first) + static_cast<std::size_t>(k)));
+    }
+  };
+  static const std::array<std::pair<const char*, const char*>, 4> kNoCollide = {
+      {{"thigh", "torso"}, {"shank", "thigh"}, {"foot", "shank"}, {"toe", "foot"}}};
+  for (std::size_t a = 0; a < geoms_.size(); ++a) {
+    if (dGeomGetClass(geoms_[a]) != dBoxClass) continue;
+    for (std::size_t b = a + 1; b < geoms_.size(); ++b) {
+      if (dGeomGetClass(geoms_[b]) != dBoxClass) continue;
+      const std::string& na = model_.bodies[static_cast<std::size_t>(geom_body_[a])].name;
+      const std::string& nb = model_.bodies[static_cast<std::size_t>(geom_body_[b])].name;
+      const std::string la = na == "torso" ? "torso" : Limb(na);
+      const std::string lb = nb == "torso" ? "torso" : Limb(nb);
+      bool skip = false;
+      for (const auto& [x, y] : kNoCollide) {
+        // Same side only: the right thigh and the left shank may still collide.
+        const bool same_side = la == "torso" || lb == "torso" || na[0] == nb[0];
+        if (same_side && ((la == x && lb == y) || (la == y && lb == x))) skip = true;
+      }
+      if (skip || dAreConnected(dGeomGetBody(geoms_[a]), dGeomGetBody(geoms_[b]))) continue;
+      dContactGeom c[4];
+      const int n = dCollide(geoms_[a], geoms_[b], 4, c, sizeof(dContactGeom));
+      double depth = 0.0;
+      for (int i = 0; i < n; ++i) depth = std::max(depth, c[i].depth);
+      if (n > 0 && depth > tolerance_m) {
+        add_limb(na);
+        add_limb(nb);
+      }
+    }
+  }
+  std::sort(freeze.begin(), freeze.end());
+  freeze.erase(std::unique(freeze.begin(), freeze.end()), freeze.end());
+  return freeze;
+}
+
+void SimRobot::FreezeJoint(JointId id) {
+  const int k = joint_index_[Index(id)];
+  if (k < 0) return;
+  Joint& j = joints_[static_cast<std::size_t>(k)];
+  dJointSetHingeParam(j.joint, dParamVel, 0.0);
+  j.commanded = 0.0;
 }
 
 void SimRobot::Sense(Perception& out) const {

@@ -27,6 +27,7 @@ class ServerThread {
  public:
   explicit ServerThread(AgentServerOptions options = {}) {
     options.port = 0;
+    options.monitor_port = 0;
     options.config_dir = NOMO_CONFIG_DIR;
     auto server = AgentServer::Create(options, [this](LogLevel, const std::string& m) {
       std::lock_guard<std::mutex> lock(mutex_);

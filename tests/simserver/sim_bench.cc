@@ -50,6 +50,7 @@ void SyncCycles(benchmark::State& state) {
   AgentServerOptions options;
   options.physics_threads = static_cast<int>(state.range(1));
   options.port = 0;
+  options.monitor_port = -1;
   options.sync_mode = true;
   options.real_time = false;
   options.config_dir = NOMO_CONFIG_DIR;

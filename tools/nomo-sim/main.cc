@@ -38,7 +38,8 @@ int RunServer(const nomo::sim::AgentServerOptions& options, long max_cycles) {
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  std::fprintf(stderr, "nomo-sim: agents on %s:%d, %s mode%s\n", options.host.c_str(), (*server)->port(),
+  std::fprintf(stderr, "nomo-sim: agents on %s:%d, monitors on %d, %s mode%s\n", options.host.c_str(), (*server)->port(),
+               (*server)->monitor_port(),
                options.sync_mode ? "sync" : "real-time", options.sync_mode && !options.real_time ? " (as fast as possible)" : "");
   (*server)->Run([&] { return g_stop.load() || (max_cycles > 0 && (*server)->cycles() >= max_cycles); });
   std::fprintf(stderr, "nomo-sim: stopped after %lld cycles\n", static_cast<long long>((*server)->cycles()));
@@ -50,6 +51,7 @@ int RunServer(const nomo::sim::AgentServerOptions& options, long max_cycles) {
 int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
   using namespace std::chrono_literals;
   options.port = 0;
+  options.monitor_port = 0;
   options.sync_mode = true;
   options.real_time = false;
   auto server = nomo::sim::AgentServer::Create(options, PrintLog);
@@ -175,6 +177,9 @@ int main(int argc, char** argv) {
   long sync_timeout_ms = 2000;
   app.add_option("--host", server.host, "address to bind (default 127.0.0.1)");
   app.add_option("--agent-port", server.port, "agent port")->check(CLI::Range(0, 65535));
+  app.add_option("--monitor-port", server.monitor_port, "monitor/trainer port (-1: none)")->check(CLI::Range(-1, 65535));
+  bool no_noise = false;
+  app.add_flag("--no-vision-noise", no_noise, "exact vision (no noise, no calibration error), for tests");
   app.add_flag("--sync", sync, "sync mode: the world waits for every agent's (syn); as fast as possible unless --real-time");
   app.add_flag("--real-time", real_time, "pace cycles at 50 Hz (the default without --sync)");
   app.add_flag("--no-real-time", no_real_time, "do not pace cycles");
@@ -193,6 +198,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   server.config_dir = config_dir;
+  server.vision_noise = !no_noise;
   server.sync_mode = sync;
   server.real_time = no_real_time ? false : (sync ? real_time : true);
   server.sync_timeout = std::chrono::milliseconds(sync_timeout_ms);

@@ -34,6 +34,10 @@ struct FieldGeometry {
   double goal_width_m = 0.0;
   double goal_depth_m = 0.0;
   double goal_height_m = 0.0;
+  double goal_bar_thickness_m = 0.04;
+  double wall_x_m = 24.99;
+  double wall_y_m = 25.0;
+  double wall_height_m = 1.0;
   double penalty_length_m = 0.0;  // depth of the penalty area from the goal line
   double penalty_width_m = 0.0;   // added to the goal width
   double centre_circle_radius_m = 0.0;

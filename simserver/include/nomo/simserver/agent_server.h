@@ -27,6 +27,9 @@ namespace nomo::sim {
 struct AgentServerOptions {
   std::string host = "127.0.0.1";
   int port = 3100;  // 0 = pick a free port (tests)
+  int monitor_port = 3200;  // monitors and trainers; 0 = pick a free port, -1 = no monitor port
+  int monitor_step_cycles = 2;  // a monitor message every 2nd cycle (25 Hz), as the real server
+  bool vision_noise = true;     // the real server's noise and calibration error; off for tests
   bool sync_mode = false;
   bool real_time = true;  // pace cycles at 50 Hz of wall time
   // Sync mode: an agent silent this long is warned about; twice this long, it is dropped.
@@ -53,8 +56,13 @@ class AgentServer {
   // Cycles until `stop` returns true (checked once per cycle).
   void Run(const std::function<bool()>& stop);
 
+  int monitor_port() const;  // -1 without a monitor port
   Simulation& simulation();
-  GameState& game();
+  const GameState& game() const;
+  class Referee& referee();
+  // Handles one trainer command as the monitor port would (tests, tools); errors name the problem.
+  Status TrainerCommand(std::string_view command);
+  bool kill_requested() const;  // (killsim) was received
   std::size_t agent_count() const;     // connections that created a robot
   std::size_t connection_count() const;
   std::int64_t cycles() const;

@@ -64,6 +64,8 @@ class PhysicsWorld {
 
   const std::vector<SensorContact>& sensor_contacts() const { return sensor_contacts_; }
   const std::vector<BallTouch>& ball_touches() const { return ball_touches_; }
+  // Pairs of different robots in contact during the last step (robot ids, a < b, no duplicates).
+  const std::vector<std::pair<int, int>>& robot_contacts() const { return robot_contacts_; }
 
  private:
   static void NearCallback(void* data, dGeomID a, dGeomID b);
@@ -79,6 +81,7 @@ class PhysicsWorld {
   dThreadingThreadPoolID pool_ = nullptr;
   std::vector<SensorContact> sensor_contacts_;
   std::vector<BallTouch> ball_touches_;
+  std::vector<std::pair<int, int>> robot_contacts_;
   std::vector<std::unique_ptr<dJointFeedback>> feedback_pool_;
   std::size_t feedback_used_ = 0;
 };

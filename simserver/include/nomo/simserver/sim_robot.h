@@ -51,6 +51,14 @@ class SimRobot {
   // Called after each step: collects FRP from this step's foot contacts.
   void PostPhysics(const std::vector<SensorContact>& contacts);
 
+  // Pairs of this robot's box colliders that penetrate each other deeper than `tolerance_m` (the
+  // referee's self-collision check; ODE never collides them). Pairs joined by a joint and the
+  // server's "not collide" pairs (thigh-torso, shank-thigh, foot-shank, toe-foot) are skipped.
+  // Returns the joints to freeze: those listed on both boxes (arm boxes: that arm; leg boxes: that leg).
+  std::vector<JointId> SelfCollisionJoints(double tolerance_m) const;
+  // Forces a joint's motor to zero (self-collision freeze) without changing the stored command rule.
+  void FreezeJoint(JointId id);
+
   // Fills the proprioceptive perceptors (GYR, ACC, HJ, FRP) of `out`.
   void Sense(Perception& out) const;
 
@@ -69,6 +77,7 @@ class SimRobot {
   dSpaceID space_ = nullptr;
   std::vector<dBodyID> bodies_;
   std::vector<dGeomID> geoms_;
+  std::vector<int> geom_body_;  // body index of each geom
   std::vector<std::unique_ptr<GeomInfo>> geom_infos_;
   std::vector<Joint> joints_;
   std::array<int, kJointCount> joint_index_{};

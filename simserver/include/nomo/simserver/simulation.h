@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "nomo/core/field.h"
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
 #include "nomo/core/sim_clock.h"
@@ -18,14 +19,22 @@ namespace nomo::sim {
 class Simulation {
  public:
   explicit Simulation(const PhysicsConstants& constants = {}, int island_threads = 1);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   // (scene ...): the robot appears in its zero pose at the model's start position (0, -1, 1.5).
   SimRobot& AddRobot(const RobotModel& model, const Eigen::Vector3d& torso_in_world_m = {0.0, -1.0, 1.5});
   void RemoveRobot(int id);
   SimRobot* Robot(int id);
+  const SimRobot* Robot(int id) const;
   const std::map<int, std::unique_ptr<SimRobot>>& robots() const { return robots_; }
 
+  // The goals (posts, back bar, roof) and the outer walls as static colliders (goal.rsg, soccer.rsg).
+  void AddFieldObjects(const FieldGeometry& field);
+
   SimBall& ball() { return *ball_; }
+  const SimBall& ball() const { return *ball_; }
   PhysicsWorld& physics() { return physics_; }
   const SimClock& clock() const { return clock_; }
 
@@ -36,6 +45,8 @@ class Simulation {
   PhysicsWorld physics_;
   std::map<int, std::unique_ptr<SimRobot>> robots_;
   std::unique_ptr<SimBall> ball_;
+  std::vector<dGeomID> static_geoms_;
+  GeomInfo static_info_;
   SimClock clock_;
   int next_robot_id_ = 0;
 };

@@ -1,0 +1,104 @@
+#pragma once
+// The referee of the embedded simulator: play modes and their transitions, kick-offs, set pieces,
+// goals, halves, drop balls, beaming rules, team composition and the automatic fouls, as rcssserver3d's
+// SoccerRuleAspect applies them (reference section 4e). It runs after every physics step on the
+// Simulation and the list of registered players.
+
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "nomo/core/field.h"
+#include "nomo/core/game_state.h"
+#include "nomo/simserver/rules.h"
+#include "nomo/simserver/simulation.h"
+#include "nomo/simserver_client/monitor_scene.h"
+
+namespace nomo::sim {
+
+struct Player {
+  int robot_id = -1;
+  Side side = Side::kLeft;
+  int unum = 0;
+  int robot_type = 0;
+};
+
+enum class FoulType { kCrowding = 0, kTouching = 1, kIllegalDefence = 2, kIllegalAttack = 3, kIncapable = 4,
+                      kKickOff = 5, kCharging = 6, kSelfCollision = 7 };
+
+class Referee {
+ public:
+  Referee(const FieldGeometry& field, const Rules& rules);
+
+  const GameState& state() const { return state_; }
+  int half() const { return half_; }
+  const std::vector<wire::Foul>& fouls() const { return fouls_; }
+  // Beaming is allowed before kick-off and during goal pauses.
+  bool BeamAllowed() const;
+  // Fouls and most rules pause in BeforeKickOff, Goal_* and GameOver.
+  bool Paused() const;
+  // Joints of a robot frozen by the self-collision rule: commands to them are forced to zero.
+  bool JointFrozen(int robot_id, JointId joint) const;
+
+  // Team composition (naosoccersim.rb): may a robot of `type` join a team whose robots have `types`?
+  Status CheckComposition(const std::vector<int>& types, int type) const;
+
+  // Trainer commands.
+  void SetPlayMode(PlayMode mode, Simulation& sim);
+  void KickOff(std::optional<Side> side, Simulation& sim);
+  void DropBall(Simulation& sim, const std::vector<Player>& players, bool at_current_position);
+  void SetGameTime(double t_s) { state_.game_time_s = t_s; }
+  void SetScore(int left, int right) {
+    state_.score_left = left;
+    state_.score_right = right;
+  }
+
+  // One cycle, after the physics step.
+  void Update(Simulation& sim, const std::vector<Player>& players);
+
+ private:
+  struct PlayerState {
+    double not_standing_s = 0.0;
+    double on_ground_s = 0.0;
+    double standing_s = 0.0;
+    double frozen_until_s = -1.0;
+    double thawed_until_s = -1.0;
+    std::vector<JointId> frozen;
+    bool in_own_area = false;
+    int area_entry_order = 0;
+  };
+
+  void ChangeMode(PlayMode mode);
+  void StartSetPiece(PlayMode mode, const Eigen::Vector2d& spot, Simulation& sim);
+  void HoldBall(Simulation& sim, const Eigen::Vector2d& spot);
+  void KeepAway(Simulation& sim, const std::vector<Player>& players, Side kicking, const Eigen::Vector2d& ball,
+                double own_repel_m, double opponent_min_m, bool opponents_out_of_area);
+  void KickOffPositions(Simulation& sim, const std::vector<Player>& players, Side kicking);
+  void PushOutOfOpponentHalf(Simulation& sim, const std::vector<Player>& players);
+  void CheckBall(Simulation& sim, const std::vector<Player>& players);
+  void Fouls(Simulation& sim, const std::vector<Player>& players);
+  void SelfCollisions(Simulation& sim, const std::vector<Player>& players);
+  void RecordFoul(FoulType type, const Player& p);
+  void MovePlayer(Simulation& sim, const Player& p, const Eigen::Vector2d& xy_world);
+  const Player* Toucher(const std::vector<Player>& players, int robot_id) const;
+
+  FieldGeometry field_;
+  Rules rules_;
+  GameState state_;
+  int half_ = 1;
+  std::optional<Side> first_kick_off_;  // team of the first half's kick-off
+  double mode_time_s_ = 0.0;            // time since the current mode began (runs in every mode)
+  Eigen::Vector2d spot_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d previous_ball_ = Eigen::Vector3d::Zero();
+  std::optional<int> last_toucher_;      // robot id
+  std::optional<Side> last_touch_side_;
+  // Kick-off restrictions (with more than 2 players on the field).
+  std::optional<int> kick_off_taker_;
+  std::optional<Side> kick_off_side_;
+  bool kick_off_team_may_not_score_ = false;
+  std::map<int, PlayerState> players_;
+  int area_entries_ = 0;
+  std::vector<wire::Foul> fouls_;
+};
+
+}  // namespace nomo::sim
