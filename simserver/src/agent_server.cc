@@ -696,7 +696,7 @@ struct AgentServer::Impl {
   // ---- the cycle ----
   bool AnyRobotOrScene() const {
     return std::any_of(connections.begin(), connections.end(),
-                       [](const Connection& c) { return !c.peer.closed && (c.robot_id || c.pending_scene); });
+                       [](const Connection& c) { return !c.peer.closed && (c.robot_id || c.pending_scene || c.killed); });
   }
 
   void RunCycle() {

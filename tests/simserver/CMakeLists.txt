@@ -4,6 +4,9 @@ nomo_add_test(nomo_simserver_test
     agent_server_test.cc
     physics_validation_test.cc
     sim_robot_test.cc
+    vision_test.cc
+    referee_test.cc
+    soccer_server_test.cc
   DEPS nomo::simserver)
 endif()
 
