@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
 
 #include "nomo/core/check.h"
@@ -27,11 +30,25 @@ ContactSurface Combine(const ContactSurface& a, const ContactSurface& b) {
 
 namespace {
 
+std::atomic<long> g_ode_messages{0};
+
+// ODE's non-fatal messages (e.g. "LCP internal error, s <= 0" on a degenerate contact configuration)
+// are counted, and printed once per 1000, instead of flooding stderr.
+void OdeMessage(int num, const char* msg, va_list ap) {
+  const long n = ++g_ode_messages;
+  if (n == 1 || n % 1000 == 0) {
+    std::fprintf(stderr, "nomo-sim: ODE message %d (%ld so far): ", num, n);
+    std::vfprintf(stderr, msg, ap);
+    std::fprintf(stderr, "\n");
+  }
+}
+
 void InitOdeOnce() {
   static std::once_flag once;
   std::call_once(once, [] {
     dInitODE2(0);
     dAllocateODEDataForThread(dAllocateMaskAll);
+    dSetMessageHandler(&OdeMessage);
   });
 }
 

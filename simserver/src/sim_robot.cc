@@ -146,7 +146,30 @@ bool SimRobot::AnyBodyEnabled() const {
   return std::any_of(bodies_.begin(), bodies_.end(), [](dBodyID b) { return dBodyIsEnabled(b) != 0; });
 }
 
+bool SimRobot::Healthy() const {
+  constexpr double kMaxSpeed = 1000.0;       // m/s; nothing in a match moves like that
+  constexpr double kMaxAngularSpeed = 1e4;   // rad/s
+  for (dBodyID b : bodies_) {
+    const dReal* p = dBodyGetPosition(b);
+    const dReal* q = dBodyGetQuaternion(b);
+    const dReal* v = dBodyGetLinearVel(b);
+    const dReal* w = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(p[i]) || !std::isfinite(v[i]) || !std::isfinite(w[i])) return false;
+      if (std::abs(v[i]) > kMaxSpeed || std::abs(w[i]) > kMaxAngularSpeed || std::abs(p[i]) > 1e4) return false;
+    }
+    double qn = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      if (!std::isfinite(q[i])) return false;
+      qn += q[i] * q[i];
+    }
+    if (qn < 1e-6) return false;
+  }
+  return true;
+}
+
 void SimRobot::Place(const Pose3& T_world_torso) {
+  if (!T_world_torso.translation().allFinite() || !T_world_torso.rotation().coeffs().allFinite()) return;
   const Pose3 T_new_old = T_world_torso * TorsoPose().Inverse();
   for (dBodyID b : bodies_) {
     const Pose3 old(RotationOf(b), ToEigen(dBodyGetPosition(b)));

@@ -43,7 +43,10 @@ SimRobot& Simulation::AddRobot(const RobotModel& model, const Eigen::Vector3d& t
   return ref;
 }
 
-void Simulation::RemoveRobot(int id) { robots_.erase(id); }
+void Simulation::RemoveRobot(int id) {
+  robots_.erase(id);
+  last_good_torso_.erase(id);
+}
 
 SimRobot* Simulation::Robot(int id) {
   auto it = robots_.find(id);
@@ -55,12 +58,42 @@ const SimRobot* Simulation::Robot(int id) const {
   return it == robots_.end() ? nullptr : it->second.get();
 }
 
+void Simulation::RepairNonFinite() {
+  for (auto& [id, robot] : robots_) {
+    if (robot->Healthy()) {
+      last_good_torso_[id] = robot->TorsoPose().translation();
+      continue;
+    }
+    // Rebuild: a fresh robot in the zero pose, upright at its last good position.
+    const RobotModel model = robot->model();
+    const Eigen::Vector3d at = last_good_torso_.count(id) ? last_good_torso_[id] : Eigen::Vector3d(0, 0, 0.4);
+    robot.reset();
+    robot = std::make_unique<SimRobot>(physics_, model, id, Eigen::Vector3d(at.x(), at.y(), 1.0));
+    robot->Place(Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(at.x(), at.y(), model.LowestPointBelowTorsoM() + 0.02)));
+    recovered_.push_back(id);
+    ++recoveries_;
+  }
+  const Eigen::Vector3d b = ball_->Position();
+  const Eigen::Vector3d bv = ball_->Velocity();
+  if (!b.allFinite() || !bv.allFinite() || bv.norm() > 1000.0) {
+    ball_->SetPosition(Eigen::Vector3d(0.0, 0.0, physics_.constants().ball_radius_m));
+    ball_->SetVelocity(Eigen::Vector3d::Zero());
+    ++recoveries_;
+  }
+}
+
 void Simulation::Step() {
   const PhysicsConstants& c = physics_.constants();
+  recovered_.clear();
+  // Before the step too: ODE's collision space asserts on a non-finite position.
+  RepairNonFinite();
   for (auto& [id, robot] : robots_) robot->PrePhysics(c.gravity_m_s2, c.step_s);
   ball_->PrePhysics();
   physics_.Step();
-  for (auto& [id, robot] : robots_) robot->PostPhysics(physics_.sensor_contacts());
+  for (auto& [id, robot] : robots_) {
+    if (robot->Healthy()) robot->PostPhysics(physics_.sensor_contacts());
+  }
+  RepairNonFinite();
   clock_.Advance();
 }
 

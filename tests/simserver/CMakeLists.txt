@@ -7,6 +7,7 @@ nomo_add_test(nomo_simserver_test
     vision_test.cc
     referee_test.cc
     soccer_server_test.cc
+    soak_test.cc
   DEPS nomo::simserver)
 endif()
 

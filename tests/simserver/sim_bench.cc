@@ -1,5 +1,5 @@
 // nomo-bench-sim: simulated cycles per wall second in sync mode (no real-time pacing) with 1, 11 and
-// 22 robots. Each robot is driven by a lightweight in-process agent thread over TCP (loopback) that
+// 22 robots, with vision, hearing and the referee on (the game is kicked off). Each robot is driven by a lightweight in-process agent thread over TCP (loopback) that
 // answers every perception with 22 joint velocity commands and (syn), as a real agent would.
 // Reference (rcssserver3d on a 2-core machine, 12 commands per agent, separate Python agents):
 // 2821, 238 and 77.5 cycles/s.
@@ -67,6 +67,8 @@ void SyncCycles(benchmark::State& state) {
     // One after another, as start scripts do for the real server.
     while (ready.load() <= i) (*server)->RunCycle();
   }
+  // Vision and hearing are always on; kick off so the referee runs its full PlayOn rules and fouls.
+  (void)(*server)->TrainerCommand("(kickOff Left)");
   for (int i = 0; i < 100; ++i) (*server)->RunCycle();  // warm-up
   for (auto _ : state) (*server)->RunCycle();
   state.counters["cycles_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

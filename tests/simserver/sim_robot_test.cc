@@ -92,3 +92,34 @@ TEST(SimRobotTest, WorldsStepInParallelThreadsWithSameResults) {
 
 }  // namespace
 }  // namespace nomo::sim
+
+namespace nomo::sim {
+namespace {
+
+TEST(SimulationTest, ANonFiniteRobotIsRebuiltInsteadOfAbortingInOde) {
+  Simulation sim;
+  SimRobot& robot = sim.AddRobot(Model(0));
+  robot.Place(StandingAt(-4.0, 1.0));
+  for (int i = 0; i < 10; ++i) sim.Step();
+  const int id = robot.id();
+  // Corrupt the state as a failed LCP would; ODE would abort on it in the next step.
+  EXPECT_TRUE(sim.Robot(id)->Healthy());
+  sim.Robot(id)->SetJointVelocity(JointId::kHeadYaw, 1.0);
+  sim.Robot(id)->Place(Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(std::nan(""), 0.0, 0.4)));
+  EXPECT_TRUE(sim.Robot(id)->Healthy());  // a non-finite placement is ignored
+  dBodySetLinearVel(sim.Robot(id)->body(3), std::nan(""), 0.0, 0.0);
+  EXPECT_FALSE(sim.Robot(id)->Healthy());
+  sim.Step();  // must not abort
+  ASSERT_NE(sim.Robot(id), nullptr);
+  EXPECT_TRUE(sim.Robot(id)->Healthy());
+  ASSERT_EQ(sim.recovered().size(), 1u);
+  EXPECT_EQ(sim.recovered()[0], id);
+  const Eigen::Vector3d p = sim.Robot(id)->TorsoPose().translation();
+  EXPECT_NEAR(p.x(), -4.0, 0.05);  // rebuilt where it last was good
+  EXPECT_NEAR(p.y(), 1.0, 0.05);
+  for (int i = 0; i < 50; ++i) sim.Step();
+  EXPECT_TRUE(sim.Robot(id)->Healthy());
+}
+
+}  // namespace
+}  // namespace nomo::sim

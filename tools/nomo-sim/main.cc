@@ -17,6 +17,7 @@
 #include "nomo/core/robot_model.h"
 #include "nomo/simserver/agent_server.h"
 #include "nomo/simserver/experiment.h"
+#include "nomo/simserver/soak.h"
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -192,6 +193,10 @@ int main(int argc, char** argv) {
   double demo_seconds = 10.0;
   demo->add_option("--seconds", demo_seconds, "simulated seconds")->check(CLI::Range(0.1, 3600.0));
 
+  auto* soak = app.add_subcommand("soak", "stability run: 22 robots with random joint commands for a whole game");
+  double soak_seconds = 600.0;
+  soak->add_option("--seconds", soak_seconds, "game seconds")->check(CLI::Range(1.0, 3600.0));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -204,5 +209,22 @@ int main(int argc, char** argv) {
   server.sync_timeout = std::chrono::milliseconds(sync_timeout_ms);
   if (*replay) return RunReplay(input, output, config_dir, robot_type, ball_vel);
   if (*demo) return RunDemo(server, demo_seconds);
+  if (*soak) {
+    nomo::sim::SoakOptions o;
+    o.config_dir = config_dir;
+    o.game_seconds = soak_seconds;
+    o.physics_threads = server.physics_threads;
+    const auto r = nomo::sim::RunSoak(o);
+    if (!r.error.empty()) {
+      std::fprintf(stderr, "nomo-sim soak: %s\n", r.error.c_str());
+      return 1;
+    }
+    std::printf("nomo-sim soak: %d robots, %lld cycles, %.1f cycles/s, cycle mean %.2f ms max %.1f ms, finite %s, inside walls %s, "
+                "%lld recoveries, RSS %ld / %ld / %ld kB (start / warm / end)\n",
+                r.robots_connected, static_cast<long long>(r.cycles), r.cycles_per_s, r.mean_cycle_ms, r.max_cycle_ms,
+                r.finite ? "yes" : "NO", r.inside_walls ? "yes" : "NO", static_cast<long long>(r.recoveries), r.rss_start_kb,
+                r.rss_warm_kb, r.rss_end_kb);
+    return r.finite && r.inside_walls ? 0 : 1;
+  }
   return RunServer(server, cycles);
 }

@@ -44,6 +44,10 @@ class SimRobot {
   Pose3 BodyPose(int body_index) const;
   Eigen::Vector3d TorsoLinearVelocity() const;
   bool AnyBodyEnabled() const;
+  // False if any body's pose or velocity is not finite or absurd (the LCP failed on a degenerate
+  // configuration). ODE aborts on such a body in the next step, so the simulation rebuilds the robot.
+  bool Healthy() const;
+  dBodyID body(int body_index) const { return bodies_[static_cast<std::size_t>(body_index)]; }
 
   // Called before each step: drag forces and the accelerometer sample (acc(n) uses the velocities
   // after steps n-1 and n-2 and the rotation after step n-1).

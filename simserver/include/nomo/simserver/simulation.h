@@ -39,7 +39,11 @@ class Simulation {
   const SimClock& clock() const { return clock_; }
 
   // One 20 ms cycle of physics. Joint commands set before the call act during this step.
+  // A robot (or the ball) whose state became non-finite is rebuilt upright where it was, so the next
+  // step cannot abort inside ODE; rebuilt robot ids are reported by recovered().
   void Step();
+  const std::vector<int>& recovered() const { return recovered_; }
+  std::int64_t recoveries() const { return recoveries_; }
 
  private:
   PhysicsWorld physics_;
@@ -49,6 +53,11 @@ class Simulation {
   GeomInfo static_info_;
   SimClock clock_;
   int next_robot_id_ = 0;
+  std::vector<int> recovered_;
+  std::int64_t recoveries_ = 0;
+  std::map<int, Eigen::Vector3d> last_good_torso_;
+
+  void RepairNonFinite();
 };
 
 }  // namespace nomo::sim

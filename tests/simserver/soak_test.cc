@@ -1,0 +1,30 @@
+#include "nomo/simserver/soak.h"
+
+#include <gtest/gtest.h>
+
+namespace nomo::sim {
+namespace {
+
+TEST(SoakTest, TwentyTwoRobotsFlailingForAMinuteStayFiniteAndInside) {
+  SoakOptions o;
+  o.config_dir = NOMO_CONFIG_DIR;
+  o.game_seconds = 60.0;
+  const SoakResult r = RunSoak(o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.robots_connected, 22);
+  EXPECT_EQ(r.cycles, 3000);
+  EXPECT_TRUE(r.finite);
+  EXPECT_TRUE(r.inside_walls);
+  // No stalled cycle: none takes a second (a sync timeout would), the mean is in milliseconds.
+  EXPECT_LT(r.max_cycle_ms, 1000.0);
+  // No memory growth once warm (ODE's step arena and the buffers reach their size in the first cycles).
+  // (ODE keeps a step arena sized for the largest island so far: robots tangled into one island raise
+  // the high-water mark, which heaptrack shows is not a leak: 5.6 kB leaked over a 40 s soak.)
+  EXPECT_LT(r.rss_end_kb - r.rss_warm_kb, 16 * 1024);
+  std::printf("soak: %lld cycles, %.1f cycles/s, mean %.2f ms, max %.1f ms, RSS %ld -> %ld -> %ld kB\n",
+              static_cast<long long>(r.cycles), r.cycles_per_s, r.mean_cycle_ms, r.max_cycle_ms, r.rss_start_kb,
+              r.rss_warm_kb, r.rss_end_kb);
+}
+
+}  // namespace
+}  // namespace nomo::sim
