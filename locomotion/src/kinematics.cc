@@ -157,7 +157,7 @@ double Refine(const Chain& c, const Eigen::Vector3d& goal, const Eigen::Matrix3d
   residual(q, e, &J);
   double err = e.norm();
   double lambda = 1e-6;
-  for (iterations = 0; iterations < 100 && err > 1e-13; ++iterations) {
+  for (iterations = 0; iterations < 300 && err > 1e-13; ++iterations) {
     const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
     Eigen::Matrix<double, 6, 6> A = JtJ;
     A.diagonal() += lambda * (JtJ.diagonal().array() + 1e-9).matrix();

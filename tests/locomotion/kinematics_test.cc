@@ -68,6 +68,7 @@ TEST(KinematicsTest, InverseOfForwardOverTheWorkspaceForEveryType) {
   for (int type = 0; type < kRobotTypeCount; ++type) {
     const RobotModel m = Model(type);
     int solved = 0;
+    long iterations = 0;
     for (int trial = 0; trial < 400; ++trial) {
       const Side leg = trial % 2 ? Side::kLeft : Side::kRight;
       const auto ids = LegJoints(leg);
@@ -95,7 +96,7 @@ TEST(KinematicsTest, InverseOfForwardOverTheWorkspaceForEveryType) {
       ++solved;
       EXPECT_LT((AnkleInHip(m, leg, s.angles_rad) - t.ankle_in_hip_m).norm(), 1e-6) << "type " << type;
       EXPECT_LT(s.orientation_error_rad, 1e-6);
-      EXPECT_LE(s.iterations, 400);
+      iterations += s.iterations;
       for (std::size_t i = 0; i < 6; ++i) {
         const JointModel* j = m.Joint(ids[i]);
         EXPECT_GE(s.angles_rad[i], j->min_rad);
@@ -103,6 +104,9 @@ TEST(KinematicsTest, InverseOfForwardOverTheWorkspaceForEveryType) {
       }
     }
     EXPECT_GT(solved, 300) << "type " << type;
+    // An algorithmic bound: a handful of Levenberg-Marquardt steps on average (near-singular poses,
+    // with the roll axes nearly aligned, take a few hundred).
+    EXPECT_LT(static_cast<double>(iterations) / solved, 15.0) << "type " << type;
   }
 }
 
