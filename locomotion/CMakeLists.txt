@@ -1,5 +1,8 @@
 # nomo::locomotion, layer 1: kinematics, the CPG walk, PD joint control, keyframe motions. Third-party: Eigen.
 nomo_add_library(locomotion
   SOURCES
+    src/cpg_walk.cc
     src/kinematics.cc
+    src/phase_oscillators.cc
+    src/walk_parameters.cc
   PUBLIC_DEPS nomo::core)

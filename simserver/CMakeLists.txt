@@ -9,6 +9,7 @@ nomo_add_library(simserver
   SOURCES
     src/agent_server.cc
     src/experiment.cc
+    src/lockstep_world.cc
     src/monitor_stream.cc
     src/physics_world.cc
     src/referee.cc

@@ -20,3 +20,7 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.nomo_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_sim_cli_test.sh
            $<TARGET_FILE:nomo-sim> ${NOMO_SHARED_DIR})
 endif()
+
+if(NOMO_BUILD_TESTS)
+  nomo_add_test(nomo_tools_test SOURCES tools/cmaes_test.cc DEPS nomo::gait_tune)
+endif()

@@ -2,6 +2,7 @@ if(NOMO_BUILD_TESTS)
 find_package(nlohmann_json 3 REQUIRED)
 nomo_add_test(nomo_locomotion_test
   SOURCES
+    cpg_walk_test.cc
     kinematics_test.cc
   DEPS nomo::locomotion nlohmann_json::nlohmann_json)
 endif()

@@ -1,0 +1,29 @@
+#pragma once
+// The one request behaviour makes to locomotion each cycle (one writer for motion), and what
+// locomotion can do, published as data for strategy (which never includes locomotion).
+
+#include <cstdint>
+
+namespace nomo {
+
+struct LocomotionRequest {
+  enum class Motion : std::uint8_t { kStand, kWalk, kKickRight, kKickLeft, kGetUp };
+  Motion motion = Motion::kStand;
+  // Walk velocities in the robot's ground frame: forward, to the left, counter-clockwise.
+  double forward_m_s = 0.0;
+  double side_m_s = 0.0;
+  double turn_rad_s = 0.0;
+  double head_yaw_rad = 0.0;    // where to look (head scan is a skill filling this)
+  double head_pitch_rad = 0.0;
+};
+
+struct LocomotionLimits {
+  double max_forward_m_s = 0.0;
+  double max_backward_m_s = 0.0;
+  double max_side_m_s = 0.0;
+  double max_turn_rad_s = 0.0;
+  double kick_reach_m = 0.0;     // how far in front of the foot the ball may be for a kick
+  double kick_distance_m = 0.0;  // how far the kick sends the ball
+};
+
+}  // namespace nomo

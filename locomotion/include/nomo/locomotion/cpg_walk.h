@@ -1,0 +1,85 @@
+#pragma once
+// The NomoFC CPG walk with curve walking: the oscillators drive per-leg ankle targets relative to the
+// hips (eqs. 3, 4: swing ellipse, support line; eq. 7: step-length ramp), a lateral sway
+// R = roll_max sin(phi_roll) at hips and ankles, a forward torso tilt r, and leg IK (eq. 6 keeps the
+// soles parallel to the ground). The walk request (forward, sideways, turn) steers it: step length and
+// its left/right difference, lateral foot placement and hip yaw during swing; requests change
+// smoothly, and the walk starts and stops from standing.
+
+#include "nomo/core/joint_id.h"
+#include "nomo/core/locomotion_request.h"
+#include "nomo/core/robot_model.h"
+#include "nomo/locomotion/phase_oscillators.h"
+#include "nomo/locomotion/walk_parameters.h"
+
+namespace nomo::loco {
+
+struct WalkRequest {
+  double forward_m_s = 0.0;
+  double side_m_s = 0.0;   // to the left
+  double turn_rad_s = 0.0; // counter-clockwise
+};
+
+struct WalkState {
+  bool walking = false;
+  double alpha_m = 0.0;  // current step amplitude
+  double roll_phase = 0.0, left_phase = 0.0, right_phase = 0.0;
+  int strides = 0;
+};
+
+class CpgWalk {
+ public:
+  CpgWalk(const RobotModel& model, const WalkParameters& params);
+
+  // What this parameter set can do: max speeds as the request mapping assumes them.
+  LocomotionLimits Limits() const;
+  // The standing pose the walk starts from and returns to (legs at height H, arms down).
+  void StandPose(PerJoint<double>& targets) const;
+
+  // Advances the gait by dt for the (smoothed) request and writes target joint angles.
+  void Step(const WalkRequest& request, double dt_s, PerJoint<double>& targets);
+  void Reset();
+  const WalkState& state() const { return state_; }
+  const WalkParameters& params() const { return params_; }
+
+  // Ankle target of one leg relative to its hip, ground-aligned frame (x right, y forward, z up), for a
+  // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line.
+  static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m);
+
+ private:
+  void LegTargets(Side leg, double phase, double alpha_fwd, double lateral, double yaw, double roll,
+                  PerJoint<double>& targets) const;
+
+  RobotModel model_;
+  WalkParameters params_;
+  PhaseOscillators oscillators_;
+  WalkState state_;
+  WalkRequest smoothed_;
+  double previous_left_phase_ = 0.0;
+  double start_ramp_ = 0.0;  // 0 standing .. 1 full gait amplitude (h, sway)
+};
+
+// PD tracking: joint velocity commands (rad/s) from target and measured angles, within each joint's
+// speed limit. v = (P e + D (e - e_prev)) / dt + feed-forward of the target's own rate, so that the
+// joints keep up despite the server's two-cycle latency.
+class PdController {
+ public:
+  PdController(const RobotModel& model, double p_gain, double d_gain) : model_(model), p_(p_gain), d_(d_gain) {}
+  void SetGains(double p_gain, double d_gain) {
+    p_ = p_gain;
+    d_ = d_gain;
+  }
+  void Command(const PerJoint<double>& targets, const PerJoint<double>& measured, double dt_s, PerJoint<double>& velocities);
+  void Reset() {
+    previous_error_ = {};
+    previous_target_ = {};
+  }
+
+ private:
+  RobotModel model_;
+  double p_, d_;
+  PerJoint<double> previous_error_;
+  PerJoint<double> previous_target_;
+};
+
+}  // namespace nomo::loco

@@ -1,0 +1,55 @@
+#pragma once
+// The twelve parameters of the NomoFC CPG walk (Table 1 of the design), typed and validated, with
+// ranges computed from each robot type's leg lengths, mapped to and from [0,1] for the optimiser,
+// and stored per robot type in config/walk/typeT.toml.
+
+#include <array>
+#include <string>
+
+#include "nomo/core/error.h"
+#include "nomo/core/robot_model.h"
+
+namespace nomo::loco {
+
+struct WalkParameters {
+  double omega_rad_s = 6.0;        // oscillator frequency (all three)
+  double w12 = 0.5;                // coupling roll <-> legs (w12 = w21 = w13 = w31)
+  double w23 = 0.5;                // coupling left <-> right leg (w23 = w32)
+  double alpha_max_m = 0.03;       // maximum step amplitude (the foot moves +-alpha)
+  double alpha0_m = 0.0;           // initial step amplitude
+  double step_increment_m = 0.01;  // St: amplitude added per stride
+  double h_m = 0.02;               // swing foot lift
+  double H_m = 0.2;                // hip-to-ankle height of the support leg
+  double r_rad = 0.1;              // forward tilt of the torso
+  double roll_max_rad = 0.05;      // lateral sway amplitude
+  double p_gain = 0.5;             // PD tracking
+  double d_gain = 0.0;
+
+  static constexpr std::size_t kCount = 12;
+  std::array<double, kCount> AsArray() const;
+  static WalkParameters FromArray(const std::array<double, kCount>& v);
+};
+
+inline constexpr std::array<const char*, WalkParameters::kCount> kWalkParameterNames = {
+    "omega_rad_s", "w12", "w23", "alpha_max_m", "alpha0_m", "step_increment_m",
+    "h_m", "H_m", "r_deg", "roll_max_deg", "p_gain", "d_gain"};
+
+// Table 1 ranges for a robot with these leg lengths (L1 thigh, L2 shank). alpha0 and St range up to
+// alpha_max, and alpha_max up to 2 sqrt((L1+L2)^2 - H^2): those bounds depend on other parameters, so
+// the [0,1] mapping decodes H first, then alpha_max, then alpha0 and St.
+struct WalkParameterRanges {
+  explicit WalkParameterRanges(const LegLengths& legs);
+  double leg_m;  // L1 + L2
+  std::array<double, WalkParameters::kCount> Lower(const WalkParameters& p) const;
+  std::array<double, WalkParameters::kCount> Upper(const WalkParameters& p) const;
+  Status Validate(const WalkParameters& p) const;
+  WalkParameters Decode(const std::array<double, WalkParameters::kCount>& unit) const;
+  std::array<double, WalkParameters::kCount> Encode(const WalkParameters& p) const;
+};
+
+Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotModel& model);
+// config_dir/walk/type<T>.toml
+Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int robot_type, const RobotModel& model);
+Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment);
+
+}  // namespace nomo::loco

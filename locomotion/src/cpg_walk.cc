@@ -1,0 +1,176 @@
+#include "nomo/locomotion/cpg_walk.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nomo/core/angles.h"
+#include "nomo/locomotion/kinematics.h"
+
+namespace nomo::loco {
+namespace {
+
+// Request smoothing (per second) and how the request maps to the gait.
+constexpr double kForwardAccel = 0.6;   // m/s^2
+constexpr double kSideAccel = 0.4;      // m/s^2
+constexpr double kTurnAccel = 2.0;      // rad/s^2
+constexpr double kStartRampS = 0.6;     // from standing to full lift and sway
+constexpr double kMaxSideFraction = 0.5;      // sideways speed limit relative to forward
+constexpr double kMaxTurnStepRad = 0.25;      // hip yaw swing per step at the full turn rate
+constexpr double kArmsDownRad = -1.5707963267948966;
+
+double Approach(double current, double target, double max_delta) {
+  return current + std::clamp(target - current, -max_delta, max_delta);
+}
+
+}  // namespace
+
+CpgWalk::CpgWalk(const RobotModel& model, const WalkParameters& params)
+    : model_(model), params_(params), oscillators_(params.omega_rad_s, params.w12, params.w23) {
+  Reset();
+}
+
+void CpgWalk::Reset() {
+  oscillators_.Reset();
+  state_ = WalkState{};
+  state_.alpha_m = params_.alpha0_m;
+  smoothed_ = WalkRequest{};
+  start_ramp_ = 0.0;
+  previous_left_phase_ = oscillators_.left();
+}
+
+LocomotionLimits CpgWalk::Limits() const {
+  // The support foot sweeps 2 alpha per half period: v = 4 alpha f.
+  const double f = params_.omega_rad_s / kTwoPi;
+  LocomotionLimits l;
+  l.max_forward_m_s = 4.0 * params_.alpha_max_m * f;
+  l.max_backward_m_s = 0.5 * l.max_forward_m_s;
+  l.max_side_m_s = kMaxSideFraction * l.max_forward_m_s;
+  l.max_turn_rad_s = 2.0 * kMaxTurnStepRad * f;
+  return l;
+}
+
+Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, double H) {
+  // The design's x axis points backward (x = alpha cos phi moves the swing foot from +alpha to -alpha),
+  // so forward = -alpha cos phi: forward during swing, backward (pushing the body on) during support.
+  const double s = std::sin(phase);
+  const double forward = -alpha * std::cos(phase);
+  const double z = s >= 0.0 ? -H + h * s : -H;
+  return {0.0, forward, z};
+}
+
+void CpgWalk::StandPose(PerJoint<double>& targets) const {
+  for (Side leg : {Side::kLeft, Side::kRight}) LegTargets(leg, 1.5 * kPi, 0.0, 0.0, 0.0, 0.0, targets);
+  for (const auto& j : model_.joints) {
+    if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
+  }
+  targets.Set(JointId::kLShoulderPitch, kArmsDownRad);
+  targets.Set(JointId::kRShoulderPitch, kArmsDownRad);
+}
+
+void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, double yaw, double roll,
+                         PerJoint<double>& targets) const {
+  const double lift = params_.h_m * start_ramp_;
+  Eigen::Vector3d p = LegTrajectory(phase, alpha, lift, params_.H_m);
+  p.x() += lateral;
+  // Turning: the leg's yaw about the vertical through the hip, ground frame.
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // Forward tilt r: the ground frame seen from the torso (eq. 6 holds relative to the ground).
+  const Eigen::Matrix3d Rx = Eigen::AngleAxisd(params_.r_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  LegTarget t;
+  t.ankle_in_hip_m = Rx * (Rz * p);
+  t.foot_in_torso = Rx * Rz;
+  const LegSolution s = SolveLegIk(model_, leg, t);
+  const auto ids = LegJoints(leg);
+  for (std::size_t i = 0; i < 6; ++i) targets.Set(ids[i], s.angles_rad[i]);
+  // Lateral sway at hips and ankles (the sole stays level).
+  targets.Set(ids[1], targets[ids[1]] + roll);
+  targets.Set(ids[5], targets[ids[5]] - roll);
+}
+
+void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targets) {
+  const LocomotionLimits limits = Limits();
+  WalkRequest goal = request;
+  goal.forward_m_s = std::clamp(goal.forward_m_s, -limits.max_backward_m_s, limits.max_forward_m_s);
+  goal.side_m_s = std::clamp(goal.side_m_s, -limits.max_side_m_s, limits.max_side_m_s);
+  goal.turn_rad_s = std::clamp(goal.turn_rad_s, -limits.max_turn_rad_s, limits.max_turn_rad_s);
+  smoothed_.forward_m_s = Approach(smoothed_.forward_m_s, goal.forward_m_s, kForwardAccel * dt);
+  smoothed_.side_m_s = Approach(smoothed_.side_m_s, goal.side_m_s, kSideAccel * dt);
+  smoothed_.turn_rad_s = Approach(smoothed_.turn_rad_s, goal.turn_rad_s, kTurnAccel * dt);
+
+  const bool wants_motion = std::abs(request.forward_m_s) > 1e-3 || std::abs(request.side_m_s) > 1e-3 ||
+                            std::abs(request.turn_rad_s) > 1e-3;
+  const bool moving = std::abs(smoothed_.forward_m_s) > 1e-3 || std::abs(smoothed_.side_m_s) > 1e-3 ||
+                      std::abs(smoothed_.turn_rad_s) > 1e-3 || state_.alpha_m > 1e-3;
+  if (wants_motion || moving) {
+    if (!state_.walking) {
+      oscillators_.Reset();
+      previous_left_phase_ = oscillators_.left();
+      state_.walking = true;
+    }
+    start_ramp_ = std::min(1.0, start_ramp_ + dt / kStartRampS);
+  } else if (state_.walking) {
+    start_ramp_ = std::max(0.0, start_ramp_ - dt / kStartRampS);
+    if (start_ramp_ <= 0.0) {
+      state_.walking = false;
+      state_.alpha_m = params_.alpha0_m;
+    }
+  }
+  if (!state_.walking) {
+    StandPose(targets);
+    state_.roll_phase = state_.left_phase = state_.right_phase = 0.0;
+    return;
+  }
+
+  oscillators_.Step(dt);
+  state_.roll_phase = oscillators_.roll();
+  state_.left_phase = oscillators_.left();
+  state_.right_phase = oscillators_.right();
+  if (state_.left_phase < previous_left_phase_) ++state_.strides;
+  previous_left_phase_ = state_.left_phase;
+
+  // Step amplitude for the forward request, ramped by at most St per stride (eq. 7).
+  const double f = params_.omega_rad_s / kTwoPi;
+  const double wanted = f > 0 ? smoothed_.forward_m_s / (4.0 * f) : 0.0;
+  const double per_cycle = params_.step_increment_m * f * dt;
+  state_.alpha_m = Approach(state_.alpha_m, std::clamp(wanted, -params_.alpha_max_m, params_.alpha_max_m),
+                            std::max(per_cycle, 1e-6));
+  // Turning: per-leg step-length difference and hip yaw during swing; sideways: lateral placement.
+  const double turn_fraction = limits.max_turn_rad_s > 0 ? smoothed_.turn_rad_s / limits.max_turn_rad_s : 0.0;
+  const double yaw_step = kMaxTurnStepRad * turn_fraction;
+  const double side_amp = f > 0 ? smoothed_.side_m_s / (4.0 * f) : 0.0;
+  const double hip_half_width = std::abs(model_.Joint(JointId::kLHipRoll)->anchor_in_torso_m.x());
+  const double roll = -params_.roll_max_rad * std::sin(state_.roll_phase) * start_ramp_;
+  for (Side leg : {Side::kLeft, Side::kRight}) {
+    const double phase = leg == Side::kLeft ? state_.left_phase : state_.right_phase;
+    const double sign = leg == Side::kLeft ? 1.0 : -1.0;  // the left leg is on the outside of a left turn
+    // Outer leg steps longer in a turn: the arc length difference across the hips.
+    const double alpha = state_.alpha_m - sign * turn_fraction * hip_half_width * kMaxTurnStepRad;
+    // Sideways: x = -s cos(phi) moves the swing foot to the left (model -x) during swing.
+    const double lateral = side_amp * std::cos(phase);
+    // Hip yaw: opens during swing, closes during support, so the robot turns by yaw_step per step.
+    const double yaw = 0.5 * yaw_step * -std::cos(phase);
+    LegTargets(leg, phase, alpha, lateral, yaw, roll, targets);
+  }
+  for (const auto& j : model_.joints) {
+    if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
+  }
+  targets.Set(JointId::kLShoulderPitch, kArmsDownRad);
+  targets.Set(JointId::kRShoulderPitch, kArmsDownRad);
+}
+
+void PdController::Command(const PerJoint<double>& targets, const PerJoint<double>& measured, double dt,
+                           PerJoint<double>& velocities) {
+  for (const auto& j : model_.joints) {
+    if (!targets.Has(j.id)) continue;
+    const double target = targets[j.id];
+    const double e = target - (measured.Has(j.id) ? measured[j.id] : 0.0);
+    const double de = previous_error_.Has(j.id) ? e - previous_error_[j.id] : 0.0;
+    const double ff = previous_target_.Has(j.id) ? (target - previous_target_[j.id]) / dt : 0.0;
+    const double v = (p_ * e + d_ * de) / dt + ff;
+    velocities.Set(j.id, std::clamp(std::isfinite(v) ? v : 0.0, -j.max_speed_rad_s, j.max_speed_rad_s));
+    previous_error_.Set(j.id, e);
+    previous_target_.Set(j.id, target);
+  }
+}
+
+}  // namespace nomo::loco

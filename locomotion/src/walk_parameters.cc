@@ -1,0 +1,135 @@
+#include "nomo/locomotion/walk_parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "nomo/core/angles.h"
+#include "nomo/core/config.h"
+
+namespace nomo::loco {
+
+std::array<double, WalkParameters::kCount> WalkParameters::AsArray() const {
+  return {omega_rad_s, w12, w23, alpha_max_m, alpha0_m, step_increment_m, h_m, H_m, r_rad, roll_max_rad, p_gain, d_gain};
+}
+
+WalkParameters WalkParameters::FromArray(const std::array<double, kCount>& v) {
+  WalkParameters p;
+  p.omega_rad_s = v[0];
+  p.w12 = v[1];
+  p.w23 = v[2];
+  p.alpha_max_m = v[3];
+  p.alpha0_m = v[4];
+  p.step_increment_m = v[5];
+  p.h_m = v[6];
+  p.H_m = v[7];
+  p.r_rad = v[8];
+  p.roll_max_rad = v[9];
+  p.p_gain = v[10];
+  p.d_gain = v[11];
+  return p;
+}
+
+WalkParameterRanges::WalkParameterRanges(const LegLengths& legs) : leg_m(legs.thigh_m + legs.shank_m) {}
+
+std::array<double, WalkParameters::kCount> WalkParameterRanges::Lower(const WalkParameters&) const {
+  return {2.0, -1.0, -1.0, 0.0, 0.0, 0.0, 0.0, leg_m / 2.0, 0.0, 0.0, 0.0, -5.0};
+}
+
+std::array<double, WalkParameters::kCount> WalkParameterRanges::Upper(const WalkParameters& p) const {
+  const double h = std::clamp(p.H_m, leg_m / 2.0, leg_m);
+  const double alpha_max = 2.0 * std::sqrt(std::max(0.0, leg_m * leg_m - h * h));
+  const double a = std::clamp(p.alpha_max_m, 0.0, alpha_max);
+  return {10.0, 1.0, 1.0, alpha_max, a, a, leg_m / 2.0, leg_m, DegToRad(30.0), DegToRad(10.0), 5.0, 5.0};
+}
+
+Status WalkParameterRanges::Validate(const WalkParameters& p) const {
+  const auto v = p.AsArray();
+  const auto lo = Lower(p);
+  const auto hi = Upper(p);
+  for (std::size_t i = 0; i < WalkParameters::kCount; ++i) {
+    if (!std::isfinite(v[i]) || v[i] < lo[i] - 1e-12 || v[i] > hi[i] + 1e-12) {
+      return Error{std::string(kWalkParameterNames[i]) + " = " + std::to_string(v[i]) + " is outside [" +
+                   std::to_string(lo[i]) + ", " + std::to_string(hi[i]) + "]"};
+    }
+  }
+  return Ok{};
+}
+
+WalkParameters WalkParameterRanges::Decode(const std::array<double, WalkParameters::kCount>& unit) const {
+  std::array<double, WalkParameters::kCount> u = unit;
+  for (double& x : u) x = std::clamp(std::isfinite(x) ? x : 0.5, 0.0, 1.0);
+  WalkParameters p;
+  // Independent bounds first, then H -> alpha_max -> alpha0, St.
+  const auto lo = Lower(p);
+  auto value = [&](std::size_t i, double hi) { return lo[i] + u[i] * (hi - lo[i]); };
+  p.H_m = value(7, leg_m);
+  auto hi = Upper(p);
+  p.alpha_max_m = value(3, hi[3]);
+  hi = Upper(p);
+  std::array<double, WalkParameters::kCount> v{};
+  for (std::size_t i = 0; i < WalkParameters::kCount; ++i) v[i] = value(i, hi[i]);
+  v[7] = p.H_m;
+  v[3] = p.alpha_max_m;
+  return WalkParameters::FromArray(v);
+}
+
+std::array<double, WalkParameters::kCount> WalkParameterRanges::Encode(const WalkParameters& p) const {
+  const auto v = p.AsArray();
+  const auto lo = Lower(p);
+  const auto hi = Upper(p);
+  std::array<double, WalkParameters::kCount> u{};
+  for (std::size_t i = 0; i < WalkParameters::kCount; ++i) {
+    u[i] = hi[i] > lo[i] ? std::clamp((v[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0) : 0.0;
+  }
+  return u;
+}
+
+Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotModel& model) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable root = (*doc)->Root();
+  const int type = static_cast<int>(root.Int("robot_type", 0, kRobotTypeCount - 1));
+  if (type != model.type) root.Fail("robot_type", "walk parameters for type " + std::to_string(type) + " given for type " + std::to_string(model.type));
+  (void)root.OptionalString("comment");
+  ConfigTable w = root.Table("walk");
+  WalkParameters p;
+  p.omega_rad_s = w.Double("omega_rad_s", 2.0, 10.0);
+  p.w12 = w.Double("w12", -1.0, 1.0);
+  p.w23 = w.Double("w23", -1.0, 1.0);
+  p.alpha_max_m = w.Double("alpha_max_m", 0.0, 1.0);
+  p.alpha0_m = w.Double("alpha0_m", 0.0, 1.0);
+  p.step_increment_m = w.Double("step_increment_m", 0.0, 1.0);
+  p.h_m = w.Double("h_m", 0.0, 1.0);
+  p.H_m = w.Double("H_m", 0.0, 1.0);
+  p.r_rad = DegToRad(w.Double("r_deg", 0.0, 30.0));
+  p.roll_max_rad = DegToRad(w.Double("roll_max_deg", 0.0, 10.0));
+  p.p_gain = w.Double("p_gain", 0.0, 5.0);
+  p.d_gain = w.Double("d_gain", -5.0, 5.0);
+  // The bounds that depend on the leg lengths and on other parameters.
+  if (auto s = WalkParameterRanges(model.Legs()).Validate(p); !s) w.Fail("H_m", s.error().message);
+  if (auto s = (*doc)->Finish(); !s) return s.error();
+  return p;
+}
+
+Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int robot_type, const RobotModel& model) {
+  return LoadWalkParameters(config_dir + "/walk/type" + std::to_string(robot_type) + ".toml", model);
+}
+
+Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment) {
+  std::ofstream out(file);
+  if (!out) return Error{file + ": cannot write"};
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "# NomoFC CPG walk parameters (Table 1 of the design), robot type %d.\n"
+                "robot_type = %d\ncomment = \"%s\"\n\n[walk]\n"
+                "omega_rad_s = %.6f\nw12 = %.6f\nw23 = %.6f\nalpha_max_m = %.6f\nalpha0_m = %.6f\nstep_increment_m = %.6f\n"
+                "h_m = %.6f\nH_m = %.6f\nr_deg = %.6f\nroll_max_deg = %.6f\np_gain = %.6f\nd_gain = %.6f\n",
+                robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
+                p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
+  out << buf;
+  if (!out) return Error{file + ": write failed"};
+  return Ok{};
+}
+
+}  // namespace nomo::loco

@@ -1,0 +1,37 @@
+#include "nomo/simserver/lockstep_world.h"
+
+namespace nomo::sim {
+
+LockstepWorld::LockstepWorld(const RobotModel& model, double x, double y, double heading, const FieldGeometry* field) {
+  if (field) sim_.AddFieldObjects(*field);
+  robot_ = &sim_.AddRobot(model);
+  // The model's forward axis is +y: a world heading of 0 (+x) is a rotation by -90 deg.
+  robot_->Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(heading - 1.5707963267948966, Eigen::Vector3d::UnitZ())),
+                      Eigen::Vector3d(x, y, model.LowestPointBelowTorsoM() + 0.015)));
+  sim_.ball().SetPosition(Eigen::Vector3d(x + 50.0, y, 0.042));  // far away unless a test moves it
+  Sense();
+}
+
+void LockstepWorld::Act(const PerJoint<double>& v) { current_ = v; }
+
+void LockstepWorld::Step() {
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    if (pending_.present[i]) robot_->SetJointVelocity(static_cast<JointId>(i), pending_.value[i]);
+  }
+  pending_ = current_;
+  sim_.Step();
+  if (!sim_.recovered().empty()) robot_ = sim_.Robot(sim_.robots().begin()->first);
+  Sense();
+}
+
+void LockstepWorld::Sense() {
+  Perception p;
+  p.server_time_s = sim_.clock().seconds();
+  p.game.play_mode = PlayMode::kPlayOn;
+  robot_->Sense(p);
+  wire_.clear();
+  wire::FormatPerception(p, robot_->model(), wire_);
+  (void)decoder_.Decode(wire_, perception_);
+}
+
+}  // namespace nomo::sim

@@ -1,0 +1,174 @@
+#include "nomo/locomotion/cpg_walk.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "nomo/core/angles.h"
+#include "nomo/core/rng.h"
+
+namespace nomo::loco {
+namespace {
+
+RobotModel Model(int type) { return *LoadRobotModel(NOMO_CONFIG_DIR, type); }
+
+double PhaseDiff(double a, double b) { return std::abs(NormalizeAngle(a - b)); }
+
+TEST(PhaseOscillatorsTest, LockWithLegsInAntiPhaseFromThePapersInitialConditions) {
+  PhaseOscillators osc(6.0, 0.5, 0.5);  // phi = (0, pi, 0): already the locked pattern
+  for (int i = 0; i < 500; ++i) osc.Step(0.02);
+  EXPECT_NEAR(PhaseDiff(osc.left(), osc.right()), kPi, 1e-9);
+  EXPECT_NEAR(PhaseDiff(osc.roll(), osc.right()), 0.0, 1e-9);
+  // The common frequency is omega: 500 steps of 20 ms at 6 rad/s.
+  EXPECT_NEAR(osc.unwrapped()[2], 6.0 * 10.0, 1e-6);
+}
+
+TEST(PhaseOscillatorsTest, PerturbedPhasesConvergeToTheSamePattern) {
+  Rng rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    PhaseOscillators osc(rng.Uniform(2, 10), rng.Uniform(0.3, 1.0), rng.Uniform(0.3, 1.0));
+    osc.Reset({rng.Uniform(0, 6), rng.Uniform(0, 6), rng.Uniform(0, 6)});
+    for (int i = 0; i < 3000; ++i) osc.Step(0.02);
+    EXPECT_NEAR(PhaseDiff(osc.left(), osc.right()), kPi, 1e-3) << trial;
+    EXPECT_NEAR(PhaseDiff(osc.roll(), osc.right()), 0.0, 1e-3) << trial;
+  }
+}
+
+TEST(PhaseOscillatorsTest, Rk4IsAccurateAtTheControlRate) {
+  // Against the same system integrated with 100x smaller steps.
+  PhaseOscillators coarse(9.0, 0.8, -0.4), fine(9.0, 0.8, -0.4);
+  coarse.Reset({0.3, 2.0, 4.0});
+  fine.Reset({0.3, 2.0, 4.0});
+  for (int i = 0; i < 100; ++i) {
+    coarse.Step(0.02);
+    for (int k = 0; k < 100; ++k) fine.Step(0.0002);
+  }
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(coarse.unwrapped()[i], fine.unwrapped()[i], 1e-6);
+}
+
+TEST(TrajectoryTest, StepLengthAndHeight) {
+  const double alpha = 0.04, h = 0.03, H = 0.2;
+  double min_fwd = 1, max_fwd = -1, max_z = -1;
+  for (int i = 0; i < 1000; ++i) {
+    const double phi = kTwoPi * i / 1000.0;
+    const Eigen::Vector3d p = CpgWalk::LegTrajectory(phi, alpha, h, H);
+    min_fwd = std::min(min_fwd, p.y());
+    max_fwd = std::max(max_fwd, p.y());
+    max_z = std::max(max_z, p.z());
+    if (std::sin(phi) < 0) {
+      EXPECT_DOUBLE_EQ(p.z(), -H);  // support: on the line
+    }
+  }
+  EXPECT_NEAR(max_fwd - min_fwd, 2 * alpha, 1e-6);  // the commanded step
+  EXPECT_NEAR(max_z, -H + h, 1e-6);                 // the swing apex
+  // Swing moves the foot forward, support backward (pushing the body on).
+  EXPECT_LT(CpgWalk::LegTrajectory(0.1, alpha, h, H).y(), CpgWalk::LegTrajectory(3.0, alpha, h, H).y());
+  EXPECT_GT(CpgWalk::LegTrajectory(3.3, alpha, h, H).y(), CpgWalk::LegTrajectory(6.1, alpha, h, H).y());
+}
+
+TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
+  Rng rng(9);
+  for (int type = 0; type < kRobotTypeCount; ++type) {
+    const WalkParameterRanges ranges(Model(type).Legs());
+    for (int trial = 0; trial < 200; ++trial) {
+      std::array<double, WalkParameters::kCount> u{};
+      for (double& x : u) x = rng.Uniform01();
+      const WalkParameters p = ranges.Decode(u);
+      EXPECT_TRUE(ranges.Validate(p).ok()) << ranges.Validate(p).error().message;
+      const auto back = ranges.Encode(p);
+      for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(back[i], u[i], 1e-9) << kWalkParameterNames[i];
+    }
+    // The ranges follow the leg: H in [(L1+L2)/2, L1+L2].
+    WalkParameters p;
+    p.H_m = ranges.leg_m * 1.01;
+    EXPECT_FALSE(ranges.Validate(p).ok());
+  }
+}
+
+TEST(WalkParametersTest, TomlRoundTripAndErrors) {
+  const RobotModel m = Model(1);
+  WalkParameters p;
+  p.H_m = 0.23;
+  p.alpha_max_m = 0.04;
+  p.omega_rad_s = 7.5;
+  const std::string file = ::testing::TempDir() + "/walk_type1.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 1, "test").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_NEAR(q->H_m, 0.23, 1e-6);
+  EXPECT_NEAR(q->omega_rad_s, 7.5, 1e-6);
+  EXPECT_NEAR(q->r_rad, p.r_rad, 1e-6);
+  EXPECT_FALSE(LoadWalkParameters(file, Model(0)).ok());  // parameters of another type
+  std::FILE* fh = std::fopen(file.c_str(), "a");
+  std::fputs("omega = 3\n", fh);
+  std::fclose(fh);
+  auto bad = LoadWalkParameters(file, m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("unknown key \"walk.omega\""), std::string::npos) << bad.error().message;
+}
+
+TEST(CpgWalkTest, TargetsStayFiniteAndInsideTheLimitsWhileSteering) {
+  for (int type = 0; type < kRobotTypeCount; ++type) {
+    const RobotModel m = Model(type);
+    WalkParameters p;
+    p.H_m = 0.9 * WalkParameterRanges(m.Legs()).leg_m;
+    CpgWalk walk(m, p);
+    PerJoint<double> t;
+    walk.Step({}, 0.02, t);
+    EXPECT_FALSE(walk.state().walking);
+    // Stand pose: symmetric legs.
+    EXPECT_NEAR(t[JointId::kLHipPitch], t[JointId::kRHipPitch], 1e-9);
+    EXPECT_NEAR(t[JointId::kLKneePitch], t[JointId::kRKneePitch], 1e-9);
+    const WalkRequest requests[] = {{0.3, 0, 0}, {0.1, 0.05, 0.5}, {0, 0, -0.8}, {-0.1, -0.05, 0}, {0, 0, 0}};
+    for (const auto& req : requests) {
+      for (int i = 0; i < 150; ++i) {
+        walk.Step(req, 0.02, t);
+        for (const auto& j : m.joints) {
+          ASSERT_TRUE(t.Has(j.id));
+          ASSERT_TRUE(std::isfinite(t[j.id]));
+          EXPECT_GE(t[j.id], j.min_rad - 1e-9) << PerceptorName(j.id);
+          EXPECT_LE(t[j.id], j.max_rad + 1e-9) << PerceptorName(j.id);
+        }
+      }
+    }
+    EXPECT_GT(walk.state().strides, 3);
+  }
+}
+
+TEST(CpgWalkTest, StartsAndStopsFromStanding) {
+  const RobotModel m = Model(0);
+  CpgWalk walk(m, WalkParameters{});
+  PerJoint<double> t;
+  for (int i = 0; i < 100; ++i) walk.Step({0.2, 0, 0}, 0.02, t);
+  EXPECT_TRUE(walk.state().walking);
+  EXPECT_GT(walk.state().alpha_m, 0.0);
+  for (int i = 0; i < 500; ++i) walk.Step({}, 0.02, t);
+  EXPECT_FALSE(walk.state().walking);
+  EXPECT_NEAR(walk.state().alpha_m, WalkParameters{}.alpha0_m, 1e-9);
+}
+
+TEST(PdControllerTest, ClampsToEachJointsSpeedAndFeedsForward) {
+  const RobotModel m = Model(2);
+  PdController pd(m, 1.0, 0.0);
+  PerJoint<double> target, measured, v;
+  target.Set(JointId::kLAnklePitch, 1.0);
+  target.Set(JointId::kLAnkleRoll, -1.0);
+  measured.Set(JointId::kLAnklePitch, 0.0);
+  measured.Set(JointId::kLAnkleRoll, 0.0);
+  pd.Command(target, measured, 0.02, v);
+  EXPECT_DOUBLE_EQ(v[JointId::kLAnklePitch], 8.80667);
+  EXPECT_DOUBLE_EQ(v[JointId::kLAnkleRoll], -3.47234);
+  // On target and the target moving at 0.5 rad/s: the command is the feed-forward.
+  PdController pd2(m, 0.5, 0.0);
+  target.Set(JointId::kHeadYaw, 0.0);
+  measured.Set(JointId::kHeadYaw, 0.0);
+  pd2.Command(target, measured, 0.02, v);
+  target.Set(JointId::kHeadYaw, 0.01);
+  measured.Set(JointId::kHeadYaw, 0.01);
+  pd2.Command(target, measured, 0.02, v);
+  EXPECT_NEAR(v[JointId::kHeadYaw], 0.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace nomo::loco

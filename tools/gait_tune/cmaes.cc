@@ -1,0 +1,156 @@
+#include "cmaes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+namespace nomo::tune {
+
+CmaEs::CmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& o) {
+  n_ = static_cast<int>(mean0.size());
+  lambda_ = o.lambda > 0 ? o.lambda : 4 + static_cast<int>(std::floor(3.0 * std::log(n_)));
+  mu_ = o.mu > 0 ? std::min(o.mu, lambda_) : lambda_ / 2;
+  sigma_ = o.sigma0;
+  mean_ = mean0;
+  seed_ = o.seed;
+  rng_.Seed(o.seed);
+  Setup();
+  pc_ = Eigen::VectorXd::Zero(n_);
+  ps_ = Eigen::VectorXd::Zero(n_);
+  C_ = Eigen::MatrixXd::Identity(n_, n_);
+  B_ = Eigen::MatrixXd::Identity(n_, n_);
+  D_ = Eigen::VectorXd::Ones(n_);
+}
+
+void CmaEs::Setup() {
+  // Strategy parameters (Hansen, "The CMA Evolution Strategy: A Tutorial", 2016, Table 1).
+  weights_.resize(mu_);
+  for (int i = 0; i < mu_; ++i) weights_[i] = std::log(mu_ + 0.5) - std::log(i + 1.0);
+  weights_ /= weights_.sum();
+  mueff_ = 1.0 / weights_.squaredNorm();
+  const double n = n_;
+  cc_ = (4.0 + mueff_ / n) / (n + 4.0 + 2.0 * mueff_ / n);
+  cs_ = (mueff_ + 2.0) / (n + mueff_ + 5.0);
+  c1_ = 2.0 / ((n + 1.3) * (n + 1.3) + mueff_);
+  cmu_ = std::min(1.0 - c1_, 2.0 * (mueff_ - 2.0 + 1.0 / mueff_) / ((n + 2.0) * (n + 2.0) + mueff_));
+  damps_ = 1.0 + 2.0 * std::max(0.0, std::sqrt((mueff_ - 1.0) / (n + 1.0)) - 1.0) + cs_;
+  chi_n_ = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));
+}
+
+const Eigen::MatrixXd& CmaEs::Ask() {
+  // A generation's draws depend only on the seed and the generation: a resumed run is identical.
+  rng_.Seed(seed_ * 7919 + static_cast<std::uint64_t>(generation_));
+  arz_.resize(n_, lambda_);
+  arx_.resize(n_, lambda_);
+  for (int k = 0; k < lambda_; ++k) {
+    for (int i = 0; i < n_; ++i) arz_(i, k) = rng_.Normal(0.0, 1.0);
+    arx_.col(k) = mean_ + sigma_ * (B_ * (D_.cwiseProduct(arz_.col(k))));
+  }
+  return arx_;
+}
+
+void CmaEs::Tell(const std::vector<double>& fitness) {
+  std::vector<int> order(static_cast<std::size_t>(lambda_));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return fitness[static_cast<std::size_t>(a)] < fitness[static_cast<std::size_t>(b)]; });
+  evaluations_ += lambda_;
+  ++generation_;
+  const int best = order[0];
+  if (fitness[static_cast<std::size_t>(best)] < best_f_) {
+    best_f_ = fitness[static_cast<std::size_t>(best)];
+    best_x_ = arx_.col(best);
+  }
+  const Eigen::VectorXd old_mean = mean_;
+  Eigen::VectorXd zmean = Eigen::VectorXd::Zero(n_);
+  mean_.setZero();
+  for (int i = 0; i < mu_; ++i) {
+    mean_ += weights_[i] * arx_.col(order[static_cast<std::size_t>(i)]);
+    zmean += weights_[i] * arz_.col(order[static_cast<std::size_t>(i)]);
+  }
+  // Cumulation: step-size path (in the isotropic coordinates) and covariance path.
+  ps_ = (1.0 - cs_) * ps_ + std::sqrt(cs_ * (2.0 - cs_) * mueff_) * (B_ * zmean);
+  const double ps_norm = ps_.norm();
+  const bool hsig = ps_norm / std::sqrt(1.0 - std::pow(1.0 - cs_, 2.0 * generation_)) / chi_n_ < 1.4 + 2.0 / (n_ + 1.0);
+  const Eigen::VectorXd y = (mean_ - old_mean) / sigma_;
+  pc_ = (1.0 - cc_) * pc_ + (hsig ? std::sqrt(cc_ * (2.0 - cc_) * mueff_) : 0.0) * y;
+  // Rank-one and rank-mu update.
+  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n_, n_);
+  for (int i = 0; i < mu_; ++i) {
+    const Eigen::VectorXd yi = (arx_.col(order[static_cast<std::size_t>(i)]) - old_mean) / sigma_;
+    rank_mu += weights_[i] * yi * yi.transpose();
+  }
+  C_ = (1.0 - c1_ - cmu_) * C_ + c1_ * (pc_ * pc_.transpose() + (hsig ? 0.0 : cc_ * (2.0 - cc_)) * C_) + cmu_ * rank_mu;
+  // Cumulative step-size adaptation.
+  sigma_ *= std::exp((cs_ / damps_) * (ps_norm / chi_n_ - 1.0));
+  if (static_cast<double>(evaluations_ - eigen_evaluation_) > lambda_ / (c1_ + cmu_) / n_ / 10.0) UpdateEigen();
+}
+
+void CmaEs::UpdateEigen() {
+  eigen_evaluation_ = evaluations_;
+  C_ = 0.5 * (C_ + C_.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C_);
+  B_ = es.eigenvectors();
+  D_ = es.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
+}
+
+double CmaEs::condition() const { return (D_.maxCoeff() / D_.minCoeff()) * (D_.maxCoeff() / D_.minCoeff()); }
+
+Eigen::VectorXd CmaEs::ToUnitBox(const Eigen::VectorXd& x) {
+  return (1.0 - (x.array() * 3.14159265358979323846).cos()) / 2.0;
+}
+
+Eigen::VectorXd CmaEs::FromUnitBox(const Eigen::VectorXd& u) {
+  return (1.0 - 2.0 * u.array().min(1.0).max(0.0)).acos() / 3.14159265358979323846;
+}
+
+std::string CmaEs::Save() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "cmaes 1\n" << n_ << ' ' << lambda_ << ' ' << mu_ << ' ' << sigma_ << ' ' << generation_ << ' ' << evaluations_
+      << ' ' << eigen_evaluation_ << ' ' << best_f_ << ' ' << seed_ << '\n';
+  auto vec = [&](const Eigen::VectorXd& v) {
+    for (int i = 0; i < v.size(); ++i) out << v[i] << ' ';
+    out << '\n';
+  };
+  vec(mean_);
+  vec(pc_);
+  vec(ps_);
+  vec(best_x_.size() ? best_x_ : Eigen::VectorXd::Zero(n_));
+  for (int r = 0; r < n_; ++r) vec(C_.row(r).transpose());
+  out << generation_ << '\n';  // the RNG is re-seeded from seed and generation on restore
+  return out.str();
+}
+
+std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
+  std::istringstream in(text);
+  std::string magic;
+  int version = 0;
+  CmaEs c;
+  if (!(in >> magic >> version) || magic != "cmaes" || version != 1) return std::nullopt;
+  if (!(in >> c.n_ >> c.lambda_ >> c.mu_ >> c.sigma_ >> c.generation_ >> c.evaluations_ >> c.eigen_evaluation_ >> c.best_f_ >> c.seed_)) {
+    return std::nullopt;
+  }
+  if (c.n_ <= 0 || c.n_ > 1000 || c.lambda_ < 2 || c.mu_ < 1 || c.mu_ > c.lambda_ || !(c.sigma_ > 0)) return std::nullopt;
+  auto vec = [&](Eigen::VectorXd& v) {
+    v.resize(c.n_);
+    for (int i = 0; i < c.n_; ++i) {
+      if (!(in >> v[i])) return false;
+    }
+    return true;
+  };
+  if (!vec(c.mean_) || !vec(c.pc_) || !vec(c.ps_) || !vec(c.best_x_)) return std::nullopt;
+  c.C_.resize(c.n_, c.n_);
+  for (int r = 0; r < c.n_; ++r) {
+    for (int k = 0; k < c.n_; ++k) {
+      if (!(in >> c.C_(r, k))) return std::nullopt;
+    }
+  }
+  c.Setup();
+  c.UpdateEigen();
+  return c;
+}
+
+}  // namespace nomo::tune

@@ -1,0 +1,75 @@
+#pragma once
+// CMA-ES (Hansen's (mu/mu_w, lambda)-CMA-ES with cumulative step-size adaptation and rank-one plus
+// rank-mu covariance updates) on Eigen, with any (mu, lambda), an ask/tell interface that hands out a
+// whole generation at once, and seeding. The search runs on R^n; CmaEs::ToUnitBox maps a point into
+// [0,1]^n smoothly (x -> (1 - cos(pi x)) / 2, periodic), so bounded problems need no clipping.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nomo/core/rng.h"
+
+namespace nomo::tune {
+
+struct CmaEsOptions {
+  int lambda = 0;        // population; 0 = 4 + floor(3 ln n)
+  int mu = 0;            // parents; 0 = lambda / 2
+  double sigma0 = 0.3;
+  std::uint64_t seed = 1;
+};
+
+class CmaEs {
+ public:
+  CmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& options);
+
+  // A generation of lambda candidates (columns).
+  const Eigen::MatrixXd& Ask();
+  // Their fitness, to be MINIMISED, in the order Ask returned them.
+  void Tell(const std::vector<double>& fitness);
+
+  const Eigen::VectorXd& mean() const { return mean_; }
+  double sigma() const { return sigma_; }
+  int generation() const { return generation_; }
+  long evaluations() const { return evaluations_; }
+  int lambda() const { return lambda_; }
+  int mu() const { return mu_; }
+  const Eigen::VectorXd& best() const { return best_x_; }
+  double best_fitness() const { return best_f_; }
+  // Condition number of C, for stopping rules.
+  double condition() const;
+
+  static Eigen::VectorXd ToUnitBox(const Eigen::VectorXd& x);
+  // A point whose ToUnitBox is `unit` (the inverse on [0, 1]).
+  static Eigen::VectorXd FromUnitBox(const Eigen::VectorXd& unit);
+
+  // Checkpoint: the whole state as text; Restore() continues exactly where it stopped.
+  std::string Save() const;
+  static std::optional<CmaEs> Restore(const std::string& text);
+
+ private:
+  CmaEs() = default;
+  void Setup();
+  void UpdateEigen();
+
+  int n_ = 0, lambda_ = 0, mu_ = 0;
+  Eigen::VectorXd weights_;
+  double mueff_ = 0, cc_ = 0, cs_ = 0, c1_ = 0, cmu_ = 0, damps_ = 0, chi_n_ = 0;
+  Eigen::VectorXd mean_, pc_, ps_;
+  Eigen::MatrixXd C_, B_;
+  Eigen::VectorXd D_;
+  double sigma_ = 0;
+  Eigen::MatrixXd arz_, arx_;
+  int generation_ = 0;
+  long evaluations_ = 0;
+  long eigen_evaluation_ = 0;
+  Eigen::VectorXd best_x_;
+  double best_f_ = 1e300;
+  Rng rng_{1};
+  std::uint64_t seed_ = 1;
+};
+
+}  // namespace nomo::tune
