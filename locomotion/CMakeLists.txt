@@ -2,6 +2,7 @@
 nomo_add_library(locomotion
   SOURCES
     src/cpg_walk.cc
+    src/keyframe_motion.cc
     src/kinematics.cc
     src/phase_oscillators.cc
     src/walk_parameters.cc

@@ -98,6 +98,17 @@ std::string ConfigTable::KeyPath(std::string_view key) const {
 
 bool ConfigTable::Has(std::string_view key) const { return table_->get(key) != nullptr; }
 
+std::vector<std::string> ConfigTable::Keys() const {
+  std::vector<std::pair<toml::source_position, std::string>> keys;
+  for (auto&& [key, node] : *table_) keys.emplace_back(key.source().begin, std::string(key.str()));
+  std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    return a.first.line != b.first.line ? a.first.line < b.first.line : a.first.column < b.first.column;
+  });
+  std::vector<std::string> out;
+  for (auto& k : keys) out.push_back(std::move(k.second));
+  return out;
+}
+
 const toml::node* ConfigTable::Get(std::string_view key) {
   const toml::node* node = table_->get(key);
   if (node) doc_->MarkUsed(node);

@@ -17,6 +17,8 @@ constexpr double kStartRampS = 0.6;     // from standing to full lift and sway
 constexpr double kMaxSideFraction = 0.5;      // sideways speed limit relative to forward
 constexpr double kMaxTurnStepRad = 0.25;      // hip yaw swing per step at the full turn rate
 constexpr double kArmsDownRad = -1.5707963267948966;
+constexpr double kHeadingGain = 2.0;          // 1/s: turn correction per radian of heading error
+constexpr double kMaxHeadingError = 0.5;      // rad
 
 double Approach(double current, double target, double max_delta) {
   return current + std::clamp(target - current, -max_delta, max_delta);
@@ -106,6 +108,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
       oscillators_.Reset();
       previous_left_phase_ = oscillators_.left();
       state_.walking = true;
+      heading_error_rad_ = 0.0;
     }
     start_ramp_ = std::min(1.0, start_ramp_ + dt / kStartRampS);
   } else if (state_.walking) {
@@ -134,8 +137,13 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   const double per_cycle = params_.step_increment_m * f * dt;
   state_.alpha_m = Approach(state_.alpha_m, std::clamp(wanted, -params_.alpha_max_m, params_.alpha_max_m),
                             std::max(per_cycle, 1e-6));
+  // Heading hold from the gyro: steer out what was turned beyond the request.
+  heading_error_rad_ = std::clamp(heading_error_rad_ + (measured_yaw_rate_ - smoothed_.turn_rad_s) * dt,
+                                  -kMaxHeadingError, kMaxHeadingError);
+  const double turn = std::clamp(smoothed_.turn_rad_s - kHeadingGain * heading_error_rad_, -limits.max_turn_rad_s,
+                                 limits.max_turn_rad_s);
   // Turning: per-leg step-length difference and hip yaw during swing; sideways: lateral placement.
-  const double turn_fraction = limits.max_turn_rad_s > 0 ? smoothed_.turn_rad_s / limits.max_turn_rad_s : 0.0;
+  const double turn_fraction = limits.max_turn_rad_s > 0 ? turn / limits.max_turn_rad_s : 0.0;
   const double yaw_step = kMaxTurnStepRad * turn_fraction;
   const double side_amp = f > 0 ? smoothed_.side_m_s / (4.0 * f) : 0.0;
   const double hip_half_width = std::abs(model_.Joint(JointId::kLHipRoll)->anchor_in_torso_m.x());

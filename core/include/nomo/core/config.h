@@ -42,6 +42,8 @@ class ConfigTable {
   std::optional<std::string> OptionalString(std::string_view key);
 
   bool Has(std::string_view key) const;
+  // The keys of this table in file order (for tables keyed by name, e.g. joint angles).
+  std::vector<std::string> Keys() const;
   ConfigTable Table(std::string_view key);                    // required sub-table
   std::vector<ConfigTable> TableArray(std::string_view key);  // required [[array]] of tables
 

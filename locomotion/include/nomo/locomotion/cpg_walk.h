@@ -38,6 +38,10 @@ class CpgWalk {
 
   // Advances the gait by dt for the (smoothed) request and writes target joint angles.
   void Step(const WalkRequest& request, double dt_s, PerJoint<double>& targets);
+  // The torso's measured yaw rate (GYR z, rad/s) of the latest perception. With it the walk holds its
+  // heading: the difference between the measured and the requested turn is integrated and steered
+  // out (an open-loop CPG drifts a little sideways on every step otherwise).
+  void SetMeasuredYawRate(double yaw_rate_rad_s) { measured_yaw_rate_ = yaw_rate_rad_s; }
   void Reset();
   const WalkState& state() const { return state_; }
   const WalkParameters& params() const { return params_; }
@@ -57,6 +61,8 @@ class CpgWalk {
   WalkRequest smoothed_;
   double previous_left_phase_ = 0.0;
   double start_ramp_ = 0.0;  // 0 standing .. 1 full gait amplitude (h, sway)
+  double measured_yaw_rate_ = 0.0;
+  double heading_error_rad_ = 0.0;  // measured minus requested heading change while walking
 };
 
 // PD tracking: joint velocity commands (rad/s) from target and measured angles, within each joint's

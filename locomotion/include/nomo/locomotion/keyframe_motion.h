@@ -1,0 +1,69 @@
+#pragma once
+// Keyframe motions (stand-up from the front and from the back, the kick, ...) loaded from data files
+// in config/motions/: a sequence of frames, each a set of joint targets in degrees reached over the
+// frame's duration (cosine interpolation) and optionally held. Joints a frame does not name keep
+// their last target.
+
+#include <string>
+#include <vector>
+
+#include "nomo/core/error.h"
+#include "nomo/core/joint_id.h"
+#include "nomo/core/robot_model.h"
+
+namespace nomo::loco {
+
+struct Keyframe {
+  double duration_s = 0.5;  // time to reach the targets
+  double hold_s = 0.0;      // then held this long
+  PerJoint<double> target_rad;
+  bool mirror = false;      // unused at run time; set when a frame was written for one side
+};
+
+struct KeyframeMotion {
+  std::string name;
+  double p_gain = 0.8;  // tracking gain for this motion
+  std::vector<Keyframe> frames;
+  double Duration() const;
+};
+
+Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotModel& model);
+// The same motion for the other side: left and right joints swapped, roll and yaw angles negated.
+KeyframeMotion Mirrored(const KeyframeMotion& motion);
+
+class MotionPlayer {
+ public:
+  // Starts `motion` from the measured joint angles.
+  void Start(const KeyframeMotion& motion, const PerJoint<double>& measured_rad);
+  // Advances by dt and writes the targets; returns false once the motion has finished.
+  bool Step(double dt_s, PerJoint<double>& targets);
+  bool active() const { return motion_ != nullptr; }
+  double elapsed_s() const { return elapsed_; }
+
+ private:
+  const KeyframeMotion* motion_ = nullptr;
+  PerJoint<double> from_, to_;
+  std::size_t frame_ = 0;
+  double frame_time_ = 0.0;
+  double elapsed_ = 0.0;
+};
+
+// Fall detection from the accelerometer (gravity's direction in the torso frame) and the gyro.
+enum class Posture { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
+
+class FallDetector {
+ public:
+  // acc: ACC in m/s^2 (the reaction to gravity points up at rest); gyro in rad/s; torso frame.
+  Posture Update(const Eigen::Vector3d& acc_m_s2, const Eigen::Vector3d& gyro_rad_s, double dt_s);
+  Posture posture() const { return posture_; }
+  // Torso tilt from upright, from the filtered gravity direction.
+  double tilt_rad() const { return tilt_; }
+
+ private:
+  Eigen::Vector3d up_ = Eigen::Vector3d::UnitZ();  // low-passed up direction in the torso frame
+  Posture posture_ = Posture::kUpright;
+  double tilt_ = 0.0;
+  double lying_s_ = 0.0;
+};
+
+}  // namespace nomo::loco
