@@ -24,10 +24,10 @@ test: build
 	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# The most complete end-to-end job so far: the embedded simulator with one scripted robot over TCP,
-# then every real-server physics experiment replayed and compared.
+# The most complete end-to-end job so far: the embedded simulator with one robot walking over TCP
+# (CPG walk, a turn on the spot), then every real-server physics experiment replayed and compared.
 match: build
-	@$(BUILD_DIR)/bin/nomo-sim demo --seconds 10
+	@$(BUILD_DIR)/bin/nomo-sim demo --seconds 15
 	@$(MAKE) --no-print-directory physics-report
 
 physics-report: build

@@ -85,6 +85,27 @@ TEST(CurveWalkTest, NinetyDegreesOnTheSpot) {
   EXPECT_LE(right.turned_rad, DegToRad(-90.0));
 }
 
+TEST(CurveWalkTest, StopsFromFullSpeedAndStands) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  sim::LockstepWorld world(model, -5.0, 0.0, 0.0);
+  loco::CpgWalk walk(model, params);
+  loco::PdController pd(model, params.p_gain, params.d_gain);
+  PerJoint<double> targets, velocities;
+  bool fell = false;
+  for (int n = 0; n < 700; ++n) {
+    const loco::WalkRequest request = n < 300 ? loco::WalkRequest{0.4, 0, 0} : loco::WalkRequest{};
+    if (world.perception().gyro_in_torso_rad_s) walk.SetMeasuredYawRate(world.perception().gyro_in_torso_rad_s->z());
+    walk.Step(request, kCycleSeconds, targets);
+    pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, velocities);
+    world.Act(velocities);
+    world.Step();
+    fell |= world.robot().TorsoPose().translation().z() < 0.25;
+  }
+  EXPECT_FALSE(fell);
+  EXPECT_FALSE(walk.state().walking);
+}
+
 TEST(CurveWalkTest, SidestepsToTheLeft) {
   const WalkRun r = Walk(0, loco::WalkRequest{0.0, 0.1, 0.0}, 500);
   EXPECT_FALSE(r.fell);

@@ -214,11 +214,6 @@ TEST(AgentServerTest, SameSeedSameInputsSamePerceptionBytes) {
   for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
   EXPECT_EQ(differ, 0);
   EXPECT_NE(a[0].find("(time (now 0.02))"), std::string::npos) << a[0].substr(0, 40);  // no free-running
-  const auto threaded = RecordRun(7, 2);  // islands stepped in parallel: the same bytes
-  ASSERT_EQ(threaded.size(), 120u);
-  differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != threaded[i];
-  EXPECT_EQ(differ, 0);
   const auto c = RecordRun(8);  // another beam noise draw
   ASSERT_EQ(c.size(), 120u);
   differ = 0;

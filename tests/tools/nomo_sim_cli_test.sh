@@ -12,5 +12,7 @@ grep -q "bad.jsonl:1:" "$out/err"
 "$bin" replay "$shared/traces/physics/E1_stand.jsonl" --out "$out/E1.jsonl" >/dev/null
 test "$(wc -l < "$out/E1.jsonl")" -eq 251
 tail -1 "$out/E1.jsonl" | grep -q '"p":\[-5.0000'
-"$bin" demo --seconds 2 | tail -1 | grep -q "nomo-sim demo: 100 cycles"
+"$bin" demo --seconds 15 > "$out/demo.txt"
+tail -1 "$out/demo.txt" | grep -q "nomo-sim demo: 750 cycles"
+tail -1 "$out/demo.txt" | grep -q "standing"
 echo "nomo-sim CLI: ok"

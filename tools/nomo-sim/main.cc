@@ -1,7 +1,7 @@
 // nomo-sim: the embedded rcssserver3d-compatible simulator.
 //   nomo-sim [--agent-port 3100] [--sync] ...       serve agents (see --help)
 //   nomo-sim replay EXPERIMENT.jsonl --out RESULT.jsonl
-//   nomo-sim demo [--seconds 10]                     a scripted robot, end to end over TCP
+//   nomo-sim demo [--seconds 15]                     a walking robot, end to end over TCP
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +18,7 @@
 #include "nomo/simserver/agent_server.h"
 #include "nomo/simserver/experiment.h"
 #include "nomo/simserver/soak.h"
+#include "nomo/locomotion/cpg_walk.h"
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -47,8 +48,8 @@ int RunServer(const nomo::sim::AgentServerOptions& options, long max_cycles) {
   return 0;
 }
 
-// A scripted robot over TCP against an in-process server: connect, beam, stand, then squat with a P
-// controller on its own joint readings (the E2 experiment's schedule), printing ground truth.
+// A scripted robot over TCP against an in-process server: it connects, is beamed, stands, then walks
+// with the CPG walk (forward, a turn on the spot, forward again), while ground truth is printed.
 int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
   using namespace std::chrono_literals;
   options.port = 0;
@@ -68,13 +69,19 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
     co.port = port;
     auto conn = nomo::wire::TcpConnection::Connect(co);
     auto model = nomo::LoadRobotModel(options.config_dir, 0);
-    if (!conn || !model) {
+    auto params = model ? nomo::loco::LoadWalkParameters(options.config_dir, 0, *model)
+                        : nomo::Result<nomo::loco::WalkParameters>(nomo::Error{"no model"});
+    if (!conn || !model || !params) {
+      if (!params) std::fprintf(stderr, "nomo-sim demo: %s\n", params.error().message.c_str());
       agent_failed = true;
       done = true;
       return;
     }
     nomo::wire::AgentLink link(std::move(conn).value(), *model, nomo::wire::ServerMode::kSync);
     if (!link.CreateRobot(1, "NomoFC").ok()) agent_failed = true;
+    nomo::loco::CpgWalk walk(*model, *params);
+    nomo::loco::PdController pd(*model, params->p_gain, params->d_gain);
+    nomo::PerJoint<double> targets, velocities;
     const int cycles = static_cast<int>(seconds / 0.02);
     for (int n = 0; n < cycles && !agent_failed; ++n) {
       auto p = link.ReceivePerception(5000ms);
@@ -84,39 +91,49 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
         break;
       }
       const double t = n * 0.02;
-      const double s = t > 1.0 ? (1.0 - std::cos(nomo::kPi * (t - 1.0))) / 2.0 : 0.0;  // 0.5 Hz squat after 1 s
-      const double a = nomo::DegToRad(30.0) * s;
+      nomo::loco::WalkRequest request;
+      if (t > 1.0 && t < 7.0) request.forward_m_s = 0.4;          // walk, stop,
+      if (t >= 9.5 && t < 12.5) request.turn_rad_s = 0.8;         // turn on the spot, stop
+      if ((*p)->gyro_in_torso_rad_s) walk.SetMeasuredYawRate((*p)->gyro_in_torso_rad_s->z());
+      walk.Step(request, 0.02, targets);
+      pd.Command(targets, (*p)->joint_angle_rad, 0.02, velocities);
       nomo::Actions act;
-      if (n == 1) act.beam = nomo::BeamRequest{-5.0, 0.0, 0.0};
-      using J = nomo::JointId;
-      const std::pair<J, double> targets[] = {{J::kLHipPitch, a}, {J::kRHipPitch, a}, {J::kLKneePitch, -2 * a},
-                                              {J::kRKneePitch, -2 * a}, {J::kLAnklePitch, a}, {J::kRAnklePitch, a}};
-      for (const auto& j : model->joints) act.joint_velocity_rad_s.Set(j.id, 0.0);
-      for (const auto& [id, target] : targets) act.joint_velocity_rad_s.Set(id, 10.0 * (target - (*p)->joint_angle_rad[id]));
+      if (n == 1) act.beam = nomo::BeamRequest{-8.0, 0.0, 0.0};
+      act.joint_velocity_rad_s = velocities;
       if (!link.SendActions(act).ok()) agent_failed = true;
     }
     done = true;
   });
   const auto start = std::chrono::steady_clock::now();
   long last_print = -1;
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();
   while (!done && !g_stop) {
     (*server)->RunCycle();
     const auto& robots = (*server)->simulation().robots();
+    if (!robots.empty() && (*server)->cycles() > 2 && !done) last = robots.begin()->second->TorsoPose().translation();
     const long second = static_cast<long>((*server)->cycles() / 50);
     if (!robots.empty() && second != last_print) {
       last_print = second;
-      const auto torso = robots.begin()->second->TorsoPose().translation();
-      std::printf("t=%5.2f s  torso (%.3f, %.3f, %.3f) m  left knee %7.2f deg\n", (*server)->simulation().clock().seconds(),
-                  torso.x(), torso.y(), torso.z(), nomo::RadToDeg(robots.begin()->second->JointAngle(nomo::JointId::kLKneePitch)));
+      const auto torso = robots.begin()->second->TorsoPose();
+      const double heading = nomo::RadToDeg(torso.ToPose2(Eigen::Vector3d::UnitY()).heading());
+      const double speed = second > 1 ? (torso.translation() - previous).head<2>().norm() : 0.0;
+      previous = torso.translation();
+      std::printf("t=%5.2f s  torso (%6.2f, %5.2f, %.3f) m  heading %6.1f deg  speed %.2f m/s\n",
+                  (*server)->simulation().clock().seconds(), torso.translation().x(), torso.translation().y(),
+                  torso.translation().z(), heading, speed);
     }
   }
   for (int i = 0; i < 5; ++i) (*server)->RunCycle();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double walked = (last.head<2>() - Eigen::Vector2d(-8.0, 0.0)).norm();
+  const bool standing = last.z() > 0.25;
   server.value().reset();
   agent.join();
-  std::printf("nomo-sim demo: %lld cycles in %.2f s wall (%.0f cycles/s, %.1fx real time)%s\n",
-              static_cast<long long>(seconds / 0.02), wall, seconds / 0.02 / wall, seconds / wall,
-              agent_failed ? "; the agent FAILED" : "");
+  std::printf("nomo-sim demo: %lld cycles in %.2f s wall (%.0f cycles/s, %.1fx real time); ended %.2f m from the "
+              "beam spot, %s%s\n",
+              static_cast<long long>(seconds / 0.02), wall, seconds / 0.02 / wall, seconds / wall, walked,
+              standing ? "standing" : "FALLEN", agent_failed ? "; the agent FAILED" : "");
   return agent_failed ? 1 : 0;
 }
 
@@ -170,7 +187,7 @@ int main(int argc, char** argv) {
   replay->add_option("--ball-vel", ball_vel, "ball velocity set with the placement, m/s (3 numbers)")->expected(3);
 
   nomo::sim::AgentServerOptions server;
-  server.physics_threads = 2;  // the 2-core machines this runs on; results are the same with 1
+  server.physics_threads = 1;  // more steps robots in parallel, faster but not bit-reproducible
   bool sync = false;
   bool real_time = false;
   bool no_real_time = false;
@@ -185,12 +202,14 @@ int main(int argc, char** argv) {
   app.add_flag("--real-time", real_time, "pace cycles at 50 Hz (the default without --sync)");
   app.add_flag("--no-real-time", no_real_time, "do not pace cycles");
   app.add_option("--sync-timeout-ms", sync_timeout_ms, "warn about an agent silent this long; drop it after twice")->check(CLI::Range(10L, 3600000L));
-  app.add_option("--physics-threads", server.physics_threads, "threads stepping independent robots in parallel")->check(CLI::Range(1, 64));
+  app.add_option("--physics-threads", server.physics_threads,
+                 "threads stepping independent robots in parallel (faster with many robots; runs are then not "
+                 "bit-reproducible)")->check(CLI::Range(1, 64));
   app.add_option("--seed", server.seed, "seed for beam noise and every other random draw");
   app.add_option("--cycles", cycles, "stop after this many cycles (0 = run until SIGINT)")->check(CLI::NonNegativeNumber);
 
-  auto* demo = app.add_subcommand("demo", "one scripted robot over TCP: beam, stand, squat; prints ground truth");
-  double demo_seconds = 10.0;
+  auto* demo = app.add_subcommand("demo", "one robot over TCP: beam, stand, walk, turn, walk; prints ground truth");
+  double demo_seconds = 15.0;
   demo->add_option("--seconds", demo_seconds, "simulated seconds")->check(CLI::Range(0.1, 3600.0));
 
   auto* soak = app.add_subcommand("soak", "stability run: 22 robots with random joint commands for a whole game");

@@ -37,7 +37,7 @@ struct AgentServerOptions {
   std::uint64_t seed = 1;  // beam noise and every other random draw
   std::size_t max_frame_bytes = 1u << 20;
   std::string config_dir;  // robots/typeT.toml
-  int physics_threads = 1;  // threads stepping independent ODE islands (robots) in parallel
+  int physics_threads = 1;  // > 1: ODE islands stepped in parallel; faster, not bit-reproducible
 };
 
 enum class LogLevel { kInfo, kWarning, kError };

@@ -43,8 +43,8 @@ struct BallTouch {
 class PhysicsWorld {
  public:
   // `island_threads` > 1 steps independent islands (robots apart from each other, the ball) in
-  // parallel with ODE's built-in thread pool; the results are identical to one thread, islands do
-  // not share state.
+  // parallel with ODE's built-in thread pool. Faster with many robots, but ODE then also splits work
+  // inside an island across threads, so results are no longer bit-reproducible run to run.
   explicit PhysicsWorld(const PhysicsConstants& constants = {}, int island_threads = 1);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;

@@ -1,0 +1,96 @@
+#include "nomo/locomotion/keyframe_motion.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::loco {
+namespace {
+
+RobotModel Model(int type) { return *LoadRobotModel(NOMO_CONFIG_DIR, type); }
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string file = ::testing::TempDir() + "/" + name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(KeyframeMotionTest, LoadsAndPlaysWithCosineInterpolation) {
+  const std::string file = Write("m.toml",
+                                 "name = \"wave\"\np_gain = 0.6\n"
+                                 "[[frame]]\nduration_s = 0.2\nhold_s = 0.1\n[frame.joints_deg]\nraj1 = 90\nhj1 = -30\n"
+                                 "[[frame]]\nduration_s = 0.4\n[frame.joints_deg]\nraj1 = 0\nllj7 = 10\n");
+  auto m = LoadKeyframeMotion(file, Model(0));  // llj7: a toe joint, ignored on type 0
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->name, "wave");
+  EXPECT_DOUBLE_EQ(m->p_gain, 0.6);
+  ASSERT_EQ(m->frames.size(), 2u);
+  EXPECT_NEAR(m->Duration(), 0.7, 1e-12);
+  EXPECT_FALSE(m->frames[1].target_rad.Has(JointId::kLToePitch));
+  EXPECT_TRUE(LoadKeyframeMotion(file, Model(4))->frames[1].target_rad.Has(JointId::kLToePitch));
+
+  MotionPlayer player;
+  PerJoint<double> measured, t;
+  measured.Set(JointId::kRShoulderPitch, 0.0);
+  measured.Set(JointId::kHeadYaw, 0.0);
+  player.Start(*m, measured);
+  ASSERT_TRUE(player.Step(0.1, t));  // halfway through frame 1: cosine gives exactly half
+  EXPECT_NEAR(t[JointId::kRShoulderPitch], DegToRad(45.0), 1e-9);
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(player.Step(0.1, t));  // reached, then held
+  EXPECT_NEAR(t[JointId::kRShoulderPitch], DegToRad(90.0), 1e-9);
+  EXPECT_NEAR(t[JointId::kHeadYaw], DegToRad(-30.0), 1e-9);
+  int steps = 0;
+  while (player.Step(0.02, t)) ++steps;
+  EXPECT_NEAR(steps, 19, 1);
+  EXPECT_NEAR(t[JointId::kRShoulderPitch], 0.0, 1e-9);
+  EXPECT_NEAR(t[JointId::kHeadYaw], DegToRad(-30.0), 1e-9);  // kept from frame 1
+  EXPECT_FALSE(player.active());
+}
+
+TEST(KeyframeMotionTest, BadFilesNameThePlace) {
+  auto m = LoadKeyframeMotion(Write("bad1.toml", "name = \"x\"\n[[frame]]\nduration_s = 0.2\n[frame.joints_deg]\nxyz9 = 3\n"),
+                              Model(0));
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message.find("unknown joint \"xyz9\""), std::string::npos) << m.error().message;
+  m = LoadKeyframeMotion(Write("bad2.toml", "name = \"x\"\n[[frame]]\nduration_s = 0.2\n[frame.joints_deg]\nraj2 = 50\n"), Model(0));
+  ASSERT_FALSE(m.ok());  // raj2 stops at +1 deg
+  EXPECT_NE(m.error().message.find("bad2.toml:5:"), std::string::npos) << m.error().message;
+  EXPECT_FALSE(LoadKeyframeMotion(Write("bad3.toml", "name = \"x\"\n"), Model(0)).ok());
+}
+
+TEST(KeyframeMotionTest, MirroringSwapsSidesAndRolls) {
+  KeyframeMotion m;
+  Keyframe f;
+  f.target_rad.Set(JointId::kRShoulderPitch, 0.5);
+  f.target_rad.Set(JointId::kRHipRoll, -0.2);
+  f.target_rad.Set(JointId::kHeadYaw, 0.3);
+  m.frames.push_back(f);
+  const KeyframeMotion mm = Mirrored(m);
+  EXPECT_DOUBLE_EQ(mm.frames[0].target_rad[JointId::kLShoulderPitch], 0.5);
+  EXPECT_DOUBLE_EQ(mm.frames[0].target_rad[JointId::kLHipRoll], 0.2);
+  EXPECT_DOUBLE_EQ(mm.frames[0].target_rad[JointId::kHeadYaw], -0.3);
+  EXPECT_FALSE(mm.frames[0].target_rad.Has(JointId::kRShoulderPitch));
+}
+
+TEST(FallDetectorTest, PostureFromGravityAndRotation) {
+  FallDetector fd;
+  for (int i = 0; i < 50; ++i) fd.Update({0, 0, 9.81}, {0, 0, 0}, 0.02);
+  EXPECT_EQ(fd.posture(), Posture::kUpright);
+  EXPECT_EQ(fd.Update({0, 0, 9.81}, {3.0, 0, 0}, 0.02), Posture::kFalling);  // fast rotation
+  for (int i = 0; i < 50; ++i) fd.Update({0, -9.81, 0}, {0, 0, 0}, 0.02);  // forward axis down
+  EXPECT_EQ(fd.posture(), Posture::kLyingOnFront);
+  for (int i = 0; i < 50; ++i) fd.Update({0, 9.81, 0}, {0, 0, 0}, 0.02);
+  EXPECT_EQ(fd.posture(), Posture::kLyingOnBack);
+  for (int i = 0; i < 50; ++i) fd.Update({9.81, 0, 0}, {0, 0, 0}, 0.02);
+  EXPECT_EQ(fd.posture(), Posture::kLyingOnSide);
+  // One impact spike does not flip an upright robot.
+  FallDetector g;
+  for (int i = 0; i < 50; ++i) g.Update({0, 0, 9.81}, {0, 0, 0}, 0.02);
+  g.Update({0, 40.0, -20.0}, {0, 0, 0}, 0.02);
+  EXPECT_EQ(g.posture(), Posture::kUpright);
+}
+
+}  // namespace
+}  // namespace nomo::loco
