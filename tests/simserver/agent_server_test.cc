@@ -125,9 +125,9 @@ TEST(AgentServerTest, InitPositionsAndTeams) {
   std::array<std::optional<int>, 2> unum;
   std::array<std::optional<Side>, 2> side;
   RunAgents(2, [&](int i) {
+    if (i == 1) std::this_thread::sleep_for(100ms);  // Alpha is the first team seen: Left
     wire::AgentLink link(Connect(st.port()), Model(i), wire::ServerMode::kSync);
     ASSERT_TRUE(link.CreateRobot(i == 0 ? 3 : 0, i == 0 ? "Alpha" : "Beta").ok());
-    if (i == 1) std::this_thread::sleep_for(50ms);  // Alpha is the first team seen: Left
     for (int n = 0; n < 15; ++n) {
       auto p = link.ReceivePerception(2000ms);
       ASSERT_TRUE(p.ok()) << p.error().message;
