@@ -21,6 +21,11 @@ Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotMo
   KeyframeMotion m;
   m.name = root.String("name");
   if (auto p = root.OptionalDouble("p_gain", 0.05, 5.0)) m.p_gain = *p;
+  if (root.Has("ball")) {
+    ConfigTable ball = root.Table("ball");
+    m.ball_in_foot_m = Eigen::Vector2d(ball.Double("forward_m", -0.5, 0.5), ball.Double("left_m", -0.5, 0.5));
+    m.kick_distance_m = ball.Double("kick_distance_m", 0.0, 30.0);
+  }
   for (ConfigTable f : root.TableArray("frame")) {
     Keyframe k;
     k.duration_s = f.Double("duration_s", 0.02, 10.0, 0.5);
@@ -68,6 +73,7 @@ KeyframeMotion Mirrored(const KeyframeMotion& motion) {
   };
   KeyframeMotion out = motion;
   out.name = motion.name + "_mirrored";
+  if (out.ball_in_foot_m) out.ball_in_foot_m->y() = -out.ball_in_foot_m->y();
   for (std::size_t f = 0; f < motion.frames.size(); ++f) {
     out.frames[f].target_rad = PerJoint<double>{};
     for (std::size_t i = 0; i < kJointCount; ++i) {

@@ -4,7 +4,10 @@
 // frame's duration (cosine interpolation) and optionally held. Joints a frame does not name keep
 // their last target.
 
+#include <optional>
 #include <string>
+
+#include <Eigen/Core>
 #include <vector>
 
 #include "nomo/core/error.h"
@@ -24,6 +27,10 @@ struct KeyframeMotion {
   std::string name;
   double p_gain = 0.8;  // tracking gain for this motion
   std::vector<Keyframe> frames;
+  // Kicks: where the ball must lie, relative to the kicking foot's centre (forward, to the left), and
+  // how far the kick sends it from there (measured in nomo-sim; strategy reads it as data).
+  std::optional<Eigen::Vector2d> ball_in_foot_m;
+  double kick_distance_m = 0.0;
   double Duration() const;
 };
 
