@@ -23,5 +23,10 @@ if(NOMO_BUILD_TESTS)
 endif()
 
 if(NOMO_BUILD_TESTS)
-  nomo_add_test(nomo_tools_test SOURCES tools/cmaes_test.cc DEPS nomo::gait_tune)
+  nomo_add_test(nomo_tools_test SOURCES tools/cmaes_test.cc tools/gait_tuner_test.cc DEPS nomo::gait_tune)
+endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.nomo_gait_tune_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_gait_tune_cli_test.sh
+           $<TARGET_FILE:nomo-gait-tune> ${CMAKE_SOURCE_DIR})
 endif()

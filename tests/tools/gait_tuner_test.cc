@@ -1,0 +1,77 @@
+#include "gait_tune/gait_tuner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gait_tune/walk_fitness.h"
+
+namespace nomo::tune {
+namespace {
+
+TEST(WalkFitnessTest, DeterministicAndMeasuresTheConfiguredWalk) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  WalkTrialOptions o;
+  o.speed_m_s = 0.4;
+  const WalkTrial a = EvaluateWalk(model, params, o);
+  const WalkTrial b = EvaluateWalk(model, params, o);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_FALSE(a.fell);
+  EXPECT_GT(a.distance_m, 3.0);
+  EXPECT_NEAR(a.fitness, a.distance_m - std::abs(a.lateral_m), 1e-12);
+  EXPECT_GT(a.speed_m_s, 0.3);
+}
+
+TEST(WalkFitnessTest, AFallEndsTheTrialWhereTheRobotFell) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  loco::WalkParameters p = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  p.roll_max_rad = 0.0;  // no sway and a high lift: it topples
+  p.h_m = 0.1;
+  p.omega_rad_s = 3.0;
+  WalkTrialOptions o;
+  const WalkTrial t = EvaluateWalk(model, p, o);
+  EXPECT_TRUE(t.fell);
+  EXPECT_GT(t.fall_time_s, 0.0);
+  EXPECT_LT(t.fall_time_s, 10.0);
+}
+
+TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
+  const std::string out = ::testing::TempDir() + "/gait_tune_run";
+  std::filesystem::remove_all(out);
+  TunerOptions o;
+  o.config_dir = NOMO_CONFIG_DIR;
+  o.out_dir = out;
+  o.mu = 2;
+  o.lambda = 4;
+  o.generations = 2;
+  o.window_s = 1.0;
+  o.sigma0 = 0.05;
+  o.start_from_config = true;
+  int reports = 0;
+  auto r = RunTuner(o, [&](const GenerationReport& g) {
+    ++reports;
+    EXPECT_EQ(g.evaluations, 4L * g.generation);
+  });
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(reports, 2);
+  EXPECT_EQ(r->evaluations, 8);
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  ASSERT_TRUE(loco::LoadWalkParameters(r->params_file, model).ok());
+  // Resume to 3 generations: one more row in the CSV.
+  o.generations = 3;
+  o.resume = true;
+  auto r2 = RunTuner(o, nullptr);
+  ASSERT_TRUE(r2.ok()) << r2.error().message;
+  EXPECT_EQ(r2->generations, 3);
+  std::ifstream csv(out + "/generations.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 4);  // header + 3 generations
+  o.out_dir = out + "/none";
+  EXPECT_FALSE(RunTuner(o, nullptr).ok());  // nothing to resume there
+}
+
+}  // namespace
+}  // namespace nomo::tune

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# nomo-gait-tune end to end: a tiny run, resume, evaluate's JSON, bad input, the plot script.
+set -euo pipefail
+bin="$1"; root="$2"; out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+"$bin" --help | grep -q "CMA-ES"
+if "$bin" --robot-type 7 2>/dev/null; then echo "bad type accepted" >&2; exit 1; fi
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 2 --window 1 --workers 2 --from-config --out "$out/run" 2>/dev/null | grep -q "best fitness"
+test -f "$out/run/type1.toml" && test -f "$out/run/checkpoint.txt"
+test "$(wc -l < "$out/run/generations.csv")" -eq 3
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
+json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
+echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d, d'
+if "$bin" evaluate --params "$out/run/type1.toml" --robot-type 0 2>/dev/null; then echo "params of another type accepted" >&2; exit 1; fi
+/usr/bin/python3 "$root/tools/plot_tuning.py" "$out/run" --out "$out/plot.png" && test -s "$out/plot.png"
+echo "nomo-gait-tune CLI: ok"

@@ -1,0 +1,122 @@
+#include "gait_tuner.h"
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "cmaes.h"
+
+namespace nomo::tune {
+namespace {
+
+std::array<double, loco::WalkParameters::kCount> ToArray(const Eigen::VectorXd& u) {
+  std::array<double, loco::WalkParameters::kCount> a{};
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = u[static_cast<Eigen::Index>(i)];
+  return a;
+}
+
+}  // namespace
+
+Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(const GenerationReport&)>& progress) {
+  auto model = LoadRobotModel(o.config_dir, o.robot_type);
+  if (!model) return model.error();
+  const loco::WalkParameterRanges ranges(model->Legs());
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
+  const std::string checkpoint = o.out_dir + "/checkpoint.txt";
+  const std::string csv_file = o.out_dir + "/generations.csv";
+
+  std::optional<CmaEs> es;
+  if (o.resume) {
+    std::ifstream in(checkpoint);
+    if (!in) return Error{checkpoint + ": no checkpoint to resume from"};
+    std::stringstream text;
+    text << in.rdbuf();
+    es = CmaEs::Restore(text.str());
+    if (!es) return Error{checkpoint + ": not a valid checkpoint"};
+  } else {
+    Eigen::VectorXd mean = Eigen::VectorXd::Constant(loco::WalkParameters::kCount, 0.5);
+    if (o.start_from_config) {
+      auto p = loco::LoadWalkParameters(o.config_dir, o.robot_type, *model);
+      if (!p) return p.error();
+      const auto u = ranges.Encode(*p);
+      for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
+    }
+    CmaEsOptions co;
+    co.mu = o.mu;
+    co.lambda = o.lambda;
+    co.sigma0 = o.sigma0;
+    co.seed = o.seed;
+    es.emplace(CmaEs::FromUnitBox(mean), co);
+    std::ofstream csv(csv_file);
+    if (!csv) return Error{csv_file + ": cannot write"};
+    csv << "generation,best,mean,sigma2,evaluations\n";
+  }
+
+  auto fitness_of = [&](const Eigen::VectorXd& x) {
+    const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
+    WalkTrialOptions t;
+    t.window_s = o.window_s;
+    if (o.robust_trials <= 0) return EvaluateWalk(*model, p, t).fitness;
+    double sum = 0.0;
+    for (int k = 0; k < o.robust_trials; ++k) {
+      t.noisy = true;
+      t.seed = o.seed * 100003 + static_cast<std::uint64_t>(k);
+      sum += EvaluateWalk(*model, p, t).fitness;
+    }
+    return sum / o.robust_trials;
+  };
+
+  const int workers = std::max(1, o.workers);
+  while (es->generation() < o.generations && (o.max_evaluations <= 0 || es->evaluations() < o.max_evaluations)) {
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::MatrixXd X = es->Ask();
+    std::vector<double> minimise(static_cast<std::size_t>(X.cols()));
+    std::atomic<int> next{0};
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) {
+      pool.emplace_back([&] {
+        for (int k = next++; k < X.cols(); k = next++) minimise[static_cast<std::size_t>(k)] = -fitness_of(X.col(k));
+      });
+    }
+    for (auto& t : pool) t.join();
+    es->Tell(minimise);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    GenerationReport r;
+    r.generation = es->generation();
+    r.generations = o.generations;
+    r.best = -es->best_fitness();
+    double mean = 0.0;
+    for (double f : minimise) mean -= f;
+    r.mean = mean / static_cast<double>(minimise.size());
+    r.sigma = es->sigma();
+    r.evaluations = es->evaluations();
+    r.evaluations_per_s = static_cast<double>(X.cols()) * std::max(1, o.robust_trials) / std::max(1e-9, seconds);
+    std::ofstream csv(csv_file, std::ios::app);
+    csv << r.generation << ',' << r.best << ',' << r.mean << ',' << r.sigma * r.sigma << ',' << r.evaluations << '\n';
+    std::ofstream cp(checkpoint + ".tmp");
+    cp << es->Save();
+    cp.close();
+    std::filesystem::rename(checkpoint + ".tmp", checkpoint, ec);  // atomic: a crash leaves the old one
+    if (progress) progress(r);
+  }
+
+  TunerResult result;
+  result.best = ranges.Decode(ToArray(CmaEs::ToUnitBox(es->best())));
+  result.best_fitness = -es->best_fitness();
+  result.evaluations = es->evaluations();
+  result.generations = es->generation();
+  result.final_sigma = es->sigma();
+  result.params_file = o.out_dir + "/type" + std::to_string(o.robot_type) + ".toml";
+  char comment[160];
+  std::snprintf(comment, sizeof comment, "nomo-gait-tune: mu %d, lambda %d, %d generations, %ld evaluations, fitness %.3f",
+                es->mu(), es->lambda(), result.generations, result.evaluations, result.best_fitness);
+  if (auto s = loco::SaveWalkParameters(result.params_file, result.best, o.robot_type, comment); !s) return s.error();
+  return result;
+}
+
+}  // namespace nomo::tune

@@ -1,0 +1,55 @@
+#pragma once
+// The gait tuner: CMA-ES over the twelve walk parameters of one robot type, candidates of a generation
+// evaluated in parallel worker threads (each in its own simulator world), a CSV row per generation,
+// a checkpoint after every generation (a run resumes exactly), and the best set written as the TOML
+// file the agent loads.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "nomo/core/error.h"
+#include "walk_fitness.h"
+
+namespace nomo::tune {
+
+struct TunerOptions {
+  std::string config_dir;
+  std::string out_dir = "tuning";
+  int robot_type = 0;
+  int mu = 5;
+  int lambda = 40;
+  double sigma0 = 0.5;
+  bool start_from_config = false;  // default: the design's mean 0.5 in every unit coordinate
+  int generations = 50;
+  long max_evaluations = 0;  // 0 = no limit
+  std::uint64_t seed = 1;
+  double window_s = 10.0;
+  int workers = 2;
+  int robust_trials = 0;  // 0 = one deterministic trial per candidate; K = mean of K noisy trials
+  bool resume = false;
+};
+
+struct GenerationReport {
+  int generation = 0;
+  int generations = 0;
+  double best = 0.0;   // best fitness so far (maximised)
+  double mean = 0.0;   // mean fitness of this generation
+  double sigma = 0.0;
+  long evaluations = 0;
+  double evaluations_per_s = 0.0;
+};
+
+struct TunerResult {
+  loco::WalkParameters best;
+  double best_fitness = 0.0;
+  long evaluations = 0;
+  int generations = 0;
+  double final_sigma = 0.0;
+  std::string params_file;  // where the best set was written
+};
+
+// Runs the tuning; `progress` is called after every generation.
+Result<TunerResult> RunTuner(const TunerOptions& options, const std::function<void(const GenerationReport&)>& progress);
+
+}  // namespace nomo::tune

@@ -1,0 +1,65 @@
+#include "walk_fitness.h"
+
+#include <cmath>
+
+#include "nomo/core/angles.h"
+#include "nomo/core/rng.h"
+#include "nomo/locomotion/cpg_walk.h"
+#include "nomo/simserver/lockstep_world.h"
+
+namespace nomo::tune {
+
+WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
+  Rng rng(o.seed);
+  const double heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
+  const double x0 = -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0);
+  const double y0 = o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0;
+  sim::LockstepWorld world(model, x0, y0, heading);
+  loco::CpgWalk walk(model, params);
+  loco::PdController pd(model, params.p_gain, params.d_gain);
+  const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;
+  PerJoint<double> targets, velocities;
+  const int stand_cycles = static_cast<int>(std::lround(o.stand_s / kCycleSeconds));
+  const int walk_cycles = static_cast<int>(std::lround(o.window_s / kCycleSeconds));
+  Eigen::Vector2d start = world.robot().TorsoPose().translation().head<2>();
+  double start_heading = heading;
+  WalkTrial t;
+  int walked = 0;
+  for (int n = 0; n < stand_cycles + walk_cycles; ++n) {
+    if (n == stand_cycles) {
+      const Pose3 torso = world.robot().TorsoPose();
+      start = torso.translation().head<2>();
+      start_heading = torso.ToPose2(Eigen::Vector3d::UnitY()).heading();
+    }
+    Perception p = world.perception();
+    if (o.noisy) {
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
+      }
+    }
+    if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (o.noisy ? rng.Normal(0.0, 0.02) : 0.0));
+    loco::WalkRequest request;
+    if (n >= stand_cycles) request.forward_m_s = speed;
+    walk.Step(request, kCycleSeconds, targets);
+    pd.Command(targets, p.joint_angle_rad, kCycleSeconds, velocities);
+    world.Act(velocities);
+    world.Step();
+    if (n >= stand_cycles) ++walked;
+    if (world.robot().TorsoPose().translation().z() < 0.25) {
+      t.fell = true;
+      t.fall_time_s = walked * kCycleSeconds;
+      break;
+    }
+  }
+  const Eigen::Vector2d d = world.robot().TorsoPose().translation().head<2>() - start;
+  const Eigen::Vector2d forward_axis(std::cos(start_heading), std::sin(start_heading));
+  t.distance_m = d.norm();
+  t.forward_m = d.dot(forward_axis);
+  t.lateral_m = forward_axis.x() * d.y() - forward_axis.y() * d.x();
+  // D counts backwards as negative: a gait that walks backwards must not score.
+  t.fitness = (t.forward_m >= 0 ? t.distance_m : -t.distance_m) - std::abs(t.lateral_m);
+  t.speed_m_s = walked > 0 ? t.forward_m / (walked * kCycleSeconds) : 0.0;
+  return t;
+}
+
+}  // namespace nomo::tune

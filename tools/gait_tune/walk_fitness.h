@@ -1,0 +1,37 @@
+#pragma once
+// The gait-tuning fitness (the design's eq. 8): a robot of one type stands, then walks at full speed
+// from standstill for a fixed window in the embedded simulator (sync-mode timing, wire rounding);
+// fitness = D - |d_l|, D the straight-line distance from start to end, d_l the lateral offset, from
+// ground truth. Fall rule: the trial ends in the first cycle in which the torso centre is below 0.25 m
+// (the referee's "not standing" height), and D and d_l are measured where the robot fell.
+
+#include <cstdint>
+
+#include "nomo/core/robot_model.h"
+#include "nomo/locomotion/walk_parameters.h"
+
+namespace nomo::tune {
+
+struct WalkTrialOptions {
+  double window_s = 10.0;
+  double stand_s = 1.0;      // standing before the walk starts
+  double speed_m_s = -1.0;   // forward request; < 0 = the parameter set's own maximum
+  // Robust evaluation: start-pose noise (position, heading) and noise on the measured joint angles and
+  // gyro, drawn from `seed`. Deterministic evaluation when false.
+  bool noisy = false;
+  std::uint64_t seed = 1;
+};
+
+struct WalkTrial {
+  double fitness = 0.0;
+  double distance_m = 0.0;  // D
+  double forward_m = 0.0;   // along the start heading
+  double lateral_m = 0.0;   // d_l, to the left of the start heading
+  double speed_m_s = 0.0;   // forward / walking time
+  bool fell = false;
+  double fall_time_s = 0.0;  // since the walk started
+};
+
+WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& options);
+
+}  // namespace nomo::tune

@@ -1,0 +1,99 @@
+// nomo-gait-tune: CMA-ES tuning of the CPG walk in the embedded simulator.
+//   nomo-gait-tune --robot-type 0 --mu 5 --lambda 40 --generations 50 --workers 2 --out DIR
+//   nomo-gait-tune evaluate --params FILE --robot-type T --trials K [--window 10] [--robust]
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "gait_tune/gait_tuner.h"
+#include "gait_tune/walk_fitness.h"
+#include "nomo/core/robot_model.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nomo-gait-tune: CMA-ES tuning of the NomoFC CPG walk in nomo-sim"};
+  nomo::tune::TunerOptions o;
+  o.config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  app.add_option("--config-dir", o.config_dir, "folder with robots/ and walk/")->check(CLI::ExistingDirectory);
+  app.add_option("--robot-type", o.robot_type, "robot type 0-4")->check(CLI::Range(0, 4));
+  app.add_option("--mu", o.mu, "parents")->check(CLI::Range(1, 1000));
+  app.add_option("--lambda", o.lambda, "candidates per generation")->check(CLI::Range(2, 10000));
+  app.add_option("--sigma0", o.sigma0, "initial step size (unit box)")->check(CLI::Range(1e-6, 10.0));
+  app.add_option("--generations", o.generations, "generations")->check(CLI::Range(1, 100000));
+  app.add_option("--max-evals", o.max_evaluations, "stop after this many evaluations (0: no limit)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", o.seed, "random seed");
+  app.add_option("--window", o.window_s, "walking window in seconds")->check(CLI::Range(0.5, 600.0));
+  app.add_option("--workers", o.workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
+  app.add_option("--robust", o.robust_trials, "mean of K noisy trials per candidate (0: one deterministic trial)")->check(CLI::Range(0, 1000));
+  app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
+  app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
+  app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
+
+  auto* evaluate = app.add_subcommand("evaluate", "evaluate a parameter file; prints one JSON object");
+  std::string params_file;
+  int trials = 1;
+  bool robust = false;
+  double window = 10.0;
+  int type = 0;
+  evaluate->add_option("--params", params_file, "walk parameter TOML")->required()->check(CLI::ExistingFile);
+  evaluate->add_option("--robot-type", type, "robot type 0-4")->check(CLI::Range(0, 4));
+  evaluate->add_option("--trials", trials, "trials")->check(CLI::Range(1, 10000));
+  evaluate->add_option("--window", window, "walking window in seconds")->check(CLI::Range(0.5, 600.0));
+  evaluate->add_flag("--robust", robust, "start-pose and sensor noise in every trial");
+  double speed = -1.0;
+  evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (*evaluate) {
+    auto model = nomo::LoadRobotModel(o.config_dir, type);
+    if (!model) {
+      std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", model.error().message.c_str());
+      return 1;
+    }
+    auto params = nomo::loco::LoadWalkParameters(params_file, *model);
+    if (!params) {
+      std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", params.error().message.c_str());
+      return 1;
+    }
+    double fitness = 0, mean_speed = 0, lateral = 0;
+    int falls = 0;
+    for (int k = 0; k < trials; ++k) {
+      nomo::tune::WalkTrialOptions t;
+      t.window_s = window;
+      t.noisy = robust;
+      t.speed_m_s = speed;
+      t.seed = static_cast<std::uint64_t>(k + 1);
+      const auto r = nomo::tune::EvaluateWalk(*model, *params, t);
+      fitness += r.fitness;
+      mean_speed += r.speed_m_s;
+      lateral += std::abs(r.lateral_m);
+      falls += r.fell ? 1 : 0;
+    }
+    std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d}\n",
+                fitness / trials, mean_speed / trials, lateral / trials, falls, trials);
+    return 0;
+  }
+
+  auto result = nomo::tune::RunTuner(o, [](const nomo::tune::GenerationReport& r) {
+    const int width = 30;
+    const int done = r.generations > 0 ? width * r.generation / r.generations : width;
+    std::fprintf(stderr, "\r[%s%s] gen %d/%d  best %.3f  mean %.3f  sigma %.4f  %.1f evals/s   ",
+                 std::string(static_cast<std::size_t>(done), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - done), '.').c_str(), r.generation, r.generations, r.best,
+                 r.mean, r.sigma, r.evaluations_per_s);
+  });
+  std::fprintf(stderr, "\n");
+  if (!result) {
+    std::fprintf(stderr, "nomo-gait-tune: %s\n", result.error().message.c_str());
+    return 1;
+  }
+  std::printf("nomo-gait-tune: best fitness %.3f after %d generations, %ld evaluations, sigma %.4f -> %s\n",
+              result->best_fitness, result->generations, result->evaluations, result->final_sigma,
+              result->params_file.c_str());
+  return 0;
+}
