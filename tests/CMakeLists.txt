@@ -30,3 +30,8 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.nomo_gait_tune_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_gait_tune_cli_test.sh
            $<TARGET_FILE:nomo-gait-tune> ${CMAKE_SOURCE_DIR})
 endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.cmaes_vs_python3_cmaes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmaes_reference_test.py
+           $<TARGET_FILE:nomo-gait-tune>)
+endif()

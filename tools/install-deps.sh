@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libspdlog-dev
   libfmt-dev nlohmann-json3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
   # plots and reference checks
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-cmaes
 )
 
 missing=()

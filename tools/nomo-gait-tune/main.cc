@@ -6,6 +6,10 @@
 
 #include <cstdio>
 
+#include <cmath>
+#include <functional>
+
+#include "gait_tune/cmaes.h"
 #include "gait_tune/gait_tuner.h"
 #include "gait_tune/walk_fitness.h"
 #include "nomo/core/robot_model.h"
@@ -43,10 +47,53 @@ int main(int argc, char** argv) {
   double speed = -1.0;
   evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
 
+  auto* benchmark = app.add_subcommand("benchmark", "CMA-ES on a test function: evaluations to reach the target");
+  std::string function = "sphere";
+  int dim = 10;
+  double target = 1e-8;
+  benchmark->add_option("--function", function, "sphere, ellipsoid or rosenbrock")
+      ->check(CLI::IsMember({"sphere", "ellipsoid", "rosenbrock"}));
+  benchmark->add_option("--dim", dim, "dimension")->check(CLI::Range(2, 200));
+  benchmark->add_option("--target", target, "stop at this function value")->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+
+  if (*benchmark) {
+    std::function<double(const Eigen::VectorXd&)> f;
+    if (function == "sphere") {
+      f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
+    } else if (function == "ellipsoid") {
+      f = [](const Eigen::VectorXd& x) {
+        double v = 0;
+        for (Eigen::Index i = 0; i < x.size(); ++i) v += std::pow(1e6, static_cast<double>(i) / static_cast<double>(x.size() - 1)) * x[i] * x[i];
+        return v;
+      };
+    } else {
+      f = [](const Eigen::VectorXd& x) {
+        double v = 0;
+        for (Eigen::Index i = 0; i + 1 < x.size(); ++i) v += 100 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1 - x[i], 2);
+        return v;
+      };
+    }
+    nomo::tune::CmaEsOptions co;
+    co.sigma0 = o.sigma0;
+    co.seed = o.seed;
+    if (o.lambda != 40) co.lambda = o.lambda;  // default: the CMA-ES default population
+    nomo::tune::CmaEs es(Eigen::VectorXd::Constant(dim, 0.5), co);
+    const long budget = o.max_evaluations > 0 ? o.max_evaluations : 1000000;
+    while (es.evaluations() < budget && !(es.best_fitness() < target)) {
+      const Eigen::MatrixXd& X = es.Ask();
+      std::vector<double> fit;
+      for (Eigen::Index k = 0; k < X.cols(); ++k) fit.push_back(f(X.col(k)));
+      es.Tell(fit);
+    }
+    std::printf("{\"function\": \"%s\", \"dim\": %d, \"evaluations\": %ld, \"reached\": %s}\n", function.c_str(), dim,
+                es.evaluations(), es.best_fitness() < target ? "true" : "false");
+    return 0;
   }
 
   if (*evaluate) {
