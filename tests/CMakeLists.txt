@@ -35,3 +35,8 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.cmaes_vs_python3_cmaes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmaes_reference_test.py
            $<TARGET_FILE:nomo-gait-tune>)
 endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.gait_grid_small COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/gait_grid.py
+           --bin $<TARGET_FILE:nomo-gait-tune> --out ${CMAKE_CURRENT_BINARY_DIR}/gait_grid_small --small)
+endif()

@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""The NomoFC paper's experiment grid: (mu, lambda) in {(5,40), (5,80), (10,40), (10,80)} x 3 runs,
+sigma0 = 0.5, mean 0.5, with nomo-gait-tune, and a summary table (markdown) of each run: whether it
+reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness, final sigma.
+
+Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--small]
+--small is the budget mode CI runs: (5,8) x 1 run, 2 generations, 1 s window.
+"""
+import argparse
+import csv
+import os
+import subprocess
+import sys
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--robot-type", type=int, default=0)
+    ap.add_argument("--generations", type=int, default=100)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--small", action="store_true")
+    args = ap.parse_args()
+    grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
+    runs, generations, window, target = 3, args.generations, 10.0, 9.0
+    if args.small:
+        grid, runs, generations, window, target = [(2, 4)], 1, 2, 1.0, 9.0
+    os.makedirs(args.out, exist_ok=True)
+    rows = []
+    for mu, lam in grid:
+        for run in range(runs):
+            out = os.path.join(args.out, f"mu{mu}_lambda{lam}_run{run}")
+            cmd = [args.bin, "--robot-type", str(args.robot_type), "--mu", str(mu), "--lambda", str(lam), "--sigma0", "0.5",
+                   "--generations", str(generations), "--window", str(window), "--workers", str(args.workers),
+                   "--seed", str(1000 * mu + 10 * lam + run), "--out", out]
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            if r.returncode != 0:
+                print(f"gait_grid: {' '.join(cmd)} failed: {r.stderr.strip()}", file=sys.stderr)
+                return 1
+            with open(os.path.join(out, "generations.csv")) as fh:
+                gens = list(csv.DictReader(fh))
+            reached = next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
+            rows.append((mu, lam, run, reached, float(gens[-1]["best"]), float(gens[-1]["sigma2"]) ** 0.5))
+    summary = os.path.join(args.out, "summary.md")
+    with open(summary, "w") as fh:
+        fh.write(f"| mu | lambda | run | reached {target:g} m | evaluations to {target:g} | best fitness | final sigma |\n")
+        fh.write("|---|---|---|---|---|---|---|\n")
+        for mu, lam, run, reached, best, sigma in rows:
+            fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} |\n")
+        hits = sum(1 for r in rows if r[3])
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}.\n")
+    print(open(summary).read())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
