@@ -4,21 +4,12 @@
 #include <cmath>
 
 #include "nomo/core/angles.h"
+#include "nomo/core/config.h"
 #include "nomo/locomotion/kinematics.h"
 
 namespace nomo::loco {
 namespace {
 
-// Request smoothing (per second) and how the request maps to the gait.
-constexpr double kForwardAccel = 0.6;   // m/s^2
-constexpr double kSideAccel = 0.4;      // m/s^2
-constexpr double kTurnAccel = 2.0;      // rad/s^2
-constexpr double kStartRampS = 0.6;     // from standing to full lift and sway
-constexpr double kMaxSideFraction = 0.5;      // sideways speed limit relative to forward
-constexpr double kMaxTurnStepRad = 0.25;      // hip yaw swing per step at the full turn rate
-constexpr double kArmsDownRad = -1.5707963267948966;
-constexpr double kHeadingGain = 2.0;          // 1/s: turn correction per radian of heading error
-constexpr double kMaxHeadingError = 0.5;      // rad
 
 double Approach(double current, double target, double max_delta) {
   return current + std::clamp(target - current, -max_delta, max_delta);
@@ -26,8 +17,26 @@ double Approach(double current, double target, double max_delta) {
 
 }  // namespace
 
-CpgWalk::CpgWalk(const RobotModel& model, const WalkParameters& params)
-    : model_(model), params_(params), oscillators_(params.omega_rad_s, params.w12, params.w23) {
+Result<WalkSteering> LoadWalkSteering(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable s = (*doc)->Root().Table("steering");
+  WalkSteering w;
+  w.forward_accel_m_s2 = s.Double("forward_accel_m_s2", 0.01, 100.0, w.forward_accel_m_s2);
+  w.side_accel_m_s2 = s.Double("side_accel_m_s2", 0.01, 100.0, w.side_accel_m_s2);
+  w.turn_accel_rad_s2 = s.Double("turn_accel_rad_s2", 0.01, 100.0, w.turn_accel_rad_s2);
+  w.start_ramp_s = s.Double("start_ramp_s", 0.02, 10.0, w.start_ramp_s);
+  w.max_side_fraction = s.Double("max_side_fraction", 0.0, 2.0, w.max_side_fraction);
+  w.max_turn_step_rad = DegToRad(s.Double("max_turn_step_deg", 0.0, 45.0, RadToDeg(w.max_turn_step_rad)));
+  w.heading_gain_per_s = s.Double("heading_gain_per_s", 0.0, 20.0, w.heading_gain_per_s);
+  w.max_heading_error_rad = DegToRad(s.Double("max_heading_error_deg", 0.0, 180.0, RadToDeg(w.max_heading_error_rad)));
+  w.arms_down_rad = DegToRad(s.Double("arms_down_deg", -120.0, 120.0, RadToDeg(w.arms_down_rad)));
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return w;
+}
+
+CpgWalk::CpgWalk(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering)
+    : model_(model), params_(params), steering_(steering), oscillators_(params.omega_rad_s, params.w12, params.w23) {
   Reset();
 }
 
@@ -46,8 +55,8 @@ LocomotionLimits CpgWalk::Limits() const {
   LocomotionLimits l;
   l.max_forward_m_s = 4.0 * params_.alpha_max_m * f;
   l.max_backward_m_s = 0.5 * l.max_forward_m_s;
-  l.max_side_m_s = kMaxSideFraction * l.max_forward_m_s;
-  l.max_turn_rad_s = 2.0 * kMaxTurnStepRad * f;
+  l.max_side_m_s = steering_.max_side_fraction * l.max_forward_m_s;
+  l.max_turn_rad_s = 2.0 * steering_.max_turn_step_rad * f;
   return l;
 }
 
@@ -65,8 +74,8 @@ void CpgWalk::StandPose(PerJoint<double>& targets) const {
   for (const auto& j : model_.joints) {
     if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
   }
-  targets.Set(JointId::kLShoulderPitch, kArmsDownRad);
-  targets.Set(JointId::kRShoulderPitch, kArmsDownRad);
+  targets.Set(JointId::kLShoulderPitch, steering_.arms_down_rad);
+  targets.Set(JointId::kRShoulderPitch, steering_.arms_down_rad);
 }
 
 void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, double yaw, double roll,
@@ -95,9 +104,9 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   goal.forward_m_s = std::clamp(goal.forward_m_s, -limits.max_backward_m_s, limits.max_forward_m_s);
   goal.side_m_s = std::clamp(goal.side_m_s, -limits.max_side_m_s, limits.max_side_m_s);
   goal.turn_rad_s = std::clamp(goal.turn_rad_s, -limits.max_turn_rad_s, limits.max_turn_rad_s);
-  smoothed_.forward_m_s = Approach(smoothed_.forward_m_s, goal.forward_m_s, kForwardAccel * dt);
-  smoothed_.side_m_s = Approach(smoothed_.side_m_s, goal.side_m_s, kSideAccel * dt);
-  smoothed_.turn_rad_s = Approach(smoothed_.turn_rad_s, goal.turn_rad_s, kTurnAccel * dt);
+  smoothed_.forward_m_s = Approach(smoothed_.forward_m_s, goal.forward_m_s, steering_.forward_accel_m_s2 * dt);
+  smoothed_.side_m_s = Approach(smoothed_.side_m_s, goal.side_m_s, steering_.side_accel_m_s2 * dt);
+  smoothed_.turn_rad_s = Approach(smoothed_.turn_rad_s, goal.turn_rad_s, steering_.turn_accel_rad_s2 * dt);
 
   const bool wants_motion = std::abs(request.forward_m_s) > 1e-3 || std::abs(request.side_m_s) > 1e-3 ||
                             std::abs(request.turn_rad_s) > 1e-3;
@@ -110,9 +119,9 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
       state_.walking = true;
       heading_error_rad_ = 0.0;
     }
-    start_ramp_ = std::min(1.0, start_ramp_ + dt / kStartRampS);
+    start_ramp_ = std::min(1.0, start_ramp_ + dt / steering_.start_ramp_s);
   } else if (state_.walking) {
-    start_ramp_ = std::max(0.0, start_ramp_ - dt / kStartRampS);
+    start_ramp_ = std::max(0.0, start_ramp_ - dt / steering_.start_ramp_s);
     if (start_ramp_ <= 0.0) {
       state_.walking = false;
       state_.alpha_m = params_.alpha0_m;
@@ -139,12 +148,12 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
                             std::max(per_cycle, 1e-6));
   // Heading hold from the gyro: steer out what was turned beyond the request.
   heading_error_rad_ = std::clamp(heading_error_rad_ + (measured_yaw_rate_ - smoothed_.turn_rad_s) * dt,
-                                  -kMaxHeadingError, kMaxHeadingError);
-  const double turn = std::clamp(smoothed_.turn_rad_s - kHeadingGain * heading_error_rad_, -limits.max_turn_rad_s,
+                                  -steering_.max_heading_error_rad, steering_.max_heading_error_rad);
+  const double turn = std::clamp(smoothed_.turn_rad_s - steering_.heading_gain_per_s * heading_error_rad_, -limits.max_turn_rad_s,
                                  limits.max_turn_rad_s);
   // Turning: per-leg step-length difference and hip yaw during swing; sideways: lateral placement.
   const double turn_fraction = limits.max_turn_rad_s > 0 ? turn / limits.max_turn_rad_s : 0.0;
-  const double yaw_step = kMaxTurnStepRad * turn_fraction;
+  const double yaw_step = steering_.max_turn_step_rad * turn_fraction;
   const double side_amp = f > 0 ? smoothed_.side_m_s / (4.0 * f) : 0.0;
   const double hip_half_width = std::abs(model_.Joint(JointId::kLHipRoll)->anchor_in_torso_m.x());
   const double roll = -params_.roll_max_rad * std::sin(state_.roll_phase) * start_ramp_;
@@ -152,7 +161,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
     const double phase = leg == Side::kLeft ? state_.left_phase : state_.right_phase;
     const double sign = leg == Side::kLeft ? 1.0 : -1.0;  // the left leg is on the outside of a left turn
     // Outer leg steps longer in a turn: the arc length difference across the hips.
-    const double alpha = state_.alpha_m - sign * turn_fraction * hip_half_width * kMaxTurnStepRad;
+    const double alpha = state_.alpha_m - sign * turn_fraction * hip_half_width * steering_.max_turn_step_rad;
     // Sideways: x = -s cos(phi) moves the swing foot to the left (model -x) during swing.
     const double lateral = side_amp * std::cos(phase);
     // Hip yaw: opens during swing, closes during support, so the robot turns by yaw_step per step.
@@ -162,8 +171,8 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   for (const auto& j : model_.joints) {
     if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
   }
-  targets.Set(JointId::kLShoulderPitch, kArmsDownRad);
-  targets.Set(JointId::kRShoulderPitch, kArmsDownRad);
+  targets.Set(JointId::kLShoulderPitch, steering_.arms_down_rad);
+  targets.Set(JointId::kRShoulderPitch, steering_.arms_down_rad);
 }
 
 void PdController::Command(const PerJoint<double>& targets, const PerJoint<double>& measured, double dt,

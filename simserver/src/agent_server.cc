@@ -29,10 +29,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::size_t kMaxPendingOutputBytes = 4u << 20;  // a peer that stops reading is dropped
-// The init position of the left team (naosoccersim.rb); y decreases by 1.2 m per uniform number.
-constexpr double kInitXM = -14.2;
-constexpr double kInitYM = 9.2;
-constexpr double kInitStepYM = 1.2;
 
 // One TCP peer (agent or monitor) with framing and a non-blocking output queue.
 struct Peer {
@@ -364,7 +360,7 @@ struct AgentServer::Impl {
     c.team = init.team_name;
     c.unum = unum;
     c.announce_uniform = true;
-    const Eigen::Vector2d team_xy(kInitXM, kInitYM - kInitStepYM * (unum - 1));
+    const Eigen::Vector2d team_xy(rules.init_x_m, rules.init_y_m - rules.init_step_y_m * (unum - 1));
     const Eigen::Vector2d world_xy = side == Side::kLeft ? team_xy : Eigen::Vector2d(-team_xy.x(), team_xy.y());
     robot.Place(Pose3(robot.TorsoPose().rotation(), Eigen::Vector3d(world_xy.x(), world_xy.y(), rules.agent_radius_m)));
     Log(LogLevel::kInfo, c.peer.name + ": is " + init.team_name + " (" + std::string(ToWireString(side)) + ") number " + std::to_string(unum));

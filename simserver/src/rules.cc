@@ -29,6 +29,10 @@ Result<Rules> LoadRules(const std::string& file) {
   r.goal_box_depth_m = box.Double("depth_m", 0.01, 10.0, r.goal_box_depth_m);
   r.goal_box_width_m = box.Double("width_m", 0.01, 20.0, r.goal_box_width_m);
   r.goal_box_height_m = box.Double("height_m", 0.01, 10.0, r.goal_box_height_m);
+  ConfigTable init = root.Table("init");
+  r.init_x_m = init.Double("x_m", -100.0, 100.0, r.init_x_m);
+  r.init_y_m = init.Double("y_m", -100.0, 100.0, r.init_y_m);
+  r.init_step_y_m = init.Double("step_y_m", -10.0, 10.0, r.init_step_y_m);
   ConfigTable beam = root.Table("beam");
   r.beam_noise_xy_m = beam.Double("noise_xy_m", 0.0, 5.0, r.beam_noise_xy_m);
   r.beam_noise_angle_deg = beam.Double("noise_angle_deg", 0.0, 180.0, r.beam_noise_angle_deg);

@@ -26,7 +26,9 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
   auto params = loco::LoadWalkParameters(NOMO_CONFIG_DIR, type, model);
   EXPECT_TRUE(params.ok()) << params.error().message;
   sim::LockstepWorld world(model, -5.0, 0.0, 0.0);
-  loco::CpgWalk walk(model, *params);
+  const auto steering = loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  EXPECT_TRUE(steering.ok()) << steering.error().message;
+  loco::CpgWalk walk(model, *params, steering.ok() ? *steering : loco::WalkSteering{});
   loco::PdController pd(model, params->p_gain, params->d_gain);
   PerJoint<double> targets, velocities;
   WalkRun r;

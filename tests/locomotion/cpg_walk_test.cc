@@ -148,6 +148,23 @@ TEST(CpgWalkTest, StartsAndStopsFromStanding) {
   EXPECT_NEAR(walk.state().alpha_m, WalkParameters{}.alpha0_m, 1e-9);
 }
 
+TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
+  auto s = LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  const WalkSteering d;
+  EXPECT_NEAR(s->forward_accel_m_s2, d.forward_accel_m_s2, 1e-9);
+  EXPECT_NEAR(s->max_turn_step_rad, d.max_turn_step_rad, 1e-6);
+  EXPECT_NEAR(s->max_heading_error_rad, d.max_heading_error_rad, 1e-6);
+  EXPECT_NEAR(s->arms_down_rad, d.arms_down_rad, 1e-9);
+  const std::string bad = ::testing::TempDir() + "/locomotion_bad.toml";
+  std::FILE* fh = std::fopen(bad.c_str(), "w");
+  std::fputs("[steering]\nforward_accel_m_s2 = -1\n", fh);
+  std::fclose(fh);
+  auto b = LoadWalkSteering(bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("locomotion_bad.toml:2:"), std::string::npos) << b.error().message;
+}
+
 TEST(PdControllerTest, ClampsToEachJointsSpeedAndFeedsForward) {
   const RobotModel m = Model(2);
   PdController pd(m, 1.0, 0.0);

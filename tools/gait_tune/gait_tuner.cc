@@ -57,9 +57,12 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     csv << "generation,best,mean,sigma2,evaluations\n";
   }
 
+  auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
+  if (!steering) return steering.error();
   auto fitness_of = [&](const Eigen::VectorXd& x) {
     const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
     WalkTrialOptions t;
+    t.steering = *steering;
     t.window_s = o.window_s;
     if (o.robust_trials <= 0) return EvaluateWalk(*model, p, t).fitness;
     double sum = 0.0;

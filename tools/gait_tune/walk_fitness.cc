@@ -15,7 +15,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   const double x0 = -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0);
   const double y0 = o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0;
   sim::LockstepWorld world(model, x0, y0, heading);
-  loco::CpgWalk walk(model, params);
+  loco::CpgWalk walk(model, params, o.steering);
   loco::PdController pd(model, params.p_gain, params.d_gain);
   const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;
   PerJoint<double> targets, velocities;

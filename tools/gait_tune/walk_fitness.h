@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "nomo/core/robot_model.h"
+#include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/walk_parameters.h"
 
 namespace nomo::tune {
@@ -20,6 +21,7 @@ struct WalkTrialOptions {
   // gyro, drawn from `seed`. Deterministic evaluation when false.
   bool noisy = false;
   std::uint64_t seed = 1;
+  loco::WalkSteering steering;  // from config/locomotion.toml
 };
 
 struct WalkTrial {

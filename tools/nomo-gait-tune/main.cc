@@ -107,6 +107,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", params.error().message.c_str());
       return 1;
     }
+    auto steering = nomo::loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
+    if (!steering) {
+      std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", steering.error().message.c_str());
+      return 1;
+    }
     double fitness = 0, mean_speed = 0, lateral = 0;
     int falls = 0;
     for (int k = 0; k < trials; ++k) {
@@ -114,6 +119,7 @@ int main(int argc, char** argv) {
       t.window_s = window;
       t.noisy = robust;
       t.speed_m_s = speed;
+      t.steering = *steering;
       t.seed = static_cast<std::uint64_t>(k + 1);
       const auto r = nomo::tune::EvaluateWalk(*model, *params, t);
       fitness += r.fitness;

@@ -79,7 +79,14 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
     }
     nomo::wire::AgentLink link(std::move(conn).value(), *model, nomo::wire::ServerMode::kSync);
     if (!link.CreateRobot(1, "NomoFC").ok()) agent_failed = true;
-    nomo::loco::CpgWalk walk(*model, *params);
+    auto steering = nomo::loco::LoadWalkSteering(options.config_dir + "/locomotion.toml");
+    if (!steering) {
+      std::fprintf(stderr, "nomo-sim demo: %s\n", steering.error().message.c_str());
+      agent_failed = true;
+      done = true;
+      return;
+    }
+    nomo::loco::CpgWalk walk(*model, *params, *steering);
     nomo::loco::PdController pd(*model, params->p_gain, params->d_gain);
     nomo::PerJoint<double> targets, velocities;
     const int cycles = static_cast<int>(seconds / 0.02);

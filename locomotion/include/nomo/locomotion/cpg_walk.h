@@ -6,6 +6,9 @@
 // its left/right difference, lateral foot placement and hip yaw during swing; requests change
 // smoothly, and the walk starts and stops from standing.
 
+#include <string>
+
+#include "nomo/core/error.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/locomotion_request.h"
 #include "nomo/core/robot_model.h"
@@ -20,6 +23,21 @@ struct WalkRequest {
   double turn_rad_s = 0.0; // counter-clockwise
 };
 
+// Steering and heading-hold constants, from config/locomotion.toml ([steering]); defaults = that file.
+struct WalkSteering {
+  double forward_accel_m_s2 = 0.6;
+  double side_accel_m_s2 = 0.4;
+  double turn_accel_rad_s2 = 2.0;
+  double start_ramp_s = 0.6;
+  double max_side_fraction = 0.5;
+  double max_turn_step_rad = 0.25;
+  double heading_gain_per_s = 2.0;
+  double max_heading_error_rad = 0.5;
+  double arms_down_rad = -1.5707963267948966;
+};
+
+Result<WalkSteering> LoadWalkSteering(const std::string& file);
+
 struct WalkState {
   bool walking = false;
   double alpha_m = 0.0;  // current step amplitude
@@ -29,7 +47,7 @@ struct WalkState {
 
 class CpgWalk {
  public:
-  CpgWalk(const RobotModel& model, const WalkParameters& params);
+  CpgWalk(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering = {});
 
   // What this parameter set can do: max speeds as the request mapping assumes them.
   LocomotionLimits Limits() const;
@@ -56,6 +74,7 @@ class CpgWalk {
 
   RobotModel model_;
   WalkParameters params_;
+  WalkSteering steering_;
   PhaseOscillators oscillators_;
   WalkState state_;
   WalkRequest smoothed_;

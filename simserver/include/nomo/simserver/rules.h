@@ -28,6 +28,10 @@ struct Rules {
   double goal_box_width_m = 2.016;
   double goal_box_height_m = 0.8;
 
+  double init_x_m = -14.2;
+  double init_y_m = 9.2;
+  double init_step_y_m = 1.2;
+
   double beam_noise_xy_m = 0.05;
   double beam_noise_angle_deg = 10.0;
 
