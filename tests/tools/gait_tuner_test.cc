@@ -24,6 +24,19 @@ TEST(WalkFitnessTest, DeterministicAndMeasuresTheConfiguredWalk) {
   EXPECT_GT(a.speed_m_s, 0.3);
 }
 
+TEST(WalkFitnessTest, CombinedFitnessAlsoStopsAndTurns) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  WalkTrialOptions o;
+  o.speed_m_s = 0.4;
+  o.combined = true;
+  const WalkTrial t = EvaluateWalk(model, params, o);
+  EXPECT_FALSE(t.fell);
+  EXPECT_FALSE(t.fell_stopping);
+  EXPECT_FALSE(t.fell_turning);
+  EXPECT_NEAR(t.fitness, t.distance_m - std::abs(t.lateral_m), 1e-12);  // no penalty
+}
+
 TEST(WalkFitnessTest, AFallEndsTheTrialWhereTheRobotFell) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
   loco::WalkParameters p = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);

@@ -63,6 +63,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
     WalkTrialOptions t;
     t.steering = *steering;
+    t.combined = o.combined_fitness;
     t.window_s = o.window_s;
     if (o.robust_trials <= 0) return EvaluateWalk(*model, p, t).fitness;
     double sum = 0.0;

@@ -28,6 +28,7 @@ struct TunerOptions {
   int workers = 2;
   int robust_trials = 0;  // 0 = one deterministic trial per candidate; K = mean of K noisy trials
   bool resume = false;
+  bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
 };
 
 struct GenerationReport {

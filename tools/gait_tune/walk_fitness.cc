@@ -52,12 +52,32 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
     }
   }
   const Eigen::Vector2d d = world.robot().TorsoPose().translation().head<2>() - start;
+  if (o.combined && !t.fell) {
+    // Stop and stand, then turn on the spot: what a match asks of the same gait.
+    const int stop_cycles = static_cast<int>(std::lround(3.0 / kCycleSeconds));
+    const int turn_cycles = static_cast<int>(std::lround(4.0 / kCycleSeconds));
+    for (int n = 0; n < stop_cycles + turn_cycles; ++n) {
+      const Perception& p = world.perception();
+      if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+      loco::WalkRequest request;
+      if (n >= stop_cycles) request.turn_rad_s = walk.Limits().max_turn_rad_s;
+      walk.Step(request, kCycleSeconds, targets);
+      pd.Command(targets, p.joint_angle_rad, kCycleSeconds, velocities);
+      world.Act(velocities);
+      world.Step();
+      if (world.robot().TorsoPose().translation().z() < 0.25) {
+        (n < stop_cycles ? t.fell_stopping : t.fell_turning) = true;
+        break;
+      }
+    }
+  }
   const Eigen::Vector2d forward_axis(std::cos(start_heading), std::sin(start_heading));
   t.distance_m = d.norm();
   t.forward_m = d.dot(forward_axis);
   t.lateral_m = forward_axis.x() * d.y() - forward_axis.y() * d.x();
   // D counts backwards as negative: a gait that walks backwards must not score.
   t.fitness = (t.forward_m >= 0 ? t.distance_m : -t.distance_m) - std::abs(t.lateral_m);
+  if (t.fell_stopping || t.fell_turning) t.fitness -= o.fall_penalty_m;
   t.speed_m_s = walked > 0 ? t.forward_m / (walked * kCycleSeconds) : 0.0;
   return t;
 }

@@ -22,6 +22,10 @@ struct WalkTrialOptions {
   bool noisy = false;
   std::uint64_t seed = 1;
   loco::WalkSteering steering;  // from config/locomotion.toml
+  // Combined fitness: after the straight window the robot must also stop and stand (3 s) and turn on
+  // the spot (4 s at the full turn rate) without falling; each fall there costs `fall_penalty_m`.
+  bool combined = false;
+  double fall_penalty_m = 5.0;
 };
 
 struct WalkTrial {
@@ -32,6 +36,8 @@ struct WalkTrial {
   double speed_m_s = 0.0;   // forward / walking time
   bool fell = false;
   double fall_time_s = 0.0;  // since the walk started
+  bool fell_stopping = false;  // combined fitness only
+  bool fell_turning = false;
 };
 
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& options);

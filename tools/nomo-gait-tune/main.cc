@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("--robust", o.robust_trials, "mean of K noisy trials per candidate (0: one deterministic trial)")->check(CLI::Range(0, 1000));
   app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
   app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
+  app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
   auto* evaluate = app.add_subcommand("evaluate", "evaluate a parameter file; prints one JSON object");
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   evaluate->add_option("--trials", trials, "trials")->check(CLI::Range(1, 10000));
   evaluate->add_option("--window", window, "walking window in seconds")->check(CLI::Range(0.5, 600.0));
   evaluate->add_flag("--robust", robust, "start-pose and sensor noise in every trial");
+  bool combined = false;
+  evaluate->add_flag("--combined", combined, "also stop and turn on the spot after the window");
   double speed = -1.0;
   evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
 
@@ -125,7 +128,7 @@ int main(int argc, char** argv) {
       fitness += r.fitness;
       mean_speed += r.speed_m_s;
       lateral += std::abs(r.lateral_m);
-      falls += r.fell ? 1 : 0;
+      falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
     }
     std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d}\n",
                 fitness / trials, mean_speed / trials, lateral / trials, falls, trials);
