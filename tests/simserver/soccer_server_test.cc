@@ -14,63 +14,31 @@
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/monitor_client.h"
 #include "nomo/simserver_client/tcp_connection.h"
+#include "server_thread.h"
 
 namespace nomo::sim {
 namespace {
 
 using namespace std::chrono_literals;
 
-class Server {
+using testing::Connect;
+
+// The server of these tests: sync mode, as fast as the agents allow, on free ports.
+class Server : public testing::ServerThread {
  public:
-  explicit Server(bool vision_noise = true) {
+  explicit Server(bool vision_noise = true) : ServerThread(Options(vision_noise)) {}
+  AgentServer& get() { return server(); }
+
+ private:
+  static AgentServerOptions Options(bool vision_noise) {
     AgentServerOptions o;
-    o.port = 0;
-    o.monitor_port = 0;
     o.sync_mode = true;
     o.real_time = false;
     o.vision_noise = vision_noise;
     o.sync_timeout = 1000ms;
-    o.config_dir = NOMO_CONFIG_DIR;
-    auto s = AgentServer::Create(o, [this](LogLevel, const std::string& m) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      log_.push_back(m);
-    });
-    if (!s) {
-      ADD_FAILURE() << s.error().message;
-      return;
-    }
-    server_ = std::move(s).value();
-    thread_ = std::thread([this] { server_->Run([this] { return stop_.load(); }); });
+    return o;
   }
-  ~Server() { Stop(); }
-  void Stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  AgentServer& get() { return *server_; }
-  bool LogContains(const std::string& s) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& l : log_) {
-      if (l.find(s) != std::string::npos) return true;
-    }
-    return false;
-  }
-
- private:
-  std::unique_ptr<AgentServer> server_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::mutex mutex_;
-  std::vector<std::string> log_;
 };
-
-std::unique_ptr<wire::TcpConnection> Connect(int port) {
-  wire::ConnectOptions o;
-  o.port = port;
-  auto c = wire::TcpConnection::Connect(o);
-  if (!c) ADD_FAILURE() << c.error().message;
-  return c ? std::move(c).value() : nullptr;
-}
 
 // An agent in its own thread: every cycle `step(n, perception, actions)` fills the reply.
 class Agent {
