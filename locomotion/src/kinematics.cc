@@ -204,7 +204,10 @@ LegSolution SolveLegIk(const RobotModel& model, Side leg, const LegTarget& targe
   // yaw (the 45-degree axis turns the foot by about 0.71 of its angle about z).
   const double yaw = std::atan2(foot(1, 0), foot(0, 0));
   const double axis_z = c.joints[0]->axis.z();
-  std::vector<std::array<double, 6>> seeds{AnalyticSeed(c, p, foot)};
+  // Fixed-size seed list: the walk calls this twice per 20 ms cycle, so no heap allocation here.
+  std::array<std::array<double, 6>, 5> seeds{};
+  std::size_t seed_count = 0;
+  seeds[seed_count++] = AnalyticSeed(c, p, foot);
   for (double k : {1.0, 1.4, 0.6, 2.0}) {
     if (std::abs(axis_z) < 1e-6) break;
     std::array<double, 6> seed{};
@@ -214,11 +217,12 @@ LegSolution SolveLegIk(const RobotModel& model, Side leg, const LegTarget& targe
     const Eigen::Vector3d p1 = m.Inverse() * goal - c.hip;
     const std::array<double, 6> rest = AnalyticSeed(c, p1, m.RotationMatrix().transpose() * foot);
     for (std::size_t i = 1; i < 6; ++i) seed[i] = rest[i];
-    seeds.push_back(seed);
+    seeds[seed_count++] = seed;
   }
   double best = std::numeric_limits<double>::infinity();
   std::array<double, 6> q = seeds[0];
-  for (auto seed : seeds) {
+  for (std::size_t si = 0; si < seed_count; ++si) {
+    std::array<double, 6> seed = seeds[si];
     int iterations = 0;
     const double err = Refine(c, goal, foot, seed, iterations);
     bool inside = true;

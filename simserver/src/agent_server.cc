@@ -609,9 +609,7 @@ struct AgentServer::Impl {
         return Ok{};
       }
       if (name == "repos") {
-        const double x = (*side == Side::kLeft ? -1.0 : 1.0) * 0.6 * (7 - *unum);
-        const double y = (sim.ball().Position().y() > 0 ? -1.0 : 1.0) * (field.HalfWidth() + 0.5);
-        robot->Place(Pose3(robot->TorsoPose().rotation(), Eigen::Vector3d(x, y, rules.agent_radius_m)));
+        robot->Place(referee.OffFieldPose(*side, *unum, sim.ball().Position()));
         return Ok{};
       }
       if (move) {

@@ -63,6 +63,13 @@ PlayMode ForSide(Side s, PlayMode left, PlayMode right) { return s == Side::kLef
 // +1 for the right team's half / goal, -1 for the left's.
 double SignOf(Side s) { return s == Side::kLeft ? -1.0 : 1.0; }
 
+// SoccerRuleAspect's off-field spot: x = +-kOffFieldXStepM (kOffFieldXBase - unum), just past the touch line.
+constexpr double kOffFieldXStepM = 0.6;
+constexpr int kOffFieldXBase = 7;
+constexpr double kOffFieldBeyondTouchLineM = 0.5;
+// A robot leaving a touching group is moved this many agent radii from the group's centre.
+constexpr double kTouchGroupLeaveRadii = 3.0;
+
 }  // namespace
 
 Referee::Referee(const FieldGeometry& field, const Rules& rules) : field_(field), rules_(rules) {}
@@ -105,6 +112,13 @@ Status Referee::CheckComposition(const std::vector<int>& types, int type) const 
     return Error{"the team needs at least " + std::to_string(rules_.min_robot_types) + " robot types"};
   }
   return Ok{};
+}
+
+Pose3 Referee::OffFieldPose(Side side, int unum, const Eigen::Vector3d& ball) const {
+  const double x = SignOf(side) * kOffFieldXStepM * (kOffFieldXBase - unum);
+  const double y = (ball.y() > 0 ? -1.0 : 1.0) * (field_.HalfWidth() + kOffFieldBeyondTouchLineM);
+  return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(side == Side::kLeft ? -kPi / 2 : kPi / 2, Eigen::Vector3d::UnitZ())),
+               Eigen::Vector3d(x, y, rules_.agent_radius_m));
 }
 
 void Referee::ChangeMode(PlayMode mode) {
@@ -352,12 +366,7 @@ void Referee::Fouls(Simulation& sim, const std::vector<Player>& players) {
     const bool too_long_down = ps.not_standing_s > (goalie ? rules_.not_standing_max_time_goalie_s : rules_.not_standing_max_time_s);
     const bool too_long_ground = ps.on_ground_s > (goalie ? rules_.ground_max_time_goalie_s : rules_.ground_max_time_s);
     if (too_long_down || too_long_ground) {
-      // Taken off the field beside it, on the side away from the ball.
-      const double x = SignOf(p.side) * 0.6 * (7 - p.unum);
-      const double y = (ball.y() > 0 ? -1.0 : 1.0) * (field_.HalfWidth() + 0.5);
-      const Pose3 upright(Eigen::Quaterniond(Eigen::AngleAxisd(p.side == Side::kLeft ? -kPi / 2 : kPi / 2, Eigen::Vector3d::UnitZ())),
-                          Eigen::Vector3d(x, y, rules_.agent_radius_m));
-      r->Place(upright);
+      r->Place(OffFieldPose(p.side, p.unum, ball));
       ps.not_standing_s = ps.on_ground_s = ps.standing_s = 0.0;
       RecordFoul(FoulType::kIncapable, p);
     }
@@ -426,7 +435,7 @@ void Referee::Fouls(Simulation& sim, const std::vector<Player>& players) {
       const Eigen::Vector2d xy = sim.Robot(leaver->robot_id)->TorsoPose().translation().head<2>();
       const Eigen::Vector2d d = xy - centre;
       const Eigen::Vector2d dir = d.norm() > 1e-6 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(SignOf(leaver->side), 0.0);
-      MovePlayer(sim, *leaver, centre + dir * (rules_.agent_radius_m * 3.0));
+      MovePlayer(sim, *leaver, centre + dir * (rules_.agent_radius_m * kTouchGroupLeaveRadii));
       RecordFoul(FoulType::kTouching, *leaver);
     }
   }

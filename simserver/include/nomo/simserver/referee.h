@@ -43,6 +43,10 @@ class Referee {
   // Team composition (naosoccersim.rb): may a robot of `type` join a team whose robots have `types`?
   Status CheckComposition(const std::vector<int>& types, int type) const;
 
+  // Where a robot taken off the field goes (incapable foul, trainer (repos ...)): beside the field on
+  // the side away from the ball, x = +-0.6 (7 - unum) (SoccerRuleAspect), upright, facing the field.
+  Pose3 OffFieldPose(Side side, int unum, const Eigen::Vector3d& ball_in_world_m) const;
+
   // Trainer commands.
   void SetPlayMode(PlayMode mode, Simulation& sim);
   void KickOff(std::optional<Side> side, Simulation& sim);
