@@ -24,11 +24,23 @@ void LockstepWorld::Step() {
   Sense();
 }
 
+void LockstepWorld::EnableVision(const FieldGeometry& field, std::uint64_t seed) {
+  vision_field_ = field;
+  vision_rng_ = std::make_unique<Rng>(seed);
+  vision_ = std::make_unique<VisionSensor>(VisionNoise{}, VisionLimits{}, *vision_rng_);
+  perceptions_ = 0;
+}
+
 void LockstepWorld::Sense() {
   Perception p;
   p.server_time_s = sim_.clock().seconds();
   p.game.play_mode = PlayMode::kPlayOn;
   robot_->Sense(p);
+  if (vision_ && perceptions_++ % 3 == 0) {
+    p.vision.emplace();
+    const Pose3 head = robot_->BodyPose(robot_->model().BodyIndex("head"));
+    vision_->See(head, *vision_field_, sim_.ball().Position(), {}, *vision_rng_, *p.vision);
+  }
   wire_.clear();
   wire::FormatPerception(p, robot_->model(), wire_);
   (void)decoder_.Decode(wire_, perception_);

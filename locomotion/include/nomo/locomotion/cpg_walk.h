@@ -62,6 +62,8 @@ class CpgWalk {
   void SetMeasuredYawRate(double yaw_rate_rad_s) { measured_yaw_rate_ = yaw_rate_rad_s; }
   void Reset();
   const WalkState& state() const { return state_; }
+  // The request as the gait currently realises it (after smoothing): the walk's odometry.
+  WalkRequest Odometry() const { return state_.walking ? smoothed_ : WalkRequest{}; }
   const WalkParameters& params() const { return params_; }
 
   // Ankle target of one leg relative to its hip, ground-aligned frame (x right, y forward, z up), for a

@@ -4,13 +4,17 @@
 // reply to the perception after step n acts in step n+2. For locomotion tests and gait tuning, where
 // sockets would only add cost.
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "nomo/core/action.h"
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
+#include "nomo/core/rng.h"
 #include "nomo/simserver/simulation.h"
+#include "nomo/simserver/vision.h"
 #include "nomo/simserver_client/perception_codec.h"
 
 namespace nomo::sim {
@@ -28,6 +32,9 @@ class LockstepWorld {
   // One cycle: the reply before the current one acts during this step.
   void Step();
 
+  // From now on every third perception carries vision (the real noise model, seeded), as on the server.
+  void EnableVision(const FieldGeometry& field, std::uint64_t seed);
+
   Simulation& simulation() { return sim_; }
   SimRobot& robot() { return *robot_; }
   double time_s() const { return sim_.clock().seconds(); }
@@ -42,6 +49,10 @@ class LockstepWorld {
   Perception perception_;
   std::string wire_;
   wire::PerceptionDecoder decoder_;
+  std::optional<FieldGeometry> vision_field_;
+  std::unique_ptr<Rng> vision_rng_;
+  std::unique_ptr<VisionSensor> vision_;
+  std::int64_t perceptions_ = 0;
 };
 
 }  // namespace nomo::sim
