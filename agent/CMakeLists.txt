@@ -4,9 +4,11 @@ find_package(Ceres REQUIRED)
 
 nomo_add_library(agent
   SOURCES
+    src/agent.cc
     src/ball_filter.cc
     src/localizer.cc
     src/player_tracker.cc
+    src/skills.cc
     src/world_model.cc
-  PUBLIC_DEPS nomo::core nomo::locomotion
+  PUBLIC_DEPS nomo::core nomo::locomotion nomo::strategy
   PRIVATE_DEPS Ceres::ceres)

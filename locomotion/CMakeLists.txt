@@ -4,6 +4,7 @@ nomo_add_library(locomotion
     src/cpg_walk.cc
     src/keyframe_motion.cc
     src/kinematics.cc
+    src/motion_controller.cc
     src/phase_oscillators.cc
     src/walk_parameters.cc
   PUBLIC_DEPS nomo::core)

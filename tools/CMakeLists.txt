@@ -16,3 +16,13 @@ nomo_target_options(nomo_gait_tune)
 nomo_add_executable(nomo-gait-tune SOURCES nomo-gait-tune/main.cc DEPS nomo::gait_tune CLI11::CLI11)
 target_compile_definitions(nomo-gait-tune PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-gait-tune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+nomo_add_executable(nomo-agent SOURCES nomo-agent/main.cc DEPS nomo::agent nomo::simserver_client CLI11::CLI11)
+target_compile_definitions(nomo-agent PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(nlohmann_json 3 REQUIRED)
+nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::simserver_client CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(nomo-match PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(nomo-match nomo-sim nomo-agent)

@@ -202,29 +202,40 @@ std::string ConfigTable::String(std::string_view key, std::string fallback) {
   return OptionalString(key).value_or(std::move(fallback));
 }
 
-Eigen::Vector3d ConfigTable::Vector3(std::string_view key, double min, double max) {
+bool ConfigTable::Numbers(std::string_view key, double min, double max, std::size_t n, double* out) {
   const toml::node* node = Get(key);
   if (!node) {
     MissingKey(key);
-    return Eigen::Vector3d::Zero();
+    return false;
   }
   const auto* arr = node->as_array();
-  if (!arr || arr->size() != 3) {
-    doc_->AddError(Where(node) + ": " + KeyPath(key) + " must be an array of 3 numbers");
-    return Eigen::Vector3d::Zero();
+  if (!arr || arr->size() != n) {
+    doc_->AddError(Where(node) + ": " + KeyPath(key) + " must be an array of " + std::to_string(n) + " numbers");
+    return false;
   }
-  Eigen::Vector3d out;
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const toml::node* elem = arr->get(i);
     std::optional<double> v;
     if (elem->is_floating_point() || elem->is_integer()) v = elem->value<double>();
     if (!v || !std::isfinite(*v) || *v < min || *v > max) {
       doc_->AddError(Where(elem) + ": " + KeyPath(key) + "[" + std::to_string(i) + "] must be a number in [" +
                      FormatNumber(min) + ", " + FormatNumber(max) + "]");
-      return Eigen::Vector3d::Zero();
+      return false;
     }
-    out[static_cast<Eigen::Index>(i)] = *v;
+    out[i] = *v;
   }
+  return true;
+}
+
+Eigen::Vector3d ConfigTable::Vector3(std::string_view key, double min, double max) {
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  if (!Numbers(key, min, max, 3, out.data())) return Eigen::Vector3d::Zero();
+  return out;
+}
+
+Eigen::Vector2d ConfigTable::Vector2(std::string_view key, double min, double max) {
+  Eigen::Vector2d out = Eigen::Vector2d::Zero();
+  if (!Numbers(key, min, max, 2, out.data())) return Eigen::Vector2d::Zero();
   return out;
 }
 

@@ -17,7 +17,7 @@ double Approach(double current, double target, double max_delta) {
 
 }  // namespace
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file) {
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();
   ConfigTable s = (*doc)->Root().Table("steering");
@@ -31,6 +31,13 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file) {
   w.heading_gain_per_s = s.Double("heading_gain_per_s", 0.0, 20.0, w.heading_gain_per_s);
   w.max_heading_error_rad = DegToRad(s.Double("max_heading_error_deg", 0.0, 180.0, RadToDeg(w.max_heading_error_rad)));
   w.arms_down_rad = DegToRad(s.Double("arms_down_deg", -120.0, 120.0, RadToDeg(w.arms_down_rad)));
+  ConfigTable e = (*doc)->Root().Table("envelope");
+  WalkEnvelope env;
+  env.max_forward_fraction = e.Double("max_forward_fraction", 0.05, 1.0, env.max_forward_fraction);
+  env.turning_forward_fraction = e.Double("turning_forward_fraction", 0.0, 1.0, env.turning_forward_fraction);
+  env.max_walking_turn_rad_s = e.Double("max_walking_turn_rad_s", 0.01, 5.0, env.max_walking_turn_rad_s);
+  env.max_spot_turn_rad_s = e.Double("max_spot_turn_rad_s", 0.01, 5.0, env.max_spot_turn_rad_s);
+  if (envelope) *envelope = env;
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return w;
 }

@@ -760,7 +760,9 @@ Result<std::unique_ptr<AgentServer>> AgentServer::Create(const AgentServerOption
   if (!field) return field.error();
   auto rules = LoadRules(options.config_dir + "/rules.toml");
   if (!rules) return rules.error();
-  auto impl = std::make_unique<Impl>(options, *field, *rules);
+  Rules game_rules = *rules;
+  if (options.half_time_s) game_rules.half_time_s = *options.half_time_s;
+  auto impl = std::make_unique<Impl>(options, *field, game_rules);
   impl->log = std::move(log);
   impl->rng.Seed(options.seed);
   for (int t = 0; t < kRobotTypeCount; ++t) {

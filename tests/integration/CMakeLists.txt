@@ -2,7 +2,13 @@
 if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_integration_test
   SOURCES
+    localizer_test.cc
     motion_acceptance_test.cc
     walk_acceptance_test.cc
-  DEPS nomo::locomotion nomo::simserver)
+    world_model_sim_test.cc
+  DEPS nomo::agent nomo::locomotion nomo::simserver)
+endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-worldmodel SOURCES worldmodel_bench.cc DEPS nomo::agent nomo::simserver)
 endif()

@@ -213,6 +213,8 @@ int main(int argc, char** argv) {
                  "threads stepping independent robots in parallel (faster with many robots; runs are then not "
                  "bit-reproducible)")->check(CLI::Range(1, 64));
   app.add_option("--seed", server.seed, "seed for beam noise and every other random draw");
+  app.add_option("--half-time", server.half_time_s, "length of a half in game seconds (default: rules.toml, 300)")
+      ->check(CLI::Range(1.0, 3600.0));
   app.add_option("--cycles", cycles, "stop after this many cycles (0 = run until SIGINT)")->check(CLI::NonNegativeNumber);
 
   auto* demo = app.add_subcommand("demo", "one robot over TCP: beam, stand, walk, turn, walk; prints ground truth");

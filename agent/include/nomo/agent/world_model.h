@@ -14,7 +14,7 @@
 #include "nomo/agent/ball_filter.h"
 #include "nomo/agent/localizer.h"
 #include "nomo/agent/player_tracker.h"
-#include "nomo/agent/world_state.h"
+#include "nomo/core/world_state.h"
 #include "nomo/core/error.h"
 #include "nomo/core/field.h"
 #include "nomo/core/perception.h"

@@ -36,6 +36,7 @@ class ConfigTable {
   bool Bool(std::string_view key, bool fallback = false);
   std::string String(std::string_view key, std::string fallback = {});
   Eigen::Vector3d Vector3(std::string_view key, double min = -1e9, double max = 1e9);
+  Eigen::Vector2d Vector2(std::string_view key, double min = -1e9, double max = 1e9);
 
   // Optional values: absent -> nullopt with no error; present but bad -> error.
   std::optional<double> OptionalDouble(std::string_view key, double min, double max);
@@ -61,6 +62,7 @@ class ConfigTable {
   std::string Where(const toml::node* node) const;
   std::string KeyPath(std::string_view key) const;
   void MissingKey(std::string_view key);
+  bool Numbers(std::string_view key, double min, double max, std::size_t n, double* out);
 
   ConfigDocument* doc_;
   const toml::table* table_;

@@ -24,6 +24,11 @@ struct LocomotionLimits {
   double max_turn_rad_s = 0.0;
   double kick_reach_m = 0.0;     // how far in front of the foot the ball may be for a kick
   double kick_distance_m = 0.0;  // how far the kick sends the ball
+  // Where the ball must lie for the right-foot kick, relative to the torso's ground point (forward, to
+  // the left); the left-foot kick is the mirror image.
+  double kick_spot_forward_m = 0.0;
+  double kick_spot_left_m = 0.0;
+  bool can_get_up = false;       // get-up motions are available for this robot
 };
 
 }  // namespace nomo

@@ -36,7 +36,15 @@ struct WalkSteering {
   double arms_down_rad = -1.5707963267948966;
 };
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file);
+// The safe part of the walk's range for play ([envelope] of config/locomotion.toml).
+struct WalkEnvelope {
+  double max_forward_fraction = 0.55;
+  double turning_forward_fraction = 0.40;
+  double max_walking_turn_rad_s = 0.3;
+  double max_spot_turn_rad_s = 0.5;
+};
+
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr);
 
 struct WalkState {
   bool walking = false;

@@ -38,6 +38,7 @@ struct AgentServerOptions {
   std::size_t max_frame_bytes = 1u << 20;
   std::string config_dir;  // robots/typeT.toml
   int physics_threads = 1;  // > 1: ODE islands stepped in parallel; faster, not bit-reproducible
+  std::optional<double> half_time_s;  // overrides rules.toml (short games for tests and demos)
 };
 
 enum class LogLevel { kInfo, kWarning, kError };

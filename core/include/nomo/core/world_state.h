@@ -11,7 +11,7 @@
 #include "nomo/core/game_state.h"
 #include "nomo/core/pose2.h"
 
-namespace nomo::agent {
+namespace nomo {
 
 struct SelfState {
   Pose2 pose_in_team;                                        // torso: position and heading of its forward axis
@@ -54,4 +54,4 @@ struct WorldState {
   std::vector<PlayerState> opponents;
 };
 
-}  // namespace nomo::agent
+}  // namespace nomo

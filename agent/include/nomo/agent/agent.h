@@ -1,0 +1,77 @@
+#pragma once
+// One player's per-cycle pipeline, perception -> world model -> decision -> skills -> locomotion ->
+// actions, with no sockets and no wall clock: the tool around it (nomo-agent) owns the connection, a
+// test feeds it recorded or simulated perceptions.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "nomo/agent/skills.h"
+#include "nomo/agent/world_model.h"
+#include "nomo/core/action.h"
+#include "nomo/core/error.h"
+#include "nomo/core/intent.h"
+#include "nomo/core/world_state.h"
+#include "nomo/locomotion/motion_controller.h"
+#include "nomo/strategy/decision.h"
+#include "nomo/strategy/team_config.h"
+
+namespace nomo::agent {
+
+// Challenge behaviours select a single skill, as the league's challenges measure them.
+enum class Behavior : std::uint8_t { kPlay, kStand, kWalkForward, kKick };
+
+Result<Behavior> ParseBehavior(const std::string& name);                 // play|stand|walk-forward|kick
+Result<strategy::StrategyKind> ParseStrategy(const std::string& name);   // play|chase
+
+struct AgentOptions {
+  std::string config_dir = "config";
+  std::string team_name = "NomoFC";
+  int unum = 1;
+  int robot_type = -1;  // -1: the team file's type for this uniform number
+  strategy::StrategyKind strategy = strategy::StrategyKind::kPlay;
+  Behavior behavior = Behavior::kPlay;
+};
+
+class Agent {
+ public:
+  static Result<std::unique_ptr<Agent>> Create(const AgentOptions& options);
+
+  // One cycle. The first call after the connection also carries nothing special: scene and init are
+  // sent by the caller (AgentLink::CreateRobot) before the first perception.
+  const Actions& Step(const Perception& perception);
+
+  const WorldState& world() const { return world_model_->state(); }
+  const Intent& intent() const { return intent_; }
+  const LocomotionRequest& request() const { return request_; }
+  const RobotModel& model() const { return model_; }
+  int robot_type() const { return model_.type; }
+  const loco::MotionController& motion() const { return *motion_; }
+  std::int64_t cycles() const { return cycles_; }
+  std::int64_t beams() const { return beams_; }
+
+ private:
+  Agent() = default;
+  void MaybeBeam(const Perception& p);
+
+  AgentOptions options_;
+  RobotModel model_;
+  FieldGeometry field_;
+  strategy::TeamConfig team_;
+  std::unique_ptr<WorldModel> world_model_;
+  std::unique_ptr<loco::MotionController> motion_;
+  std::unique_ptr<Skills> skills_;
+  Intent intent_;
+  LocomotionRequest request_;
+  Actions actions_;
+  PlayMode last_mode_ = PlayMode::kUnknown;
+  double last_beam_s_ = -1e9;
+  double hands_off_until_s_ = -1e9;
+  double last_time_s_ = -1.0;
+  std::int64_t cycles_ = 0;
+  std::int64_t beams_ = 0;
+  bool lost_reported_ = false;
+};
+
+}  // namespace nomo::agent

@@ -1,0 +1,151 @@
+#include "nomo/agent/skills.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::agent {
+
+namespace {
+
+// A point in the robot's ground frame: x forward, y to the left.
+Eigen::Vector2d InRobot(const Pose2& me, const Eigen::Vector2d& p) { return me.Inverse() * p; }
+
+}  // namespace
+
+void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) const {
+  const Eigen::Vector2d d = InRobot(me, target.translation());
+  const double dist = d.norm();
+  const double vmax = limits_.max_forward_m_s * std::clamp(speed_fraction, 0.1, 1.0);
+  r.motion = LocomotionRequest::Motion::kWalk;
+  if (dist > 0.6) {
+    // Far: turn towards the target and walk, slower while the bearing is large.
+    const double bearing = std::atan2(d.y(), d.x());
+    r.turn_rad_s = std::clamp(1.5 * bearing, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
+    r.forward_m_s = vmax * std::clamp(1.0 - std::abs(bearing) / 1.0, 0.0, 1.0);
+    r.side_m_s = 0.0;
+    return;
+  }
+  // Near: omnidirectional, and face the target heading.
+  const double heading_error = AngleDifference(target.heading(), me.heading());
+  if (dist < config_.arrive_m && std::abs(heading_error) < 0.15) {
+    r.motion = LocomotionRequest::Motion::kStand;
+    return;
+  }
+  r.forward_m_s = std::clamp(1.2 * d.x(), -limits_.max_backward_m_s, vmax);
+  r.side_m_s = std::clamp(1.2 * d.y(), -limits_.max_side_m_s, limits_.max_side_m_s);
+  r.turn_rad_s = std::clamp(1.2 * heading_error, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
+}
+
+void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) const {
+  const Pose2& me = w.self.pose_in_team;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  Eigen::Vector2d g = target - ball;
+  g = g.norm() > 1e-6 ? g.normalized() : Eigen::Vector2d(1.0, 0.0);
+  const Eigen::Vector2d n(-g.y(), g.x());
+  const Eigen::Vector2d rel = me.translation() - ball;
+  const double along = rel.dot(g);    // negative: behind the ball
+  const double across = rel.dot(n);
+  const double heading = std::atan2(g.y(), g.x());
+  if (along < -0.05 && std::abs(across) < config_.dribble_corridor_m + 0.1 * std::max(0.0, -along - 0.3) &&
+      std::abs(AngleDifference(heading, me.heading())) < 0.6) {
+    // Behind the ball and facing the target: walk through it.
+    GoTo(me, Pose2(ball + g * config_.through_ball_m, heading), 1.0, r);
+    r.motion = LocomotionRequest::Motion::kWalk;
+    if (r.forward_m_s < 0.5 * limits_.max_forward_m_s) r.forward_m_s = 0.5 * limits_.max_forward_m_s;
+    return;
+  }
+  // Get behind it, around the ball if we are in front of it.
+  Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
+  if (along > -0.15) approach += n * (across >= 0 ? 0.45 : -0.45);
+  GoTo(me, Pose2(approach, heading), 1.0, r);
+}
+
+bool Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) {
+  const Pose2& me = w.self.pose_in_team;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  Eigen::Vector2d g = target - ball;
+  g = g.norm() > 1e-6 ? g.normalized() : Eigen::Vector2d(1.0, 0.0);
+  const Eigen::Vector2d n(-g.y(), g.x());
+  const double heading = std::atan2(g.y(), g.x());
+  // The torso spot that puts the ball on the kicking foot's spot; take the foot on the nearer side.
+  const Eigen::Vector2d b = InRobot(me, ball);
+  kick_left_ = b.y() > 0.0;
+  const double side = kick_left_ ? -limits_.kick_spot_left_m : limits_.kick_spot_left_m;
+  const Eigen::Vector2d spot = ball - g * limits_.kick_spot_forward_m - n * side;
+  const double f_err = b.x() - limits_.kick_spot_forward_m;
+  const double s_err = b.y() - side;
+  const double h_err = AngleDifference(heading, me.heading());
+  if (f_err > -0.005 && f_err < config_.kick_forward_tolerance_m && std::abs(s_err) < config_.kick_side_tolerance_m &&
+      std::abs(h_err) < config_.kick_heading_tolerance_rad) {
+    r.motion = kick_left_ ? LocomotionRequest::Motion::kKickLeft : LocomotionRequest::Motion::kKickRight;
+    return true;
+  }
+  const double along = (me.translation() - ball).dot(g);
+  if (along > -0.1 || (me.translation() - spot).norm() > 0.6) {
+    Dribble(w, ball + g, r);  // far or in front: the dribble approach brings us behind the ball
+    if ((me.translation() - spot).norm() > 0.6) return false;
+  }
+  // Close: fine omnidirectional steps onto the spot, slowly.
+  GoTo(me, Pose2(spot, heading), 0.3, r);
+  r.motion = LocomotionRequest::Motion::kWalk;
+  r.forward_m_s = std::clamp(1.0 * InRobot(me, spot).x(), -0.08, 0.08);
+  r.side_m_s = std::clamp(1.0 * InRobot(me, spot).y(), -0.06, 0.06);
+  return false;
+}
+
+void Skills::Head(const Intent& intent, const WorldState& w, double t, LocomotionRequest& r) const {
+  const bool ball_near = w.ball.known && w.ball.age_s < 1.0 && w.ball.distance_m < 4.0;
+  if (intent.watch_ball && ball_near) {
+    const Eigen::Vector2d b = InRobot(w.self.pose_in_team, w.ball.position_in_team_m);
+    r.head_yaw_rad = std::clamp(std::atan2(b.y(), b.x()), -1.5, 1.5);
+    r.head_pitch_rad = std::clamp(-std::atan2(std::max(w.self.torso_height_m, 0.3) + 0.1, std::max(b.norm(), 0.1)) + 0.35, -0.6, 0.2);
+    return;
+  }
+  r.head_yaw_rad = config_.head_scan_amplitude_rad * std::sin(kTwoPi * t / config_.head_scan_period_s);
+  r.head_pitch_rad = -0.25;
+}
+
+LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, double t) {
+  LocomotionRequest r;
+  Head(intent, w, t, r);
+  if (w.self.fallen) {
+    r.motion = limits_.can_get_up ? LocomotionRequest::Motion::kGetUp : LocomotionRequest::Motion::kStand;
+    lineup_started_s_ = -1.0;
+    return r;
+  }
+  switch (intent.kind) {
+    case Intent::Kind::kStand:
+      r.motion = LocomotionRequest::Motion::kStand;
+      break;
+    case Intent::Kind::kWalkForward:
+      r.motion = LocomotionRequest::Motion::kWalk;
+      r.forward_m_s = limits_.max_forward_m_s * intent.speed_fraction;
+      break;
+    case Intent::Kind::kGoTo:
+      GoTo(w.self.pose_in_team, intent.target_in_team, intent.speed_fraction, r);
+      break;
+    case Intent::Kind::kDribble:
+      Dribble(w, intent.ball_target_in_team_m, r);
+      break;
+    case Intent::Kind::kKick: {
+      if (t < dribble_until_s_) {
+        Dribble(w, intent.ball_target_in_team_m, r);
+        break;
+      }
+      if (lineup_started_s_ < 0) lineup_started_s_ = t;
+      if (LineUpKick(w, intent.ball_target_in_team_m, r)) {
+        lineup_started_s_ = -1.0;
+      } else if (t - lineup_started_s_ > config_.kick_lineup_timeout_s) {
+        dribble_until_s_ = t + 3.0;  // lining up takes too long (the ball moves, the walk drifts)
+        lineup_started_s_ = -1.0;
+      }
+      break;
+    }
+  }
+  if (intent.kind != Intent::Kind::kKick) lineup_started_s_ = -1.0;
+  return r;
+}
+
+}  // namespace nomo::agent

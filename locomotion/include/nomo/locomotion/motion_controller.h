@@ -1,0 +1,61 @@
+#pragma once
+// The one writer for motion: each cycle it takes the LocomotionRequest from behaviour and the measured
+// state, and produces the joint velocity commands, with the CPG walk, the keyframe motions (kicks,
+// get-ups) and head control behind it. Behaviour never reaches the walk engine directly.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "nomo/core/error.h"
+#include "nomo/core/locomotion_request.h"
+#include "nomo/core/perception.h"
+#include "nomo/core/robot_model.h"
+#include "nomo/locomotion/cpg_walk.h"
+#include "nomo/locomotion/keyframe_motion.h"
+
+namespace nomo::loco {
+
+class MotionController {
+ public:
+  // Loads walk/typeT.toml, locomotion.toml and the motions under config_dir (motions/kick_right.toml;
+  // motions/getup_front.toml and getup_back.toml when present).
+  static Result<std::unique_ptr<MotionController>> Create(const RobotModel& model, const std::string& config_dir);
+
+  // One cycle: the request and the latest perception in, joint velocities out.
+  void Step(const LocomotionRequest& request, const Perception& perception, double dt_s, PerJoint<double>& velocities);
+
+  LocomotionLimits Limits() const { return limits_; }
+  // A keyframe motion (kick, get-up) is running and ignores new requests until it ends.
+  bool busy() const { return player_.active(); }
+  bool kicking() const { return player_.active() && (current_ == kick_right_.get() || current_ == kick_left_.get()); }
+  bool getting_up() const { return player_.active() && !kicking(); }
+  Posture posture() const { return fall_.posture(); }
+  // How the body moved last cycle according to the gait (robot ground frame).
+  WalkRequest Odometry() const { return player_.active() ? WalkRequest{} : walk_.Odometry(); }
+  int kicks_started() const { return kicks_; }
+  int getups_started() const { return getups_; }
+
+ private:
+  MotionController(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering, const WalkEnvelope& envelope);
+  // The request clamped to the envelope: less forward speed while turning.
+  LocomotionRequest Envelope(const LocomotionRequest& request) const;
+  void StartMotion(const KeyframeMotion* motion, const Perception& p, double p_gain);
+
+  RobotModel model_;
+  CpgWalk walk_;
+  PdController walk_pd_;
+  PdController motion_pd_;
+  MotionPlayer player_;
+  FallDetector fall_;
+  std::unique_ptr<KeyframeMotion> kick_right_, kick_left_, getup_front_, getup_back_;
+  const KeyframeMotion* current_ = nullptr;
+  LocomotionLimits limits_;
+  LocomotionLimits gait_limits_;  // what the gait can do at most
+  WalkEnvelope envelope_;
+  PerJoint<double> targets_;
+  double head_yaw_ = 0.0, head_pitch_ = 0.0;
+  int kicks_ = 0, getups_ = 0;
+};
+
+}  // namespace nomo::loco

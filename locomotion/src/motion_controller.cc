@@ -1,0 +1,139 @@
+#include "nomo/locomotion/motion_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "nomo/core/angles.h"
+#include "nomo/locomotion/kinematics.h"
+
+namespace nomo::loco {
+
+namespace {
+// Head speed for tracking and scanning: fast enough to follow the ball, slow enough not to rock the walk.
+constexpr double kHeadSpeedRadPerS = 2.0;
+
+double Towards(double from, double to, double step) { return from + std::clamp(to - from, -step, step); }
+}  // namespace
+
+Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotModel& model, const std::string& config_dir) {
+  auto params = LoadWalkParameters(config_dir, model.type, model);
+  if (!params) return params.error();
+  WalkEnvelope envelope;
+  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope);
+  if (!steering) return steering.error();
+  std::unique_ptr<MotionController> c(new MotionController(model, *params, *steering, envelope));
+  auto kick = LoadKeyframeMotion(config_dir + "/motions/kick_right.toml", model);
+  if (!kick) return kick.error();
+  // The kick was made (and measured) from the zero pose: legs straight, arms forward. From the walk's
+  // stance (knees bent, arms down) it first returns there, else the swinging leg meets the arm.
+  KeyframeMotion prepared = *kick;
+  Keyframe zero;
+  zero.duration_s = 0.4;
+  zero.hold_s = 0.3;
+  for (const auto& j : model.joints) zero.target_rad.Set(j.id, 0.0);
+  prepared.frames.insert(prepared.frames.begin(), zero);
+  c->kick_right_ = std::make_unique<KeyframeMotion>(prepared);
+  c->kick_left_ = std::make_unique<KeyframeMotion>(Mirrored(prepared));
+  for (auto [name, slot] : {std::pair{"getup_front", &c->getup_front_}, std::pair{"getup_back", &c->getup_back_}}) {
+    const std::string file = config_dir + "/motions/" + name + ".toml";
+    if (!std::filesystem::exists(file)) continue;
+    auto m = LoadKeyframeMotion(file, model);
+    if (!m) return m.error();
+    *slot = std::make_unique<KeyframeMotion>(*m);
+  }
+  LocomotionLimits& l = c->limits_;
+  c->gait_limits_ = c->walk_.Limits();
+  l = c->gait_limits_;
+  l.max_forward_m_s *= envelope.max_forward_fraction;
+  l.max_backward_m_s *= envelope.max_forward_fraction;
+  l.max_side_m_s *= envelope.max_forward_fraction;
+  l.max_turn_rad_s = std::min(l.max_turn_rad_s, envelope.max_spot_turn_rad_s);
+  l.kick_distance_m = kick->kick_distance_m;
+  l.kick_reach_m = 0.03;  // tests/integration/motion_acceptance_test.cc: up to 3 cm beyond the spot still kicks
+  // The ball spot relative to the torso in the stand pose: right foot centre plus the motion's offset.
+  PerJoint<double> stand;
+  c->walk_.StandPose(stand);
+  const std::vector<Pose3> bodies = ForwardKinematics(model, stand);
+  const Eigen::Vector3d foot = bodies[static_cast<std::size_t>(model.BodyIndex("rfoot"))].translation();
+  const Eigen::Vector2d spot = kick->ball_in_foot_m.value_or(Eigen::Vector2d(0.12, 0.0));
+  l.kick_spot_forward_m = foot.y() + spot.x();   // torso +y is forward
+  l.kick_spot_left_m = -foot.x() + spot.y();     // torso +x is right
+  l.can_get_up = c->getup_front_ && c->getup_back_;
+  return c;
+}
+
+MotionController::MotionController(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering,
+                                   const WalkEnvelope& envelope)
+    : model_(model), walk_(model, params, steering), walk_pd_(model, params.p_gain, params.d_gain), motion_pd_(model, 0.8, 0.0),
+      envelope_(envelope) {}
+
+LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const {
+  LocomotionRequest r = in;
+  const double top = gait_limits_.max_forward_m_s;
+  const bool moving = std::abs(r.forward_m_s) > 0.05 * top || std::abs(r.side_m_s) > 0.05 * top;
+  const double turn_limit = std::min(moving ? envelope_.max_walking_turn_rad_s : envelope_.max_spot_turn_rad_s, gait_limits_.max_turn_rad_s);
+  r.turn_rad_s = std::clamp(r.turn_rad_s, -turn_limit, turn_limit);
+  const double u = std::min(1.0, std::abs(r.turn_rad_s) / envelope_.max_walking_turn_rad_s);
+  const double fwd = top * (envelope_.max_forward_fraction + u * (envelope_.turning_forward_fraction - envelope_.max_forward_fraction));
+  r.forward_m_s = std::clamp(r.forward_m_s, -0.5 * fwd, fwd);
+  r.side_m_s = std::clamp(r.side_m_s, -limits_.max_side_m_s, limits_.max_side_m_s);
+  return r;
+}
+
+void MotionController::StartMotion(const KeyframeMotion* motion, const Perception& p, double p_gain) {
+  current_ = motion;
+  player_.Start(*motion, p.joint_angle_rad);
+  motion_pd_.SetGains(p_gain, 0.0);
+  motion_pd_.Reset();
+  walk_.Reset();
+}
+
+void MotionController::Step(const LocomotionRequest& request, const Perception& p, double dt, PerJoint<double>& velocities) {
+  if (p.accel_in_torso_m_s2 && p.gyro_in_torso_rad_s) fall_.Update(*p.accel_in_torso_m_s2, *p.gyro_in_torso_rad_s, dt);
+  if (p.gyro_in_torso_rad_s) walk_.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+
+  if (!player_.active()) {
+    const Posture posture = fall_.posture();
+    const bool lying = posture == Posture::kLyingOnFront || posture == Posture::kLyingOnBack || posture == Posture::kLyingOnSide;
+    if (lying && request.motion == LocomotionRequest::Motion::kGetUp) {
+      const KeyframeMotion* m = posture == Posture::kLyingOnBack ? getup_back_.get() : getup_front_.get();
+      if (m) {
+        StartMotion(m, p, m->p_gain);
+        ++getups_;
+      }
+    } else if (!lying && posture == Posture::kUpright &&
+               (request.motion == LocomotionRequest::Motion::kKickRight || request.motion == LocomotionRequest::Motion::kKickLeft)) {
+      const KeyframeMotion* m = request.motion == LocomotionRequest::Motion::kKickRight ? kick_right_.get() : kick_left_.get();
+      StartMotion(m, p, m->p_gain);
+      ++kicks_;
+    }
+  }
+
+  if (player_.active()) {
+    if (player_.Step(dt, targets_)) {
+      motion_pd_.Command(targets_, p.joint_angle_rad, dt, velocities);
+      return;
+    }
+    current_ = nullptr;
+    walk_pd_.Reset();
+  }
+
+  const Posture posture = fall_.posture();
+  WalkRequest walk_request;
+  if (request.motion == LocomotionRequest::Motion::kWalk && posture == Posture::kUpright) {
+    const LocomotionRequest safe = Envelope(request);
+    walk_request = {safe.forward_m_s, safe.side_m_s, safe.turn_rad_s};
+  }
+  if (posture != Posture::kUpright && posture != Posture::kFalling) walk_.Reset();
+  walk_.Step(walk_request, dt, targets_);
+  head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, kHeadSpeedRadPerS * dt);
+  head_pitch_ = Towards(head_pitch_, request.head_pitch_rad, kHeadSpeedRadPerS * dt);
+  if (const JointModel* j = model_.Joint(JointId::kHeadYaw)) targets_.Set(JointId::kHeadYaw, std::clamp(head_yaw_, j->min_rad, j->max_rad));
+  if (const JointModel* j = model_.Joint(JointId::kHeadPitch)) {
+    targets_.Set(JointId::kHeadPitch, std::clamp(head_pitch_, j->min_rad, j->max_rad));
+  }
+  walk_pd_.Command(targets_, p.joint_angle_rad, dt, velocities);
+}
+
+}  // namespace nomo::loco

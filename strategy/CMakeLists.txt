@@ -1,0 +1,6 @@
+# nomo::strategy, layer 2: formations, roles and decisions as pure functions of the world state.
+nomo_add_library(strategy
+  SOURCES
+    src/decision.cc
+    src/team_config.cc
+  PUBLIC_DEPS nomo::core)

@@ -1,0 +1,168 @@
+#include "nomo/strategy/decision.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::strategy {
+
+namespace {
+
+bool Mine(PlayMode left_mode, PlayMode right_mode, PlayMode mode, Side side) {
+  return mode == (side == Side::kLeft ? left_mode : right_mode);
+}
+
+double HeadingTo(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  const Eigen::Vector2d d = to - from;
+  return d.squaredNorm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
+}
+
+Intent GoTo(const Eigen::Vector2d& spot, double heading, bool watch_ball = true) {
+  Intent i;
+  i.kind = Intent::Kind::kGoTo;
+  i.target_in_team = Pose2(spot, heading);
+  i.watch_ball = watch_ball;
+  return i;
+}
+
+Intent WithBall(Intent::Kind kind, const Eigen::Vector2d& target) {
+  Intent i;
+  i.kind = kind;
+  i.ball_target_in_team_m = target;
+  return i;
+}
+
+// Keeps `spot` at least `distance` from the ball (the opponents' set pieces).
+Eigen::Vector2d AwayFromBall(const Eigen::Vector2d& spot, const Eigen::Vector2d& ball, double distance) {
+  const Eigen::Vector2d d = spot - ball;
+  if (d.norm() >= distance) return spot;
+  const Eigen::Vector2d dir = d.norm() > 1e-6 ? d.normalized() : Eigen::Vector2d(-1.0, 0.0);
+  return ball + dir * distance;
+}
+
+// Whether we are the team-mate who reaches the ball first, from what we see of the others.
+bool FirstToBall(const WorldState& w, const DecisionContext& c, bool include_goalie) {
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  const double my_time = TimeToReach(w.self.pose_in_team, ball, c.limits.max_forward_m_s, c.limits.max_turn_rad_s) +
+                         (w.self.fallen ? 5.0 : 0.0);
+  for (const PlayerState& p : w.teammates) {
+    if (p.age_s > 3.0 || p.fallen) continue;
+    if (!include_goalie && p.unum == kGoalieUniformNumber) continue;
+    const Pose2 pose(p.position_in_team_m, p.heading_in_team_rad.value_or(HeadingTo(p.position_in_team_m, ball)));
+    const double t = TimeToReach(pose, ball, c.limits.max_forward_m_s, c.limits.max_turn_rad_s) + 0.02 * p.unum;
+    if (t < my_time + 0.02 * w.unum - 0.3) return false;  // hysteresis: someone is clearly faster
+  }
+  return true;
+}
+
+Intent AttackBall(const WorldState& w, const DecisionContext& c) {
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  const Eigen::Vector2d goal(c.field.HalfLength(), 0.0);
+  // Aim inside the posts, towards the side the ball is on.
+  const Eigen::Vector2d aim(goal.x(), std::clamp(ball.y() * 0.3, -c.field.goal_width_m * 0.3, c.field.goal_width_m * 0.3));
+  if ((aim - ball).norm() < c.team.kick_range_m) return WithBall(Intent::Kind::kKick, aim);
+  return WithBall(Intent::Kind::kDribble, aim);
+}
+
+Intent Goalie(const WorldState& w, const DecisionContext& c) {
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  const Eigen::Vector2d goal(-c.field.HalfLength(), 0.0);
+  const bool in_area = ball.x() < -c.field.HalfLength() + c.field.penalty_length_m &&
+                       std::abs(ball.y()) < c.field.PenaltyAreaHalfWidth();
+  const double dist = (ball - w.self.pose_in_team.translation()).norm();
+  if (w.ball.known && in_area && dist < c.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
+    // Clear: away from the goal, towards the touch line on the ball's side.
+    return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? 6.0 : -6.0));
+  }
+  const double y = std::clamp(ball.y() * 0.25, -c.field.goal_width_m * 0.4, c.field.goal_width_m * 0.4);
+  const Eigen::Vector2d spot(goal.x() + 0.6, y);
+  return GoTo(spot, HeadingTo(spot, ball));
+}
+
+}  // namespace
+
+bool IsOurKickOff(PlayMode mode, Side side) { return Mine(PlayMode::kKickOffLeft, PlayMode::kKickOffRight, mode, side); }
+
+bool IsOurSetPiece(PlayMode mode, Side side) {
+  return Mine(PlayMode::kKickInLeft, PlayMode::kKickInRight, mode, side) ||
+         Mine(PlayMode::kCornerKickLeft, PlayMode::kCornerKickRight, mode, side) ||
+         Mine(PlayMode::kGoalKickLeft, PlayMode::kGoalKickRight, mode, side) ||
+         Mine(PlayMode::kFreeKickLeft, PlayMode::kFreeKickRight, mode, side) ||
+         Mine(PlayMode::kDirectFreeKickLeft, PlayMode::kDirectFreeKickRight, mode, side);
+}
+
+bool IsTheirSetPiece(PlayMode mode, Side side) {
+  const Side them = Opponent(side);
+  return IsOurSetPiece(mode, them) || IsOurKickOff(mode, them);
+}
+
+bool BeamAllowed(PlayMode mode) {
+  return mode == PlayMode::kBeforeKickOff || mode == PlayMode::kGoalLeft || mode == PlayMode::kGoalRight;
+}
+
+double TimeToReach(const Pose2& pose, const Eigen::Vector2d& point, double speed, double turn_rate) {
+  const Eigen::Vector2d d = point - pose.translation();
+  const double turn = d.norm() > 0.3 ? std::abs(AngleDifference(std::atan2(d.y(), d.x()), pose.heading())) : 0.0;
+  return d.norm() / std::max(speed, 0.05) + turn / std::max(turn_rate, 0.1);
+}
+
+Pose2 KickOffPose(const TeamConfig& team, int unum) {
+  const int u = std::clamp(unum, 1, kMaxUniformNumber);
+  return Pose2(team.players[static_cast<std::size_t>(u)].kickoff_m, 0.0);
+}
+
+Eigen::Vector2d FormationSpot(const TeamConfig& team, const FieldGeometry& field, int unum, const Eigen::Vector2d& ball) {
+  const int u = std::clamp(unum, 1, kMaxUniformNumber);
+  const Eigen::Vector2d home = team.players[static_cast<std::size_t>(u)].home_m;
+  Eigen::Vector2d spot(home.x() + team.shift_x * ball.x(), home.y() + team.shift_y * ball.y());
+  spot.x() = std::clamp(spot.x(), team.min_x_m, field.HalfLength() - field.penalty_length_m - team.penalty_area_margin_m);
+  spot.y() = std::clamp(spot.y(), -field.HalfWidth() + 0.5, field.HalfWidth() - 0.5);
+  // Out of the own penalty area: only the goalie and the player at the ball belong there.
+  const double area_x = -field.HalfLength() + field.penalty_length_m + team.penalty_area_margin_m;
+  const double area_y = field.PenaltyAreaHalfWidth() + team.penalty_area_margin_m;
+  if (spot.x() < area_x && std::abs(spot.y()) < area_y) spot.x() = area_x;
+  return spot;
+}
+
+Intent Decide(const WorldState& w, const DecisionContext& c) {
+  const PlayMode mode = w.game.play_mode;
+  const Eigen::Vector2d ball = w.ball.known ? w.ball.position_in_team_m : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d me = w.self.pose_in_team.translation();
+  if (mode == PlayMode::kGameOver || BeamAllowed(mode)) {
+    Intent i;
+    i.kind = Intent::Kind::kStand;
+    return i;
+  }
+  if (w.self.lost || !w.ball.known) {
+    Intent i;  // stand, scan for landmarks and the ball
+    i.kind = Intent::Kind::kStand;
+    i.watch_ball = false;
+    return i;
+  }
+
+  if (c.kind == StrategyKind::kChase) {
+    if (IsTheirSetPiece(mode, w.side)) return GoTo(AwayFromBall(me, ball, c.team.set_piece_distance_m), HeadingTo(me, ball));
+    return WithBall(Intent::Kind::kDribble, Eigen::Vector2d(c.field.HalfLength(), 0.0));
+  }
+
+  const bool goalie = w.unum == kGoalieUniformNumber;
+  if (IsOurKickOff(mode, w.side)) {
+    // One touch by the taker (it may not touch the ball again before someone else has): a kick forward.
+    if (w.unum == c.team.kickoff_taker) return WithBall(Intent::Kind::kKick, Eigen::Vector2d(5.0, -1.0));
+    const Eigen::Vector2d spot = FormationSpot(c.team, c.field, w.unum, Eigen::Vector2d::Zero());
+    return goalie ? Goalie(w, c) : GoTo(Eigen::Vector2d(std::min(spot.x(), -0.3), spot.y()), HeadingTo(spot, ball));
+  }
+  if (IsTheirSetPiece(mode, w.side)) {
+    if (goalie) return Goalie(w, c);
+    Eigen::Vector2d spot = AwayFromBall(FormationSpot(c.team, c.field, w.unum, ball), ball, c.team.set_piece_distance_m);
+    if (IsOurKickOff(mode, Opponent(w.side))) spot.x() = std::min(spot.x(), -0.3);
+    return GoTo(spot, HeadingTo(spot, ball));
+  }
+  if (goalie) return Goalie(w, c);
+  if (FirstToBall(w, c, false)) return AttackBall(w, c);
+  const Eigen::Vector2d spot = FormationSpot(c.team, c.field, w.unum, ball);
+  return GoTo(spot, HeadingTo(spot, ball));
+}
+
+}  // namespace nomo::strategy

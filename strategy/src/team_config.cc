@@ -1,0 +1,41 @@
+#include "nomo/strategy/team_config.h"
+
+#include "nomo/core/config.h"
+
+namespace nomo::strategy {
+
+Result<TeamConfig> LoadTeamConfig(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  TeamConfig c;
+  ConfigTable root = (*doc)->Root();
+  c.name = root.String("name", c.name);
+  ConfigTable shift = root.Table("shift");
+  c.shift_x = shift.Double("shift_x", 0.0, 1.0, c.shift_x);
+  c.shift_y = shift.Double("shift_y", 0.0, 1.0, c.shift_y);
+  c.min_x_m = shift.Double("min_x", -15.0, 15.0, c.min_x_m);
+  c.penalty_area_margin_m = shift.Double("penalty_area_margin_m", 0.0, 5.0, c.penalty_area_margin_m);
+  ConfigTable s = root.Table("strategy");
+  c.kick_range_m = s.Double("kick_range_m", 0.0, 30.0, c.kick_range_m);
+  c.goalie_clear_distance_m = s.Double("goalie_clear_distance_m", 0.0, 30.0, c.goalie_clear_distance_m);
+  c.set_piece_distance_m = s.Double("set_piece_distance_m", 0.0, 10.0, c.set_piece_distance_m);
+  c.kickoff_taker = static_cast<int>(s.Int("kickoff_taker", 1, kMaxUniformNumber, c.kickoff_taker));
+  std::array<bool, kMaxUniformNumber + 1> seen{};
+  for (ConfigTable p : root.TableArray("player")) {
+    const int unum = static_cast<int>(p.Int("unum", 1, kMaxUniformNumber, 1));
+    if (seen[static_cast<std::size_t>(unum)]) p.Fail("unum", "uniform number " + std::to_string(unum) + " appears twice");
+    seen[static_cast<std::size_t>(unum)] = true;
+    PlayerSlot& slot = c.players[static_cast<std::size_t>(unum)];
+    slot.robot_type = static_cast<int>(p.Int("type", 0, 4, 0));
+    slot.home_m = p.Vector2("home", -15.0, 15.0);
+    slot.kickoff_m = p.Vector2("kickoff", -15.0, 15.0);
+    if (slot.kickoff_m.x() > 0.0) p.Fail("kickoff", "a kick-off position must be in the own half (x <= 0)");
+  }
+  for (int u = 1; u <= kMaxUniformNumber; ++u) {
+    if (!seen[static_cast<std::size_t>(u)]) root.Fail("player", "no [[player]] with unum = " + std::to_string(u));
+  }
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return c;
+}
+
+}  // namespace nomo::strategy

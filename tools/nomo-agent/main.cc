@@ -1,0 +1,153 @@
+// nomo-agent: one NomoFC player. Connects to rcssserver3d (or nomo-sim), creates its robot, and runs
+// the per-cycle pipeline until the server closes the connection or SIGINT/SIGTERM.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "nomo/agent/agent.h"
+#include "nomo/simserver_client/agent_link.h"
+#include "nomo/simserver_client/tcp_connection.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+double Percentile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nomo-agent: one NomoFC player for rcssserver3d 0.7.x or nomo-sim"};
+  std::string host = "127.0.0.1";
+  int port = 3100;
+  nomo::agent::AgentOptions options;
+  options.config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  bool sync = false;
+  std::string strategy = "play", behavior = "play", stats_file;
+  int connect_attempts = 20;
+  int trace_every = 0;
+  app.add_option("--host", host, "server address");
+  app.add_option("--port", port, "server agent port")->check(CLI::Range(1, 65535));
+  app.add_option("--team", options.team_name, "team name");
+  app.add_option("--unum", options.unum, "uniform number 1-11")->check(CLI::Range(1, 11));
+  app.add_option("--type", options.robot_type, "robot type 0-4 (default: config team.toml for the uniform number)")
+      ->check(CLI::Range(0, 4));
+  app.add_option("--config", options.config_dir, "config folder (team.toml, robots/, walk/, motions/)")->check(CLI::ExistingDirectory);
+  app.add_flag("--sync", sync, "the server runs in sync mode: end every reply with (syn)");
+  app.add_option("--strategy", strategy, "play | chase (the baseline: everyone at the ball)");
+  app.add_option("--behavior", behavior, "play | stand | walk-forward | kick (single-skill challenges)");
+  app.add_option("--connect-attempts", connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
+  app.add_option("--trace-every", trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
+  app.add_option("--stats-file", stats_file, "write the think-time statistics (JSON) here at exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const std::string who = options.team_name + " #" + std::to_string(options.unum);
+  auto s = nomo::agent::ParseStrategy(strategy);
+  auto b = nomo::agent::ParseBehavior(behavior);
+  if (!s || !b) {
+    std::fprintf(stderr, "nomo-agent: %s\n", (!s ? s.error() : b.error()).message.c_str());
+    return 2;
+  }
+  options.strategy = *s;
+  options.behavior = *b;
+  auto agent = nomo::agent::Agent::Create(options);
+  if (!agent) {
+    std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), agent.error().message.c_str());
+    return 2;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  nomo::wire::ConnectOptions co;
+  co.host = host;
+  co.port = port;
+  co.attempts = connect_attempts;
+  auto connection = nomo::wire::TcpConnection::Connect(co);
+  if (!connection) {
+    std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), connection.error().message.c_str());
+    return 1;
+  }
+  nomo::wire::AgentLink link(std::move(connection).value(), (*agent)->model(),
+                             sync ? nomo::wire::ServerMode::kSync : nomo::wire::ServerMode::kRealTime);
+  if (auto st = link.CreateRobot(options.unum, options.team_name); !st) {
+    std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), st.error().message.c_str());
+    return 1;
+  }
+
+  std::vector<double> think_ms;
+  think_ms.reserve(40000);
+  int exit_code = 0;
+  std::string reason = "stopped by signal";
+  bool was_lost = false;
+  while (!g_stop) {
+    auto p = link.ReceivePerception(std::chrono::seconds(30));
+    if (!p && p.error().message.rfind("perception:", 0) == 0) {
+      // A malformed message: say so, keep the robot's last commands, and answer so a sync server steps.
+      std::fprintf(stderr, "nomo-agent %s: skipping a bad message: %s\n", who.c_str(), p.error().message.c_str());
+      if (auto st = link.SendActions(nomo::Actions{}); !st) break;
+      continue;
+    }
+    if (!p) {
+      const std::string& m = p.error().message;
+      const bool closed = m.find("closed") != std::string::npos || m.find("end of file") != std::string::npos ||
+                          m.find("EOF") != std::string::npos || m.find("reset by peer") != std::string::npos;
+      reason = (closed ? "server closed the connection: " : "receive failed: ") + m;
+      exit_code = closed ? 0 : 1;
+      break;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const nomo::Actions& actions = (*agent)->Step(**p);
+    think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const bool lost = (*agent)->world().self.lost;
+    if (lost != was_lost && (*agent)->cycles() > 50) {
+      std::fprintf(stderr, "nomo-agent %s: t=%.2f %s\n", who.c_str(), (**p).game.game_time_s, lost ? "lost: relocalising" : "localised again");
+    }
+    was_lost = lost;
+    if (trace_every > 0 && (*agent)->cycles() % trace_every == 0) {
+      const nomo::WorldState& w = (*agent)->world();
+      const nomo::LocomotionRequest& r = (*agent)->request();
+      std::fprintf(stderr, "t=%.2f %s self (%.2f %.2f %.0f deg)%s%s ball %s(%.2f %.2f) age %.1f intent %d -> motion %d v (%.2f %.2f %.2f)\n",
+                   (**p).game.game_time_s, std::string(nomo::ToWireString(w.game.play_mode)).c_str(), w.self.pose_in_team.x(),
+                   w.self.pose_in_team.y(), w.self.pose_in_team.heading() * 57.29578, w.self.lost ? " LOST" : "",
+                   w.self.fallen ? " FALLEN" : "", w.ball.known ? "" : "unknown ", w.ball.position_in_team_m.x(),
+                   w.ball.position_in_team_m.y(), w.ball.age_s, static_cast<int>((*agent)->intent().kind), static_cast<int>(r.motion),
+                   r.forward_m_s, r.side_m_s, r.turn_rad_s);
+    }
+    if (auto st = link.SendActions(actions); !st) {
+      reason = "send failed: " + st.error().message;
+      exit_code = 1;
+      break;
+    }
+  }
+  const double p50 = Percentile(think_ms, 0.5), p99 = Percentile(think_ms, 0.99);
+  const double max = think_ms.empty() ? 0.0 : *std::max_element(think_ms.begin(), think_ms.end());
+  std::fprintf(stderr, "nomo-agent %s (type %d): %s; %lld cycles, think p50 %.3f ms p99 %.3f ms max %.2f ms, %lld kicks, %lld beams\n",
+               who.c_str(), (*agent)->robot_type(), reason.c_str(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
+               static_cast<long long>((*agent)->motion().kicks_started()), static_cast<long long>((*agent)->beams()));
+  if (!stats_file.empty()) {
+    if (std::FILE* f = std::fopen(stats_file.c_str(), "w")) {
+      std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
+                      "\"kicks\": %d, \"exit\": \"%s\"}\n",
+                   options.team_name.c_str(), options.unum, (*agent)->robot_type(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
+                   (*agent)->motion().kicks_started(), exit_code == 0 ? "ok" : "error");
+      std::fclose(f);
+    }
+  }
+  return exit_code;
+}
