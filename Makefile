@@ -6,7 +6,7 @@ JOBS ?= 2
 # Seconds of libFuzzer on the wire codecs during `make test` (clang, ASan + UBSan).
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test fuzz bench match physics-report format check-layering clean
+.PHONY: all deps configure build test fuzz bench match physics-report demo format check-layering clean
 
 all: build
 
@@ -24,11 +24,17 @@ test: build
 	@bash tools/run-fuzz.sh $(FUZZ_SECONDS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# The most complete end-to-end job so far: the embedded simulator with one robot walking over TCP
-# (CPG walk, a turn on the spot), then every real-server physics experiment replayed and compared.
+# The main job: a full 2 x 300 s game, 11 NomoFC agents against 11 of the chase baseline, on the
+# embedded simulator in sync mode. Prints a progress line and the final score; the match record
+# (JSON), the monitor log and every process's log go to MATCH_OUT.
+MATCH_OUT ?= $(BUILD_DIR)/match
+MATCH_ARGS ?=
 match: build
+	@$(BUILD_DIR)/bin/nomo-match --players 11 --left nomo --right chase --out $(MATCH_OUT) $(MATCH_ARGS)
+
+# One robot walking over TCP, printed with the simulator's ground truth.
+demo: build
 	@$(BUILD_DIR)/bin/nomo-sim demo --seconds 15
-	@$(MAKE) --no-print-directory physics-report
 
 physics-report: build
 	@mkdir -p $(BUILD_DIR)/physics

@@ -40,3 +40,9 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.gait_grid_small COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/gait_grid.py
            --bin $<TARGET_FILE:nomo-gait-tune> --out ${CMAKE_CURRENT_BINARY_DIR}/gait_grid_small --small)
 endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.nomo_match COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_match_test.sh
+           $<TARGET_FILE_DIR:nomo-match> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools.nomo_match PROPERTIES TIMEOUT 300)
+endif()

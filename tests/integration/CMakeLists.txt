@@ -2,11 +2,12 @@
 if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_integration_test
   SOURCES
+    agent_pipeline_test.cc
     localizer_test.cc
     motion_acceptance_test.cc
     walk_acceptance_test.cc
     world_model_sim_test.cc
-  DEPS nomo::agent nomo::locomotion nomo::simserver)
+  DEPS nomo::agent nomo::locomotion nomo::simserver nomo::simserver_client)
 endif()
 
 if(NOMO_BUILD_BENCHMARKS)
