@@ -7,6 +7,8 @@ add_subdirectory(core)
 add_subdirectory(simserver_client)
 add_subdirectory(simserver)
 add_subdirectory(locomotion)
+add_subdirectory(strategy)
+add_subdirectory(agent)
 add_subdirectory(integration)
 
 if(NOMO_BUILD_TESTS)

@@ -13,3 +13,7 @@ endif()
 if(NOMO_BUILD_BENCHMARKS)
   nomo_add_benchmark(nomo-bench-worldmodel SOURCES worldmodel_bench.cc DEPS nomo::agent nomo::simserver)
 endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-agent SOURCES agent_bench.cc DEPS nomo::agent nomo::simserver nomo::simserver_client)
+endif()

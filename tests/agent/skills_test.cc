@@ -1,0 +1,121 @@
+// Skills: from an Intent and a world state to the one LocomotionRequest of the cycle.
+#include "nomo/agent/skills.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::agent {
+namespace {
+
+LocomotionLimits Limits() {
+  LocomotionLimits l;
+  l.max_forward_m_s = 0.3;
+  l.max_backward_m_s = 0.15;
+  l.max_side_m_s = 0.1;
+  l.max_turn_rad_s = 0.5;
+  l.kick_spot_forward_m = 0.17;
+  l.kick_spot_left_m = -0.055;
+  return l;
+}
+
+WorldState World(const Pose2& me, const Eigen::Vector2d& ball) {
+  WorldState w;
+  w.self.pose_in_team = me;
+  w.self.torso_height_m = 0.4;
+  w.ball.known = true;
+  w.ball.age_s = 0.0;
+  w.ball.position_in_team_m = ball;
+  w.ball.distance_m = (ball - me.translation()).norm();
+  return w;
+}
+
+Intent GoTo(double x, double y, double h) {
+  Intent i;
+  i.kind = Intent::Kind::kGoTo;
+  i.target_in_team = Pose2(x, y, h);
+  return i;
+}
+
+TEST(Skills, GoToWalksTowardsTheTargetAndTurnsTheShortWay) {
+  Skills s(Limits());
+  const LocomotionRequest ahead = s.Execute(GoTo(5, 0, 0), World(Pose2(0, 0, 0), {9, 9}), 0.0);
+  EXPECT_EQ(ahead.motion, LocomotionRequest::Motion::kWalk);
+  EXPECT_GT(ahead.forward_m_s, 0.25);
+  EXPECT_NEAR(ahead.turn_rad_s, 0.0, 1e-9);
+  const LocomotionRequest left = s.Execute(GoTo(0, 5, 0), World(Pose2(0, 0, 0), {9, 9}), 0.0);
+  EXPECT_GT(left.turn_rad_s, 0.0);
+  EXPECT_LT(left.forward_m_s, 0.05);  // turn first when the target is abeam
+  const LocomotionRequest right = s.Execute(GoTo(0, -5, 0), World(Pose2(0, 0, 0), {9, 9}), 0.0);
+  EXPECT_LT(right.turn_rad_s, 0.0);
+}
+
+TEST(Skills, GoToArrivesAndStands) {
+  Skills s(Limits());
+  EXPECT_EQ(s.Execute(GoTo(1.0, 1.0, 0.5), World(Pose2(1.02, 0.99, 0.45), {9, 9}), 0.0).motion, LocomotionRequest::Motion::kStand);
+  // Close but facing the wrong way: turns on the spot.
+  const LocomotionRequest r = s.Execute(GoTo(1.0, 1.0, 1.5), World(Pose2(1.02, 0.99, 0.0), {9, 9}), 0.0);
+  EXPECT_EQ(r.motion, LocomotionRequest::Motion::kWalk);
+  EXPECT_GT(r.turn_rad_s, 0.3);
+}
+
+TEST(Skills, DribbleGoesAroundTheBallBeforePushingIt) {
+  Skills s(Limits());
+  Intent d;
+  d.kind = Intent::Kind::kDribble;
+  d.ball_target_in_team_m = {15, 0};
+  // Behind the ball, facing the goal: straight through it.
+  const LocomotionRequest push = s.Execute(d, World(Pose2(-0.3, 0, 0), {0, 0}), 0.0);
+  EXPECT_GT(push.forward_m_s, 0.1);
+  EXPECT_LT(std::abs(push.turn_rad_s), 0.3);
+  // In front of the ball facing our own goal: do not walk into it backwards towards our goal; the
+  // target is beside the ball (turn away, not straight on).
+  const LocomotionRequest around = s.Execute(d, World(Pose2(0.5, 0.05, kPi), {0, 0}), 0.0);
+  EXPECT_GT(std::abs(around.turn_rad_s), 0.2);
+}
+
+TEST(Skills, KickStartsOnlyOnTheSpot) {
+  const LocomotionLimits l = Limits();
+  Skills s(l);
+  Intent k;
+  k.kind = Intent::Kind::kKick;
+  k.ball_target_in_team_m = {15, 0};
+  // The ball exactly on the right foot's spot: kick.
+  const Pose2 me(-l.kick_spot_forward_m - 0.01, -l.kick_spot_left_m, 0.0);
+  EXPECT_EQ(s.Execute(k, World(me, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kKickRight);
+  // Mirrored: the left foot.
+  Skills s2(l);
+  const Pose2 me_left(-l.kick_spot_forward_m - 0.01, l.kick_spot_left_m, 0.0);
+  EXPECT_EQ(s2.Execute(k, World(me_left, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kKickLeft);
+  // 10 cm short: step closer, no kick.
+  Skills s3(l);
+  const LocomotionRequest r = s3.Execute(k, World(Pose2(-l.kick_spot_forward_m - 0.10, -l.kick_spot_left_m, 0.0), {0, 0}), 0.0);
+  EXPECT_EQ(r.motion, LocomotionRequest::Motion::kWalk);
+  EXPECT_GT(r.forward_m_s, 0.0);
+  // Facing 30 deg off: no kick.
+  Skills s4(l);
+  EXPECT_EQ(s4.Execute(k, World(Pose2(me.translation(), 0.5), {0, 0}), 0.0).motion, LocomotionRequest::Motion::kWalk);
+}
+
+TEST(Skills, FallenRobotsGetUpWhenTheyCanAndTheHeadTracksTheBall) {
+  LocomotionLimits l = Limits();
+  l.can_get_up = true;
+  Skills s(l);
+  WorldState w = World(Pose2(0, 0, 0), {1.0, 1.0});
+  w.self.fallen = true;
+  EXPECT_EQ(s.Execute(GoTo(5, 0, 0), w, 0.0).motion, LocomotionRequest::Motion::kGetUp);
+  w.self.fallen = false;
+  const LocomotionRequest r = s.Execute(GoTo(5, 0, 0), w, 0.0);
+  EXPECT_NEAR(r.head_yaw_rad, kPi / 4.0, 1e-6);  // the ball is 45 deg to the left
+  // The ball (0.5 m below the camera, 1.41 m away) stays inside the +-60 deg vertical view cone.
+  EXPECT_LT(std::abs(-std::atan2(0.5, std::sqrt(2.0)) - r.head_pitch_rad), DegToRad(45.0));
+  // Ball unknown: the head scans.
+  w.ball.known = false;
+  const double a = s.Execute(GoTo(5, 0, 0), w, 1.0).head_yaw_rad, b = s.Execute(GoTo(5, 0, 0), w, 2.5).head_yaw_rad;
+  EXPECT_NE(a, b);
+}
+
+}  // namespace
+}  // namespace nomo::agent

@@ -1,0 +1,186 @@
+// Decisions as a pure function of the world state: formation spots, the goalie, play modes.
+#include "nomo/strategy/decision.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::strategy {
+namespace {
+
+class DecisionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto f = LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
+    ASSERT_TRUE(f) << f.error().message;
+    field_ = *f;
+    auto t = LoadTeamConfig(std::string(NOMO_CONFIG_DIR) + "/team.toml");
+    ASSERT_TRUE(t) << t.error().message;
+    team_ = *t;
+    limits_.max_forward_m_s = 0.3;
+    limits_.max_turn_rad_s = 0.5;
+  }
+
+  WorldState World(int unum, const Pose2& me, const Eigen::Vector2d& ball, PlayMode mode = PlayMode::kPlayOn) const {
+    WorldState w;
+    w.unum = unum;
+    w.side = Side::kLeft;
+    w.game.play_mode = mode;
+    w.self.pose_in_team = me;
+    w.self.localized = true;
+    w.ball.known = true;
+    w.ball.age_s = 0.0;
+    w.ball.position_in_team_m = ball;
+    return w;
+  }
+
+  DecisionContext Context(StrategyKind kind = StrategyKind::kPlay) const { return {field_, team_, limits_, kind}; }
+
+  FieldGeometry field_;
+  TeamConfig team_;
+  LocomotionLimits limits_;
+};
+
+TEST_F(DecisionTest, TeamFileIsLegal) {
+  // At most 7 of a type, at most 9 in two types, at least 3 types (the server's composition rules).
+  std::array<int, 5> count{};
+  for (int u = 1; u <= kMaxUniformNumber; ++u) ++count[static_cast<std::size_t>(team_.players[static_cast<std::size_t>(u)].robot_type)];
+  int types = 0;
+  for (int c : count) {
+    EXPECT_LE(c, 7);
+    types += c > 0 ? 1 : 0;
+  }
+  for (std::size_t a = 0; a < 5; ++a) {
+    for (std::size_t b = a + 1; b < 5; ++b) EXPECT_LE(count[a] + count[b], 9);
+  }
+  EXPECT_GE(types, 3);
+  for (int u = 1; u <= kMaxUniformNumber; ++u) {
+    const Eigen::Vector2d k = team_.players[static_cast<std::size_t>(u)].kickoff_m;
+    EXPECT_LT(k.x(), -0.4) << u;  // own half, clear of the halfway line's push-back
+  }
+}
+
+TEST_F(DecisionTest, FormationSpotsStayOutOfTheOwnPenaltyAreaWhereverTheBallIs) {
+  for (int u = 2; u <= kMaxUniformNumber; ++u) {
+    for (double bx = -15; bx <= 15; bx += 1.5) {
+      for (double by = -10; by <= 10; by += 2.5) {
+        const Eigen::Vector2d s = FormationSpot(team_, field_, u, {bx, by});
+        EXPECT_FALSE(field_.InPenaltyArea(Side::kLeft, s)) << u << " ball " << bx << "," << by;
+        EXPECT_FALSE(field_.InPenaltyArea(Side::kRight, s)) << u;
+        EXPECT_TRUE(field_.InsideField(s)) << u;
+      }
+    }
+  }
+  // The formation follows the ball.
+  EXPECT_GT(FormationSpot(team_, field_, 7, {8, 0}).x(), FormationSpot(team_, field_, 7, {-8, 0}).x() + 4.0);
+}
+
+TEST_F(DecisionTest, TheNearestPlayerAttacksTheBallTheOthersHoldTheFormation) {
+  WorldState near = World(9, Pose2(1.0, 0.0, 0.0), {2.0, 0.0});
+  PlayerState far;
+  far.unum = 7;
+  far.teammate = true;
+  far.position_in_team_m = {-6.0, 0.0};
+  far.age_s = 0.5;
+  near.teammates.push_back(far);
+  EXPECT_EQ(Decide(near, Context()).kind, Intent::Kind::kDribble);
+
+  WorldState behind = World(7, Pose2(-6.0, 0.0, 0.0), {2.0, 0.0});
+  PlayerState closer;
+  closer.unum = 9;
+  closer.teammate = true;
+  closer.position_in_team_m = {1.0, 0.0};
+  closer.heading_in_team_rad = 0.0;
+  closer.age_s = 0.5;
+  behind.teammates.push_back(closer);
+  const Intent hold = Decide(behind, Context());
+  EXPECT_EQ(hold.kind, Intent::Kind::kGoTo);
+  EXPECT_TRUE(hold.target_in_team.translation().isApprox(FormationSpot(team_, field_, 7, {2.0, 0.0})));
+}
+
+TEST_F(DecisionTest, CloseToTheGoalItKicksAtIt) {
+  const Intent i = Decide(World(9, Pose2(10.0, 1.0, 0.0), {11.5, 1.0}), Context());
+  EXPECT_EQ(i.kind, Intent::Kind::kKick);
+  EXPECT_DOUBLE_EQ(i.ball_target_in_team_m.x(), field_.HalfLength());
+  EXPECT_LT(std::abs(i.ball_target_in_team_m.y()), field_.goal_width_m / 2.0);
+}
+
+TEST_F(DecisionTest, TheGoalieGuardsAndClears) {
+  const Intent guard = Decide(World(1, Pose2(-14.2, 0.0, 0.0), {0.0, 5.0}), Context());
+  EXPECT_EQ(guard.kind, Intent::Kind::kGoTo);
+  EXPECT_LT(guard.target_in_team.x(), -13.5);
+  EXPECT_GT(guard.target_in_team.y(), 0.0);  // towards the ball's side
+  EXPECT_LT(guard.target_in_team.y(), field_.goal_width_m / 2.0);
+  const Intent clear = Decide(World(1, Pose2(-14.0, 0.0, 0.0), {-13.6, -0.5}), Context());
+  EXPECT_EQ(clear.kind, Intent::Kind::kKick);
+  EXPECT_GT(clear.ball_target_in_team_m.x(), -5.0);  // away from the goal
+}
+
+TEST_F(DecisionTest, PlayModesAreRespected) {
+  // Before the kick-off and in goal pauses: stand (the agent beams).
+  EXPECT_EQ(Decide(World(9, Pose2(-3, 0, 0), {0, 0}, PlayMode::kBeforeKickOff), Context()).kind, Intent::Kind::kStand);
+  EXPECT_EQ(Decide(World(9, Pose2(-3, 0, 0), {0, 0}, PlayMode::kGoalRight), Context()).kind, Intent::Kind::kStand);
+  // Our kick-off: the taker kicks, the others stay in the own half.
+  EXPECT_EQ(Decide(World(team_.kickoff_taker, Pose2(-0.5, 0, 0), {0, 0}, PlayMode::kKickOffLeft), Context()).kind, Intent::Kind::kKick);
+  const Intent other = Decide(World(9, Pose2(-3, 4, 0), {0, 0}, PlayMode::kKickOffLeft), Context());
+  EXPECT_EQ(other.kind, Intent::Kind::kGoTo);
+  EXPECT_LE(other.target_in_team.x(), -0.3);
+  // Their set pieces, for both strategies: keep the distance.
+  for (StrategyKind k : {StrategyKind::kPlay, StrategyKind::kChase}) {
+    for (PlayMode m : {PlayMode::kKickInRight, PlayMode::kCornerKickRight, PlayMode::kFreeKickRight, PlayMode::kKickOffRight}) {
+      const Intent i = Decide(World(9, Pose2(4.5, 1.0, 0.0), {5.0, 1.0}, m), Context(k));
+      ASSERT_EQ(i.kind, Intent::Kind::kGoTo) << static_cast<int>(m);
+      EXPECT_GE((i.target_in_team.translation() - Eigen::Vector2d(5.0, 1.0)).norm(), team_.set_piece_distance_m - 1e-9);
+    }
+  }
+  // Our set piece: the nearest goes to the ball.
+  EXPECT_NE(Decide(World(9, Pose2(4.0, 1.0, 0.0), {5.0, 1.0}, PlayMode::kKickInLeft), Context()).kind, Intent::Kind::kGoTo);
+  // The right team's modes mirror.
+  WorldState right = World(9, Pose2(-0.5, 0, 0), {0, 0}, PlayMode::kKickOffRight);
+  right.side = Side::kRight;
+  right.unum = team_.kickoff_taker;
+  EXPECT_EQ(Decide(right, Context()).kind, Intent::Kind::kKick);
+}
+
+TEST_F(DecisionTest, LostOrBlindItStandsAndLooksAround) {
+  WorldState w = World(9, Pose2(0, 0, 0), {2, 0});
+  w.self.lost = true;
+  const Intent i = Decide(w, Context());
+  EXPECT_EQ(i.kind, Intent::Kind::kStand);
+  EXPECT_FALSE(i.watch_ball);
+}
+
+TEST_F(DecisionTest, TheChaseBaselineAlwaysGoesForTheBall) {
+  for (int u : {1, 4, 11}) {
+    const Intent i = Decide(World(u, Pose2(-10, 0, 0), {6, -3}), Context(StrategyKind::kChase));
+    EXPECT_EQ(i.kind, Intent::Kind::kDribble) << u;
+  }
+}
+
+TEST_F(DecisionTest, TimeToReachCountsTurning) {
+  EXPECT_NEAR(TimeToReach(Pose2(0, 0, 0), {3, 0}, 0.3, 0.5), 10.0, 1e-9);
+  EXPECT_NEAR(TimeToReach(Pose2(0, 0, kPi), {3, 0}, 0.3, 0.5), 10.0 + kPi / 0.5, 1e-9);
+}
+
+TEST(TeamConfig, BadFilesNameThePlace) {
+  const std::string path = ::testing::TempDir() + "/bad_team.toml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("name = \"X\"\n[shift]\nshift_x = 3\nshift_y = 0.1\nmin_x = -13\npenalty_area_margin_m = 0.3\n"
+               "[strategy]\nkick_range_m = 4\ngoalie_clear_distance_m = 2\nset_piece_distance_m = 2\nkickoff_taker = 10\n"
+               "[[player]]\nunum = 1\ntype = 9\nhome = [0, 0]\nkickoff = [1, 0]\n", f);
+    std::fclose(f);
+  }
+  auto t = LoadTeamConfig(path);
+  ASSERT_FALSE(t);
+  const std::string& m = t.error().message;
+  EXPECT_NE(m.find("bad_team.toml:3"), std::string::npos) << m;     // shift_x out of range
+  EXPECT_NE(m.find("type"), std::string::npos) << m;
+  EXPECT_NE(m.find("own half"), std::string::npos) << m;
+  EXPECT_NE(m.find("unum = 2"), std::string::npos) << m;            // missing players
+}
+
+}  // namespace
+}  // namespace nomo::strategy
