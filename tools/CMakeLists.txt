@@ -26,3 +26,7 @@ nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::simserver_c
 target_compile_definitions(nomo-match PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-match nomo-sim nomo-agent)
+
+nomo_add_executable(nomo-getup-search SOURCES getup-search/main.cc DEPS nomo::gait_tune nomo::simserver nomo::locomotion CLI11::CLI11)
+target_compile_definitions(nomo-getup-search PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-getup-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

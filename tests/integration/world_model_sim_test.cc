@@ -160,3 +160,52 @@ TEST(WorldModelLost, WithoutABeamOrAViewTheRobotSaysItIsLost) {
 
 }  // namespace
 }  // namespace nomo::agent
+
+namespace nomo::agent {
+namespace {
+
+TEST(WorldModelAfterAFall, KeepsItsPositionWhileFallingAndLying) {
+  // The robot stands, looks around, then collapses (legs folded, head still scanning) and lies there.
+  const FieldGeometry field = *LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto config = *LoadWorldModelConfig(std::string(NOMO_CONFIG_DIR) + "/worldmodel.toml");
+  for (int trial = 0; trial < 3; ++trial) {
+    const Pose2 start(-6.0 + 2.0 * trial, 2.0 - trial, 0.8 * trial);
+    sim::LockstepWorld world(model, start.x(), start.y(), start.heading(), &field);
+    world.EnableVision(field, 11 + static_cast<std::uint64_t>(trial));
+    WorldModel wm(field, model, config, "NomoFC");
+    wm.OnBeam(start);
+    loco::PdController pd(model, 0.8, 0.0);
+    PerJoint<double> targets, v;
+    for (const auto& j : model.joints) targets.Set(j.id, 0.0);
+    bool fell = false;
+    double worst_lying = 0.0;
+    int lying_cycles = 0;
+    for (int n = 0; n < 750; ++n) {
+      const WorldState& ws = wm.Update(world.perception(), {});
+      const double t = n * kCycleSeconds;
+      targets.Set(JointId::kHeadYaw, 1.2 * std::sin(t * 1.5));
+      if (t > 2.0) {  // collapse
+        for (JointId j : {JointId::kLKneePitch, JointId::kRKneePitch}) targets.Set(j, -2.0);
+        for (JointId j : {JointId::kLHipPitch, JointId::kRHipPitch}) targets.Set(j, 1.2);
+      }
+      pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, v);
+      world.Act(v);
+      world.Step();
+      const Pose3 T = world.robot().TorsoPose();
+      fell |= T.translation().z() < 0.25;
+      if (fell && t > 6.0) {
+        worst_lying = std::max(worst_lying, (ws.self.pose_in_team.translation() - T.translation().head<2>()).norm());
+        ++lying_cycles;
+        EXPECT_TRUE(ws.self.fallen);
+      }
+    }
+    std::printf("after a fall (trial %d): worst position error while lying %.3f m\n", trial, worst_lying);
+    EXPECT_TRUE(fell) << trial;
+    EXPECT_GT(lying_cycles, 100) << trial;
+    EXPECT_LT(worst_lying, 0.25) << trial;
+  }
+}
+
+}  // namespace
+}  // namespace nomo::agent

@@ -119,7 +119,10 @@ int main(int argc, char** argv) {
   app.add_option("--right-cmd", right_cmd, "right team start command");
   app.add_option("--left-name", left_name, "left team name");
   app.add_option("--right-name", right_name, "right team name");
-  app.add_option("--server", server_hostport, "use a running server HOST:PORT (agent port; monitor port = PORT + 100)");
+  int external_monitor_port = 3200;
+  app.add_option("--server", server_hostport, "use a running server at HOST:PORT (its agent port)");
+  app.add_option("--monitor-port", external_monitor_port, "monitor/trainer port of --server or --server-cmd (default 3200)")
+      ->check(CLI::Range(1, 65535));
   app.add_option("--server-cmd", server_cmd, "start this server command instead of nomo-sim (agent port 3100, monitor 3200)");
   app.add_option("--bin-dir", bin_dir, "where nomo-sim and nomo-agent are (default: next to nomo-match)");
   app.add_option("--config", config_dir, "config folder for the agents and nomo-sim")->check(CLI::ExistingDirectory);
@@ -181,12 +184,13 @@ int main(int argc, char** argv) {
     try {
       host = server_hostport.substr(0, colon);
       agent_port = std::stoi(server_hostport.substr(colon + 1));
-      monitor_port = agent_port + 100;
+      monitor_port = external_monitor_port;
     } catch (...) {
       std::fprintf(stderr, "nomo-match: --server wants HOST:PORT, got \"%s\"\n", server_hostport.c_str());
       return 2;
     }
   } else if (!server_cmd.empty()) {
+    monitor_port = external_monitor_port;
     children.push_back({Spawn({"/bin/sh", "-c", server_cmd}, out + "/logs/server.log"), "server", ""});
   } else {
     agent_port = FreePort();

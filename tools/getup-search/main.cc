@@ -1,0 +1,217 @@
+// nomo-getup-search: finds get-up motions (from the front and from the back) by CMA-ES in nomo-sim's
+// physics. A motion is three symmetric keyframes (shoulder pitch and roll, elbow roll, hip roll and
+// pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a fixed final frame
+// (legs straight, arms down). Fitness: from several perturbed lying poses, upright and at standing
+// height after the motion and 1.5 s of holding, faster is better. Writes the best motion as a
+// config/motions/*.toml file.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+
+#include "gait_tune/cmaes.h"
+#include "nomo/core/angles.h"
+#include "nomo/locomotion/cpg_walk.h"
+#include "nomo/locomotion/keyframe_motion.h"
+#include "nomo/simserver/lockstep_world.h"
+
+namespace {
+
+using nomo::JointId;
+
+// Per frame: shoulder pitch, shoulder roll, elbow roll, hip roll, hip pitch, knee, ankle pitch, duration.
+constexpr int kPerFrame = 8;
+constexpr int kFrames = 3;
+constexpr int kParams = kPerFrame * kFrames;
+const JointId kLeft[7] = {JointId::kLShoulderPitch, JointId::kLShoulderRoll, JointId::kLElbowRoll, JointId::kLHipRoll,
+                          JointId::kLHipPitch,      JointId::kLKneePitch,    JointId::kLAnklePitch};
+const JointId kRight[7] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, JointId::kRElbowRoll, JointId::kRHipRoll,
+                           JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch};
+const bool kMirrorSign[7] = {false, true, true, true, false, false, false};  // roll joints change sign
+
+nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const std::string& name) {
+  nomo::loco::KeyframeMotion m;
+  m.name = name;
+  m.p_gain = 0.9;
+  for (int f = 0; f < kFrames; ++f) {
+    nomo::loco::Keyframe k;
+    for (int j = 0; j < 7; ++j) {
+      const nomo::JointModel* jm = model.Joint(kLeft[j]);
+      const double v = jm->min_rad + unit[f * kPerFrame + j] * (jm->max_rad - jm->min_rad);
+      k.target_rad.Set(kLeft[j], v);
+      const nomo::JointModel* rm = model.Joint(kRight[j]);
+      k.target_rad.Set(kRight[j], std::clamp(kMirrorSign[j] ? -v : v, rm->min_rad, rm->max_rad));
+    }
+    k.target_rad.Set(JointId::kLAnkleRoll, 0.0);
+    k.target_rad.Set(JointId::kRAnkleRoll, 0.0);
+    k.target_rad.Set(JointId::kLHipYawPitch, 0.0);
+    k.target_rad.Set(JointId::kRHipYawPitch, 0.0);
+    k.duration_s = 0.15 + 1.0 * unit[f * kPerFrame + 7];
+    m.frames.push_back(k);
+  }
+  nomo::loco::Keyframe stand;
+  for (const auto& j : model.joints) stand.target_rad.Set(j.id, 0.0);
+  stand.target_rad.Set(JointId::kLShoulderPitch, -1.5707963);
+  stand.target_rad.Set(JointId::kRShoulderPitch, -1.5707963);
+  stand.duration_s = 0.6;
+  stand.hold_s = 0.2;
+  m.frames.push_back(stand);
+  return m;
+}
+
+struct Trial {
+  bool up = false;
+  double score = 0.0;
+  double duration_s = 0.0;
+};
+
+// Lying on the front (face down) or the back, perturbed by `k`, then the motion, then 1.5 s holding.
+Trial Run(const nomo::RobotModel& model, const nomo::loco::KeyframeMotion& motion, bool front, int k) {
+  nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  const double yaw = 0.3 * k, tilt = nomo::DegToRad(front ? -90.0 : 90.0) + nomo::DegToRad(6.0 * ((k % 3) - 1));
+  const double roll = nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
+  nomo::loco::PdController pd(model, motion.p_gain, 0.0);
+  nomo::PerJoint<double> targets, v;
+  for (const auto& j : model.joints) targets.Set(j.id, 0.0);
+  for (int n = 0; n < 50; ++n) {  // fall onto the ground and settle
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+  }
+  nomo::loco::MotionPlayer player;
+  player.Start(motion, world.perception().joint_angle_rad);
+  Trial t;
+  const double stand_z = model.LowestPointBelowTorsoM();
+  double best_height = 0.0;
+  int n = 0;
+  while (player.Step(0.02, targets) && n < 400) {
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+    ++n;
+    best_height = std::max(best_height, world.robot().TorsoPose().translation().z());
+  }
+  t.duration_s = n * 0.02;
+  double upright_sum = 0.0, z_sum = 0.0;
+  bool up = true;
+  for (int m = 0; m < 75; ++m) {
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+    const nomo::Pose3 T = world.robot().TorsoPose();
+    const double upright = T.RotationMatrix()(2, 2), z = T.translation().z();
+    upright_sum += upright;
+    z_sum += z;
+    if (m >= 50 && (upright < 0.9 || z < 0.85 * stand_z)) up = false;
+  }
+  t.up = up;
+  t.score = (up ? 10.0 : 0.0) + 3.0 * upright_sum / 75.0 + 3.0 * (z_sum / 75.0) / stand_z + best_height / stand_z - 0.3 * t.duration_s;
+  return t;
+}
+
+void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const std::string& comment) {
+  std::ofstream out(file);
+  out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over three symmetric keyframes in\n"
+      << "# nomo-sim's physics. Joint targets in degrees; each frame is reached over duration_s (cosine\n"
+      << "# interpolation), then held for hold_s.\nname = \"" << m.name << "\"\np_gain = " << m.p_gain << "\n";
+  for (const auto& f : m.frames) {
+    out << "\n[[frame]]\nduration_s = " << f.duration_s << "\n";
+    if (f.hold_s > 0) out << "hold_s = " << f.hold_s << "\n";
+    out << "[frame.joints_deg]\n";
+    for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
+      if (!f.target_rad.present[i]) continue;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f", nomo::RadToDeg(f.target_rad.value[i]));
+      out << nomo::kJointPerceptorNames[i] << " = " << buf << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nomo-getup-search: CMA-ES for get-up motions in nomo-sim's physics"};
+  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR, out;
+  bool back = false;
+  int type = 0, generations = 200, trials = 4, lambda = 16;
+  std::uint64_t seed = 1;
+  double sigma = 0.25;
+  app.add_flag("--back", back, "lying on the back (default: on the front)");
+  app.add_option("--type", type, "robot type")->check(CLI::Range(0, 4));
+  app.add_option("--generations", generations, "CMA-ES generations")->check(CLI::Range(1, 100000));
+  app.add_option("--trials", trials, "perturbed lying poses per evaluation")->check(CLI::Range(1, 50));
+  app.add_option("--lambda", lambda, "population")->check(CLI::Range(4, 1000));
+  app.add_option("--sigma", sigma, "initial step size (unit box)")->check(CLI::Range(0.01, 1.0));
+  app.add_option("--seed", seed, "seed");
+  app.add_option("--config", config_dir, "config folder")->check(CLI::ExistingDirectory);
+  app.add_option("--out", out, "motion file to write (toml)")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const bool front = !back;
+  auto model = nomo::LoadRobotModel(config_dir, type);
+  if (!model) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", model.error().message.c_str());
+    return 2;
+  }
+  const std::string name = front ? "getup_front" : "getup_back";
+  // Start from a plausible sequence (degrees: shoulder pitch, shoulder roll, elbow roll, hip roll, hip
+  // pitch, knee, ankle pitch; then seconds). Front: push up on the arms, tuck the legs under, swing the
+  // arms back to bring the torso over the feet. Back: arms pushing down behind, legs tucked, sit up.
+  const double kFront[kFrames][kPerFrame] = {{0, 0, 0, 0, 60, -100, 40, 0.4}, {30, 0, 0, 0, 95, -125, 60, 0.5}, {-60, 0, 0, 0, 80, -125, 45, 0.6}};
+  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0.5}, {-40, 0, 0, 0, 90, -125, 45, 0.6}};
+  Eigen::VectorXd start(kParams);
+  for (int f = 0; f < kFrames; ++f) {
+    for (int j = 0; j < 7; ++j) {
+      const nomo::JointModel* jm = model->Joint(kLeft[j]);
+      const double v = nomo::DegToRad(front ? kFront[f][j] : kBack[f][j]);
+      start[f * kPerFrame + j] = std::clamp((v - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.02, 0.98);
+    }
+    start[f * kPerFrame + 7] = std::clamp(((front ? kFront[f][7] : kBack[f][7]) - 0.15) / 1.0, 0.02, 0.98);
+  }
+  nomo::tune::CmaEsOptions o;
+  o.lambda = lambda;
+  o.sigma0 = sigma;
+  o.seed = seed;
+  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(start), o);
+  double best = -1e9;
+  Eigen::VectorXd best_unit = start;
+  for (int g = 0; g < generations; ++g) {
+    const Eigen::MatrixXd& pop = cma.Ask();
+    std::vector<double> fitness;
+    for (int c = 0; c < pop.cols(); ++c) {
+      const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(pop.col(c));
+      const auto motion = Build(*model, unit, name);
+      double s = 0.0;
+      int ups = 0;
+      for (int k = 0; k < trials; ++k) {
+        const Trial t = Run(*model, motion, front, k);
+        s += t.score;
+        ups += t.up;
+      }
+      s /= trials;
+      fitness.push_back(-s);
+      if (s > best) {
+        best = s;
+        best_unit = unit;
+        std::printf("gen %d: score %.3f, up in %d/%d, %.2f s\n", g, s, ups, trials, motion.Duration());
+        std::fflush(stdout);
+        Write(out, motion, std::string("Get up from lying on the ") + (front ? "front" : "back") + ", robot type " + std::to_string(type) + ".");
+      }
+    }
+    cma.Tell(fitness);
+  }
+  std::printf("best score %.3f written to %s\n", best, out.c_str());
+  return 0;
+}
