@@ -35,12 +35,14 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   prepared.frames.insert(prepared.frames.begin(), zero);
   c->kick_right_ = std::make_unique<KeyframeMotion>(prepared);
   c->kick_left_ = std::make_unique<KeyframeMotion>(Mirrored(prepared));
+  // Get-ups are per robot type (the leg lengths and masses differ): motions/getup_front_type<T>.toml.
   for (auto [name, slot] : {std::pair{"getup_front", &c->getup_front_}, std::pair{"getup_back", &c->getup_back_}}) {
-    const std::string file = config_dir + "/motions/" + name + ".toml";
+    const std::string file = config_dir + "/motions/" + name + "_type" + std::to_string(model.type) + ".toml";
     if (!std::filesystem::exists(file)) continue;
-    auto m = LoadKeyframeMotion(file, model);
-    if (!m) return m.error();
-    *slot = std::make_unique<KeyframeMotion>(*m);
+    auto loaded = LoadKeyframeMotion(file, model);
+    if (!loaded) return loaded.error();
+    KeyframeMotion m = *loaded;
+    *slot = std::make_unique<KeyframeMotion>(m);
   }
   LocomotionLimits& l = c->limits_;
   c->gait_limits_ = c->walk_.Limits();
@@ -59,7 +61,7 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   const Eigen::Vector2d spot = kick->ball_in_foot_m.value_or(Eigen::Vector2d(0.12, 0.0));
   l.kick_spot_forward_m = foot.y() + spot.x();   // torso +y is forward
   l.kick_spot_left_m = -foot.x() + spot.y();     // torso +x is right
-  l.can_get_up = c->getup_front_ && c->getup_back_;
+  l.can_get_up = c->getup_front_ || c->getup_back_;
   return c;
 }
 

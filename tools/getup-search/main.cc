@@ -1,5 +1,5 @@
 // nomo-getup-search: finds get-up motions (from the front and from the back) by CMA-ES in nomo-sim's
-// physics. A motion is three symmetric keyframes (shoulder pitch and roll, elbow roll, hip roll and
+// physics. A motion is four symmetric keyframes (shoulder pitch and roll, elbow roll, hip roll and
 // pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a fixed final frame
 // (legs straight, arms down). Fitness: from several perturbed lying poses, upright and at standing
 // height after the motion and 1.5 s of holding, faster is better. Writes the best motion as a
@@ -26,8 +26,8 @@ using nomo::JointId;
 
 // Per frame: shoulder pitch, shoulder roll, elbow roll, hip roll, hip pitch, knee, ankle pitch, duration.
 constexpr int kPerFrame = 8;
-constexpr int kFrames = 3;
-constexpr int kParams = kPerFrame * kFrames;
+constexpr int kFrames = 4;
+constexpr int kParams = kPerFrame * kFrames + 1;  // + the final frame's duration
 const JointId kLeft[7] = {JointId::kLShoulderPitch, JointId::kLShoulderRoll, JointId::kLElbowRoll, JointId::kLHipRoll,
                           JointId::kLHipPitch,      JointId::kLKneePitch,    JointId::kLAnklePitch};
 const JointId kRight[7] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, JointId::kRElbowRoll, JointId::kRHipRoll,
@@ -58,7 +58,7 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
   for (const auto& j : model.joints) stand.target_rad.Set(j.id, 0.0);
   stand.target_rad.Set(JointId::kLShoulderPitch, -1.5707963);
   stand.target_rad.Set(JointId::kRShoulderPitch, -1.5707963);
-  stand.duration_s = 0.6;
+  stand.duration_s = 0.3 + 1.2 * unit[kPerFrame * kFrames];
   stand.hold_s = 0.2;
   m.frames.push_back(stand);
   return m;
@@ -70,8 +70,10 @@ struct Trial {
   double duration_s = 0.0;
 };
 
-// Lying on the front (face down) or the back, perturbed by `k`, then the motion, then 1.5 s holding.
-Trial Run(const nomo::RobotModel& model, const nomo::loco::KeyframeMotion& motion, bool front, int k) {
+// Lying on the front (face down) or the back, perturbed by `k`, with the joints where a fall from the
+// walk leaves them (the walk's stance: knees bent, arms down), then the motion, then 1.5 s holding.
+Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
+          bool front, int k) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
   const double yaw = 0.3 * k, tilt = nomo::DegToRad(front ? -90.0 : 90.0) + nomo::DegToRad(6.0 * ((k % 3) - 1));
   const double roll = nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1));
@@ -80,8 +82,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::loco::KeyframeMotion& motio
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitY()).toRotationMatrix();
   world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
-  nomo::PerJoint<double> targets, v;
-  for (const auto& j : model.joints) targets.Set(j.id, 0.0);
+  nomo::PerJoint<double> targets = fallen_pose, v;
   for (int n = 0; n < 50; ++n) {  // fall onto the ground and settle
     pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
     world.Act(v);
@@ -91,14 +92,17 @@ Trial Run(const nomo::RobotModel& model, const nomo::loco::KeyframeMotion& motio
   player.Start(motion, world.perception().joint_angle_rad);
   Trial t;
   const double stand_z = model.LowestPointBelowTorsoM();
-  double best_height = 0.0;
+  double best_height = 0.0, best_pose = 0.0;
   int n = 0;
   while (player.Step(0.02, targets) && n < 400) {
     pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
     world.Act(v);
     world.Step();
     ++n;
-    best_height = std::max(best_height, world.robot().TorsoPose().translation().z());
+    const nomo::Pose3 T = world.robot().TorsoPose();
+    best_height = std::max(best_height, T.translation().z());
+    // How far towards standing it got: upright and high at the same time.
+    best_pose = std::max(best_pose, std::max(0.0, T.RotationMatrix()(2, 2)) * std::min(1.0, T.translation().z() / stand_z));
   }
   t.duration_s = n * 0.02;
   double upright_sum = 0.0, z_sum = 0.0;
@@ -114,13 +118,14 @@ Trial Run(const nomo::RobotModel& model, const nomo::loco::KeyframeMotion& motio
     if (m >= 50 && (upright < 0.9 || z < 0.85 * stand_z)) up = false;
   }
   t.up = up;
-  t.score = (up ? 10.0 : 0.0) + 3.0 * upright_sum / 75.0 + 3.0 * (z_sum / 75.0) / stand_z + best_height / stand_z - 0.3 * t.duration_s;
+  t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stand_z + 4.0 * best_pose +
+            0.5 * best_height / stand_z - 0.3 * t.duration_s;
   return t;
 }
 
 void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const std::string& comment) {
   std::ofstream out(file);
-  out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over three symmetric keyframes in\n"
+  out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over four symmetric keyframes in\n"
       << "# nomo-sim's physics. Joint targets in degrees; each frame is reached over duration_s (cosine\n"
       << "# interpolation), then held for hold_s.\nname = \"" << m.name << "\"\np_gain = " << m.p_gain << "\n";
   for (const auto& f : m.frames) {
@@ -154,6 +159,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed");
   app.add_option("--config", config_dir, "config folder")->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "motion file to write (toml)")->required();
+  std::string from;
+  app.add_option("--from", from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -169,8 +176,10 @@ int main(int argc, char** argv) {
   // Start from a plausible sequence (degrees: shoulder pitch, shoulder roll, elbow roll, hip roll, hip
   // pitch, knee, ankle pitch; then seconds). Front: push up on the arms, tuck the legs under, swing the
   // arms back to bring the torso over the feet. Back: arms pushing down behind, legs tucked, sit up.
-  const double kFront[kFrames][kPerFrame] = {{0, 0, 0, 0, 60, -100, 40, 0.4}, {30, 0, 0, 0, 95, -125, 60, 0.5}, {-60, 0, 0, 0, 80, -125, 45, 0.6}};
-  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0.5}, {-40, 0, 0, 0, 90, -125, 45, 0.6}};
+  const double kFront[kFrames][kPerFrame] = {{-60, 0, 0, 0, 100, -130, 30, 0.4}, {60, 0, 0, 0, 100, -130, 30, 0.6},
+                                             {0, 0, 0, 0, 90, -120, 45, 0.5}, {-90, 0, 0, 0, 60, -110, 50, 0.6}};
+  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0.5},
+                                            {-40, 0, 0, 0, 90, -125, 45, 0.6}, {-90, 0, 0, 0, 60, -110, 50, 0.6}};
   Eigen::VectorXd start(kParams);
   for (int f = 0; f < kFrames; ++f) {
     for (int j = 0; j < 7; ++j) {
@@ -180,6 +189,30 @@ int main(int argc, char** argv) {
     }
     start[f * kPerFrame + 7] = std::clamp(((front ? kFront[f][7] : kBack[f][7]) - 0.15) / 1.0, 0.02, 0.98);
   }
+  start[kPerFrame * kFrames] = 0.4;
+  if (!from.empty()) {
+    auto m = nomo::loco::LoadKeyframeMotion(from, *model);
+    if (!m || static_cast<int>(m->frames.size()) != kFrames + 1) {
+      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", from.c_str(), m ? "not a motion of this tool's shape" : m.error().message.c_str());
+      return 2;
+    }
+    for (int f = 0; f < kFrames; ++f) {
+      for (int j = 0; j < 7; ++j) {
+        const nomo::JointModel* jm = model->Joint(kLeft[j]);
+        start[f * kPerFrame + j] = std::clamp((m->frames[static_cast<std::size_t>(f)].target_rad[kLeft[j]] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
+      }
+      start[f * kPerFrame + 7] = std::clamp((m->frames[static_cast<std::size_t>(f)].duration_s - 0.15) / 1.0, 0.0, 1.0);
+    }
+    start[kPerFrame * kFrames] = std::clamp((m->frames[static_cast<std::size_t>(kFrames)].duration_s - 0.3) / 1.2, 0.0, 1.0);
+  }
+  auto params = nomo::loco::LoadWalkParameters(config_dir, type, *model);
+  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
+  if (!params || !steering) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", (!params ? params.error() : steering.error()).message.c_str());
+    return 2;
+  }
+  nomo::PerJoint<double> fallen_pose;
+  nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
   nomo::tune::CmaEsOptions o;
   o.lambda = lambda;
   o.sigma0 = sigma;
@@ -196,7 +229,7 @@ int main(int argc, char** argv) {
       double s = 0.0;
       int ups = 0;
       for (int k = 0; k < trials; ++k) {
-        const Trial t = Run(*model, motion, front, k);
+        const Trial t = Run(*model, fallen_pose, motion, front, k);
         s += t.score;
         ups += t.up;
       }

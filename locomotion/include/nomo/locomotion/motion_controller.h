@@ -19,7 +19,7 @@ namespace nomo::loco {
 class MotionController {
  public:
   // Loads walk/typeT.toml, locomotion.toml and the motions under config_dir (motions/kick_right.toml;
-  // motions/getup_front.toml and getup_back.toml when present).
+  // motions/getup_front_typeT.toml and getup_back_typeT.toml when present for this type).
   static Result<std::unique_ptr<MotionController>> Create(const RobotModel& model, const std::string& config_dir);
 
   // One cycle: the request and the latest perception in, joint velocities out.
