@@ -44,6 +44,17 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
     KeyframeMotion m = *loaded;
     *slot = std::make_unique<KeyframeMotion>(m);
   }
+  // No back get-up of its own: roll onto the front (motions/roll_over_type<T>.toml), then the front one.
+  const std::string roll_file = config_dir + "/motions/roll_over_type" + std::to_string(model.type) + ".toml";
+  if (!c->getup_back_ && c->getup_front_ && std::filesystem::exists(roll_file)) {
+    auto roll = LoadKeyframeMotion(roll_file, model);
+    if (!roll) return roll.error();
+    KeyframeMotion back = *roll;
+    back.name = "roll_over+getup_front";
+    back.frames.insert(back.frames.end(), c->getup_front_->frames.begin(), c->getup_front_->frames.end());
+    back.p_gain = c->getup_front_->p_gain;
+    c->getup_back_ = std::make_unique<KeyframeMotion>(back);
+  }
   LocomotionLimits& l = c->limits_;
   c->gait_limits_ = c->walk_.Limits();
   l = c->gait_limits_;

@@ -5,6 +5,7 @@ nomo_add_test(nomo_locomotion_test
     cpg_walk_test.cc
     keyframe_motion_test.cc
     kinematics_test.cc
+    motion_controller_test.cc
   DEPS nomo::locomotion nlohmann_json::nlohmann_json)
 endif()
 

@@ -64,6 +64,36 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
   return m;
 }
 
+// Rolling over from the back to the front: two free keyframes, both sides independent (a roll is not
+// symmetric), then the walk's stance, so the front get-up can follow.
+constexpr int kRollFrames = 2;
+constexpr int kRollPerFrame = 15;  // 7 left, 7 right, duration
+constexpr int kRollParams = kRollFrames * kRollPerFrame;
+
+nomo::loco::KeyframeMotion BuildRoll(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const nomo::PerJoint<double>& stance) {
+  nomo::loco::KeyframeMotion m;
+  m.name = "roll_over";
+  m.p_gain = 0.9;
+  for (int f = 0; f < kRollFrames; ++f) {
+    nomo::loco::Keyframe k;
+    for (int side = 0; side < 2; ++side) {
+      for (int j = 0; j < 7; ++j) {
+        const JointId id = side == 0 ? kLeft[j] : kRight[j];
+        const nomo::JointModel* jm = model.Joint(id);
+        k.target_rad.Set(id, jm->min_rad + unit[f * kRollPerFrame + side * 7 + j] * (jm->max_rad - jm->min_rad));
+      }
+    }
+    k.duration_s = 0.15 + 1.0 * unit[f * kRollPerFrame + 14];
+    m.frames.push_back(k);
+  }
+  nomo::loco::Keyframe rest;
+  rest.target_rad = stance;
+  rest.duration_s = 0.5;
+  rest.hold_s = 0.5;
+  m.frames.push_back(rest);
+  return m;
+}
+
 struct Trial {
   bool up = false;
   double score = 0.0;
@@ -123,10 +153,48 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   return t;
 }
 
+// On the back (perturbed by `k`), the roll, 1 s of holding: lying on the front at the end, faster is better.
+double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion, int k,
+               bool* on_front) {
+  nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(nomo::DegToRad(90.0 + 6.0 * ((k % 3) - 1)), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
+  nomo::loco::PdController pd(model, motion.p_gain, 0.0);
+  nomo::PerJoint<double> targets = fallen_pose, v;
+  for (int n = 0; n < 50; ++n) {
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+  }
+  nomo::loco::MotionPlayer player;
+  player.Start(motion, world.perception().joint_angle_rad);
+  int n = 0;
+  while (player.Step(0.02, targets) && n < 300) {
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+    ++n;
+  }
+  double facing_down = 0.0;  // -(world z of the torso's forward axis): 1 when lying on the front
+  bool front = true;
+  for (int m = 0; m < 50; ++m) {
+    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
+    world.Act(v);
+    world.Step();
+    const double f = -world.robot().TorsoPose().RotationMatrix()(2, 1);
+    facing_down += f / 50.0;
+    if (m >= 25 && f < 0.85) front = false;
+  }
+  *on_front = front;
+  return (front ? 10.0 : 0.0) + 5.0 * facing_down - 0.3 * n * 0.02;
+}
+
 void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const std::string& comment) {
   std::ofstream out(file);
-  out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over four symmetric keyframes in\n"
-      << "# nomo-sim's physics. Joint targets in degrees; each frame is reached over duration_s (cosine\n"
+  out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over its keyframes in nomo-sim's\n"
+      << "# physics, starting from the walk's stance as a fall leaves it. Joint targets in degrees; each frame is reached over duration_s (cosine\n"
       << "# interpolation), then held for hold_s.\nname = \"" << m.name << "\"\np_gain = " << m.p_gain << "\n";
   for (const auto& f : m.frames) {
     out << "\n[[frame]]\nduration_s = " << f.duration_s << "\n";
@@ -151,6 +219,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double sigma = 0.25;
   app.add_flag("--back", back, "lying on the back (default: on the front)");
+  bool roll = false;
+  app.add_flag("--roll", roll, "search a roll from the back onto the front (the back get-up = roll + front get-up)");
   app.add_option("--type", type, "robot type")->check(CLI::Range(0, 4));
   app.add_option("--generations", generations, "CMA-ES generations")->check(CLI::Range(1, 100000));
   app.add_option("--trials", trials, "perturbed lying poses per evaluation")->check(CLI::Range(1, 50));
@@ -213,6 +283,38 @@ int main(int argc, char** argv) {
   }
   nomo::PerJoint<double> fallen_pose;
   nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
+  if (roll) {
+    nomo::tune::CmaEsOptions ro;
+    ro.lambda = lambda;
+    ro.sigma0 = sigma;
+    ro.seed = seed;
+    nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(Eigen::VectorXd::Constant(kRollParams, 0.5)), ro);
+    double best = -1e9;
+    for (int g = 0; g < generations; ++g) {
+      const Eigen::MatrixXd& pop = cma.Ask();
+      std::vector<double> fitness;
+      for (int c = 0; c < pop.cols(); ++c) {
+        const auto motion = BuildRoll(*model, nomo::tune::CmaEs::ToUnitBox(pop.col(c)), fallen_pose);
+        double s = 0.0;
+        int fronts = 0;
+        for (int k = 0; k < trials; ++k) {
+          bool f = false;
+          s += RunRoll(*model, fallen_pose, motion, k, &f);
+          fronts += f;
+        }
+        s /= trials;
+        fitness.push_back(-s);
+        if (s > best) {
+          best = s;
+          std::printf("gen %d: score %.3f, on the front in %d/%d, %.2f s\n", g, s, fronts, trials, motion.Duration());
+          std::fflush(stdout);
+          Write(out, motion, "Roll over from the back onto the front, robot type " + std::to_string(type) + ".");
+        }
+      }
+      cma.Tell(fitness);
+    }
+    return 0;
+  }
   nomo::tune::CmaEsOptions o;
   o.lambda = lambda;
   o.sigma0 = sigma;

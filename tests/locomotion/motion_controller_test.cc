@@ -1,0 +1,61 @@
+// The motion controller: the envelope, kicks and get-ups started on request, limits published.
+#include "nomo/locomotion/motion_controller.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace nomo::loco {
+namespace {
+
+Perception Lying(const RobotModel& model, const Eigen::Vector3d& up_in_torso, double t) {
+  Perception p;
+  p.server_time_s = t;
+  for (const auto& j : model.joints) p.joint_angle_rad.Set(j.id, 0.0);
+  p.accel_in_torso_m_s2 = 9.81 * up_in_torso;
+  p.gyro_in_torso_rad_s = Eigen::Vector3d::Zero();
+  return p;
+}
+
+TEST(MotionController, PublishesTheEnvelopeAndClampsRequestsToIt) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto mc = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();
+  const LocomotionLimits l = mc->Limits();
+  EXPECT_GT(l.max_forward_m_s, 0.1);
+  EXPECT_LE(l.max_turn_rad_s, 0.5 + 1e-12);
+  EXPECT_GT(l.kick_spot_forward_m, 0.1);
+  EXPECT_GT(l.kick_distance_m, 2.0);
+  EXPECT_FALSE(l.can_get_up);  // no get-up motion is configured for any type yet
+}
+
+TEST(MotionController, StartsAGetUpWhenLyingAndOneIsConfigured) {
+  // A config folder like the real one plus a (trivial) front get-up for type 0.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_config";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);
+  std::ofstream(dir / "motions" / "getup_front_type0.toml")
+      << "name = \"getup_front\"\np_gain = 0.9\n[[frame]]\nduration_s = 0.5\n[frame.joints_deg]\nllj3 = 90\nrlj3 = 90\n";
+  const RobotModel model = *LoadRobotModel(dir.string(), 0);
+  auto created = MotionController::Create(model, dir.string());
+  ASSERT_TRUE(created) << created.error().message;
+  auto& mc = *created;
+  EXPECT_TRUE(mc->Limits().can_get_up);
+  LocomotionRequest getup;
+  getup.motion = LocomotionRequest::Motion::kGetUp;
+  PerJoint<double> v;
+  // Face down: the torso's forward axis points at the ground, so "up" is its -y.
+  for (int n = 0; n < 100 && !mc->busy(); ++n) mc->Step(getup, Lying(model, {0, -1, 0}, n * 0.02), 0.02, v);
+  EXPECT_TRUE(mc->getting_up());
+  EXPECT_EQ(mc->getups_started(), 1);
+  EXPECT_GT(v[JointId::kLHipPitch], 0.0);  // driving the hips towards 90 deg
+  // On the back there is no motion for this type: nothing starts.
+  auto other = std::move(MotionController::Create(model, dir.string())).value();
+  for (int n = 0; n < 100; ++n) other->Step(getup, Lying(model, {0, 1, 0}, n * 0.02), 0.02, v);
+  EXPECT_FALSE(other->busy());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace nomo::loco
