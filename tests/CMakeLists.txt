@@ -48,3 +48,8 @@ if(NOMO_BUILD_TESTS)
            $<TARGET_FILE_DIR:nomo-match> ${CMAKE_SOURCE_DIR})
   set_tests_properties(tools.nomo_match PROPERTIES TIMEOUT 300)
 endif()
+
+if(NOMO_BUILD_TESTS AND NOMO_WITH_MPI)
+  add_test(NAME tools.gait_tune_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gait_tune_mpi_test.sh $<TARGET_FILE:nomo-gait-tune>)
+  set_tests_properties(tools.gait_tune_mpi PROPERTIES TIMEOUT 300)
+endif()

@@ -14,6 +14,27 @@ target_link_libraries(nomo_gait_tune PUBLIC nomo::core nomo::locomotion PRIVATE 
 nomo_target_options(nomo_gait_tune)
 
 nomo_add_executable(nomo-gait-tune SOURCES nomo-gait-tune/main.cc DEPS nomo::gait_tune CLI11::CLI11)
+
+# Distributed evaluation under Open MPI: optional, on when Open MPI and Boost.MPI are installed
+# (tools/install-deps.sh installs them).
+option(NOMO_MPI "Build nomo-gait-tune with Open MPI (Boost.MPI) evaluation" ON)
+set(NOMO_WITH_MPI OFF)
+if(NOMO_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  find_package(Boost 1.74 QUIET COMPONENTS mpi serialization)
+  if(MPI_CXX_FOUND AND Boost_MPI_FOUND)
+    set(NOMO_WITH_MPI ON)
+    add_library(nomo_gait_tune_mpi STATIC gait_tune/mpi_evaluator.cc)
+    target_include_directories(nomo_gait_tune_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(nomo_gait_tune_mpi PUBLIC nomo::gait_tune PRIVATE Boost::mpi MPI::MPI_CXX)
+    nomo_target_options(nomo_gait_tune_mpi)
+    target_link_libraries(nomo-gait-tune PRIVATE nomo_gait_tune_mpi)
+    target_compile_definitions(nomo-gait-tune PRIVATE NOMO_WITH_MPI)
+  else()
+    message(STATUS "nomo-gait-tune: Open MPI or Boost.MPI not found, building without --mpi")
+  endif()
+endif()
+set(NOMO_WITH_MPI ${NOMO_WITH_MPI} PARENT_SCOPE)
 target_compile_definitions(nomo-gait-tune PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-gait-tune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libboost-dev libboost-system-dev libompl-dev libceres-dev libbox2d-dev libode-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libspdlog-dev
   libfmt-dev nlohmann-json3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
+  # distributed gait tuning (nomo-gait-tune --mpi)
+  openmpi-bin libopenmpi-dev libboost-mpi-dev
   # plots and reference checks
   python3 python3-matplotlib python3-cmaes
 )

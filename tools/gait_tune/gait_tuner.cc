@@ -20,6 +20,29 @@ std::array<double, loco::WalkParameters::kCount> ToArray(const Eigen::VectorXd& 
 
 }  // namespace
 
+Result<Fitness> MakeFitness(const TunerOptions& o) {
+  auto model = LoadRobotModel(o.config_dir, o.robot_type);
+  if (!model) return model.error();
+  auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
+  if (!steering) return steering.error();
+  const loco::WalkParameterRanges ranges(model->Legs());
+  return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x) {
+    const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
+    WalkTrialOptions t;
+    t.steering = steering;
+    t.combined = o.combined_fitness;
+    t.window_s = o.window_s;
+    if (o.robust_trials <= 0) return EvaluateWalk(model, p, t).fitness;
+    double sum = 0.0;
+    for (int k = 0; k < o.robust_trials; ++k) {
+      t.noisy = true;
+      t.seed = o.seed * 100003 + static_cast<std::uint64_t>(k);
+      sum += EvaluateWalk(model, p, t).fitness;
+    }
+    return sum / o.robust_trials;
+  });
+}
+
 Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(const GenerationReport&)>& progress) {
   auto model = LoadRobotModel(o.config_dir, o.robot_type);
   if (!model) return model.error();
@@ -57,37 +80,28 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     csv << "generation,best,mean,sigma2,evaluations\n";
   }
 
-  auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
-  if (!steering) return steering.error();
-  auto fitness_of = [&](const Eigen::VectorXd& x) {
-    const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
-    WalkTrialOptions t;
-    t.steering = *steering;
-    t.combined = o.combined_fitness;
-    t.window_s = o.window_s;
-    if (o.robust_trials <= 0) return EvaluateWalk(*model, p, t).fitness;
-    double sum = 0.0;
-    for (int k = 0; k < o.robust_trials; ++k) {
-      t.noisy = true;
-      t.seed = o.seed * 100003 + static_cast<std::uint64_t>(k);
-      sum += EvaluateWalk(*model, p, t).fitness;
-    }
-    return sum / o.robust_trials;
-  };
+  auto fitness = MakeFitness(o);
+  if (!fitness) return fitness.error();
+  const Fitness& fitness_of = *fitness;
 
   const int workers = std::max(1, o.workers);
   while (es->generation() < o.generations && (o.max_evaluations <= 0 || es->evaluations() < o.max_evaluations)) {
     const auto start = std::chrono::steady_clock::now();
     const Eigen::MatrixXd X = es->Ask();
     std::vector<double> minimise(static_cast<std::size_t>(X.cols()));
-    std::atomic<int> next{0};
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&] {
-        for (int k = next++; k < X.cols(); k = next++) minimise[static_cast<std::size_t>(k)] = -fitness_of(X.col(k));
-      });
+    if (o.evaluator) {
+      const std::vector<double> f = o.evaluator->Evaluate(X, fitness_of);
+      for (std::size_t k = 0; k < minimise.size(); ++k) minimise[k] = -f[k];
+    } else {
+      std::atomic<int> next{0};
+      std::vector<std::thread> pool;
+      for (int w = 0; w < workers; ++w) {
+        pool.emplace_back([&] {
+          for (int k = next++; k < X.cols(); k = next++) minimise[static_cast<std::size_t>(k)] = -fitness_of(X.col(k));
+        });
+      }
+      for (auto& t : pool) t.join();
     }
-    for (auto& t : pool) t.join();
     es->Tell(minimise);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     GenerationReport r;

@@ -6,12 +6,27 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
+
 #include <string>
+
+#include <Eigen/Core>
 
 #include "nomo/core/error.h"
 #include "walk_fitness.h"
 
 namespace nomo::tune {
+
+// Fitness (maximised) of one point of the CMA-ES search space.
+using Fitness = std::function<double(const Eigen::VectorXd&)>;
+
+// Evaluates one generation: the fitness of every column of X, in order. The default (no evaluator in
+// the options) runs `workers` threads on this machine; the MPI evaluator spreads them over ranks.
+class GenerationEvaluator {
+ public:
+  virtual ~GenerationEvaluator() = default;
+  virtual std::vector<double> Evaluate(const Eigen::MatrixXd& X, const Fitness& fitness) = 0;
+};
 
 struct TunerOptions {
   std::string config_dir;
@@ -29,7 +44,11 @@ struct TunerOptions {
   int robust_trials = 0;  // 0 = one deterministic trial per candidate; K = mean of K noisy trials
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
+  GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
 };
+
+// The fitness these options define (what every worker, local or remote, evaluates).
+Result<Fitness> MakeFitness(const TunerOptions& options);
 
 struct GenerationReport {
   int generation = 0;

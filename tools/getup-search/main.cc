@@ -16,6 +16,7 @@
 
 #include "gait_tune/cmaes.h"
 #include "nomo/core/angles.h"
+#include "nomo/core/rng.h"
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/keyframe_motion.h"
 #include "nomo/simserver/lockstep_world.h"
@@ -113,7 +114,13 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
   nomo::PerJoint<double> targets = fallen_pose, v;
-  for (int n = 0; n < 50; ++n) {  // fall onto the ground and settle
+  // Falls leave the joints anywhere near the stance: perturb them (deterministically per trial).
+  nomo::Rng rng(static_cast<std::uint64_t>(1000 + k));
+  for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
+    if (targets.present[i]) targets.value[i] += rng.Uniform(-0.12, 0.12) * (k > 0 ? 1.0 : 0.0);
+  }
+  const int settle = 40 + 10 * (k % 4);
+  for (int n = 0; n < settle; ++n) {  // fall onto the ground and settle
     pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
     world.Act(v);
     world.Step();

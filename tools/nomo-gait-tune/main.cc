@@ -4,6 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
+#ifdef NOMO_WITH_MPI
+#include "gait_tune/mpi_evaluator.h"
+#endif
+
 #include <cstdio>
 
 #include <cmath>
@@ -59,11 +63,40 @@ int main(int argc, char** argv) {
   benchmark->add_option("--dim", dim, "dimension")->check(CLI::Range(2, 200));
   benchmark->add_option("--target", target, "stop at this function value")->check(CLI::PositiveNumber);
 
+  bool use_mpi = false;
+  double mpi_timeout_s = 600.0;
+  app.add_flag("--mpi", use_mpi, "distribute the evaluations over the ranks of mpirun (rank 0 runs CMA-ES)");
+  app.add_option("--mpi-timeout", mpi_timeout_s, "seconds a rank may take for one candidate before it counts as lost")
+      ->check(CLI::Range(1.0, 86400.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+#ifdef NOMO_WITH_MPI
+  std::unique_ptr<nomo::tune::MpiSession> mpi;
+  std::unique_ptr<nomo::tune::GenerationEvaluator> mpi_evaluator;
+  if (use_mpi && !*benchmark && !*evaluate) {
+    mpi = std::make_unique<nomo::tune::MpiSession>(argc, argv);
+    if (mpi->rank() > 0) {
+      auto fitness = nomo::tune::MakeFitness(o);
+      if (!fitness) {
+        std::fprintf(stderr, "nomo-gait-tune (rank %d): %s\n", mpi->rank(), fitness.error().message.c_str());
+        return 1;
+      }
+      mpi->ServeAsWorker(*fitness);
+      return 0;
+    }
+    mpi_evaluator = mpi->MakeEvaluator(mpi_timeout_s);
+    o.evaluator = mpi_evaluator.get();
+    std::fprintf(stderr, "nomo-gait-tune: %d MPI ranks\n", mpi->size());
+  }
+#else
+  if (use_mpi) {
+    std::fprintf(stderr, "nomo-gait-tune: built without MPI (install openmpi-bin libopenmpi-dev libboost-mpi-dev and rebuild)\n");
+    return 2;
+  }
+#endif
 
   if (*benchmark) {
     std::function<double(const Eigen::VectorXd&)> f;
@@ -144,6 +177,16 @@ int main(int argc, char** argv) {
                  r.mean, r.sigma, r.evaluations_per_s);
   });
   std::fprintf(stderr, "\n");
+#ifdef NOMO_WITH_MPI
+  if (mpi) {
+    for (const std::string& line : mpi->StopWorkers()) std::fprintf(stderr, "nomo-gait-tune: MPI %s\n", line.c_str());
+    if (mpi->any_lost()) {
+      std::fprintf(stderr, "nomo-gait-tune: a rank was lost; results are written, stopping the remaining ranks\n");
+      std::fflush(nullptr);
+      std::_Exit(3);  // a hung rank would block MPI_Finalize; mpirun reports the exit
+    }
+  }
+#endif
   if (!result) {
     std::fprintf(stderr, "nomo-gait-tune: %s\n", result.error().message.c_str());
     return 1;
