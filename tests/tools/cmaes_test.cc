@@ -100,5 +100,43 @@ TEST(CmaEsTest, CheckpointResumesExactly) {
   EXPECT_FALSE(CmaEs::Restore("cmaes 1\n-3 0 0 0 0 0 0 0 0\n").has_value());
 }
 
+double Rastrigin(const Eigen::VectorXd& x) {
+  double v = 10.0 * static_cast<double>(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) v += x[i] * x[i] - 10.0 * std::cos(2.0 * 3.141592653589793 * x[i]);
+  return v;
+}
+
+// Runs until the target, the budget, or (without restarts) convergence; the best value found.
+double Minimise(RestartStrategy strategy, std::uint64_t seed, long budget, int* runs) {
+  CmaEsOptions o;
+  o.sigma0 = 2.0;
+  o.seed = seed;
+  RestartOptions r;
+  r.strategy = strategy;
+  RestartingCmaEs es(Eigen::VectorXd::Constant(10, 0.5), o, r);
+  while (es.evaluations() < budget && es.best_fitness() > 1e-8) {
+    const Eigen::MatrixXd& X = es.Ask();
+    std::vector<double> f;
+    for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(Rastrigin(X.col(k)));
+    es.Tell(f);
+    if (strategy == RestartStrategy::kNone && es.current().sigma() < 1e-12) break;
+  }
+  *runs = es.restarts() + 1;
+  return es.best_fitness();
+}
+
+TEST(CmaEsTest, IpopAndBipopRestartsSolveRastriginWhereOneRunGetsStuck) {
+  // 10-D Rastrigin: one run with the default population ends in a local minimum; restarts with
+  // growing populations (IPOP), or alternating with small ones (BIPOP), find the global one.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    int runs = 0;
+    EXPECT_GT(Minimise(RestartStrategy::kNone, seed, 200000, &runs), 1.0) << seed;
+    EXPECT_EQ(runs, 1);
+    EXPECT_LE(Minimise(RestartStrategy::kIpop, seed, 200000, &runs), 1e-8) << seed;
+    EXPECT_GT(runs, 1);
+    EXPECT_LE(Minimise(RestartStrategy::kBipop, seed, 300000, &runs), 1e-8) << seed;
+  }
+}
+
 }  // namespace
 }  // namespace nomo::tune

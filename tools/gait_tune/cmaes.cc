@@ -153,4 +153,63 @@ std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
   return c;
 }
 
+RestartingCmaEs::RestartingCmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts)
+    : mean0_(mean0), base_(options), r_(restarts) {
+  rng_.Seed(options.seed * 31 + 17);
+  es_.emplace(mean0, options);
+  base_.lambda = es_->lambda();
+  base_.mu = es_->mu();
+}
+
+bool RestartingCmaEs::Stagnated() const {
+  // The limit counts the large (doubling) restarts; BIPOP's small runs in between come on top.
+  if (r_.strategy == RestartStrategy::kNone || large_restarts_ >= r_.max_restarts) return false;
+  const CmaEs& e = *es_;
+  if (e.sigma() < r_.tol_x * base_.sigma0) return true;
+  if (e.condition() > 1e14) return true;
+  const std::size_t window = 10 + static_cast<std::size_t>(std::ceil(30.0 * static_cast<double>(mean0_.size()) / e.lambda()));
+  if (recent_bests_.size() >= window) {
+    const auto [lo, hi] = std::minmax_element(recent_bests_.end() - static_cast<std::ptrdiff_t>(window), recent_bests_.end());
+    if (*hi - *lo < r_.tol_fun) return true;
+  }
+  return false;
+}
+
+void RestartingCmaEs::Tell(const std::vector<double>& fitness) {
+  es_->Tell(fitness);
+  recent_bests_.push_back(*std::min_element(fitness.begin(), fitness.end()));
+  if (es_->best_fitness() < best_f_) {
+    best_f_ = es_->best_fitness();
+    best_x_ = es_->best();
+  }
+  if (Stagnated()) Restart();
+}
+
+void RestartingCmaEs::Restart() {
+  evaluations_before_ += es_->evaluations();
+  generations_before_ += es_->generation();
+  (current_is_small_ ? small_evaluations_ : large_evaluations_) += es_->evaluations();
+  ++restarts_;
+  CmaEsOptions o = base_;
+  o.seed = base_.seed + static_cast<std::uint64_t>(restarts_) * 1000003ULL;
+  const bool small = r_.strategy == RestartStrategy::kBipop && large_restarts_ > 0 && small_evaluations_ < large_evaluations_;
+  if (small) {
+    // BIPOP's small regime: a population between the default and half the last large one, a smaller step.
+    const double u = rng_.Uniform01();
+    const double large_lambda = base_.lambda * std::pow(2.0, large_restarts_);
+    o.lambda = std::max(base_.lambda, static_cast<int>(std::floor(base_.lambda * std::pow(0.5 * large_lambda / base_.lambda, u * u))));
+    o.mu = std::max(1, o.lambda * base_.mu / base_.lambda);
+    o.sigma0 = base_.sigma0 * std::pow(10.0, -2.0 * rng_.Uniform01());
+  } else {
+    ++large_restarts_;
+    o.lambda = base_.lambda << large_restarts_;
+    o.mu = std::max(1, base_.mu << large_restarts_);
+  }
+  current_is_small_ = small;
+  Eigen::VectorXd mean = mean0_;
+  for (Eigen::Index i = 0; i < mean.size(); ++i) mean[i] += base_.sigma0 * rng_.Uniform(-1.0, 1.0);
+  es_.emplace(mean, o);
+  recent_bests_.clear();
+}
+
 }  // namespace nomo::tune

@@ -72,4 +72,53 @@ class CmaEs {
   std::uint64_t seed_ = 1;
 };
 
+// Restarts (Auger & Hansen 2005, IPOP; Hansen 2009, BIPOP): when a run stagnates (step size below
+// tol_x times its start, covariance condition above 1e14, or the generation bests of the last
+// 10 + 30 n / lambda generations within tol_fun), start again from a random point near the initial
+// mean — IPOP with twice the population each time; BIPOP alternating that with small populations
+// and smaller steps, whichever regime has used fewer evaluations.
+enum class RestartStrategy { kNone, kIpop, kBipop };
+
+struct RestartOptions {
+  RestartStrategy strategy = RestartStrategy::kNone;
+  int max_restarts = 9;  // large (population-doubling) restarts
+  double tol_x = 1e-11;    // relative to sigma0
+  double tol_fun = 1e-12;
+};
+
+class RestartingCmaEs {
+ public:
+  RestartingCmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts);
+  const Eigen::MatrixXd& Ask() { return es_->Ask(); }
+  // Tells the current run; restarts it when it stagnated (the next Ask belongs to the new run).
+  void Tell(const std::vector<double>& fitness);
+  const Eigen::VectorXd& best() const { return best_x_; }
+  double best_fitness() const { return best_f_; }
+  long evaluations() const { return evaluations_before_ + es_->evaluations(); }
+  int generations() const { return generations_before_ + es_->generation(); }
+  int restarts() const { return restarts_; }
+  int lambda() const { return es_->lambda(); }
+  double sigma() const { return es_->sigma(); }
+  const CmaEs& current() const { return *es_; }
+
+ private:
+  bool Stagnated() const;
+  void Restart();
+
+  Eigen::VectorXd mean0_;
+  CmaEsOptions base_;
+  RestartOptions r_;
+  std::optional<CmaEs> es_;
+  std::vector<double> recent_bests_;
+  Eigen::VectorXd best_x_;
+  double best_f_ = 1e300;
+  long evaluations_before_ = 0;
+  int generations_before_ = 0;
+  int restarts_ = 0;
+  int large_restarts_ = 0;
+  long large_evaluations_ = 0, small_evaluations_ = 0;
+  bool current_is_small_ = false;
+  Rng rng_{1};
+};
+
 }  // namespace nomo::tune

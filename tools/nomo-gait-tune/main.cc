@@ -58,8 +58,10 @@ int main(int argc, char** argv) {
   std::string function = "sphere";
   int dim = 10;
   double target = 1e-8;
-  benchmark->add_option("--function", function, "sphere, ellipsoid or rosenbrock")
-      ->check(CLI::IsMember({"sphere", "ellipsoid", "rosenbrock"}));
+  std::string restarts = "none";
+  benchmark->add_option("--restarts", restarts, "none, ipop or bipop")->check(CLI::IsMember({"none", "ipop", "bipop"}));
+  benchmark->add_option("--function", function, "sphere, ellipsoid, rosenbrock or rastrigin")
+      ->check(CLI::IsMember({"sphere", "ellipsoid", "rosenbrock", "rastrigin"}));
   benchmark->add_option("--dim", dim, "dimension")->check(CLI::Range(2, 200));
   benchmark->add_option("--target", target, "stop at this function value")->check(CLI::PositiveNumber);
 
@@ -108,6 +110,12 @@ int main(int argc, char** argv) {
         for (Eigen::Index i = 0; i < x.size(); ++i) v += std::pow(1e6, static_cast<double>(i) / static_cast<double>(x.size() - 1)) * x[i] * x[i];
         return v;
       };
+    } else if (function == "rastrigin") {
+      f = [](const Eigen::VectorXd& x) {
+        double v = 10.0 * static_cast<double>(x.size());
+        for (Eigen::Index i = 0; i < x.size(); ++i) v += x[i] * x[i] - 10.0 * std::cos(2.0 * 3.141592653589793 * x[i]);
+        return v;
+      };
     } else {
       f = [](const Eigen::VectorXd& x) {
         double v = 0;
@@ -119,16 +127,21 @@ int main(int argc, char** argv) {
     co.sigma0 = o.sigma0;
     co.seed = o.seed;
     if (o.lambda != 40) co.lambda = o.lambda;  // default: the CMA-ES default population
-    nomo::tune::CmaEs es(Eigen::VectorXd::Constant(dim, 0.5), co);
+    nomo::tune::RestartOptions ro;
+    ro.strategy = restarts == "ipop" ? nomo::tune::RestartStrategy::kIpop
+                  : restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop : nomo::tune::RestartStrategy::kNone;
+    nomo::tune::RestartingCmaEs es(Eigen::VectorXd::Constant(dim, 0.5), co, ro);
     const long budget = o.max_evaluations > 0 ? o.max_evaluations : 1000000;
     while (es.evaluations() < budget && !(es.best_fitness() < target)) {
       const Eigen::MatrixXd& X = es.Ask();
       std::vector<double> fit;
       for (Eigen::Index k = 0; k < X.cols(); ++k) fit.push_back(f(X.col(k)));
       es.Tell(fit);
+      if (ro.strategy == nomo::tune::RestartStrategy::kNone && (es.current().sigma() < 1e-12 * co.sigma0)) break;  // converged
     }
-    std::printf("{\"function\": \"%s\", \"dim\": %d, \"evaluations\": %ld, \"reached\": %s}\n", function.c_str(), dim,
-                es.evaluations(), es.best_fitness() < target ? "true" : "false");
+    std::printf("{\"function\": \"%s\", \"dim\": %d, \"restarts\": \"%s\", \"evaluations\": %ld, \"reached\": %s, \"best\": %.6g, "
+                "\"runs\": %d}\n", function.c_str(), dim, restarts.c_str(), es.evaluations(), es.best_fitness() < target ? "true" : "false",
+                es.best_fitness(), es.restarts() + 1);
     return 0;
   }
 
