@@ -161,6 +161,16 @@ RestartingCmaEs::RestartingCmaEs(const Eigen::VectorXd& mean0, const CmaEsOption
   base_.mu = es_->mu();
 }
 
+RestartingCmaEs::RestartingCmaEs(CmaEs resumed, const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts)
+    : mean0_(mean0), base_(options), r_(restarts) {
+  rng_.Seed(options.seed * 31 + 17);
+  es_.emplace(std::move(resumed));
+  base_.lambda = es_->lambda();
+  base_.mu = es_->mu();
+  best_f_ = es_->best_fitness();
+  best_x_ = es_->best();
+}
+
 bool RestartingCmaEs::Stagnated() const {
   // The limit counts the large (doubling) restarts; BIPOP's small runs in between come on top.
   if (r_.strategy == RestartStrategy::kNone || large_restarts_ >= r_.max_restarts) return false;

@@ -89,6 +89,8 @@ struct RestartOptions {
 class RestartingCmaEs {
  public:
   RestartingCmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts);
+  // Continues a checkpointed run (CmaEs::Restore); later restarts double from its population.
+  RestartingCmaEs(CmaEs resumed, const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts);
   const Eigen::MatrixXd& Ask() { return es_->Ask(); }
   // Tells the current run; restarts it when it stagnated (the next Ask belongs to the new run).
   void Tell(const std::vector<double>& fitness);

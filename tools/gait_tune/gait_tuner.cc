@@ -53,28 +53,31 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   const std::string checkpoint = o.out_dir + "/checkpoint.txt";
   const std::string csv_file = o.out_dir + "/generations.csv";
 
-  std::optional<CmaEs> es;
+  std::optional<RestartingCmaEs> es;
+  RestartOptions restart_options;
+  restart_options.strategy = o.restarts;
+  CmaEsOptions co;
+  co.mu = o.mu;
+  co.lambda = o.lambda;
+  co.sigma0 = o.sigma0;
+  co.seed = o.seed;
+  Eigen::VectorXd mean = Eigen::VectorXd::Constant(loco::WalkParameters::kCount, 0.5);
+  if (o.start_from_config) {
+    auto p = loco::LoadWalkParameters(o.config_dir, o.robot_type, *model);
+    if (!p) return p.error();
+    const auto u = ranges.Encode(*p);
+    for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
+  }
   if (o.resume) {
     std::ifstream in(checkpoint);
     if (!in) return Error{checkpoint + ": no checkpoint to resume from"};
     std::stringstream text;
     text << in.rdbuf();
-    es = CmaEs::Restore(text.str());
-    if (!es) return Error{checkpoint + ": not a valid checkpoint"};
+    auto restored = CmaEs::Restore(text.str());
+    if (!restored) return Error{checkpoint + ": not a valid checkpoint"};
+    es.emplace(std::move(*restored), CmaEs::FromUnitBox(mean), co, restart_options);
   } else {
-    Eigen::VectorXd mean = Eigen::VectorXd::Constant(loco::WalkParameters::kCount, 0.5);
-    if (o.start_from_config) {
-      auto p = loco::LoadWalkParameters(o.config_dir, o.robot_type, *model);
-      if (!p) return p.error();
-      const auto u = ranges.Encode(*p);
-      for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
-    }
-    CmaEsOptions co;
-    co.mu = o.mu;
-    co.lambda = o.lambda;
-    co.sigma0 = o.sigma0;
-    co.seed = o.seed;
-    es.emplace(CmaEs::FromUnitBox(mean), co);
+    es.emplace(CmaEs::FromUnitBox(mean), co, restart_options);
     std::ofstream csv(csv_file);
     if (!csv) return Error{csv_file + ": cannot write"};
     csv << "generation,best,mean,sigma2,evaluations\n";
@@ -85,7 +88,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   const Fitness& fitness_of = *fitness;
 
   const int workers = std::max(1, o.workers);
-  while (es->generation() < o.generations && (o.max_evaluations <= 0 || es->evaluations() < o.max_evaluations)) {
+  while (es->generations() < o.generations && (o.max_evaluations <= 0 || es->evaluations() < o.max_evaluations)) {
     const auto start = std::chrono::steady_clock::now();
     const Eigen::MatrixXd X = es->Ask();
     std::vector<double> minimise(static_cast<std::size_t>(X.cols()));
@@ -105,19 +108,19 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     es->Tell(minimise);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     GenerationReport r;
-    r.generation = es->generation();
+    r.generation = es->generations();
     r.generations = o.generations;
     r.best = -es->best_fitness();
-    double mean = 0.0;
-    for (double f : minimise) mean -= f;
-    r.mean = mean / static_cast<double>(minimise.size());
+    double mean_fitness = 0.0;
+    for (double f : minimise) mean_fitness -= f;
+    r.mean = mean_fitness / static_cast<double>(minimise.size());
     r.sigma = es->sigma();
     r.evaluations = es->evaluations();
     r.evaluations_per_s = static_cast<double>(X.cols()) * std::max(1, o.robust_trials) / std::max(1e-9, seconds);
     std::ofstream csv(csv_file, std::ios::app);
     csv << r.generation << ',' << r.best << ',' << r.mean << ',' << r.sigma * r.sigma << ',' << r.evaluations << '\n';
     std::ofstream cp(checkpoint + ".tmp");
-    cp << es->Save();
+    cp << es->current().Save();
     cp.close();
     std::filesystem::rename(checkpoint + ".tmp", checkpoint, ec);  // atomic: a crash leaves the old one
     if (progress) progress(r);
@@ -127,12 +130,12 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   result.best = ranges.Decode(ToArray(CmaEs::ToUnitBox(es->best())));
   result.best_fitness = -es->best_fitness();
   result.evaluations = es->evaluations();
-  result.generations = es->generation();
+  result.generations = es->generations();
   result.final_sigma = es->sigma();
   result.params_file = o.out_dir + "/type" + std::to_string(o.robot_type) + ".toml";
   char comment[160];
   std::snprintf(comment, sizeof comment, "nomo-gait-tune: mu %d, lambda %d, %d generations, %ld evaluations, fitness %.3f",
-                es->mu(), es->lambda(), result.generations, result.evaluations, result.best_fitness);
+                es->current().mu(), es->lambda(), result.generations, result.evaluations, result.best_fitness);
   if (auto s = loco::SaveWalkParameters(result.params_file, result.best, o.robot_type, comment); !s) return s.error();
   return result;
 }

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "nomo/core/error.h"
+#include "cmaes.h"
 #include "walk_fitness.h"
 
 namespace nomo::tune {
@@ -45,6 +46,7 @@ struct TunerOptions {
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
+  RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
 };
 
 // The fitness these options define (what every worker, local or remote, evaluates).

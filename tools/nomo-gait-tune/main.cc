@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--workers", o.workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
   app.add_option("--robust", o.robust_trials, "mean of K noisy trials per candidate (0: one deterministic trial)")->check(CLI::Range(0, 1000));
   app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
+  std::string tuner_restarts = "none";
+  app.add_option("--restarts", tuner_restarts, "none, ipop or bipop (restart a stagnated run with a new population)")
+      ->check(CLI::IsMember({"none", "ipop", "bipop"}));
   app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
   app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
@@ -75,6 +78,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  o.restarts = tuner_restarts == "ipop"    ? nomo::tune::RestartStrategy::kIpop
+               : tuner_restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop
+                                           : nomo::tune::RestartStrategy::kNone;
 #ifdef NOMO_WITH_MPI
   std::unique_ptr<nomo::tune::MpiSession> mpi;
   std::unique_ptr<nomo::tune::GenerationEvaluator> mpi_evaluator;
