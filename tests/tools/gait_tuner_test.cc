@@ -88,3 +88,30 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
 
 }  // namespace
 }  // namespace nomo::tune
+
+namespace nomo::tune {
+namespace {
+
+TEST(WalkFitnessTest, CircleFitnessFollowsAOneMetreCircle) {
+  // At 0.15 m/s on a 1 m radius (w = 0.15 rad/s) for 20 s: 3 m of arc, about half a lap, measured
+  // about the circle's centre from ground truth.
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  WalkTrialOptions t;
+  t.steering = *loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  t.circle = true;
+  t.window_s = 20.0;
+  t.speed_m_s = 0.15;
+  const WalkTrial r = EvaluateWalk(model, params, t);
+  std::printf("circle at 0.15 m/s: %.2f laps, arc %.2f m, radial error %.3f m, fell %d\n", r.laps, r.arc_m, r.radial_error_m, r.fell);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GT(r.laps, 0.35);
+  EXPECT_LT(r.laps, 0.6);
+  EXPECT_LT(r.radial_error_m, 0.25);
+  EXPECT_NEAR(r.fitness, r.arc_m - r.radial_error_m, 1e-12);
+  // Turning the other way round the centre would count negative: the arc is measured with its sign.
+  EXPECT_GT(r.arc_m, 0.0);
+}
+
+}  // namespace
+}  // namespace nomo::tune

@@ -31,6 +31,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
     WalkTrialOptions t;
     t.steering = steering;
     t.combined = o.combined_fitness;
+    t.circle = o.circle_fitness;
     t.window_s = o.window_s;
     if (o.robust_trials <= 0) return EvaluateWalk(model, p, t).fitness;
     double sum = 0.0;

@@ -45,6 +45,7 @@ struct TunerOptions {
   int robust_trials = 0;  // 0 = one deterministic trial per candidate; K = mean of K noisy trials
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
+  bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
 };

@@ -9,7 +9,72 @@
 
 namespace nomo::tune {
 
+namespace {
+
+WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
+  Rng rng(o.seed);
+  const double heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
+  sim::LockstepWorld world(model, -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0), o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0, heading);
+  loco::CpgWalk walk(model, params, o.steering);
+  loco::PdController pd(model, params.p_gain, params.d_gain);
+  const LocomotionLimits limits = walk.Limits();
+  // As fast as both limits allow on this radius.
+  const double v = std::min(o.speed_m_s >= 0 ? o.speed_m_s : limits.max_forward_m_s, limits.max_turn_rad_s * o.circle_radius_m);
+  const double w = v / o.circle_radius_m;
+  PerJoint<double> targets, velocities;
+  const int stand_cycles = static_cast<int>(std::lround(o.stand_s / kCycleSeconds));
+  const int walk_cycles = static_cast<int>(std::lround(o.window_s / kCycleSeconds));
+  WalkTrial t;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double angle = 0.0, previous = 0.0, radial_sum = 0.0;
+  int walked = 0;
+  for (int n = 0; n < stand_cycles + walk_cycles; ++n) {
+    if (n == stand_cycles) {
+      const Pose2 start = world.robot().TorsoPose().ToPose2(Eigen::Vector3d::UnitY());
+      centre = start.translation() + o.circle_radius_m * Eigen::Vector2d(-std::sin(start.heading()), std::cos(start.heading()));
+      const Eigen::Vector2d r = start.translation() - centre;
+      previous = std::atan2(r.y(), r.x());
+    }
+    Perception p = world.perception();
+    if (o.noisy) {
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
+      }
+    }
+    if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (o.noisy ? rng.Normal(0.0, 0.02) : 0.0));
+    loco::WalkRequest request;
+    if (n >= stand_cycles) request = {v, 0.0, w};
+    walk.Step(request, kCycleSeconds, targets);
+    pd.Command(targets, p.joint_angle_rad, kCycleSeconds, velocities);
+    world.Act(velocities);
+    world.Step();
+    if (n >= stand_cycles) {
+      ++walked;
+      const Eigen::Vector2d r = world.robot().TorsoPose().translation().head<2>() - centre;
+      const double a = std::atan2(r.y(), r.x());
+      angle += AngleDifference(a, previous);
+      previous = a;
+      radial_sum += std::abs(r.norm() - o.circle_radius_m);
+    }
+    if (world.robot().TorsoPose().translation().z() < 0.25) {
+      t.fell = true;
+      t.fall_time_s = walked * kCycleSeconds;
+      break;
+    }
+  }
+  t.arc_m = angle * o.circle_radius_m;
+  t.radial_error_m = walked > 0 ? radial_sum / walked : 0.0;
+  t.laps = angle / kTwoPi;
+  t.fitness = t.arc_m - t.radial_error_m;
+  t.speed_m_s = walked > 0 ? t.arc_m / (walked * kCycleSeconds) : 0.0;
+  t.distance_m = t.arc_m;
+  return t;
+}
+
+}  // namespace
+
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
+  if (o.circle) return EvaluateCircle(model, params, o);
   Rng rng(o.seed);
   const double heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
   const double x0 = -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0);

@@ -26,6 +26,11 @@ struct WalkTrialOptions {
   // the spot (4 s at the full turn rate) without falling; each fall there costs `fall_penalty_m`.
   bool combined = false;
   double fall_penalty_m = 5.0;
+  // Curve-walk fitness instead: walk a circle of `circle_radius_m` to the left (forward speed and
+  // turn rate chosen so that v / w = radius, as fast as the gait allows); fitness = arc length covered
+  // about the circle's centre in the window minus the mean radial error. A fall ends it (as above).
+  bool circle = false;
+  double circle_radius_m = 1.0;
 };
 
 struct WalkTrial {
@@ -38,6 +43,9 @@ struct WalkTrial {
   double fall_time_s = 0.0;  // since the walk started
   bool fell_stopping = false;  // combined fitness only
   bool fell_turning = false;
+  double arc_m = 0.0;            // circle fitness: along the circle
+  double radial_error_m = 0.0;   // mean |distance to the centre - radius|
+  double laps = 0.0;
 };
 
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& options);

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "ipop", "bipop"}));
   app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
   app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
+  app.add_flag("--circle", o.circle_fitness, "curve-walk fitness: arc length along a 1 m-radius circle minus the radial error");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
   auto* evaluate = app.add_subcommand("evaluate", "evaluate a parameter file; prints one JSON object");
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
   evaluate->add_flag("--robust", robust, "start-pose and sensor noise in every trial");
   bool combined = false;
   evaluate->add_flag("--combined", combined, "also stop and turn on the spot after the window");
+  bool circle = false;
+  evaluate->add_flag("--circle", circle, "walk a 1 m-radius circle instead (prints arc length, laps, radial error)");
   double speed = -1.0;
   evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
 
@@ -167,7 +170,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", steering.error().message.c_str());
       return 1;
     }
-    double fitness = 0, mean_speed = 0, lateral = 0;
+    double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0;
     int falls = 0;
     for (int k = 0; k < trials; ++k) {
       nomo::tune::WalkTrialOptions t;
@@ -175,15 +178,24 @@ int main(int argc, char** argv) {
       t.noisy = robust;
       t.speed_m_s = speed;
       t.steering = *steering;
+      t.circle = circle;
+      t.combined = combined;
       t.seed = static_cast<std::uint64_t>(k + 1);
       const auto r = nomo::tune::EvaluateWalk(*model, *params, t);
       fitness += r.fitness;
       mean_speed += r.speed_m_s;
       lateral += std::abs(r.lateral_m);
+      laps += r.laps;
+      radial += r.radial_error_m;
       falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
     }
-    std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d}\n",
-                fitness / trials, mean_speed / trials, lateral / trials, falls, trials);
+    if (circle) {
+      std::printf("{\"fitness\": %.4f, \"speed_along_circle_m_s\": %.4f, \"laps\": %.3f, \"radial_error_m\": %.4f, \"falls\": %d, "
+                  "\"trials\": %d}\n", fitness / trials, mean_speed / trials, laps / trials, radial / trials, falls, trials);
+    } else {
+      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d}\n",
+                  fitness / trials, mean_speed / trials, lateral / trials, falls, trials);
+    }
     return 0;
   }
 
