@@ -6,6 +6,9 @@
 
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/keyframe_motion.h"
+#include "nomo/locomotion/motion_controller.h"
+#include "nomo/core/angles.h"
+#include <Eigen/Geometry>
 #include "nomo/simserver/lockstep_world.h"
 
 namespace nomo {
@@ -68,6 +71,92 @@ TEST(KickTest, TheUsableWindowIsBehindTheBallNotUnderIt) {
   EXPECT_GE(Kick(0, false, 0.03).distance_m, 2.5);
   EXPECT_LT(Kick(0, false, -0.02).distance_m, 1.0);
 }
+
+}  // namespace
+}  // namespace nomo
+
+namespace nomo {
+namespace {
+
+struct GetUpResult {
+  bool up = false;
+  double seconds = 0.0;  // from the get-up request to standing still
+  bool walked_after = false;
+};
+
+// Lying face down (perturbed by k) with the walk's stance, the motion controller asked to get up
+// every cycle until the robot stands, then to walk for 3 s.
+GetUpResult GetUpFromTheFront(int type, int k) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, type);
+  auto controller = loco::MotionController::Create(model, NOMO_CONFIG_DIR);
+  EXPECT_TRUE(controller) << controller.error().message;
+  auto& mc = *controller;
+  EXPECT_TRUE(mc->Limits().can_get_up);
+  sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(DegToRad(-90.0 + 3.0 * (k % 5 - 2)), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(DegToRad(4.0 * (k % 3 - 1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  world.robot().Place(Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
+  PerJoint<double> v;
+  LocomotionRequest stand;
+  for (int n = 0; n < 40 + 5 * k; ++n) {  // drop and settle
+    mc->Step(stand, world.perception(), kCycleSeconds, v);
+    world.Act(v);
+    world.Step();
+  }
+  GetUpResult r;
+  LocomotionRequest getup;
+  getup.motion = LocomotionRequest::Motion::kGetUp;
+  const double stand_z = model.LowestPointBelowTorsoM();
+  int upright_cycles = 0;
+  for (int n = 0; n < 400 && !r.up; ++n) {
+    mc->Step(getup, world.perception(), kCycleSeconds, v);
+    world.Act(v);
+    world.Step();
+    const Pose3 T = world.robot().TorsoPose();
+    upright_cycles = T.RotationMatrix()(2, 2) > 0.9 && T.translation().z() > 0.85 * stand_z && !mc->busy() ? upright_cycles + 1 : 0;
+    if (upright_cycles >= 25) {  // standing for 0.5 s after the motion
+      r.up = true;
+      r.seconds = (n + 1) * kCycleSeconds;
+    }
+  }
+  if (!r.up) return r;
+  LocomotionRequest walk;
+  walk.motion = LocomotionRequest::Motion::kWalk;
+  walk.forward_m_s = 0.2;
+  r.walked_after = true;
+  for (int n = 0; n < 150; ++n) {
+    mc->Step(walk, world.perception(), kCycleSeconds, v);
+    world.Act(v);
+    world.Step();
+    r.walked_after &= world.robot().TorsoPose().translation().z() > 0.25;
+  }
+  return r;
+}
+
+class GetUpTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(GetUpTest, FromTheFrontMostTimesAndWalksOn) {
+  // The goal is 10 of 10 within 5 s; the motion found so far (tools/getup-search) is a dynamic flip that
+  // stands up in 5 of 10 of these trials, each within 2 s, and walks on (retrying while still lying). This keeps it from getting worse.
+  int up = 0, within_5_s = 0, walked = 0;
+  double slowest = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const GetUpResult r = GetUpFromTheFront(GetParam(), k);
+    up += r.up ? 1 : 0;
+    within_5_s += r.up && r.seconds <= 5.0 ? 1 : 0;
+    slowest = std::max(slowest, r.seconds);
+    walked += r.walked_after ? 1 : 0;
+  }
+  std::printf("type %d: up from the front %d/10 within 8 s, %d within 5 s, slowest %.2f s, then walked 3 s without falling %d\n",
+              GetParam(), up, within_5_s, slowest, walked);
+  EXPECT_GE(up, 5);
+  EXPECT_GE(within_5_s, 5);
+  EXPECT_GE(walked, 4);
+}
+
+// The types with a front get-up in config/motions/ (getup_front_type<T>.toml).
+INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(0));
 
 }  // namespace
 }  // namespace nomo
