@@ -40,7 +40,9 @@ Result<std::unique_ptr<Agent>> Agent::Create(const AgentOptions& o) {
   auto motion = loco::MotionController::Create(a->model_, o.config_dir);
   if (!motion) return motion.error();
   a->motion_ = std::move(motion).value();
-  a->skills_ = std::make_unique<Skills>(a->motion_->Limits());
+  auto skills = LoadSkillConfig(o.config_dir + "/skills.toml");
+  if (!skills) return skills.error();
+  a->skills_ = std::make_unique<Skills>(a->motion_->Limits(), *skills);
   return a;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nomo/core/angles.h"
+#include "nomo/core/config.h"
 
 namespace nomo::agent {
 
@@ -14,15 +15,43 @@ Eigen::Vector2d InRobot(const Pose2& me, const Eigen::Vector2d& p) { return me.I
 
 }  // namespace
 
+Result<SkillConfig> LoadSkillConfig(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable t = (*doc)->Root().Table("skills");
+  SkillConfig c;
+  c.far_m = t.Double("far_m", 0.05, 10.0, c.far_m);
+  c.far_turn_gain_per_s = t.Double("far_turn_gain_per_s", 0.0, 20.0, c.far_turn_gain_per_s);
+  c.near_gain_per_s = t.Double("near_gain_per_s", 0.0, 20.0, c.near_gain_per_s);
+  c.behind_ball_m = t.Double("behind_ball_m", 0.05, 2.0, c.behind_ball_m);
+  c.through_ball_m = t.Double("through_ball_m", 0.0, 2.0, c.through_ball_m);
+  c.around_ball_m = t.Double("around_ball_m", 0.0, 2.0, c.around_ball_m);
+  c.dribble_corridor_m = t.Double("dribble_corridor_m", 0.0, 1.0, c.dribble_corridor_m);
+  c.dribble_min_speed_fraction = t.Double("dribble_min_speed_fraction", 0.0, 1.0, c.dribble_min_speed_fraction);
+  c.arrive_m = t.Double("arrive_m", 0.0, 1.0, c.arrive_m);
+  c.kick_forward_tolerance_m = t.Double("kick_forward_tolerance_m", 0.0, 0.2, c.kick_forward_tolerance_m);
+  c.kick_side_tolerance_m = t.Double("kick_side_tolerance_m", 0.0, 0.2, c.kick_side_tolerance_m);
+  c.kick_heading_tolerance_rad = DegToRad(t.Double("kick_heading_tolerance_deg", 0.0, 45.0, RadToDeg(c.kick_heading_tolerance_rad)));
+  c.kick_lineup_timeout_s = t.Double("kick_lineup_timeout_s", 0.0, 60.0, c.kick_lineup_timeout_s);
+  c.lineup_forward_m_s = t.Double("lineup_forward_m_s", 0.0, 1.0, c.lineup_forward_m_s);
+  c.lineup_side_m_s = t.Double("lineup_side_m_s", 0.0, 1.0, c.lineup_side_m_s);
+  c.watch_ball_within_m = t.Double("watch_ball_within_m", 0.0, 30.0, c.watch_ball_within_m);
+  c.head_pitch_offset_rad = DegToRad(t.Double("head_pitch_offset_deg", -45.0, 45.0, RadToDeg(c.head_pitch_offset_rad)));
+  c.head_scan_amplitude_rad = DegToRad(t.Double("head_scan_amplitude_deg", 0.0, 120.0, RadToDeg(c.head_scan_amplitude_rad)));
+  c.head_scan_period_s = t.Double("head_scan_period_s", 0.5, 60.0, c.head_scan_period_s);
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return c;
+}
+
 void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) const {
   const Eigen::Vector2d d = InRobot(me, target.translation());
   const double dist = d.norm();
   const double vmax = limits_.max_forward_m_s * std::clamp(speed_fraction, 0.1, 1.0);
   r.motion = LocomotionRequest::Motion::kWalk;
-  if (dist > 0.6) {
+  if (dist > config_.far_m) {
     // Far: turn towards the target and walk, slower while the bearing is large.
     const double bearing = std::atan2(d.y(), d.x());
-    r.turn_rad_s = std::clamp(1.5 * bearing, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
+    r.turn_rad_s = std::clamp(config_.far_turn_gain_per_s * bearing, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
     r.forward_m_s = vmax * std::clamp(1.0 - std::abs(bearing) / 1.0, 0.0, 1.0);
     r.side_m_s = 0.0;
     return;
@@ -33,9 +62,9 @@ void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, L
     r.motion = LocomotionRequest::Motion::kStand;
     return;
   }
-  r.forward_m_s = std::clamp(1.2 * d.x(), -limits_.max_backward_m_s, vmax);
-  r.side_m_s = std::clamp(1.2 * d.y(), -limits_.max_side_m_s, limits_.max_side_m_s);
-  r.turn_rad_s = std::clamp(1.2 * heading_error, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
+  r.forward_m_s = std::clamp(config_.near_gain_per_s * d.x(), -limits_.max_backward_m_s, vmax);
+  r.side_m_s = std::clamp(config_.near_gain_per_s * d.y(), -limits_.max_side_m_s, limits_.max_side_m_s);
+  r.turn_rad_s = std::clamp(config_.near_gain_per_s * heading_error, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
 }
 
 void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) const {
@@ -53,12 +82,12 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
     // Behind the ball and facing the target: walk through it.
     GoTo(me, Pose2(ball + g * config_.through_ball_m, heading), 1.0, r);
     r.motion = LocomotionRequest::Motion::kWalk;
-    if (r.forward_m_s < 0.5 * limits_.max_forward_m_s) r.forward_m_s = 0.5 * limits_.max_forward_m_s;
+    r.forward_m_s = std::max(r.forward_m_s, config_.dribble_min_speed_fraction * limits_.max_forward_m_s);
     return;
   }
   // Get behind it, around the ball if we are in front of it.
   Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
-  if (along > -0.15) approach += n * (across >= 0 ? 0.45 : -0.45);
+  if (along > -0.15) approach += n * (across >= 0 ? config_.around_ball_m : -config_.around_ball_m);
   GoTo(me, Pose2(approach, heading), 1.0, r);
 }
 
@@ -90,17 +119,17 @@ bool Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, Loco
   // Close: fine omnidirectional steps onto the spot, slowly.
   GoTo(me, Pose2(spot, heading), 0.3, r);
   r.motion = LocomotionRequest::Motion::kWalk;
-  r.forward_m_s = std::clamp(1.0 * InRobot(me, spot).x(), -0.08, 0.08);
-  r.side_m_s = std::clamp(1.0 * InRobot(me, spot).y(), -0.06, 0.06);
+  r.forward_m_s = std::clamp(InRobot(me, spot).x(), -config_.lineup_forward_m_s, config_.lineup_forward_m_s);
+  r.side_m_s = std::clamp(InRobot(me, spot).y(), -config_.lineup_side_m_s, config_.lineup_side_m_s);
   return false;
 }
 
 void Skills::Head(const Intent& intent, const WorldState& w, double t, LocomotionRequest& r) const {
-  const bool ball_near = w.ball.known && w.ball.age_s < 1.0 && w.ball.distance_m < 4.0;
+  const bool ball_near = w.ball.known && w.ball.age_s < 1.0 && w.ball.distance_m < config_.watch_ball_within_m;
   if (intent.watch_ball && ball_near) {
     const Eigen::Vector2d b = InRobot(w.self.pose_in_team, w.ball.position_in_team_m);
     r.head_yaw_rad = std::clamp(std::atan2(b.y(), b.x()), -1.5, 1.5);
-    r.head_pitch_rad = std::clamp(-std::atan2(std::max(w.self.torso_height_m, 0.3) + 0.1, std::max(b.norm(), 0.1)) + 0.35, -0.6, 0.2);
+    r.head_pitch_rad = std::clamp(-std::atan2(std::max(w.self.torso_height_m, 0.3) + 0.1, std::max(b.norm(), 0.1)) + config_.head_pitch_offset_rad, -0.6, 0.2);
     return;
   }
   r.head_yaw_rad = config_.head_scan_amplitude_rad * std::sin(kTwoPi * t / config_.head_scan_period_s);

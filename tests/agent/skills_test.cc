@@ -119,3 +119,25 @@ TEST(Skills, FallenRobotsGetUpWhenTheyCanAndTheHeadTracksTheBall) {
 
 }  // namespace
 }  // namespace nomo::agent
+
+namespace nomo::agent {
+namespace {
+
+TEST(SkillConfig, TheShippedFileLoadsAndBadValuesNameThePlace) {
+  auto c = LoadSkillConfig(std::string(NOMO_CONFIG_DIR) + "/skills.toml");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_NEAR(c->kick_heading_tolerance_rad, 0.14, 1e-3);
+  const std::string path = ::testing::TempDir() + "/bad_skills.toml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("[skills]\nfar_m = -1\nfast = true\n", f);
+    std::fclose(f);
+  }
+  auto bad = LoadSkillConfig(path);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("bad_skills.toml:2"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("fast"), std::string::npos) << bad.error().message;
+}
+
+}  // namespace
+}  // namespace nomo::agent

@@ -3,6 +3,8 @@
 #include "nomo/agent/agent.h"
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -78,25 +80,35 @@ TEST(AgentOnRecordedTraffic, TheTypeFourTraceToo) {
   EXPECT_EQ(r.replies, 300);
 }
 
-TEST(AgentInTheSimulator, WalkForwardChallengeWalksStraightAtTheOpponentGoal) {
-  // The walk-forward behaviour from a standstill in PlayOn: the lockstep world reports no game state,
-  // so the agent is the left team's (world frame = team frame) and walks towards +x.
-  const FieldGeometry field = *LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
+std::unique_ptr<Agent> ChallengeAgent(int unum, Behavior behavior) {
   AgentOptions o;
   o.config_dir = NOMO_CONFIG_DIR;
-  o.unum = 9;
-  o.behavior = Behavior::kWalkForward;
-  auto agent = std::move(Agent::Create(o)).value();
-  sim::LockstepWorld world(agent->model(), -10.0, 2.0, 0.0, &field);
-  world.EnableVision(field, 5);
-  const Eigen::Vector3d start = world.robot().TorsoPose().translation();
+  o.unum = unum;
+  o.behavior = behavior;
+  return std::move(Agent::Create(o)).value();
+}
+
+// Agent and lockstep world for up to `cycles` cycles, or until `done`; true if the robot fell.
+bool Play(Agent& agent, sim::LockstepWorld& world, int cycles, const std::function<bool()>& done = [] { return false; }) {
   bool fell = false;
-  for (int n = 0; n < 750; ++n) {  // 15 s
-    const Actions& a = agent->Step(world.perception());
+  for (int n = 0; n < cycles && !done(); ++n) {
+    const Actions& a = agent.Step(world.perception());
     world.Act(a.joint_velocity_rad_s);
     world.Step();
     fell |= world.robot().TorsoPose().translation().z() < 0.25;
   }
+  return fell;
+}
+
+TEST(AgentInTheSimulator, WalkForwardChallengeWalksStraightAtTheOpponentGoal) {
+  // The walk-forward behaviour from a standstill in PlayOn: the lockstep world reports no game state,
+  // so the agent is the left team's (world frame = team frame) and walks towards +x.
+  const FieldGeometry field = *LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
+  auto agent = ChallengeAgent(9, Behavior::kWalkForward);
+  sim::LockstepWorld world(agent->model(), -10.0, 2.0, 0.0, &field);
+  world.EnableVision(field, 5);
+  const Eigen::Vector3d start = world.robot().TorsoPose().translation();
+  const bool fell = Play(*agent, world, 750);  // 15 s
   const Eigen::Vector3d end = world.robot().TorsoPose().translation();
   std::printf("walk-forward: %.2f m forward, %.2f m sideways in 15 s; belief error %.3f m\n", end.x() - start.x(), end.y() - start.y(),
               (agent->world().self.pose_in_team.translation() - end.head<2>()).norm());
@@ -108,26 +120,14 @@ TEST(AgentInTheSimulator, WalkForwardChallengeWalksStraightAtTheOpponentGoal) {
 
 TEST(AgentInTheSimulator, KickChallengeWalksToTheBallAndKicksIt) {
   const FieldGeometry field = *LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
-  AgentOptions o;
-  o.config_dir = NOMO_CONFIG_DIR;
-  o.unum = 10;
-  o.behavior = Behavior::kKick;
-  auto agent = std::move(Agent::Create(o)).value();
+  auto agent = ChallengeAgent(10, Behavior::kKick);
   sim::LockstepWorld world(agent->model(), -1.5, 0.3, 0.0, &field);
   world.EnableVision(field, 6);
   const Eigen::Vector3d ball0(0.0, 0.0, 0.042);
   world.simulation().ball().SetPosition(ball0);
-  for (int n = 0; n < 1500 && agent->motion().kicks_started() == 0; ++n) {
-    const Actions& a = agent->Step(world.perception());
-    world.Act(a.joint_velocity_rad_s);
-    world.Step();
-  }
+  Play(*agent, world, 1500, [&] { return agent->motion().kicks_started() > 0; });
   ASSERT_EQ(agent->motion().kicks_started(), 1) << "no kick within 30 s";
-  for (int n = 0; n < 250; ++n) {
-    const Actions& a = agent->Step(world.perception());
-    world.Act(a.joint_velocity_rad_s);
-    world.Step();
-  }
+  Play(*agent, world, 250);
   const Eigen::Vector3d ball = world.simulation().ball().Position();
   std::printf("kick challenge: ball moved %.2f m towards (%.2f, %.2f)\n", (ball - ball0).head<2>().norm(), ball.x(), ball.y());
   EXPECT_GT(ball.x() - ball0.x(), 1.5);

@@ -128,7 +128,6 @@ TEST_F(LocalizerTest, ThousandRandomPosesMeetTheAccuracyTargets) {
     const double pe = PositionError(*fix, t), he = HeadingError(*fix, t);
     if (landmarks >= 2) two_or_more.Add(pe, he);
     if (landmarks == 1 && v.lines.size() >= 2) one_with_lines.Add(pe, he);
-    if (std::getenv("NOMO_DEBUG") && pe > 0.05) std::printf("big: %d landmarks %zu lines err %.3f lp %d out %d cost %.2f\n", landmarks, v.lines.size(), pe, fix->line_points, fix->line_outliers, fix->cost);
     clean_all.Add(pe, he);
 
     Vision noisy = v;
@@ -140,7 +139,6 @@ TEST_F(LocalizerTest, ThousandRandomPosesMeetTheAccuracyTargets) {
       clean_two.Add(pe, he);
       outliers_two.Add(PositionError(*fix_outliers, t), HeadingError(*fix_outliers, t));
     }
-    if (std::getenv("NOMO_DEBUG") && PositionError(*fix_outliers, t) > 0.04) std::printf("bigout: %d landmarks %zu lines err %.3f (clean %.3f) lp %d out %d cost %.2f\n", landmarks, v.lines.size(), PositionError(*fix_outliers, t), pe, fix_outliers->line_points, fix_outliers->line_outliers, fix_outliers->cost);
   }
   std::printf("poses with >=2 landmarks: %d, rms %.4f m, %.3f deg\n", two_or_more.n, two_or_more.RmsPosition(),
               RadToDeg(two_or_more.RmsHeading()));
@@ -173,15 +171,9 @@ TEST_F(LocalizerTest, GlobalSolveFindsThePoseWithoutAPrior) {
     if (Landmarks(*p.vision) == 0) continue;
     ++tried;
     auto fix = localizer.SolveGlobal(*p.vision, TorsoHead(p), TorsoPose(model_, t), DegToRad(3.0), 0.02);
-    if (!fix) {
-      if (std::getenv("NOMO_DEBUG")) std::printf("refused: %d landmarks %zu lines\n", Landmarks(*p.vision), p.vision->lines.size());
-      continue;
-    }
+    if (!fix) continue;
     ++found;
-    if (PositionError(*fix, t) > 0.2 || HeadingError(*fix, t) > DegToRad(5)) {
-      ++wrong;
-      if (std::getenv("NOMO_DEBUG")) std::printf("wrong: %d landmarks %zu lines err %.2f m\n", Landmarks(*p.vision), p.vision->lines.size(), PositionError(*fix, t));
-    }
+    if (PositionError(*fix, t) > 0.2 || HeadingError(*fix, t) > DegToRad(5)) ++wrong;
   }
   std::printf("global: %d views with a landmark, %d fixed, %d wrong\n", tried, found, wrong);
   EXPECT_GE(found, tried * 8 / 10);

@@ -11,10 +11,31 @@ namespace nomo::tune {
 
 namespace {
 
+// Robust trials start a little off: position U(+-5 cm), heading U(+-0.2 rad); deterministic otherwise.
+sim::LockstepWorld StartWorld(const RobotModel& model, const WalkTrialOptions& o, Rng& rng, double* heading) {
+  *heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
+  const double x = -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0);
+  const double y = o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0;
+  return sim::LockstepWorld(model, x, y, *heading);
+}
+
+// This cycle's perception as the walk sees it (robust trials: joint-angle noise of 0.2 deg and gyro noise
+// of 0.02 rad/s); the gyro feeds the walk's heading hold.
+Perception Sense(const sim::LockstepWorld& world, loco::CpgWalk& walk, Rng& rng, bool noisy) {
+  Perception p = world.perception();
+  if (noisy) {
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
+    }
+  }
+  if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (noisy ? rng.Normal(0.0, 0.02) : 0.0));
+  return p;
+}
+
 WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
   Rng rng(o.seed);
-  const double heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
-  sim::LockstepWorld world(model, -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0), o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0, heading);
+  double heading = 0.0;
+  sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
   loco::CpgWalk walk(model, params, o.steering);
   loco::PdController pd(model, params.p_gain, params.d_gain);
   const LocomotionLimits limits = walk.Limits();
@@ -35,13 +56,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
       const Eigen::Vector2d r = start.translation() - centre;
       previous = std::atan2(r.y(), r.x());
     }
-    Perception p = world.perception();
-    if (o.noisy) {
-      for (std::size_t i = 0; i < kJointCount; ++i) {
-        if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
-      }
-    }
-    if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (o.noisy ? rng.Normal(0.0, 0.02) : 0.0));
+    const Perception p = Sense(world, walk, rng, o.noisy);
     loco::WalkRequest request;
     if (n >= stand_cycles) request = {v, 0.0, w};
     walk.Step(request, kCycleSeconds, targets);
@@ -76,10 +91,8 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
   if (o.circle) return EvaluateCircle(model, params, o);
   Rng rng(o.seed);
-  const double heading = o.noisy ? rng.Uniform(-0.2, 0.2) : 0.0;
-  const double x0 = -10.0 + (o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0);
-  const double y0 = o.noisy ? rng.Uniform(-0.05, 0.05) : 0.0;
-  sim::LockstepWorld world(model, x0, y0, heading);
+  double heading = 0.0;
+  sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
   loco::CpgWalk walk(model, params, o.steering);
   loco::PdController pd(model, params.p_gain, params.d_gain);
   const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;
@@ -96,13 +109,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
       start = torso.translation().head<2>();
       start_heading = torso.ToPose2(Eigen::Vector3d::UnitY()).heading();
     }
-    Perception p = world.perception();
-    if (o.noisy) {
-      for (std::size_t i = 0; i < kJointCount; ++i) {
-        if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
-      }
-    }
-    if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (o.noisy ? rng.Normal(0.0, 0.02) : 0.0));
+    const Perception p = Sense(world, walk, rng, o.noisy);
     loco::WalkRequest request;
     if (n >= stand_cycles) request.forward_m_s = speed;
     walk.Step(request, kCycleSeconds, targets);

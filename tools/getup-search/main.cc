@@ -101,30 +101,39 @@ struct Trial {
   double duration_s = 0.0;
 };
 
-// Lying on the front (face down) or the back, perturbed by `k`, with the joints where a fall from the
-// walk leaves them (the walk's stance: knees bent, arms down), then the motion, then 1.5 s holding.
-Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
-          bool front, int k) {
-  nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+// Drops the robot onto its front (face down) or back, perturbed by trial `k` (heading, tilt +-6 deg,
+// roll +-8 deg), with the joints where a fall from the walk leaves them: the walk's stance (knees bent,
+// arms down), each joint off by up to 0.12 rad from trial 1 on, and lets it settle for 0.8-1.4 s.
+// `targets` ends as the settled pose's targets.
+void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, const nomo::PerJoint<double>& fallen_pose, bool front, int k,
+             nomo::PerJoint<double>& targets) {
   const double yaw = 0.3 * k, tilt = nomo::DegToRad(front ? -90.0 : 90.0) + nomo::DegToRad(6.0 * ((k % 3) - 1));
   const double roll = nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1));
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                             Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() *
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitY()).toRotationMatrix();
   world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
-  nomo::loco::PdController pd(model, motion.p_gain, 0.0);
-  nomo::PerJoint<double> targets = fallen_pose, v;
-  // Falls leave the joints anywhere near the stance: perturb them (deterministically per trial).
+  targets = fallen_pose;
   nomo::Rng rng(static_cast<std::uint64_t>(1000 + k));
   for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
     if (targets.present[i]) targets.value[i] += rng.Uniform(-0.12, 0.12) * (k > 0 ? 1.0 : 0.0);
   }
+  nomo::PerJoint<double> v;
   const int settle = 40 + 10 * (k % 4);
-  for (int n = 0; n < settle; ++n) {  // fall onto the ground and settle
+  for (int n = 0; n < settle; ++n) {
     pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
     world.Act(v);
     world.Step();
   }
+}
+
+// Lying on the front or the back (LieDown), then the motion, then 1.5 s holding.
+Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
+          bool front, int k) {
+  nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  nomo::loco::PdController pd(model, motion.p_gain, 0.0);
+  nomo::PerJoint<double> targets, v;
+  LieDown(world, pd, fallen_pose, front, k, targets);
   nomo::loco::MotionPlayer player;
   player.Start(motion, world.perception().joint_angle_rad);
   Trial t;
@@ -164,17 +173,9 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
 double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion, int k,
                bool* on_front) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            Eigen::AngleAxisd(nomo::DegToRad(90.0 + 6.0 * ((k % 3) - 1)), Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                            Eigen::AngleAxisd(nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
-  world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
-  nomo::PerJoint<double> targets = fallen_pose, v;
-  for (int n = 0; n < 50; ++n) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
-  }
+  nomo::PerJoint<double> targets, v;
+  LieDown(world, pd, fallen_pose, false, k, targets);
   nomo::loco::MotionPlayer player;
   player.Start(motion, world.perception().joint_angle_rad);
   int n = 0;

@@ -397,14 +397,11 @@ int main(int argc, char** argv) {
         ++problems;
       }
     }
-    std::ifstream stats(out + "/logs/" + c.side + "_" + std::to_string(c.unum) + ".json");
-    a["stats_pending"] = true;
     agents.push_back(a);
   }
   cleanup();
   // Agent statistics are written at their exit.
   for (auto& a : agents) {
-    a.erase("stats_pending");
     std::ifstream stats(out + "/logs/" + a["side"].get<std::string>() + "_" + std::to_string(a["unum"].get<int>()) + ".json");
     if (stats) {
       try {

@@ -3,14 +3,23 @@
 // dribbling (approach from behind the ball, then walk through it), lining up and kicking, getting up,
 // and where the head looks. They keep a little state (which foot, how long the line-up has taken).
 
+#include <string>
+
+#include "nomo/core/error.h"
 #include "nomo/core/intent.h"
 #include "nomo/core/locomotion_request.h"
 #include "nomo/core/world_state.h"
 
 namespace nomo::agent {
 
+// config/skills.toml; defaults = that file.
 struct SkillConfig {
+  double far_m = 0.6;                 // GoTo: beyond this, turn towards the target and walk
+  double far_turn_gain_per_s = 1.5;   // ... turn rate per radian of bearing
+  double near_gain_per_s = 1.2;       // near: speed per metre of offset, turn rate per radian
   double behind_ball_m = 0.30;        // dribble: the approach point behind the ball
+  double around_ball_m = 0.45;        // ... sideways offset when going around a ball we are in front of
+  double dribble_min_speed_fraction = 0.5;  // of the top speed, while pushing the ball
   double through_ball_m = 0.40;       // ... and how far past it to aim
   double dribble_corridor_m = 0.12;   // lateral offset from the ball's line that counts as behind it
   double arrive_m = 0.08;             // GoTo: close enough
@@ -18,9 +27,15 @@ struct SkillConfig {
   double kick_side_tolerance_m = 0.025;
   double kick_heading_tolerance_rad = 0.14;
   double kick_lineup_timeout_s = 6.0; // then dribble for a while instead
+  double lineup_forward_m_s = 0.08;   // the fine steps onto the kick spot
+  double lineup_side_m_s = 0.06;
+  double watch_ball_within_m = 4.0;   // the head tracks a ball this near, else scans
+  double head_pitch_offset_rad = 0.35;  // look this much above the ball (keeps landmarks in view)
   double head_scan_amplitude_rad = 0.8;
   double head_scan_period_s = 6.0;
 };
+
+Result<SkillConfig> LoadSkillConfig(const std::string& file);
 
 class Skills {
  public:
