@@ -76,6 +76,10 @@ Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, dou
   return {0.0, forward, z};
 }
 
+void CpgWalk::Sense(const Perception& p) {
+  if (p.gyro_in_torso_rad_s) SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+}
+
 void CpgWalk::StandPose(PerJoint<double>& targets) const {
   for (Side leg : {Side::kLeft, Side::kRight}) LegTargets(leg, 1.5 * kPi, 0.0, 0.0, 0.0, 0.0, targets);
   for (const auto& j : model_.joints) {

@@ -78,7 +78,7 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
 
 MotionController::MotionController(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering,
                                    const WalkEnvelope& envelope)
-    : model_(model), walk_(model, params, steering), walk_pd_(model, params.p_gain, params.d_gain), motion_pd_(model, 0.8, 0.0),
+    : model_(model), walk_(model, params, steering), walk_pd_(PdController::ForWalk(model, params)), motion_pd_(model, 0.8, 0.0),
       envelope_(envelope) {}
 
 LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const {
@@ -104,7 +104,7 @@ void MotionController::StartMotion(const KeyframeMotion* motion, const Perceptio
 
 void MotionController::Step(const LocomotionRequest& request, const Perception& p, double dt, PerJoint<double>& velocities) {
   if (p.accel_in_torso_m_s2 && p.gyro_in_torso_rad_s) fall_.Update(*p.accel_in_torso_m_s2, *p.gyro_in_torso_rad_s, dt);
-  if (p.gyro_in_torso_rad_s) walk_.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+  walk_.Sense(p);
 
   if (!player_.active()) {
     const Posture posture = fall_.posture();

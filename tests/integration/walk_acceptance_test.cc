@@ -29,7 +29,7 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
   const auto steering = loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
   EXPECT_TRUE(steering.ok()) << steering.error().message;
   loco::CpgWalk walk(model, *params, steering.ok() ? *steering : loco::WalkSteering{});
-  loco::PdController pd(model, params->p_gain, params->d_gain);
+  auto pd = loco::PdController::ForWalk(model, *params);
   PerJoint<double> targets, velocities;
   WalkRun r;
   auto heading = [&] { return world.robot().TorsoPose().ToPose2(Eigen::Vector3d::UnitY()).heading(); };
@@ -38,7 +38,7 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
       r.start = world.robot().TorsoPose().translation().head<2>();
     }
     const double before = heading();
-    if (world.perception().gyro_in_torso_rad_s) walk.SetMeasuredYawRate(world.perception().gyro_in_torso_rad_s->z());
+    walk.Sense(world.perception());
     walk.Step(n < 50 ? loco::WalkRequest{} : request, kCycleSeconds, targets);
     pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, velocities);
     world.Act(velocities);
@@ -92,12 +92,12 @@ TEST(CurveWalkTest, StopsFromFullSpeedAndStands) {
   const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
   sim::LockstepWorld world(model, -5.0, 0.0, 0.0);
   loco::CpgWalk walk(model, params);
-  loco::PdController pd(model, params.p_gain, params.d_gain);
+  auto pd = loco::PdController::ForWalk(model, params);
   PerJoint<double> targets, velocities;
   bool fell = false;
   for (int n = 0; n < 700; ++n) {
     const loco::WalkRequest request = n < 300 ? loco::WalkRequest{0.4, 0, 0} : loco::WalkRequest{};
-    if (world.perception().gyro_in_torso_rad_s) walk.SetMeasuredYawRate(world.perception().gyro_in_torso_rad_s->z());
+    walk.Sense(world.perception());
     walk.Step(request, kCycleSeconds, targets);
     pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, velocities);
     world.Act(velocities);

@@ -43,7 +43,7 @@ CourseResult WalkCourse(int type, std::uint64_t seed) {
   world.EnableVision(field, seed);
   world.simulation().ball().SetPosition(Eigen::Vector3d(-3.0, -1.0, 0.042));
   loco::CpgWalk walk(model, params, steering);
-  loco::PdController pd(model, params.p_gain, params.d_gain);
+  auto pd = loco::PdController::ForWalk(model, params);
   WorldModel wm(field, model, *config, "NomoFC");
   wm.OnBeam(Pose2(-8.0, -3.0, 0.0));
 
@@ -69,7 +69,7 @@ CourseResult WalkCourse(int type, std::uint64_t seed) {
     if (n == 1000) world.simulation().ball().SetVelocity(Eigen::Vector3d(0.3, 1.2, 0.0));  // roll it across
 
     const loco::WalkRequest request{t < 1.0 ? 0.0 : 0.2, 0.0, t < 1.0 ? 0.0 : 0.25 * std::sin(kTwoPi * t / 30.0)};
-    if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+    walk.Sense(p);
     walk.Step(request, kCycleSeconds, targets);
     targets.Set(JointId::kHeadYaw, 0.0);
     targets.Set(JointId::kHeadPitch, DegToRad(-15.0));

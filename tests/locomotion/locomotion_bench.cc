@@ -13,7 +13,7 @@ void WalkCycle(benchmark::State& state) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, static_cast<int>(state.range(0)));
   const WalkParameters params = *LoadWalkParameters(NOMO_CONFIG_DIR, model.type, model);
   CpgWalk walk(model, params);
-  PdController pd(model, params.p_gain, params.d_gain);
+  auto pd = PdController::ForWalk(model, params);
   PerJoint<double> targets, measured, velocities;
   for (const auto& j : model.joints) measured.Set(j.id, 0.0);
   const WalkRequest request{0.3, 0.05, 0.3};

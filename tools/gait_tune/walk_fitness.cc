@@ -28,7 +28,8 @@ Perception Sense(const sim::LockstepWorld& world, loco::CpgWalk& walk, Rng& rng,
       if (p.joint_angle_rad.present[i]) p.joint_angle_rad.value[i] += rng.Normal(0.0, DegToRad(0.2));
     }
   }
-  if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z() + (noisy ? rng.Normal(0.0, 0.02) : 0.0));
+  if (noisy && p.gyro_in_torso_rad_s) p.gyro_in_torso_rad_s->z() += rng.Normal(0.0, 0.02);
+  walk.Sense(p);
   return p;
 }
 
@@ -37,7 +38,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   double heading = 0.0;
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
   loco::CpgWalk walk(model, params, o.steering);
-  loco::PdController pd(model, params.p_gain, params.d_gain);
+  auto pd = loco::PdController::ForWalk(model, params);
   const LocomotionLimits limits = walk.Limits();
   // As fast as both limits allow on this radius.
   const double v = std::min(o.speed_m_s >= 0 ? o.speed_m_s : limits.max_forward_m_s, limits.max_turn_rad_s * o.circle_radius_m);
@@ -93,8 +94,12 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   Rng rng(o.seed);
   double heading = 0.0;
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
-  loco::CpgWalk walk(model, params, o.steering);
-  loco::PdController pd(model, params.p_gain, params.d_gain);
+  // The full speed is asked for at once and the gait's own step-length ramp (St, the design's eq. 7)
+  // is the acceleration: the play-time request smoothing of config/locomotion.toml does not apply.
+  loco::WalkSteering steering = o.steering;
+  steering.forward_accel_m_s2 = 100.0;
+  loco::CpgWalk walk(model, params, steering);
+  auto pd = loco::PdController::ForWalk(model, params);
   const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;
   PerJoint<double> targets, velocities;
   const int stand_cycles = static_cast<int>(std::lround(o.stand_s / kCycleSeconds));
@@ -130,7 +135,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
     const int turn_cycles = static_cast<int>(std::lround(4.0 / kCycleSeconds));
     for (int n = 0; n < stop_cycles + turn_cycles; ++n) {
       const Perception& p = world.perception();
-      if (p.gyro_in_torso_rad_s) walk.SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+      walk.Sense(p);
       loco::WalkRequest request;
       if (n >= stop_cycles) request.turn_rad_s = walk.Limits().max_turn_rad_s;
       walk.Step(request, kCycleSeconds, targets);

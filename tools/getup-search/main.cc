@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <atomic>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -35,10 +38,24 @@ const JointId kRight[7] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, Jo
                            JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch};
 const bool kMirrorSign[7] = {false, true, true, true, false, false, false};  // roll joints change sign
 
+// Every motion starts by lying flat: legs straight, arms along the body, held until the body has come
+// to rest. Wherever the fall left the joints (and a few degrees of tilt and roll), the searched frames
+// then start from nearly the same state; without it a dynamic get-up is chaotic in its start.
+nomo::loco::Keyframe Flatten(const nomo::RobotModel& model) {
+  nomo::loco::Keyframe flat;
+  for (const auto& j : model.joints) flat.target_rad.Set(j.id, 0.0);
+  flat.target_rad.Set(JointId::kLShoulderPitch, -1.5707963);
+  flat.target_rad.Set(JointId::kRShoulderPitch, -1.5707963);
+  flat.duration_s = 0.3;
+  flat.hold_s = 0.5;
+  return flat;
+}
+
 nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const std::string& name) {
   nomo::loco::KeyframeMotion m;
   m.name = name;
   m.p_gain = 0.9;
+  m.frames.push_back(Flatten(model));
   for (int f = 0; f < kFrames; ++f) {
     nomo::loco::Keyframe k;
     for (int j = 0; j < 7; ++j) {
@@ -75,6 +92,7 @@ nomo::loco::KeyframeMotion BuildRoll(const nomo::RobotModel& model, const Eigen:
   nomo::loco::KeyframeMotion m;
   m.name = "roll_over";
   m.p_gain = 0.9;
+  m.frames.push_back(Flatten(model));
   for (int f = 0; f < kRollFrames; ++f) {
     nomo::loco::Keyframe k;
     for (int side = 0; side < 2; ++side) {
@@ -97,17 +115,20 @@ nomo::loco::KeyframeMotion BuildRoll(const nomo::RobotModel& model, const Eigen:
 
 struct Trial {
   bool up = false;
+  double up_after_s = 0.0;  // from the start of the motion until upright and high (up only)
   double score = 0.0;
   double duration_s = 0.0;
 };
 
-// Drops the robot onto its front (face down) or back, perturbed by trial `k` (heading, tilt +-6 deg,
+// Drops the robot onto its front (face down) or back, perturbed by trial `k` (any heading, tilt +-6 deg,
 // roll +-8 deg), with the joints where a fall from the walk leaves them: the walk's stance (knees bent,
 // arms down), each joint off by up to 0.12 rad from trial 1 on, and lets it settle for 0.8-1.4 s.
 // `targets` ends as the settled pose's targets.
 void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, const nomo::PerJoint<double>& fallen_pose, bool front, int k,
              nomo::PerJoint<double>& targets) {
-  const double yaw = 0.3 * k, tilt = nomo::DegToRad(front ? -90.0 : 90.0) + nomo::DegToRad(6.0 * ((k % 3) - 1));
+  // Headings by the golden angle: ODE's friction (the real server's too) acts along the world axes, so a
+  // motion's outcome depends on the heading modulo 90 deg, and consecutive trials should cover it.
+  const double yaw = 2.399963 * k, tilt = nomo::DegToRad(front ? -90.0 : 90.0) + nomo::DegToRad(6.0 * ((k % 3) - 1));
   const double roll = nomo::DegToRad(8.0 * ((k % 2) ? 1 : -1));
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                             Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() *
@@ -146,6 +167,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     world.Step();
     ++n;
     const nomo::Pose3 T = world.robot().TorsoPose();
+    if (t.up_after_s == 0.0 && T.RotationMatrix()(2, 2) > 0.9 && T.translation().z() > 0.85 * stand_z) t.up_after_s = n * 0.02;
     best_height = std::max(best_height, T.translation().z());
     // How far towards standing it got: upright and high at the same time.
     best_pose = std::max(best_pose, std::max(0.0, T.RotationMatrix()(2, 2)) * std::min(1.0, T.translation().z() / stand_z));
@@ -162,6 +184,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     upright_sum += upright;
     z_sum += z;
     if (m >= 50 && (upright < 0.9 || z < 0.85 * stand_z)) up = false;
+    if (t.up_after_s == 0.0 && upright > 0.9 && z > 0.85 * stand_z) t.up_after_s = (n + m + 1) * 0.02;
   }
   t.up = up;
   t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stand_z + 4.0 * best_pose +
@@ -199,8 +222,23 @@ double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fall
   return (front ? 10.0 : 0.0) + 5.0 * facing_down - 0.3 * n * 0.02;
 }
 
+// Runs score(c) for c in [0, n) on `workers` threads (each trial builds its own simulator world).
+std::vector<double> Parallel(int n, int workers, const std::function<double(int)>& score) {
+  std::vector<double> out(static_cast<std::size_t>(n));
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::max(1, workers); ++w) {
+    pool.emplace_back([&] {
+      for (int c = next++; c < n; c = next++) out[static_cast<std::size_t>(c)] = score(c);
+    });
+  }
+  for (auto& t : pool) t.join();
+  return out;
+}
+
 void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const std::string& comment) {
   std::ofstream out(file);
+  out.precision(10);
   out << "# " << comment << "\n# Found by nomo-getup-search (tools/getup-search): CMA-ES over its keyframes in nomo-sim's\n"
       << "# physics, starting from the walk's stance as a fall leaves it. Joint targets in degrees; each frame is reached over duration_s (cosine\n"
       << "# interpolation), then held for hold_s.\nname = \"" << m.name << "\"\np_gain = " << m.p_gain << "\n";
@@ -211,7 +249,7 @@ void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const s
     for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
       if (!f.target_rad.present[i]) continue;
       char buf[64];
-      std::snprintf(buf, sizeof buf, "%.2f", nomo::RadToDeg(f.target_rad.value[i]));
+      std::snprintf(buf, sizeof buf, "%.4f", nomo::RadToDeg(f.target_rad.value[i]));
       out << nomo::kJointPerceptorNames[i] << " = " << buf << "\n";
     }
   }
@@ -221,9 +259,9 @@ void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const s
 
 int main(int argc, char** argv) {
   CLI::App app{"nomo-getup-search: CMA-ES for get-up motions in nomo-sim's physics"};
-  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR, out;
+  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR, out, evaluate;
   bool back = false;
-  int type = 0, generations = 200, trials = 4, lambda = 16;
+  int type = 0, generations = 200, trials = 4, lambda = 16, workers = 1;
   std::uint64_t seed = 1;
   double sigma = 0.25;
   app.add_flag("--back", back, "lying on the back (default: on the front)");
@@ -235,21 +273,71 @@ int main(int argc, char** argv) {
   app.add_option("--lambda", lambda, "population")->check(CLI::Range(4, 1000));
   app.add_option("--sigma", sigma, "initial step size (unit box)")->check(CLI::Range(0.01, 1.0));
   app.add_option("--seed", seed, "seed");
+  app.add_option("--workers", workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
   app.add_option("--config", config_dir, "config folder")->check(CLI::ExistingDirectory);
-  app.add_option("--out", out, "motion file to write (toml)")->required();
+  auto* out_opt = app.add_option("--out", out, "motion file to write (toml)");
+  app.add_option("--evaluate", evaluate, "no search: run this motion file in --trials perturbed lying poses and report each")
+      ->check(CLI::ExistingFile)
+      ->excludes(out_opt);
+  int first_trial = 0;
+  app.add_option("--first-trial", first_trial, "with --evaluate: the first perturbed pose (the search uses 0 .. trials-1)")->check(CLI::Range(0, 100000));
   std::string from;
   app.add_option("--from", from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
+    if (evaluate.empty() && out.empty()) throw CLI::RequiredError("--out (or --evaluate)");
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const bool front = !back;
+  const bool front = !back && !roll;
   auto model = nomo::LoadRobotModel(config_dir, type);
   if (!model) {
     std::fprintf(stderr, "nomo-getup-search: %s\n", model.error().message.c_str());
     return 2;
   }
+  auto params = nomo::loco::LoadWalkParameters(config_dir, type, *model);
+  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
+  if (!params || !steering) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", (!params ? params.error() : steering.error()).message.c_str());
+    return 2;
+  }
+  nomo::PerJoint<double> fallen_pose;
+  nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
+
+  if (!evaluate.empty()) {
+    auto m = nomo::loco::LoadKeyframeMotion(evaluate, *model);
+    if (!m) {
+      std::fprintf(stderr, "nomo-getup-search: %s\n", m.error().message.c_str());
+      return 2;
+    }
+    std::vector<Trial> results(static_cast<std::size_t>(trials));
+    std::vector<int> fronts(static_cast<std::size_t>(trials), 0);
+    Parallel(trials, workers, [&](int k) {
+      bool f = false;
+      if (roll) {
+        RunRoll(*model, fallen_pose, *m, first_trial + k, &f);
+        fronts[static_cast<std::size_t>(k)] = f;
+      } else {
+        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k);
+      }
+      return 0.0;
+    });
+    int ok = 0;
+    for (int k = 0; k < trials; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (roll) {
+        ok += fronts[i];
+        std::printf("trial %d: %s\n", first_trial + k, fronts[i] ? "on the front" : "not on the front");
+      } else {
+        ok += results[i].up;
+        std::printf("trial %d: %s, %.2f s, score %.3f\n", first_trial + k, results[i].up ? "up" : "down", results[i].up ? results[i].up_after_s : results[i].duration_s,
+                    results[i].score);
+      }
+    }
+    std::printf("%s %d of %d (motion %.2f s)\n", roll ? "on the front in" : "up in", ok, trials, m->Duration());
+    return ok == trials ? 0 : 1;
+  }
+
   const std::string name = front ? "getup_front" : "getup_back";
   // Start from a plausible sequence (degrees: shoulder pitch, shoulder roll, elbow roll, hip roll, hip
   // pitch, knee, ankle pitch; then seconds). Front: push up on the arms, tuck the legs under, swing the
@@ -268,89 +356,72 @@ int main(int argc, char** argv) {
     start[f * kPerFrame + 7] = std::clamp(((front ? kFront[f][7] : kBack[f][7]) - 0.15) / 1.0, 0.02, 0.98);
   }
   start[kPerFrame * kFrames] = 0.4;
-  if (!from.empty()) {
+  if (!from.empty() && !roll) {
     auto m = nomo::loco::LoadKeyframeMotion(from, *model);
-    if (!m || static_cast<int>(m->frames.size()) != kFrames + 1) {
+    // This tool's shape: [the flattening frame,] four searched frames, the final stand.
+    const std::size_t n = m ? m->frames.size() : 0;
+    if (!m || (n != kFrames + 1 && n != kFrames + 2)) {
       std::fprintf(stderr, "nomo-getup-search: %s: %s\n", from.c_str(), m ? "not a motion of this tool's shape" : m.error().message.c_str());
       return 2;
     }
+    const std::size_t first = n - kFrames - 1;
     for (int f = 0; f < kFrames; ++f) {
+      const auto& frame = m->frames[first + static_cast<std::size_t>(f)];
       for (int j = 0; j < 7; ++j) {
         const nomo::JointModel* jm = model->Joint(kLeft[j]);
-        start[f * kPerFrame + j] = std::clamp((m->frames[static_cast<std::size_t>(f)].target_rad[kLeft[j]] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
+        start[f * kPerFrame + j] = std::clamp((frame.target_rad[kLeft[j]] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
       }
-      start[f * kPerFrame + 7] = std::clamp((m->frames[static_cast<std::size_t>(f)].duration_s - 0.15) / 1.0, 0.0, 1.0);
+      start[f * kPerFrame + 7] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
     }
-    start[kPerFrame * kFrames] = std::clamp((m->frames[static_cast<std::size_t>(kFrames)].duration_s - 0.3) / 1.2, 0.0, 1.0);
-  }
-  auto params = nomo::loco::LoadWalkParameters(config_dir, type, *model);
-  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
-  if (!params || !steering) {
-    std::fprintf(stderr, "nomo-getup-search: %s\n", (!params ? params.error() : steering.error()).message.c_str());
-    return 2;
-  }
-  nomo::PerJoint<double> fallen_pose;
-  nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
-  if (roll) {
-    nomo::tune::CmaEsOptions ro;
-    ro.lambda = lambda;
-    ro.sigma0 = sigma;
-    ro.seed = seed;
-    nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(Eigen::VectorXd::Constant(kRollParams, 0.5)), ro);
-    double best = -1e9;
-    for (int g = 0; g < generations; ++g) {
-      const Eigen::MatrixXd& pop = cma.Ask();
-      std::vector<double> fitness;
-      for (int c = 0; c < pop.cols(); ++c) {
-        const auto motion = BuildRoll(*model, nomo::tune::CmaEs::ToUnitBox(pop.col(c)), fallen_pose);
-        double s = 0.0;
-        int fronts = 0;
-        for (int k = 0; k < trials; ++k) {
-          bool f = false;
-          s += RunRoll(*model, fallen_pose, motion, k, &f);
-          fronts += f;
-        }
-        s /= trials;
-        fitness.push_back(-s);
-        if (s > best) {
-          best = s;
-          std::printf("gen %d: score %.3f, on the front in %d/%d, %.2f s\n", g, s, fronts, trials, motion.Duration());
-          std::fflush(stdout);
-          Write(out, motion, "Roll over from the back onto the front, robot type " + std::to_string(type) + ".");
-        }
-      }
-      cma.Tell(fitness);
-    }
-    return 0;
+    start[kPerFrame * kFrames] = std::clamp((m->frames.back().duration_s - 0.3) / 1.2, 0.0, 1.0);
   }
   nomo::tune::CmaEsOptions o;
   o.lambda = lambda;
   o.sigma0 = sigma;
   o.seed = seed;
-  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(start), o);
+  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(roll ? Eigen::VectorXd::Constant(kRollParams, 0.5) : start), o);
   double best = -1e9;
-  Eigen::VectorXd best_unit = start;
   for (int g = 0; g < generations; ++g) {
-    const Eigen::MatrixXd& pop = cma.Ask();
-    std::vector<double> fitness;
+    const Eigen::MatrixXd pop = cma.Ask();
+    std::vector<nomo::loco::KeyframeMotion> motions;
     for (int c = 0; c < pop.cols(); ++c) {
       const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(pop.col(c));
-      const auto motion = Build(*model, unit, name);
+      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name));
+    }
+    // One job per (candidate, trial); a candidate's score is the mean over its trials.
+    const int jobs = static_cast<int>(pop.cols()) * trials;
+    std::vector<int> successes(static_cast<std::size_t>(jobs), 0);
+    const std::vector<double> scores = Parallel(jobs, workers, [&](int job) {
+      const auto& motion = motions[static_cast<std::size_t>(job / trials)];
+      const int k = job % trials;
+      if (roll) {
+        bool f = false;
+        const double s = RunRoll(*model, fallen_pose, motion, k, &f);
+        successes[static_cast<std::size_t>(job)] = f;
+        return s;
+      }
+      const Trial t = Run(*model, fallen_pose, motion, front, k);
+      successes[static_cast<std::size_t>(job)] = t.up;
+      return t.score;
+    });
+    std::vector<double> fitness;
+    for (int c = 0; c < pop.cols(); ++c) {
       double s = 0.0;
-      int ups = 0;
+      int ok = 0;
       for (int k = 0; k < trials; ++k) {
-        const Trial t = Run(*model, fallen_pose, motion, front, k);
-        s += t.score;
-        ups += t.up;
+        s += scores[static_cast<std::size_t>(c * trials + k)];
+        ok += successes[static_cast<std::size_t>(c * trials + k)];
       }
       s /= trials;
       fitness.push_back(-s);
       if (s > best) {
         best = s;
-        best_unit = unit;
-        std::printf("gen %d: score %.3f, up in %d/%d, %.2f s\n", g, s, ups, trials, motion.Duration());
+        const auto& motion = motions[static_cast<std::size_t>(c)];
+        std::printf("gen %d: score %.3f, %s %d/%d, %.2f s\n", g, s, roll ? "on the front in" : "up in", ok, trials, motion.Duration());
         std::fflush(stdout);
-        Write(out, motion, std::string("Get up from lying on the ") + (front ? "front" : "back") + ", robot type " + std::to_string(type) + ".");
+        Write(out, motion,
+              roll ? "Roll over from the back onto the front, robot type " + std::to_string(type) + "."
+                   : std::string("Get up from lying on the ") + (front ? "front" : "back") + ", robot type " + std::to_string(type) + ".");
       }
     }
     cma.Tell(fitness);

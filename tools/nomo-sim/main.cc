@@ -87,7 +87,7 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
       return;
     }
     nomo::loco::CpgWalk walk(*model, *params, *steering);
-    nomo::loco::PdController pd(*model, params->p_gain, params->d_gain);
+    auto pd = nomo::loco::PdController::ForWalk(*model, *params);
     nomo::PerJoint<double> targets, velocities;
     const int cycles = static_cast<int>(seconds / 0.02);
     for (int n = 0; n < cycles && !agent_failed; ++n) {
@@ -101,7 +101,7 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
       nomo::loco::WalkRequest request;
       if (t > 1.0 && t < 7.0) request.forward_m_s = 0.4;          // walk, stop,
       if (t >= 9.5 && t < 12.5) request.turn_rad_s = 0.8;         // turn on the spot, stop
-      if ((*p)->gyro_in_torso_rad_s) walk.SetMeasuredYawRate((*p)->gyro_in_torso_rad_s->z());
+      walk.Sense(**p);
       walk.Step(request, 0.02, targets);
       pd.Command(targets, (*p)->joint_angle_rad, 0.02, velocities);
       nomo::Actions act;

@@ -11,6 +11,7 @@
 #include "nomo/core/error.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/locomotion_request.h"
+#include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
 #include "nomo/locomotion/phase_oscillators.h"
 #include "nomo/locomotion/walk_parameters.h"
@@ -68,6 +69,8 @@ class CpgWalk {
   // heading: the difference between the measured and the requested turn is integrated and steered
   // out (an open-loop CPG drifts a little sideways on every step otherwise).
   void SetMeasuredYawRate(double yaw_rate_rad_s) { measured_yaw_rate_ = yaw_rate_rad_s; }
+  // The above from a perception (its GYR, if it has one), once per cycle.
+  void Sense(const Perception& p);
   void Reset();
   const WalkState& state() const { return state_; }
   // The request as the gait currently realises it (after smoothing): the walk's odometry.
@@ -100,6 +103,14 @@ class CpgWalk {
 class PdController {
  public:
   PdController(const RobotModel& model, double p_gain, double d_gain) : model_(model), p_(p_gain), d_(d_gain) {}
+  // The walk's tracker from the design's Pgain (0..5) and Dgain (-5..5): per cycle it corrects
+  // 0.12 Pgain of the error (kWalkGainPerCycle), i.e. up to 30 1/s. A per-cycle gain near 1 or more is
+  // unstable with the server's actuation delay, so unscaled, four fifths of the design's Pgain range
+  // shook the robot over (measured: type 0 falls at every per-cycle P >= 0.8).
+  static constexpr double kWalkGainPerCycle = 0.12;
+  static PdController ForWalk(const RobotModel& model, const WalkParameters& params) {
+    return PdController(model, kWalkGainPerCycle * params.p_gain, kWalkGainPerCycle * params.d_gain);
+  }
   void SetGains(double p_gain, double d_gain) {
     p_ = p_gain;
     d_ = d_gain;

@@ -22,7 +22,7 @@ struct WalkParameters {
   double H_m = 0.2;                // hip-to-ankle height of the support leg
   double r_rad = 0.1;              // forward tilt of the torso
   double roll_max_rad = 0.05;      // lateral sway amplitude
-  double p_gain = 0.5;             // PD tracking
+  double p_gain = 0.5;             // PD tracking: PdController::ForWalk corrects 0.12 p_gain of the error per cycle
   double d_gain = 0.0;
 
   static constexpr std::size_t kCount = 12;
