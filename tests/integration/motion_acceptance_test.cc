@@ -84,17 +84,18 @@ struct GetUpResult {
   bool walked_after = false;
 };
 
-// Lying face down (perturbed by k) with the walk's stance, the motion controller asked to get up
-// every cycle until the robot stands, then to walk for 3 s.
-GetUpResult GetUpFromTheFront(int type, int k) {
+// Lying face down or on the back (perturbed by k: heading, tilt, roll, settling time) with the walk's
+// stance, the motion controller asked to get up every cycle until the robot stands, then to walk 3 s.
+GetUpResult GetUp(int type, bool front, int k) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, type);
   auto controller = loco::MotionController::Create(model, NOMO_CONFIG_DIR);
   EXPECT_TRUE(controller) << controller.error().message;
   auto& mc = *controller;
   EXPECT_TRUE(mc->Limits().can_get_up);
   sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  const double tilt = (front ? -90.0 : 90.0) + 3.0 * (k % 5 - 2);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            Eigen::AngleAxisd(DegToRad(-90.0 + 3.0 * (k % 5 - 2)), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(DegToRad(tilt), Eigen::Vector3d::UnitX()).toRotationMatrix() *
                             Eigen::AngleAxisd(DegToRad(4.0 * (k % 3 - 1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
   world.robot().Place(Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   PerJoint<double> v;
@@ -134,29 +135,39 @@ GetUpResult GetUpFromTheFront(int type, int k) {
   return r;
 }
 
-class GetUpTest : public ::testing::TestWithParam<int> {};
+struct GetUpCase {
+  int type;
+  bool front;
+};
 
-TEST_P(GetUpTest, FromTheFrontMostTimesAndWalksOn) {
-  // The goal is 10 of 10 within 5 s; the motion found so far (tools/getup-search) is a dynamic flip that
-  // stands up in 5 of 10 of these trials, each within 2 s, and walks on (retrying while still lying). This keeps it from getting worse.
+class GetUpTest : public ::testing::TestWithParam<GetUpCase> {};
+
+TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
+  const GetUpCase c = GetParam();
   int up = 0, within_5_s = 0, walked = 0;
   double slowest = 0.0;
   for (int k = 0; k < 10; ++k) {
-    const GetUpResult r = GetUpFromTheFront(GetParam(), k);
+    const GetUpResult r = GetUp(c.type, c.front, k);
     up += r.up ? 1 : 0;
     within_5_s += r.up && r.seconds <= 5.0 ? 1 : 0;
     slowest = std::max(slowest, r.seconds);
     walked += r.walked_after ? 1 : 0;
   }
-  std::printf("type %d: up from the front %d/10 within 8 s, %d within 5 s, slowest %.2f s, then walked 3 s without falling %d\n",
-              GetParam(), up, within_5_s, slowest, walked);
-  EXPECT_GE(up, 5);
-  EXPECT_GE(within_5_s, 5);
-  EXPECT_GE(walked, 4);
+  std::printf("type %d: up from the %s %d/10 within 8 s, %d within 5 s, slowest %.2f s, then walked 3 s without falling %d\n", c.type,
+              c.front ? "front" : "back", up, within_5_s, slowest, walked);
+  EXPECT_EQ(up, 10);
+  EXPECT_EQ(within_5_s, 10);
+  // Measured 8 of 10: two robots fall in the first steps of the walk after standing up (the get-up ends
+  // with straight legs; easing into the walk's stance first made the get-up itself fail more).
+  EXPECT_GE(walked, 8);
 }
 
-// The types with a front get-up in config/motions/ (getup_front_type<T>.toml).
-INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(0));
+// The types with get-ups in config/motions/ (getup_front_type<T>.toml). No back get-up is found yet
+// (nomo-getup-search --roll: 1 of 20 held-out rolls onto the front), so there is no back case here.
+INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}),
+                         [](const ::testing::TestParamInfo<GetUpCase>& i) {
+                           return "type" + std::to_string(i.param.type) + (i.param.front ? "_front" : "_back");
+                         });
 
 }  // namespace
 }  // namespace nomo

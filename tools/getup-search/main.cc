@@ -280,6 +280,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->excludes(out_opt);
   int first_trial = 0;
+  bool fresh = false;
+  app.add_flag("--fresh", fresh, "new perturbed poses every generation (robust search; without it the same --trials poses each time)");
   app.add_option("--first-trial", first_trial, "with --evaluate: the first perturbed pose (the search uses 0 .. trials-1)")->check(CLI::Range(0, 100000));
   std::string from;
   app.add_option("--from", from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
@@ -393,7 +395,7 @@ int main(int argc, char** argv) {
     std::vector<int> successes(static_cast<std::size_t>(jobs), 0);
     const std::vector<double> scores = Parallel(jobs, workers, [&](int job) {
       const auto& motion = motions[static_cast<std::size_t>(job / trials)];
-      const int k = job % trials;
+      const int k = job % trials + (fresh ? g * trials : 0);
       if (roll) {
         bool f = false;
         const double s = RunRoll(*model, fallen_pose, motion, k, &f);
@@ -425,6 +427,14 @@ int main(int argc, char** argv) {
       }
     }
     cma.Tell(fitness);
+  }
+  if (fresh) {
+    // With new poses every generation the best single score is partly luck; the distribution's mean is
+    // the robust estimate. Written beside --out as <out>.mean.toml.
+    const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(cma.mean());
+    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name);
+    Write(out + ".mean.toml", motion, "The search distribution's mean after " + std::to_string(generations) + " generations, robot type " + std::to_string(type) + ".");
+    std::printf("mean motion written to %s.mean.toml\n", out.c_str());
   }
   std::printf("best score %.3f written to %s\n", best, out.c_str());
   return 0;
