@@ -157,14 +157,15 @@ TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
               c.front ? "front" : "back", up, within_5_s, slowest, walked);
   EXPECT_EQ(up, 10);
   EXPECT_EQ(within_5_s, 10);
-  // Measured 8 of 10: two robots fall in the first steps of the walk after standing up (the get-up ends
-  // with straight legs; easing into the walk's stance first made the get-up itself fail more).
+  // Measured: type 0 8 of 10 (two fall in the first steps of the walk after standing up; the get-up
+  // ends with straight legs, and easing into the walk's stance first made the get-up itself fail more),
+  // type 4 10 of 10.
   EXPECT_GE(walked, 8);
 }
 
 // The types with get-ups in config/motions/ (getup_front_type<T>.toml). No back get-up is found yet
 // (nomo-getup-search --roll: 1 of 20 held-out rolls onto the front), so there is no back case here.
-INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}),
+INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}, GetUpCase{4, true}),
                          [](const ::testing::TestParamInfo<GetUpCase>& i) {
                            return "type" + std::to_string(i.param.type) + (i.param.front ? "_front" : "_back");
                          });
