@@ -96,8 +96,9 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
   // The full speed is asked for at once and the gait's own step-length ramp (St, the design's eq. 7)
   // is the acceleration: the play-time request smoothing of config/locomotion.toml does not apply.
+  constexpr double kUnlimitedAccelM_S2 = 100.0;  // reaches any walk speed within one cycle
   loco::WalkSteering steering = o.steering;
-  steering.forward_accel_m_s2 = 100.0;
+  steering.forward_accel_m_s2 = kUnlimitedAccelM_S2;
   loco::CpgWalk walk(model, params, steering);
   auto pd = loco::PdController::ForWalk(model, params);
   const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;

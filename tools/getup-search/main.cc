@@ -1,13 +1,13 @@
 // nomo-getup-search: finds get-up motions (from the front and from the back) by CMA-ES in nomo-sim's
-// physics. A motion is four symmetric keyframes (shoulder pitch and roll, elbow roll, hip roll and
-// pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a fixed final frame
-// (legs straight, arms down). Fitness: from several perturbed lying poses, upright and at standing
-// height after the motion and 1.5 s of holding, faster is better. Writes the best motion as a
-// config/motions/*.toml file.
+// physics. A motion is a fixed lie-flat frame, four symmetric keyframes (shoulder pitch and roll, elbow
+// roll, hip roll and pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
+// fixed final frame (legs straight, arms down). Fitness: from several perturbed lying poses, upright and
+// at standing height after the motion and 1.5 s of holding, faster is better. Writes the best motion as
+// a config/motions/*.toml file; --evaluate measures one on poses of its choosing.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <atomic>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -20,6 +20,7 @@
 #include "gait_tune/cmaes.h"
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
+#include "nomo/core/sim_clock.h"
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/keyframe_motion.h"
 #include "nomo/simserver/lockstep_world.h"
@@ -38,14 +39,38 @@ const JointId kRight[7] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, Jo
                            JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch};
 const bool kMirrorSign[7] = {false, true, true, true, false, false, false};  // roll joints change sign
 
+constexpr double kDt = nomo::kCycleSeconds;
+constexpr double kArmsAlongBodyRad = -1.5707963267948966;  // shoulder pitch: arms hanging / along the body
+// Standing, as the acceptance test counts it: torso z axis within ~25 deg of vertical, torso at 85 % of
+// its standing height.
+constexpr double kUprightMin = 0.9, kStandHeightFraction = 0.85;
+
+bool Standing(const nomo::Pose3& torso, double stand_z) {
+  return torso.RotationMatrix()(2, 2) > kUprightMin && torso.translation().z() > kStandHeightFraction * stand_z;
+}
+
+// Legs straight, arms along the body: where every motion starts (lying) and ends (standing).
+nomo::PerJoint<double> StraightPose(const nomo::RobotModel& model) {
+  nomo::PerJoint<double> pose;
+  for (const auto& j : model.joints) pose.Set(j.id, 0.0);
+  pose.Set(JointId::kLShoulderPitch, kArmsAlongBodyRad);
+  pose.Set(JointId::kRShoulderPitch, kArmsAlongBodyRad);
+  return pose;
+}
+
+// One control cycle: track the targets, step the world.
+void Tick(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, const nomo::PerJoint<double>& targets, nomo::PerJoint<double>& v) {
+  pd.Command(targets, world.perception().joint_angle_rad, kDt, v);
+  world.Act(v);
+  world.Step();
+}
+
 // Every motion starts by lying flat: legs straight, arms along the body, held until the body has come
 // to rest. Wherever the fall left the joints (and a few degrees of tilt and roll), the searched frames
 // then start from nearly the same state; without it a dynamic get-up is chaotic in its start.
 nomo::loco::Keyframe Flatten(const nomo::RobotModel& model) {
   nomo::loco::Keyframe flat;
-  for (const auto& j : model.joints) flat.target_rad.Set(j.id, 0.0);
-  flat.target_rad.Set(JointId::kLShoulderPitch, -1.5707963);
-  flat.target_rad.Set(JointId::kRShoulderPitch, -1.5707963);
+  flat.target_rad = StraightPose(model);
   flat.duration_s = 0.3;
   flat.hold_s = 0.5;
   return flat;
@@ -73,9 +98,7 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
     m.frames.push_back(k);
   }
   nomo::loco::Keyframe stand;
-  for (const auto& j : model.joints) stand.target_rad.Set(j.id, 0.0);
-  stand.target_rad.Set(JointId::kLShoulderPitch, -1.5707963);
-  stand.target_rad.Set(JointId::kRShoulderPitch, -1.5707963);
+  stand.target_rad = StraightPose(model);
   stand.duration_s = 0.3 + 1.2 * unit[kPerFrame * kFrames];
   stand.hold_s = 0.2;
   m.frames.push_back(stand);
@@ -142,9 +165,7 @@ void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, cons
   nomo::PerJoint<double> v;
   const int settle = 40 + 10 * (k % 4);
   for (int n = 0; n < settle; ++n) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
+    Tick(world, pd, targets, v);
   }
 }
 
@@ -161,30 +182,26 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   const double stand_z = model.LowestPointBelowTorsoM();
   double best_height = 0.0, best_pose = 0.0;
   int n = 0;
-  while (player.Step(0.02, targets) && n < 400) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
+  while (player.Step(kDt, targets) && n < 400) {
+    Tick(world, pd, targets, v);
     ++n;
     const nomo::Pose3 T = world.robot().TorsoPose();
-    if (t.up_after_s == 0.0 && T.RotationMatrix()(2, 2) > 0.9 && T.translation().z() > 0.85 * stand_z) t.up_after_s = n * 0.02;
+    if (t.up_after_s == 0.0 && Standing(T, stand_z)) t.up_after_s = n * kDt;
     best_height = std::max(best_height, T.translation().z());
     // How far towards standing it got: upright and high at the same time.
     best_pose = std::max(best_pose, std::max(0.0, T.RotationMatrix()(2, 2)) * std::min(1.0, T.translation().z() / stand_z));
   }
-  t.duration_s = n * 0.02;
+  t.duration_s = n * kDt;
   double upright_sum = 0.0, z_sum = 0.0;
   bool up = true;
   for (int m = 0; m < 75; ++m) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
+    Tick(world, pd, targets, v);
     const nomo::Pose3 T = world.robot().TorsoPose();
     const double upright = T.RotationMatrix()(2, 2), z = T.translation().z();
     upright_sum += upright;
     z_sum += z;
-    if (m >= 50 && (upright < 0.9 || z < 0.85 * stand_z)) up = false;
-    if (t.up_after_s == 0.0 && upright > 0.9 && z > 0.85 * stand_z) t.up_after_s = (n + m + 1) * 0.02;
+    if (m >= 50 && !Standing(T, stand_z)) up = false;
+    if (t.up_after_s == 0.0 && Standing(T, stand_z)) t.up_after_s = (n + m + 1) * kDt;
   }
   t.up = up;
   t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stand_z + 4.0 * best_pose +
@@ -202,24 +219,20 @@ double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fall
   nomo::loco::MotionPlayer player;
   player.Start(motion, world.perception().joint_angle_rad);
   int n = 0;
-  while (player.Step(0.02, targets) && n < 300) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
+  while (player.Step(kDt, targets) && n < 300) {
+    Tick(world, pd, targets, v);
     ++n;
   }
   double facing_down = 0.0;  // -(world z of the torso's forward axis): 1 when lying on the front
   bool front = true;
   for (int m = 0; m < 50; ++m) {
-    pd.Command(targets, world.perception().joint_angle_rad, 0.02, v);
-    world.Act(v);
-    world.Step();
+    Tick(world, pd, targets, v);
     const double f = -world.robot().TorsoPose().RotationMatrix()(2, 1);
     facing_down += f / 50.0;
     if (m >= 25 && f < 0.85) front = false;
   }
   *on_front = front;
-  return (front ? 10.0 : 0.0) + 5.0 * facing_down - 0.3 * n * 0.02;
+  return (front ? 10.0 : 0.0) + 5.0 * facing_down - 0.3 * n * kDt;
 }
 
 // Runs score(c) for c in [0, n) on `workers` threads (each trial builds its own simulator world).
