@@ -1,6 +1,6 @@
 // nomo-getup-search: finds get-up motions (from the front and from the back) by CMA-ES in nomo-sim's
 // physics. A motion is a fixed lie-flat frame, four symmetric keyframes (shoulder pitch and roll, elbow
-// roll, hip roll and pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
+// roll, hip roll, pitch and yaw-pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
 // fixed final frame (legs straight, arms down). Fitness: from several perturbed lying poses, upright and
 // at standing height after the motion and 1.5 s of holding, faster is better. Writes the best motion as
 // a config/motions/*.toml file; --evaluate measures one on poses of its choosing.
@@ -29,15 +29,17 @@ namespace {
 
 using nomo::JointId;
 
-// Per frame: shoulder pitch, shoulder roll, elbow roll, hip roll, hip pitch, knee, ankle pitch, duration.
-constexpr int kPerFrame = 8;
+// Per frame: shoulder pitch, shoulder roll, elbow roll, hip roll, hip pitch, knee, ankle pitch, hip
+// yaw-pitch, duration (the roll uses the first seven on each side).
+constexpr int kJoints = 8;
+constexpr int kPerFrame = kJoints + 1;
 constexpr int kFrames = 4;
 constexpr int kParams = kPerFrame * kFrames + 1;  // + the final frame's duration
-const JointId kLeft[7] = {JointId::kLShoulderPitch, JointId::kLShoulderRoll, JointId::kLElbowRoll, JointId::kLHipRoll,
-                          JointId::kLHipPitch,      JointId::kLKneePitch,    JointId::kLAnklePitch};
-const JointId kRight[7] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, JointId::kRElbowRoll, JointId::kRHipRoll,
-                           JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch};
-const bool kMirrorSign[7] = {false, true, true, true, false, false, false};  // roll joints change sign
+const JointId kLeft[kJoints] = {JointId::kLShoulderPitch, JointId::kLShoulderRoll, JointId::kLElbowRoll,  JointId::kLHipRoll,
+                                JointId::kLHipPitch,      JointId::kLKneePitch,    JointId::kLAnklePitch, JointId::kLHipYawPitch};
+const JointId kRight[kJoints] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, JointId::kRElbowRoll,  JointId::kRHipRoll,
+                                 JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch, JointId::kRHipYawPitch};
+const bool kMirrorSign[kJoints] = {false, true, true, true, false, false, false, false};  // roll joints change sign
 
 constexpr double kDt = nomo::kCycleSeconds;
 constexpr double kArmsAlongBodyRad = -1.5707963267948966;  // shoulder pitch: arms hanging / along the body
@@ -83,7 +85,7 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
   m.frames.push_back(Flatten(model));
   for (int f = 0; f < kFrames; ++f) {
     nomo::loco::Keyframe k;
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < kJoints; ++j) {
       const nomo::JointModel* jm = model.Joint(kLeft[j]);
       const double v = jm->min_rad + unit[f * kPerFrame + j] * (jm->max_rad - jm->min_rad);
       k.target_rad.Set(kLeft[j], v);
@@ -92,9 +94,7 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
     }
     k.target_rad.Set(JointId::kLAnkleRoll, 0.0);
     k.target_rad.Set(JointId::kRAnkleRoll, 0.0);
-    k.target_rad.Set(JointId::kLHipYawPitch, 0.0);
-    k.target_rad.Set(JointId::kRHipYawPitch, 0.0);
-    k.duration_s = 0.15 + 1.0 * unit[f * kPerFrame + 7];
+    k.duration_s = 0.15 + 1.0 * unit[f * kPerFrame + kJoints];
     m.frames.push_back(k);
   }
   nomo::loco::Keyframe stand;
@@ -169,9 +169,16 @@ void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, cons
   }
 }
 
+// --trace: the torso's axes in the world (their z components) and height after n cycles.
+void Trace(int n, const nomo::Pose3& torso) {
+  const Eigen::Matrix3d r = torso.RotationMatrix();
+  std::printf("  %.2f s: world z of the torso's right %+.2f, forward %+.2f, up %+.2f; height %.3f m\n", n * kDt, r(2, 0), r(2, 1), r(2, 2),
+              torso.translation().z());
+}
+
 // Lying on the front or the back (LieDown), then the motion, then 1.5 s holding.
 Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
-          bool front, int k) {
+          bool front, int k, bool trace = false) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
   nomo::PerJoint<double> targets, v;
@@ -186,6 +193,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     Tick(world, pd, targets, v);
     ++n;
     const nomo::Pose3 T = world.robot().TorsoPose();
+    if (trace && n % 5 == 0) Trace(n, T);
     if (t.up_after_s == 0.0 && Standing(T, stand_z)) t.up_after_s = n * kDt;
     best_height = std::max(best_height, T.translation().z());
     // How far towards standing it got: upright and high at the same time.
@@ -209,9 +217,10 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   return t;
 }
 
-// On the back (perturbed by `k`), the roll, 1 s of holding: lying on the front at the end, faster is better.
+// On the back (perturbed by `k`), the roll, 1 s of holding: lying on the front at the end, faster is
+// better; how far the chest turned at best counts a little, so that part rolls can be told apart.
 double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion, int k,
-               bool* on_front) {
+               bool* on_front, bool trace = false) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
   nomo::PerJoint<double> targets, v;
@@ -219,9 +228,12 @@ double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fall
   nomo::loco::MotionPlayer player;
   player.Start(motion, world.perception().joint_angle_rad);
   int n = 0;
+  double most_turned = -1.0;  // partial credit: how far the chest turned towards the ground at best
   while (player.Step(kDt, targets) && n < 300) {
     Tick(world, pd, targets, v);
     ++n;
+    most_turned = std::max(most_turned, -world.robot().TorsoPose().RotationMatrix()(2, 1));
+    if (trace && n % 5 == 0) Trace(n, world.robot().TorsoPose());
   }
   double facing_down = 0.0;  // -(world z of the torso's forward axis): 1 when lying on the front
   bool front = true;
@@ -232,7 +244,7 @@ double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fall
     if (m >= 25 && f < 0.85) front = false;
   }
   *on_front = front;
-  return (front ? 10.0 : 0.0) + 5.0 * facing_down - 0.3 * n * kDt;
+  return (front ? 10.0 : 0.0) + 5.0 * facing_down + 3.0 * most_turned - 0.3 * n * kDt;
 }
 
 // Runs score(c) for c in [0, n) on `workers` threads (each trial builds its own simulator world).
@@ -296,6 +308,8 @@ int main(int argc, char** argv) {
   bool fresh = false;
   app.add_flag("--fresh", fresh, "new perturbed poses every generation (robust search; without it the same --trials poses each time)");
   app.add_option("--first-trial", first_trial, "with --evaluate: the first perturbed pose (the search uses 0 .. trials-1)")->check(CLI::Range(0, 100000));
+  bool trace = false;
+  app.add_flag("--trace", trace, "with --evaluate (and --workers 1): print the torso's orientation every 0.1 s");
   std::string from;
   app.add_option("--from", from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
   try {
@@ -327,13 +341,14 @@ int main(int argc, char** argv) {
     }
     std::vector<Trial> results(static_cast<std::size_t>(trials));
     std::vector<int> fronts(static_cast<std::size_t>(trials), 0);
+    std::vector<double> roll_scores(static_cast<std::size_t>(trials), 0.0);
     Parallel(trials, workers, [&](int k) {
       bool f = false;
       if (roll) {
-        RunRoll(*model, fallen_pose, *m, first_trial + k, &f);
+        roll_scores[static_cast<std::size_t>(k)] = RunRoll(*model, fallen_pose, *m, first_trial + k, &f, trace);
         fronts[static_cast<std::size_t>(k)] = f;
       } else {
-        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k);
+        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k, trace);
       }
       return 0.0;
     });
@@ -342,7 +357,7 @@ int main(int argc, char** argv) {
       const auto i = static_cast<std::size_t>(k);
       if (roll) {
         ok += fronts[i];
-        std::printf("trial %d: %s\n", first_trial + k, fronts[i] ? "on the front" : "not on the front");
+        std::printf("trial %d: %s, score %.3f\n", first_trial + k, fronts[i] ? "on the front" : "not on the front", roll_scores[i]);
       } else {
         ok += results[i].up;
         std::printf("trial %d: %s, %.2f s, score %.3f\n", first_trial + k, results[i].up ? "up" : "down", results[i].up ? results[i].up_after_s : results[i].duration_s,
@@ -357,18 +372,18 @@ int main(int argc, char** argv) {
   // Start from a plausible sequence (degrees: shoulder pitch, shoulder roll, elbow roll, hip roll, hip
   // pitch, knee, ankle pitch; then seconds). Front: push up on the arms, tuck the legs under, swing the
   // arms back to bring the torso over the feet. Back: arms pushing down behind, legs tucked, sit up.
-  const double kFront[kFrames][kPerFrame] = {{-60, 0, 0, 0, 100, -130, 30, 0.4}, {60, 0, 0, 0, 100, -130, 30, 0.6},
-                                             {0, 0, 0, 0, 90, -120, 45, 0.5}, {-90, 0, 0, 0, 60, -110, 50, 0.6}};
-  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0.5},
-                                            {-40, 0, 0, 0, 90, -125, 45, 0.6}, {-90, 0, 0, 0, 60, -110, 50, 0.6}};
+  const double kFront[kFrames][kPerFrame] = {{-60, 0, 0, 0, 100, -130, 30, 0, 0.4}, {60, 0, 0, 0, 100, -130, 30, 0, 0.6},
+                                             {0, 0, 0, 0, 90, -120, 45, 0, 0.5}, {-90, 0, 0, 0, 60, -110, 50, 0, 0.6}};
+  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0, 0.5},
+                                            {-40, 0, 0, 0, 90, -125, 45, 0, 0.6}, {-90, 0, 0, 0, 60, -110, 50, 0, 0.6}};
   Eigen::VectorXd start(kParams);
   for (int f = 0; f < kFrames; ++f) {
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < kJoints; ++j) {
       const nomo::JointModel* jm = model->Joint(kLeft[j]);
       const double v = nomo::DegToRad(front ? kFront[f][j] : kBack[f][j]);
       start[f * kPerFrame + j] = std::clamp((v - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.02, 0.98);
     }
-    start[f * kPerFrame + 7] = std::clamp(((front ? kFront[f][7] : kBack[f][7]) - 0.15) / 1.0, 0.02, 0.98);
+    start[f * kPerFrame + kJoints] = std::clamp(((front ? kFront[f][kJoints] : kBack[f][kJoints]) - 0.15) / 1.0, 0.02, 0.98);
   }
   start[kPerFrame * kFrames] = 0.4;
   if (!from.empty() && !roll) {
@@ -382,19 +397,39 @@ int main(int argc, char** argv) {
     const std::size_t first = n - kFrames - 1;
     for (int f = 0; f < kFrames; ++f) {
       const auto& frame = m->frames[first + static_cast<std::size_t>(f)];
-      for (int j = 0; j < 7; ++j) {
+      for (int j = 0; j < kJoints; ++j) {
         const nomo::JointModel* jm = model->Joint(kLeft[j]);
         start[f * kPerFrame + j] = std::clamp((frame.target_rad[kLeft[j]] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
       }
-      start[f * kPerFrame + 7] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
+      start[f * kPerFrame + kJoints] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
     }
     start[kPerFrame * kFrames] = std::clamp((m->frames.back().duration_s - 0.3) / 1.2, 0.0, 1.0);
+  }
+  Eigen::VectorXd roll_start = Eigen::VectorXd::Constant(kRollParams, 0.5);
+  if (!from.empty() && roll) {
+    // BuildRoll's shape: the lie-flat frame, kRollFrames searched frames, the rest in the stance.
+    auto m = nomo::loco::LoadKeyframeMotion(from, *model);
+    if (!m || m->frames.size() != kRollFrames + 2) {
+      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", from.c_str(), m ? "not a roll of this tool's shape" : m.error().message.c_str());
+      return 2;
+    }
+    for (int f = 0; f < kRollFrames; ++f) {
+      const auto& frame = m->frames[1 + static_cast<std::size_t>(f)];
+      for (int side = 0; side < 2; ++side) {
+        for (int j = 0; j < 7; ++j) {
+          const JointId id = side == 0 ? kLeft[j] : kRight[j];
+          const nomo::JointModel* jm = model->Joint(id);
+          roll_start[f * kRollPerFrame + side * 7 + j] = std::clamp((frame.target_rad[id] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
+        }
+      }
+      roll_start[f * kRollPerFrame + 14] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
+    }
   }
   nomo::tune::CmaEsOptions o;
   o.lambda = lambda;
   o.sigma0 = sigma;
   o.seed = seed;
-  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(roll ? Eigen::VectorXd::Constant(kRollParams, 0.5) : start), o);
+  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(roll ? roll_start : start), o);
   double best = -1e9;
   for (int g = 0; g < generations; ++g) {
     const Eigen::MatrixXd pop = cma.Ask();
