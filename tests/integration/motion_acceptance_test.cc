@@ -163,9 +163,8 @@ TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
   EXPECT_GE(walked, 8);
 }
 
-// The types with get-ups in config/motions/ (getup_front_type<T>.toml). No back get-up is found yet
-// (nomo-getup-search --roll: 1 of 20 held-out rolls onto the front), so there is no back case here.
-INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}, GetUpCase{4, true}),
+// The types and sides with get-ups in config/motions/ (getup_<side>_type<T>.toml).
+INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{4, true}),
                          [](const ::testing::TestParamInfo<GetUpCase>& i) {
                            return "type" + std::to_string(i.param.type) + (i.param.front ? "_front" : "_back");
                          });
