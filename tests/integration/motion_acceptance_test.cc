@@ -164,7 +164,7 @@ TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
 }
 
 // The types and sides with get-ups in config/motions/ (getup_<side>_type<T>.toml).
-INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{4, true}, GetUpCase{4, false}),
+INSTANTIATE_TEST_SUITE_P(TypesWithGetUps, GetUpTest, ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, false}, GetUpCase{2, false}, GetUpCase{4, true}, GetUpCase{4, false}),
                          [](const ::testing::TestParamInfo<GetUpCase>& i) {
                            return "type" + std::to_string(i.param.type) + (i.param.front ? "_front" : "_back");
                          });
