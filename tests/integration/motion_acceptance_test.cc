@@ -157,9 +157,9 @@ TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
               c.front ? "front" : "back", up, within_5_s, slowest, walked);
   EXPECT_EQ(up, 10);
   EXPECT_EQ(within_5_s, 10);
-  // Measured: type 0 8 of 10 (two fall in the first steps of the walk after standing up; the get-up
-  // ends with straight legs, and easing into the walk's stance first made the get-up itself fail more),
-  // type 4 10 of 10.
+  // Measured: type 0 8 of 10 from either side (two fall in the first steps of the walk after standing
+  // up; the get-up ends with straight legs, and easing into the walk's stance first made the get-up
+  // itself fail more), type 1 from the back 9, the rest 10 of 10.
   EXPECT_GE(walked, 8);
 }
 
