@@ -127,6 +127,20 @@ std::vector<Pose3> ForwardKinematics(const RobotModel& model, const PerJoint<dou
   return out;
 }
 
+double SoleDepthBelowTorsoM(const RobotModel& model, const PerJoint<double>& angles) {
+  const std::vector<Pose3> bodies = ForwardKinematics(model, angles);
+  double depth = 0.0;
+  for (const char* name : {"lfoot", "rfoot"}) {
+    const auto i = static_cast<std::size_t>(model.BodyIndex(name));
+    const Eigen::Matrix3d R = bodies[i].RotationMatrix();
+    const Eigen::Vector3d half = model.bodies[i].box_size_m / 2.0;
+    // The foot box's lowest corner along the torso z axis.
+    const double lowest = bodies[i].translation().z() - (R.row(2).cwiseAbs() * half)(0);
+    depth = std::max(depth, -lowest);
+  }
+  return depth;
+}
+
 Eigen::Vector3d ZeroPoseAnkleInHip(const RobotModel& model, Side leg) {
   const Chain c = LegChain(model, leg);
   return c.ankle - c.hip;

@@ -42,6 +42,15 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
     auto loaded = LoadKeyframeMotion(file, model);
     if (!loaded) return loaded.error();
     KeyframeMotion m = *loaded;
+    // A get-up ends straight-legged; handing that to the walk's stance PD at once tipped type 3 over
+    // and made 1-2 of 10 type-0 robots fall in their first steps. Ease into the stance first.
+    if (steering->takeover_s > 0.0) {
+      Keyframe takeover;
+      c->walk_.StandPose(takeover.target_rad);
+      takeover.duration_s = steering->takeover_s;
+      takeover.hold_s = 0.2;
+      m.frames.push_back(takeover);
+    }
     *slot = std::make_unique<KeyframeMotion>(m);
   }
   // No back get-up of its own: roll onto the front (motions/roll_over_type<T>.toml), then the front one.

@@ -6,6 +6,7 @@
 
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/keyframe_motion.h"
+#include "nomo/locomotion/kinematics.h"
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/core/angles.h"
 #include <Eigen/Geometry>
@@ -84,8 +85,20 @@ struct GetUpResult {
   bool walked_after = false;
 };
 
+// The torso's height above the soles in the walk's stance (where the controller hands a get-up over
+// to the walk): type 3's stance is a deep crouch, 80 % of its straight-legged height.
+double StanceHeightM(const RobotModel& model) {
+  auto params = loco::LoadWalkParameters(NOMO_CONFIG_DIR, model.type, model);
+  auto steering = loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  EXPECT_TRUE(params && steering);
+  PerJoint<double> stance;
+  loco::CpgWalk(model, *params, *steering).StandPose(stance);
+  return loco::SoleDepthBelowTorsoM(model, stance);
+}
+
 // Lying face down or on the back (perturbed by k: heading, tilt, roll, settling time) with the walk's
-// stance, the motion controller asked to get up every cycle until the robot stands, then to walk 3 s.
+// stance, the motion controller asked to get up every cycle until the robot stands (upright, torso at
+// 85 % of its stance height, the motion over, for 0.5 s), then to walk 3 s.
 GetUpResult GetUp(int type, bool front, int k) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, type);
   auto controller = loco::MotionController::Create(model, NOMO_CONFIG_DIR);
@@ -108,7 +121,7 @@ GetUpResult GetUp(int type, bool front, int k) {
   GetUpResult r;
   LocomotionRequest getup;
   getup.motion = LocomotionRequest::Motion::kGetUp;
-  const double stand_z = model.LowestPointBelowTorsoM();
+  const double stand_z = StanceHeightM(model);
   int upright_cycles = 0;
   for (int n = 0; n < 400 && !r.up; ++n) {
     mc->Step(getup, world.perception(), kCycleSeconds, v);
@@ -157,10 +170,10 @@ TEST_P(GetUpTest, TenOfTenWithinFiveSecondsAndWalksOn) {
               c.front ? "front" : "back", up, within_5_s, slowest, walked);
   EXPECT_EQ(up, 10);
   EXPECT_EQ(within_5_s, 10);
-  // Measured: type 0 8 of 10 from either side (two fall in the first steps of the walk after standing
-  // up; the get-up ends with straight legs, and easing into the walk's stance first made the get-up
-  // itself fail more), type 1 from the back 9, the rest 10 of 10.
-  EXPECT_GE(walked, 8);
+  // Measured: type 0 from the front 9 of 10 (one falls in the first steps of the walk), the rest 10
+  // of 10. Before the controller eased each get-up into the walk's stance (takeover_s), 8 of 10 type-0
+  // robots walked on.
+  EXPECT_GE(walked, 9);
 }
 
 // The types and sides with get-ups in config/motions/ (getup_<side>_type<T>.toml).

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +22,27 @@ TEST(KinematicsTest, ZeroPoseIsTheModel) {
   const auto poses = ForwardKinematics(m, PerJoint<double>{});
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     EXPECT_LT((poses[i].translation() - m.bodies[i].centre_in_torso_m).norm(), 1e-12) << m.bodies[i].name;
+  }
+}
+
+TEST(KinematicsTest, SoleDepthIsTheModelsHeightStraightAndLessCrouched) {
+  for (int type = 0; type < 5; ++type) {
+    const RobotModel m = Model(type);
+    EXPECT_NEAR(SoleDepthBelowTorsoM(m, PerJoint<double>{}), m.LowestPointBelowTorsoM(), 1e-9) << "type " << type;
+    // A symmetric crouch with the feet kept parallel to the torso: hip + knee + ankle = 0.
+    PerJoint<double> crouch;
+    for (auto [hip, knee, ankle] : {std::tuple{JointId::kLHipPitch, JointId::kLKneePitch, JointId::kLAnklePitch},
+                                    std::tuple{JointId::kRHipPitch, JointId::kRKneePitch, JointId::kRAnklePitch}}) {
+      crouch.Set(hip, DegToRad(30.0));
+      crouch.Set(knee, DegToRad(-60.0));
+      crouch.Set(ankle, DegToRad(30.0));
+    }
+    const LegLengths legs = m.Legs();
+    // Thigh and shank each tilted 30 deg lose (1 - cos 30) of their length in height; the knee sits a
+    // few mm ahead of the hip, and the thigh's tilt lowers that offset by sin 30 of it.
+    const double knee_ahead = m.Joint(JointId::kLKneePitch)->anchor_in_torso_m.y() - m.Joint(JointId::kLHipPitch)->anchor_in_torso_m.y();
+    const double drop = (legs.thigh_m + legs.shank_m) * (1.0 - std::cos(DegToRad(30.0))) + knee_ahead * std::sin(DegToRad(30.0));
+    EXPECT_NEAR(m.LowestPointBelowTorsoM() - SoleDepthBelowTorsoM(m, crouch), drop, 1e-6) << "type " << type;
   }
 }
 

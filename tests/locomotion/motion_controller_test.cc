@@ -27,17 +27,25 @@ TEST(MotionController, PublishesTheEnvelopeAndClampsRequestsToIt) {
   EXPECT_LE(l.max_turn_rad_s, 0.5 + 1e-12);
   EXPECT_GT(l.kick_spot_forward_m, 0.1);
   EXPECT_GT(l.kick_distance_m, 2.0);
-  EXPECT_TRUE(l.can_get_up);  // config/motions/getup_front_type0.toml
-  const RobotModel type2 = *LoadRobotModel(NOMO_CONFIG_DIR, 2);
-  EXPECT_FALSE(std::move(MotionController::Create(type2, NOMO_CONFIG_DIR)).value()->Limits().can_get_up);  // none for type 2
+  EXPECT_TRUE(l.can_get_up);  // config/motions/getup_{front,back}_type0.toml
+  // Without get-up files for the type, it says it cannot get up.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_no_getups";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);
+  std::filesystem::remove(dir / "motions" / "getup_front_type2.toml");
+  std::filesystem::remove(dir / "motions" / "getup_back_type2.toml");
+  const RobotModel type2 = *LoadRobotModel(dir.string(), 2);
+  EXPECT_FALSE(std::move(MotionController::Create(type2, dir.string())).value()->Limits().can_get_up);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MotionController, StartsAGetUpWhenLyingAndOneIsConfigured) {
-  // A config folder like the real one plus a (trivial) front get-up for type 0.
+  // A config folder like the real one with a (trivial) front get-up for type 0 and none from the back.
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_config";
   std::filesystem::remove_all(dir);
   std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);
   std::filesystem::remove(dir / "motions" / "getup_front_type0.toml");
+  std::filesystem::remove(dir / "motions" / "getup_back_type0.toml");
   std::ofstream(dir / "motions" / "getup_front_type0.toml")
       << "name = \"getup_front\"\np_gain = 0.9\n[[frame]]\nduration_s = 0.5\n[frame.joints_deg]\nllj3 = 90\nrlj3 = 90\n";
   const RobotModel model = *LoadRobotModel(dir.string(), 0);

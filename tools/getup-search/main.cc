@@ -2,7 +2,8 @@
 // physics. A motion is a fixed lie-flat frame, four symmetric keyframes (shoulder pitch and roll, elbow
 // roll, hip roll, pitch and yaw-pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
 // fixed final frame (legs straight, arms down). Fitness: from several perturbed lying poses, upright and
-// at standing height after the motion and 1.5 s of holding, faster is better. Writes the best motion as
+// at the walk stance's height after the motion, the motion controller's takeover into the stance and
+// 1.5 s of the walk's PD holding it, faster is better. Writes the best motion as
 // a config/motions/*.toml file; --evaluate measures one on poses of its choosing.
 #include <algorithm>
 #include <atomic>
@@ -23,6 +24,7 @@
 #include "nomo/core/sim_clock.h"
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/keyframe_motion.h"
+#include "nomo/locomotion/kinematics.h"
 #include "nomo/simserver/lockstep_world.h"
 
 namespace {
@@ -169,6 +171,27 @@ void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, cons
   }
 }
 
+// What the motion controller does after a get-up: the motion, then over takeover_s into the walk's
+// stance (held 0.2 s), then the walk's PD holds the stance. The search and --evaluate do the same, and
+// count standing against the stance's height.
+struct Handover {
+  nomo::PerJoint<double> stance;
+  double stance_height_m = 0.0;
+  double takeover_s = 0.0;
+  nomo::loco::PdController walk_pd;
+
+  nomo::loco::KeyframeMotion Append(nomo::loco::KeyframeMotion m) const {
+    if (takeover_s > 0.0) {
+      nomo::loco::Keyframe k;
+      k.target_rad = stance;
+      k.duration_s = takeover_s;
+      k.hold_s = 0.2;
+      m.frames.push_back(k);
+    }
+    return m;
+  }
+};
+
 // --trace: the torso's axes in the world (their z components) and height after n cycles.
 void Trace(int n, const nomo::Pose3& torso) {
   const Eigen::Matrix3d r = torso.RotationMatrix();
@@ -178,15 +201,16 @@ void Trace(int n, const nomo::Pose3& torso) {
 
 // Lying on the front or the back (LieDown), then the motion, then 1.5 s holding.
 Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
-          bool front, int k, bool trace = false) {
+          bool front, int k, const Handover& handover, bool trace = false) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
   nomo::loco::PdController pd(model, motion.p_gain, 0.0);
   nomo::PerJoint<double> targets, v;
   LieDown(world, pd, fallen_pose, front, k, targets);
   nomo::loco::MotionPlayer player;
-  player.Start(motion, world.perception().joint_angle_rad);
+  const nomo::loco::KeyframeMotion played = handover.Append(motion);
+  player.Start(played, world.perception().joint_angle_rad);
   Trial t;
-  const double stand_z = model.LowestPointBelowTorsoM();
+  const double stand_z = handover.stance_height_m;
   double best_height = 0.0, best_pose = 0.0;
   int n = 0;
   while (player.Step(kDt, targets) && n < 400) {
@@ -202,8 +226,9 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   t.duration_s = n * kDt;
   double upright_sum = 0.0, z_sum = 0.0;
   bool up = true;
+  nomo::loco::PdController walk_pd = handover.walk_pd;
   for (int m = 0; m < 75; ++m) {
-    Tick(world, pd, targets, v);
+    Tick(world, walk_pd, handover.stance, v);
     const nomo::Pose3 T = world.robot().TorsoPose();
     const double upright = T.RotationMatrix()(2, 2), z = T.translation().z();
     upright_sum += upright;
@@ -332,6 +357,8 @@ int main(int argc, char** argv) {
   }
   nomo::PerJoint<double> fallen_pose;
   nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
+  const Handover handover{fallen_pose, nomo::loco::SoleDepthBelowTorsoM(*model, fallen_pose), steering->takeover_s,
+                          nomo::loco::PdController::ForWalk(*model, *params)};
 
   if (!evaluate.empty()) {
     auto m = nomo::loco::LoadKeyframeMotion(evaluate, *model);
@@ -348,7 +375,7 @@ int main(int argc, char** argv) {
         roll_scores[static_cast<std::size_t>(k)] = RunRoll(*model, fallen_pose, *m, first_trial + k, &f, trace);
         fronts[static_cast<std::size_t>(k)] = f;
       } else {
-        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k, trace);
+        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k, handover, trace);
       }
       return 0.0;
     });
@@ -450,7 +477,7 @@ int main(int argc, char** argv) {
         successes[static_cast<std::size_t>(job)] = f;
         return s;
       }
-      const Trial t = Run(*model, fallen_pose, motion, front, k);
+      const Trial t = Run(*model, fallen_pose, motion, front, k, handover);
       successes[static_cast<std::size_t>(job)] = t.up;
       return t.score;
     });

@@ -19,6 +19,10 @@ namespace nomo::loco {
 // (absent joints count as 0). Product of exponentials over each body's chain of hinges.
 std::vector<Pose3> ForwardKinematics(const RobotModel& model, const PerJoint<double>& angles_rad);
 
+// How far the lower sole lies below the torso centre along the torso's z axis in this pose (the
+// torso's standing height when both feet are flat on the ground).
+double SoleDepthBelowTorsoM(const RobotModel& model, const PerJoint<double>& angles_rad);
+
 // The six leg joints of one side, hip to ankle: yaw-pitch, roll, pitch, knee, ankle pitch, ankle roll.
 std::array<JointId, 6> LegJoints(Side leg);
 
