@@ -54,6 +54,17 @@ Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotMo
   return m;
 }
 
+KeyframeMotion WithTakeover(KeyframeMotion getup, const PerJoint<double>& stance, double takeover_s) {
+  if (takeover_s > 0.0) {
+    Keyframe k;
+    k.target_rad = stance;
+    k.duration_s = takeover_s;
+    k.hold_s = kTakeoverHoldS;
+    getup.frames.push_back(k);
+  }
+  return getup;
+}
+
 KeyframeMotion Mirrored(const KeyframeMotion& motion) {
   // Left <-> right; roll (aj2, aj4, lj2, lj6) and yaw (hj1, aj3) change sign, pitch keeps it. The hip
   // yaw-pitch lj1 keeps its sign: both legs' axes are mirror images already.

@@ -41,17 +41,11 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
     if (!std::filesystem::exists(file)) continue;
     auto loaded = LoadKeyframeMotion(file, model);
     if (!loaded) return loaded.error();
-    KeyframeMotion m = *loaded;
     // A get-up ends straight-legged; handing that to the walk's stance PD at once tipped type 3 over
     // and made 1-2 of 10 type-0 robots fall in their first steps. Ease into the stance first.
-    if (steering->takeover_s > 0.0) {
-      Keyframe takeover;
-      c->walk_.StandPose(takeover.target_rad);
-      takeover.duration_s = steering->takeover_s;
-      takeover.hold_s = 0.2;
-      m.frames.push_back(takeover);
-    }
-    *slot = std::make_unique<KeyframeMotion>(m);
+    PerJoint<double> stance;
+    c->walk_.StandPose(stance);
+    *slot = std::make_unique<KeyframeMotion>(WithTakeover(*loaded, stance, steering->takeover_s));
   }
   // No back get-up of its own: roll onto the front (motions/roll_over_type<T>.toml), then the front one.
   const std::string roll_file = config_dir + "/motions/roll_over_type" + std::to_string(model.type) + ".toml";

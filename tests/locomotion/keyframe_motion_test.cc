@@ -74,6 +74,21 @@ TEST(KeyframeMotionTest, MirroringSwapsSidesAndRolls) {
   EXPECT_FALSE(mm.frames[0].target_rad.Has(JointId::kRShoulderPitch));
 }
 
+TEST(KeyframeMotionTest, TakeoverEasesIntoTheStanceAfterTheLastFrame) {
+  KeyframeMotion getup;
+  getup.frames.resize(2);
+  getup.frames[1].target_rad.Set(JointId::kLKneePitch, 0.0);
+  PerJoint<double> stance;
+  stance.Set(JointId::kLKneePitch, -1.0);
+  const KeyframeMotion eased = WithTakeover(getup, stance, 0.4);
+  ASSERT_EQ(eased.frames.size(), 3u);
+  EXPECT_DOUBLE_EQ(eased.frames[2].target_rad[JointId::kLKneePitch], -1.0);
+  EXPECT_DOUBLE_EQ(eased.frames[2].duration_s, 0.4);
+  EXPECT_DOUBLE_EQ(eased.frames[2].hold_s, kTakeoverHoldS);
+  EXPECT_NEAR(eased.Duration(), getup.Duration() + 0.4 + kTakeoverHoldS, 1e-12);
+  EXPECT_EQ(WithTakeover(getup, stance, 0.0).frames.size(), 2u);
+}
+
 TEST(FallDetectorTest, PostureFromGravityAndRotation) {
   FallDetector fd;
   for (int i = 0; i < 50; ++i) fd.Update({0, 0, 9.81}, {0, 0, 0}, 0.02);

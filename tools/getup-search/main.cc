@@ -179,17 +179,6 @@ struct Handover {
   double stance_height_m = 0.0;
   double takeover_s = 0.0;
   nomo::loco::PdController walk_pd;
-
-  nomo::loco::KeyframeMotion Append(nomo::loco::KeyframeMotion m) const {
-    if (takeover_s > 0.0) {
-      nomo::loco::Keyframe k;
-      k.target_rad = stance;
-      k.duration_s = takeover_s;
-      k.hold_s = 0.2;
-      m.frames.push_back(k);
-    }
-    return m;
-  }
 };
 
 // --trace: the torso's axes in the world (their z components) and height after n cycles.
@@ -199,7 +188,8 @@ void Trace(int n, const nomo::Pose3& torso) {
               torso.translation().z());
 }
 
-// Lying on the front or the back (LieDown), then the motion, then 1.5 s holding.
+// Lying on the front or the back (LieDown), then the motion with the takeover, then 1.5 s of the walk's
+// PD holding the stance.
 Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
           bool front, int k, const Handover& handover, bool trace = false) {
   nomo::sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
@@ -207,7 +197,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   nomo::PerJoint<double> targets, v;
   LieDown(world, pd, fallen_pose, front, k, targets);
   nomo::loco::MotionPlayer player;
-  const nomo::loco::KeyframeMotion played = handover.Append(motion);
+  const nomo::loco::KeyframeMotion played = nomo::loco::WithTakeover(motion, handover.stance, handover.takeover_s);
   player.Start(played, world.perception().joint_angle_rad);
   Trial t;
   const double stand_z = handover.stance_height_m;

@@ -35,7 +35,7 @@ struct WalkSteering {
   double heading_gain_per_s = 2.0;
   double max_heading_error_rad = 0.5;
   double arms_down_rad = -1.5707963267948966;
-  // After a get-up: from its last pose into the walk's stance over this time, then held 0.2 s.
+  // After a get-up: from its last pose into the walk's stance over this time (WithTakeover).
   double takeover_s = 0.4;
 };
 

@@ -37,6 +37,10 @@ struct KeyframeMotion {
 Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotModel& model);
 // The same motion for the other side: left and right joints swapped, roll and yaw angles negated.
 KeyframeMotion Mirrored(const KeyframeMotion& motion);
+// A get-up followed by easing into the walk's stance over takeover_s (then held kTakeoverHoldS), as the
+// motion controller plays it; takeover_s 0 leaves the motion as it is.
+inline constexpr double kTakeoverHoldS = 0.2;
+KeyframeMotion WithTakeover(KeyframeMotion getup, const PerJoint<double>& stance, double takeover_s);
 
 class MotionPlayer {
  public:
