@@ -42,7 +42,7 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
     auto loaded = LoadKeyframeMotion(file, model);
     if (!loaded) return loaded.error();
     // A get-up ends straight-legged; handing that to the walk's stance PD at once tipped type 3 over
-    // and made 1-2 of 10 type-0 robots fall in their first steps. Ease into the stance first.
+    // and made 2 of 10 type-0 robots fall in their first steps. Ease into the stance first.
     PerJoint<double> stance;
     c->walk_.StandPose(stance);
     *slot = std::make_unique<KeyframeMotion>(WithTakeover(*loaded, stance, steering->takeover_s));

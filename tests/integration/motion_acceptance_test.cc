@@ -87,7 +87,7 @@ struct GetUpResult {
 };
 
 // The torso's height above the soles in the walk's stance (where the controller hands a get-up over
-// to the walk): type 3's stance is a deep crouch, 80 % of its straight-legged height.
+// to the walk): type 3's stance is a deep crouch, 82 % of its straight-legged height (0.360 of 0.441 m).
 double StanceHeightM(const RobotModel& model) {
   auto params = loco::LoadWalkParameters(NOMO_CONFIG_DIR, model.type, model);
   auto steering = loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");

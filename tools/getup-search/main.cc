@@ -200,7 +200,7 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
   const nomo::loco::KeyframeMotion played = nomo::loco::WithTakeover(motion, handover.stance, handover.takeover_s);
   player.Start(played, world.perception().joint_angle_rad);
   Trial t;
-  const double stand_z = handover.stance_height_m;
+  const double stance_z = handover.stance_height_m;
   double best_height = 0.0, best_pose = 0.0;
   int n = 0;
   while (player.Step(kDt, targets) && n < 400) {
@@ -208,10 +208,10 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     ++n;
     const nomo::Pose3 T = world.robot().TorsoPose();
     if (trace && n % 5 == 0) Trace(n, T);
-    if (t.up_after_s == 0.0 && Standing(T, stand_z)) t.up_after_s = n * kDt;
+    if (t.up_after_s == 0.0 && Standing(T, stance_z)) t.up_after_s = n * kDt;
     best_height = std::max(best_height, T.translation().z());
     // How far towards standing it got: upright and high at the same time.
-    best_pose = std::max(best_pose, std::max(0.0, T.RotationMatrix()(2, 2)) * std::min(1.0, T.translation().z() / stand_z));
+    best_pose = std::max(best_pose, std::max(0.0, T.RotationMatrix()(2, 2)) * std::min(1.0, T.translation().z() / stance_z));
   }
   t.duration_s = n * kDt;
   double upright_sum = 0.0, z_sum = 0.0;
@@ -223,12 +223,12 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     const double upright = T.RotationMatrix()(2, 2), z = T.translation().z();
     upright_sum += upright;
     z_sum += z;
-    if (m >= 50 && !Standing(T, stand_z)) up = false;
-    if (t.up_after_s == 0.0 && Standing(T, stand_z)) t.up_after_s = (n + m + 1) * kDt;
+    if (m >= 50 && !Standing(T, stance_z)) up = false;
+    if (t.up_after_s == 0.0 && Standing(T, stance_z)) t.up_after_s = (n + m + 1) * kDt;
   }
   t.up = up;
-  t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stand_z + 4.0 * best_pose +
-            0.5 * best_height / stand_z - 0.3 * t.duration_s;
+  t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stance_z + 4.0 * best_pose +
+            0.5 * best_height / stance_z - 0.3 * t.duration_s;
   return t;
 }
 
