@@ -110,7 +110,14 @@ SoakResult RunSoak(const SoakOptions& options) {
       for (std::size_t b = 0; b < robot->model().bodies.size(); ++b) {
         const Eigen::Vector3d p = robot->BodyPose(static_cast<int>(b)).translation();
         if (!p.allFinite()) result.finite = false;
-        if (std::abs(p.x()) > 25.5 || std::abs(p.y()) > 25.5 || p.z() < -0.5 || p.z() > 20.0) result.inside_walls = false;
+        if (std::abs(p.x()) > 25.5 || std::abs(p.y()) > 25.5 || p.z() < -0.5 || p.z() > 20.0) {
+          if (result.inside_walls) {
+            result.first_escape = "robot " + std::to_string(id) + " " + robot->model().bodies[b].name + " at (" + std::to_string(p.x()) + ", " +
+                                  std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") m in cycle " + std::to_string(result.cycles) +
+                                  ", " + std::to_string((*server)->simulation().recoveries()) + " recoveries so far";
+          }
+          result.inside_walls = false;
+        }
       }
     }
     const Eigen::Vector3d ball = (*server)->simulation().ball().Position();

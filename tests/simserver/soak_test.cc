@@ -14,7 +14,7 @@ TEST(SoakTest, TwentyTwoRobotsFlailingForAMinuteStayFiniteAndInside) {
   EXPECT_EQ(r.robots_connected, 22);
   EXPECT_EQ(r.cycles, 3000);
   EXPECT_TRUE(r.finite);
-  EXPECT_TRUE(r.inside_walls);
+  EXPECT_TRUE(r.inside_walls) << r.first_escape;
   // No stalled cycle: none takes a second (a sync timeout would), the mean is in milliseconds.
   EXPECT_LT(r.max_cycle_ms, 1000.0);
   // No memory growth once warm (ODE's step arena and the buffers reach their size in the first cycles).

@@ -22,6 +22,7 @@ struct SoakResult {
   int robots_connected = 0;
   bool finite = true;          // no NaN/inf anywhere
   bool inside_walls = true;    // every body stayed within the outer walls
+  std::string first_escape;    // when not: which robot's body, where, in which cycle
   double max_cycle_ms = 0.0;   // slowest cycle (wall time)
   double mean_cycle_ms = 0.0;
   double cycles_per_s = 0.0;
