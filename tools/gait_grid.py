@@ -11,6 +11,7 @@ import csv
 import os
 import subprocess
 import sys
+import time
 
 
 def main():
@@ -28,28 +29,39 @@ def main():
         grid, runs, generations, window, target = [(2, 4)], 1, 2, 1.0, 9.0
     os.makedirs(args.out, exist_ok=True)
     rows = []
+    grid_start = time.monotonic()
     for mu, lam in grid:
         for run in range(runs):
             out = os.path.join(args.out, f"mu{mu}_lambda{lam}_run{run}")
             cmd = [args.bin, "--robot-type", str(args.robot_type), "--mu", str(mu), "--lambda", str(lam), "--sigma0", "0.5",
                    "--generations", str(generations), "--window", str(window), "--workers", str(args.workers),
                    "--seed", str(1000 * mu + 10 * lam + run), "--out", out]
+            run_start = time.monotonic()
             r = subprocess.run(cmd, capture_output=True, text=True)
+            wall = time.monotonic() - run_start
             if r.returncode != 0:
                 print(f"gait_grid: {' '.join(cmd)} failed: {r.stderr.strip()}", file=sys.stderr)
                 return 1
             with open(os.path.join(out, "generations.csv")) as fh:
                 gens = list(csv.DictReader(fh))
             reached = next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
-            rows.append((mu, lam, run, reached, float(gens[-1]["best"]), float(gens[-1]["sigma2"]) ** 0.5))
+            rows.append((mu, lam, run, reached, float(gens[-1]["best"]), float(gens[-1]["sigma2"]) ** 0.5,
+                         int(gens[-1]["evaluations"]), wall))
+            print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1][4]:.3f} in {wall:.0f} s", flush=True)
+    grid_wall = time.monotonic() - grid_start
     summary = os.path.join(args.out, "summary.md")
     with open(summary, "w") as fh:
-        fh.write(f"| mu | lambda | run | reached {target:g} m | evaluations to {target:g} | best fitness | final sigma |\n")
-        fh.write("|---|---|---|---|---|---|---|\n")
-        for mu, lam, run, reached, best, sigma in rows:
-            fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} |\n")
+        fh.write(f"| mu | lambda | run | reached {target:g} m | evaluations to {target:g} | best fitness | final sigma "
+                 "| evaluations | wall time |\n")
+        fh.write("|---|---|---|---|---|---|---|---|---|\n")
+        for mu, lam, run, reached, best, sigma, evals, wall in rows:
+            fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} "
+                     f"| {evals} | {wall:.0f} s |\n")
         hits = sum(1 for r in rows if r[3])
-        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}.\n")
+        total_evals = sum(r[6] for r in rows)
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {generations} generations each, "
+                 f"{total_evals} evaluations in {grid_wall:.0f} s ({total_evals / max(grid_wall, 1e-9):.1f} evaluations/s "
+                 f"with {args.workers} workers).\n")
     print(open(summary).read())
     return 0
 

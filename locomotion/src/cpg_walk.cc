@@ -122,8 +122,10 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
 
   const bool wants_motion = std::abs(request.forward_m_s) > 1e-3 || std::abs(request.side_m_s) > 1e-3 ||
                             std::abs(request.turn_rad_s) > 1e-3;
+  // A walk in progress goes on until its step amplitude has decayed; standing (alpha at its start value
+  // alpha0, which may be > 0) is not motion.
   const bool moving = std::abs(smoothed_.forward_m_s) > 1e-3 || std::abs(smoothed_.side_m_s) > 1e-3 ||
-                      std::abs(smoothed_.turn_rad_s) > 1e-3 || state_.alpha_m > 1e-3;
+                      std::abs(smoothed_.turn_rad_s) > 1e-3 || (state_.walking && state_.alpha_m > 1e-3);
   if (wants_motion || moving) {
     if (!state_.walking) {
       oscillators_.Reset();

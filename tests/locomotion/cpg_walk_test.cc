@@ -148,6 +148,29 @@ TEST(CpgWalkTest, StartsAndStopsFromStanding) {
   EXPECT_NEAR(walk.state().alpha_m, WalkParameters{}.alpha0_m, 1e-9);
 }
 
+// A set that starts with a step amplitude (alpha0 > 0) still stands when nothing is asked: before it
+// walks, and after it stopped (it once walked in place for ever, its alpha0 counting as motion).
+TEST(CpgWalkTest, StartAmplitudeIsNotMotion) {
+  const RobotModel m = Model(0);
+  WalkParameters p;
+  p.alpha0_m = 0.03;
+  CpgWalk walk(m, p);
+  PerJoint<double> t;
+  for (int i = 0; i < 50; ++i) walk.Step({}, 0.02, t);
+  EXPECT_FALSE(walk.state().walking);
+  EXPECT_EQ(walk.state().strides, 0);
+  for (int i = 0; i < 100; ++i) walk.Step({0.2, 0, 0}, 0.02, t);
+  EXPECT_TRUE(walk.state().walking);
+  for (int i = 0; i < 500; ++i) walk.Step({}, 0.02, t);
+  EXPECT_FALSE(walk.state().walking);
+  const int strides = walk.state().strides;
+  for (int i = 0; i < 200; ++i) {
+    walk.Step({}, 0.02, t);
+    ASSERT_FALSE(walk.state().walking) << "cycle " << i;
+  }
+  EXPECT_EQ(walk.state().strides, strides);
+}
+
 TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
   auto s = LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
   ASSERT_TRUE(s.ok()) << s.error().message;

@@ -1,5 +1,6 @@
 #include "walk_fitness.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nomo/core/angles.h"
@@ -87,6 +88,23 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   return t;
 }
 
+void TraceHeader(std::FILE* out) {
+  std::fprintf(out, "t_s torso_x torso_y torso_z pitch_deg roll_deg lfoot_x lfoot_y lfoot_z rfoot_x rfoot_y rfoot_z alpha_m\n");
+}
+
+void TraceLine(std::FILE* out, double t, sim::LockstepWorld& world, const loco::CpgWalk& walk, int lfoot, int rfoot) {
+  const Pose3 torso = world.robot().TorsoPose();
+  // The torso's forward axis is its y, its right axis x: pitch = forward axis above the horizon.
+  const Eigen::Vector3d forward = torso.rotation() * Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d right = torso.rotation() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d l = lfoot >= 0 ? world.robot().BodyPose(lfoot).translation() : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d r = rfoot >= 0 ? world.robot().BodyPose(rfoot).translation() : Eigen::Vector3d::Zero();
+  std::fprintf(out, "%.2f %.3f %.3f %.3f %.1f %.1f %.3f %.3f %.3f %.3f %.3f %.3f %.4f\n", t, torso.translation().x(),
+               torso.translation().y(), torso.translation().z(), RadToDeg(std::asin(std::clamp(forward.z(), -1.0, 1.0))),
+               RadToDeg(std::asin(std::clamp(-right.z(), -1.0, 1.0))), l.x(), l.y(), l.z(), r.x(), r.y(), r.z(),
+               walk.state().alpha_m);
+}
+
 }  // namespace
 
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
@@ -109,7 +127,10 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   double start_heading = heading;
   WalkTrial t;
   int walked = 0;
+  const int lfoot = model.BodyIndex("lfoot"), rfoot = model.BodyIndex("rfoot");
+  if (o.trace) TraceHeader(o.trace);
   for (int n = 0; n < stand_cycles + walk_cycles; ++n) {
+    if (o.trace && n % 5 == 0) TraceLine(o.trace, n * kCycleSeconds, world, walk, lfoot, rfoot);
     if (n == stand_cycles) {
       const Pose3 torso = world.robot().TorsoPose();
       start = torso.translation().head<2>();

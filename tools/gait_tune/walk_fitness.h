@@ -6,6 +6,7 @@
 // (the referee's "not standing" height), and D and d_l are measured where the robot fell.
 
 #include <cstdint>
+#include <cstdio>
 
 #include "nomo/core/robot_model.h"
 #include "nomo/locomotion/cpg_walk.h"
@@ -31,6 +32,9 @@ struct WalkTrialOptions {
   // about the circle's centre in the window minus the mean radial error. A fall ends it (as above).
   bool circle = false;
   double circle_radius_m = 1.0;
+  // Straight walk: print the torso (position, pitch and roll), both feet and the step amplitude every
+  // 0.1 s here (one line each, after a header). nullptr = quiet.
+  std::FILE* trace = nullptr;
 };
 
 struct WalkTrial {

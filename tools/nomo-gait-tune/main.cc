@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
   bool circle = false;
   evaluate->add_flag("--circle", circle, "walk a 1 m-radius circle instead (prints arc length, laps, radial error)");
   double speed = -1.0;
+  bool trace = false;
+  evaluate->add_flag("--trace", trace, "straight walk: print the torso, feet and step amplitude every 0.1 s (then the JSON)");
   evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
 
   auto* benchmark = app.add_subcommand("benchmark", "CMA-ES on a test function: evaluations to reach the target");
@@ -181,6 +183,7 @@ int main(int argc, char** argv) {
       t.circle = circle;
       t.combined = combined;
       t.seed = static_cast<std::uint64_t>(k + 1);
+      if (trace) t.trace = stdout;
       const auto r = nomo::tune::EvaluateWalk(*model, *params, t);
       fitness += r.fitness;
       mean_speed += r.speed_m_s;
