@@ -5,6 +5,7 @@
 
 #include "nomo/core/angles.h"
 #include "nomo/core/config.h"
+#include "nomo/core/sim_clock.h"
 #include "nomo/locomotion/kinematics.h"
 
 namespace nomo::loco {
@@ -79,6 +80,23 @@ Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, dou
 
 void CpgWalk::Sense(const Perception& p) {
   if (p.gyro_in_torso_rad_s) SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
+  if (!params_.feedback.Any() || !p.gyro_in_torso_rad_s || !p.accel_in_torso_m_s2) return;
+  // Torso x is right, y forward, z up: pitch (nose up) about x, roll (right side down) about y.
+  const Eigen::Vector3d& g = *p.gyro_in_torso_rad_s;
+  const Eigen::Vector3d& a = *p.accel_in_torso_m_s2;
+  const double pitch_acc = std::atan2(a.y(), a.z());
+  const double roll_acc = std::atan2(-a.x(), a.z());
+  constexpr double kRateFilter = 0.5;   // per cycle: low-pass of the gyro (the wire's 0.01 deg/s steps)
+  constexpr double kAccelWeight = 0.04;  // per cycle: the accelerometer's pull on the integrated gyro
+  pitch_rate_ += kRateFilter * (g.x() - pitch_rate_);
+  roll_rate_ += kRateFilter * (g.y() - roll_rate_);
+  if (!attitude_valid_) {
+    pitch_rad_ = pitch_acc;
+    roll_rad_ = roll_acc;
+    attitude_valid_ = true;
+  }
+  pitch_rad_ = (1.0 - kAccelWeight) * (pitch_rad_ + g.x() * kCycleSeconds) + kAccelWeight * pitch_acc;
+  roll_rad_ = (1.0 - kAccelWeight) * (roll_rad_ + g.y() * kCycleSeconds) + kAccelWeight * roll_acc;
 }
 
 void CpgWalk::StandPose(PerJoint<double>& targets) const {
@@ -108,6 +126,16 @@ void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, d
   // Lateral sway at hips and ankles (the sole stays level).
   targets.Set(ids[1], targets[ids[1]] + roll);
   targets.Set(ids[5], targets[ids[5]] - roll);
+  if (params_.feedback.Any() && attitude_valid_) {
+    // Feedback, faded in with the gait: the torso leaning forward of its tilt r, or rolling, is met at
+    // the hips and ankles (signs and sizes are the tuner's).
+    const WalkFeedback& f = params_.feedback;
+    const double pitch_error = pitch_rad_ + params_.r_rad;
+    targets.Set(ids[2], targets[ids[2]] + start_ramp_ * f.hip_pitch_per_rad * pitch_error);
+    targets.Set(ids[4], targets[ids[4]] + start_ramp_ * f.ankle_pitch_per_rad_s * pitch_rate_);
+    targets.Set(ids[1], targets[ids[1]] + start_ramp_ * f.hip_roll_per_rad * roll_rad_);
+    targets.Set(ids[5], targets[ids[5]] + start_ramp_ * f.ankle_roll_per_rad_s * roll_rate_);
+  }
 }
 
 void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targets) {

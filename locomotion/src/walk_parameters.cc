@@ -30,6 +30,22 @@ WalkParameters WalkParameters::FromArray(const std::array<double, kCount>& v) {
   return p;
 }
 
+WalkFeedback WalkFeedback::Decode(const std::array<double, kCount>& unit) {
+  auto gain = [](double u, double max) { return max * (2.0 * std::clamp(std::isfinite(u) ? u : 0.5, 0.0, 1.0) - 1.0); };
+  WalkFeedback f;
+  f.hip_pitch_per_rad = gain(unit[0], kMaxAngleGain);
+  f.ankle_pitch_per_rad_s = gain(unit[1], kMaxRateGain);
+  f.hip_roll_per_rad = gain(unit[2], kMaxAngleGain);
+  f.ankle_roll_per_rad_s = gain(unit[3], kMaxRateGain);
+  return f;
+}
+
+std::array<double, WalkFeedback::kCount> WalkFeedback::Encode() const {
+  auto unit = [](double g, double max) { return std::clamp(0.5 + 0.5 * g / max, 0.0, 1.0); };
+  return {unit(hip_pitch_per_rad, kMaxAngleGain), unit(ankle_pitch_per_rad_s, kMaxRateGain),
+          unit(hip_roll_per_rad, kMaxAngleGain), unit(ankle_roll_per_rad_s, kMaxRateGain)};
+}
+
 WalkParameterRanges::WalkParameterRanges(const LegLengths& legs) : leg_m(legs.thigh_m + legs.shank_m) {}
 
 std::array<double, WalkParameters::kCount> WalkParameterRanges::Lower(const WalkParameters&) const {
@@ -108,6 +124,14 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
   // The bounds that depend on the leg lengths and on other parameters.
   if (auto s = WalkParameterRanges(model.Legs()).Validate(p); !s) w.Fail("H_m", s.error().message);
+  if (root.Has("feedback")) {
+    ConfigTable f = root.Table("feedback");
+    constexpr double a = WalkFeedback::kMaxAngleGain, r = WalkFeedback::kMaxRateGain;
+    p.feedback.hip_pitch_per_rad = f.Double("hip_pitch_per_rad", -a, a);
+    p.feedback.ankle_pitch_per_rad_s = f.Double("ankle_pitch_per_rad_s", -r, r);
+    p.feedback.hip_roll_per_rad = f.Double("hip_roll_per_rad", -a, a);
+    p.feedback.ankle_roll_per_rad_s = f.Double("ankle_roll_per_rad_s", -r, r);
+  }
   if (auto s = (*doc)->Finish(); !s) return s.error();
   return p;
 }
@@ -128,6 +152,15 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
                 robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
                 p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
   out << buf;
+  if (p.feedback.Any()) {
+    std::snprintf(buf, sizeof buf,
+                  "\n# Sensory feedback (not one of the twelve): torso pitch and roll from gyro and accelerometer.\n"
+                  "[feedback]\nhip_pitch_per_rad = %.6f\nankle_pitch_per_rad_s = %.6f\nhip_roll_per_rad = %.6f\n"
+                  "ankle_roll_per_rad_s = %.6f\n",
+                  p.feedback.hip_pitch_per_rad, p.feedback.ankle_pitch_per_rad_s, p.feedback.hip_roll_per_rad,
+                  p.feedback.ankle_roll_per_rad_s);
+    out << buf;
+  }
   if (!out) return Error{file + ": write failed"};
   return Ok{};
 }

@@ -108,6 +108,73 @@ TEST(WalkParametersTest, TomlRoundTripAndErrors) {
   EXPECT_NE(bad.error().message.find("unknown key \"walk.omega\""), std::string::npos) << bad.error().message;
 }
 
+TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
+  const WalkFeedback none = WalkFeedback::Decode({0.5, 0.5, 0.5, 0.5});
+  EXPECT_FALSE(none.Any());
+  const WalkFeedback f = WalkFeedback::Decode({0.0, 1.0, 0.75, 0.25});
+  EXPECT_NEAR(f.hip_pitch_per_rad, -WalkFeedback::kMaxAngleGain, 1e-12);
+  EXPECT_NEAR(f.ankle_pitch_per_rad_s, WalkFeedback::kMaxRateGain, 1e-12);
+  EXPECT_NEAR(f.hip_roll_per_rad, 0.5 * WalkFeedback::kMaxAngleGain, 1e-12);
+  const auto u = f.Encode();
+  EXPECT_NEAR(u[2], 0.75, 1e-12);
+  EXPECT_NEAR(u[3], 0.25, 1e-12);
+
+  const RobotModel m = Model(0);
+  WalkParameters p;
+  p.feedback = f;
+  const std::string file = ::testing::TempDir() + "/walk_feedback.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 0, "feedback").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_NEAR(q->feedback.hip_pitch_per_rad, f.hip_pitch_per_rad, 1e-6);
+  EXPECT_NEAR(q->feedback.ankle_roll_per_rad_s, f.ankle_roll_per_rad_s, 1e-6);
+  // A set without [feedback] is the open-loop design.
+  ASSERT_TRUE(SaveWalkParameters(file, WalkParameters{}, 0, "none").ok());
+  auto open = LoadWalkParameters(file, m);
+  ASSERT_TRUE(open.ok()) << open.error().message;
+  EXPECT_FALSE(open->feedback.Any());
+  // A gain out of its range is named.
+  std::FILE* fh = std::fopen(file.c_str(), "a");
+  std::fputs("\n[feedback]\nhip_pitch_per_rad = 3\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = 0\nankle_roll_per_rad_s = 0\n", fh);
+  std::fclose(fh);
+  auto bad = LoadWalkParameters(file, m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("hip_pitch_per_rad"), std::string::npos) << bad.error().message;
+}
+
+// The feedback meets the torso's attitude as the gyro and accelerometer report it: a torso leaning
+// forward moves the hip pitch targets by gain x lean; without feedback the lean changes nothing.
+TEST(CpgWalkTest, FeedbackMeetsALeaningTorso) {
+  const RobotModel m = Model(0);
+  auto targets_after = [&](const WalkParameters& params, double lean_rad) {
+    CpgWalk walk(m, params);
+    Perception p;
+    p.gyro_in_torso_rad_s = Eigen::Vector3d::Zero();
+    // Leaning forward by `lean`: nose down, a negative pitch.
+    p.accel_in_torso_m_s2 = Eigen::Vector3d(0.0, 9.81 * std::sin(-lean_rad), 9.81 * std::cos(lean_rad));
+    PerJoint<double> t;
+    for (int i = 0; i < 60; ++i) {
+      walk.Sense(p);
+      walk.Step({0.2, 0, 0}, 0.02, t);
+    }
+    return t;
+  };
+  WalkParameters open;
+  open.r_rad = 0.0;
+  WalkParameters closed = open;
+  closed.feedback.hip_pitch_per_rad = 0.5;
+  const double lean = 0.1;
+  const auto level = targets_after(closed, 0.0);
+  const auto leaning = targets_after(closed, lean);
+  for (JointId hip : {JointId::kLHipPitch, JointId::kRHipPitch}) {
+    EXPECT_NEAR(leaning[hip] - level[hip], 0.5 * -lean, 1e-3) << PerceptorName(hip);
+  }
+  EXPECT_NEAR(leaning[JointId::kLKneePitch], level[JointId::kLKneePitch], 1e-9);
+  const auto open_level = targets_after(open, 0.0);
+  const auto open_leaning = targets_after(open, lean);
+  for (const auto& j : m.joints) EXPECT_EQ(open_level[j.id], open_leaning[j.id]) << PerceptorName(j.id);
+}
+
 TEST(CpgWalkTest, TargetsStayFiniteAndInsideTheLimitsWhileSteering) {
   for (int type = 0; type < kRobotTypeCount; ++type) {
     const RobotModel m = Model(type);

@@ -20,6 +20,21 @@ std::array<double, loco::WalkParameters::kCount> ToArray(const Eigen::VectorXd& 
 
 }  // namespace
 
+int SearchDimension(const TunerOptions& o) {
+  return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0));
+}
+
+loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback) {
+  const Eigen::VectorXd u = CmaEs::ToUnitBox(x);
+  loco::WalkParameters p = ranges.Decode(ToArray(u));
+  if (feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
+    std::array<double, loco::WalkFeedback::kCount> f{};
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
+    p.feedback = loco::WalkFeedback::Decode(f);
+  }
+  return p;
+}
+
 Result<Fitness> MakeFitness(const TunerOptions& o) {
   auto model = LoadRobotModel(o.config_dir, o.robot_type);
   if (!model) return model.error();
@@ -27,7 +42,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
   if (!steering) return steering.error();
   const loco::WalkParameterRanges ranges(model->Legs());
   return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x) {
-    const loco::WalkParameters p = ranges.Decode(ToArray(CmaEs::ToUnitBox(x)));
+    const loco::WalkParameters p = DecodeCandidate(ranges, x, o.feedback);
     WalkTrialOptions t;
     t.steering = steering;
     t.combined = o.combined_fitness;
@@ -62,12 +77,16 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   co.lambda = o.lambda;
   co.sigma0 = o.sigma0;
   co.seed = o.seed;
-  Eigen::VectorXd mean = Eigen::VectorXd::Constant(loco::WalkParameters::kCount, 0.5);
+  Eigen::VectorXd mean = Eigen::VectorXd::Constant(SearchDimension(o), 0.5);
   if (o.start_from_config) {
     auto p = loco::LoadWalkParameters(o.config_dir, o.robot_type, *model);
     if (!p) return p.error();
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
+    if (o.feedback) {
+      const auto f = p->feedback.Encode();
+      for (std::size_t i = 0; i < f.size(); ++i) mean[static_cast<Eigen::Index>(u.size() + i)] = f[i];
+    }
   }
   if (o.resume) {
     std::ifstream in(checkpoint);
@@ -76,6 +95,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     text << in.rdbuf();
     auto restored = CmaEs::Restore(text.str());
     if (!restored) return Error{checkpoint + ": not a valid checkpoint"};
+    if (restored->mean().size() != mean.size()) {
+      return Error{checkpoint + ": a " + std::to_string(restored->mean().size()) + "-D run, resumed as " +
+                   std::to_string(mean.size()) + "-D (give --feedback exactly when the run had it)"};
+    }
     es.emplace(std::move(*restored), CmaEs::FromUnitBox(mean), co, restart_options);
   } else {
     es.emplace(CmaEs::FromUnitBox(mean), co, restart_options);
@@ -128,7 +151,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   }
 
   TunerResult result;
-  result.best = ranges.Decode(ToArray(CmaEs::ToUnitBox(es->best())));
+  result.best = DecodeCandidate(ranges, es->best(), o.feedback);
   result.best_fitness = -es->best_fitness();
   result.evaluations = es->evaluations();
   result.generations = es->generations();

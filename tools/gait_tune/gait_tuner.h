@@ -46,9 +46,14 @@ struct TunerOptions {
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
+  bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
 };
+
+// The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.
+int SearchDimension(const TunerOptions& options);
+loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback);
 
 // The fitness these options define (what every worker, local or remote, evaluates).
 Result<Fitness> MakeFitness(const TunerOptions& options);

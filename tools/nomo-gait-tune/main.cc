@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
   app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
   app.add_flag("--circle", o.circle_fitness, "curve-walk fitness: arc length along a 1 m-radius circle minus the radial error");
+  app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
   auto* evaluate = app.add_subcommand("evaluate", "evaluate a parameter file; prints one JSON object");

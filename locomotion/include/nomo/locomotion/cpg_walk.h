@@ -96,6 +96,9 @@ class CpgWalk {
   double previous_left_phase_ = 0.0;
   double start_ramp_ = 0.0;  // 0 standing .. 1 full gait amplitude (h, sway)
   double measured_yaw_rate_ = 0.0;
+  // Torso attitude for the feedback: complementary filter of gyro and accelerometer (rad, rad/s).
+  double pitch_rad_ = 0.0, roll_rad_ = 0.0, pitch_rate_ = 0.0, roll_rate_ = 0.0;
+  bool attitude_valid_ = false;
   double heading_error_rad_ = 0.0;  // measured minus requested heading change while walking
 };
 

@@ -11,6 +11,25 @@
 
 namespace nomo::loco {
 
+// Sensory feedback on top of the design's open-loop CPG (an extension; all zero = the design): the
+// torso's pitch and roll, estimated from gyro and accelerometer, offset the leg targets. Angle gains in
+// rad per rad of error (pitch against the forward tilt r, roll against upright), rate gains in rad per
+// rad/s. Tuned together with the twelve by `nomo-gait-tune --feedback`; [feedback] of typeT.toml.
+struct WalkFeedback {
+  double hip_pitch_per_rad = 0.0;
+  double ankle_pitch_per_rad_s = 0.0;
+  double hip_roll_per_rad = 0.0;
+  double ankle_roll_per_rad_s = 0.0;
+
+  static constexpr std::size_t kCount = 4;
+  static constexpr double kMaxAngleGain = 1.0;  // |gain| bounds, also the tuner's search range
+  static constexpr double kMaxRateGain = 0.25;
+  bool Any() const { return hip_pitch_per_rad != 0 || ankle_pitch_per_rad_s != 0 || hip_roll_per_rad != 0 || ankle_roll_per_rad_s != 0; }
+  // [0,1]^4 <-> gains; 0.5 is no feedback.
+  static WalkFeedback Decode(const std::array<double, kCount>& unit);
+  std::array<double, kCount> Encode() const;
+};
+
 struct WalkParameters {
   double omega_rad_s = 6.0;        // oscillator frequency (all three)
   double w12 = 0.5;                // coupling roll <-> legs (w12 = w21 = w13 = w31)
@@ -24,6 +43,7 @@ struct WalkParameters {
   double roll_max_rad = 0.05;      // lateral sway amplitude
   double p_gain = 0.5;             // PD tracking: PdController::ForWalk corrects 0.12 p_gain of the error per cycle
   double d_gain = 0.0;
+  WalkFeedback feedback;           // not one of the twelve (see WalkFeedback)
 
   static constexpr std::size_t kCount = 12;
   std::array<double, kCount> AsArray() const;
