@@ -3,7 +3,8 @@
 sigma0 = 0.5, mean 0.5, with nomo-gait-tune, and a summary table (markdown) of each run: whether it
 reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness, final sigma.
 
-Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--small]
+Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--max-evals N]
+                    [--runs 3] [--feedback] [--small]
 --small is the budget mode CI runs: (5,8) x 1 run, 2 generations, 1 s window.
 """
 import argparse
@@ -22,9 +23,12 @@ def main():
     ap.add_argument("--generations", type=int, default=100)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--small", action="store_true")
+    ap.add_argument("--feedback", action="store_true", help="tune the walk's feedback gains too (16-D)")
+    ap.add_argument("--max-evals", type=int, default=0, help="evaluation budget per run (0: generations only)")
+    ap.add_argument("--runs", type=int, default=3)
     args = ap.parse_args()
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
-    runs, generations, window, target = 3, args.generations, 10.0, 9.0
+    runs, generations, window, target = args.runs, args.generations, 10.0, 9.0
     if args.small:
         grid, runs, generations, window, target = [(2, 4)], 1, 2, 1.0, 9.0
     os.makedirs(args.out, exist_ok=True)
@@ -36,6 +40,10 @@ def main():
             cmd = [args.bin, "--robot-type", str(args.robot_type), "--mu", str(mu), "--lambda", str(lam), "--sigma0", "0.5",
                    "--generations", str(generations), "--window", str(window), "--workers", str(args.workers),
                    "--seed", str(1000 * mu + 10 * lam + run), "--out", out]
+            if args.feedback:
+                cmd.append("--feedback")
+            if args.max_evals > 0:
+                cmd += ["--max-evals", str(args.max_evals)]
             run_start = time.monotonic()
             r = subprocess.run(cmd, capture_output=True, text=True)
             wall = time.monotonic() - run_start

@@ -86,6 +86,36 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
   EXPECT_FALSE(RunTuner(o, nullptr).ok());  // nothing to resume there
 }
 
+// --feedback searches 16-D: the twelve and the four feedback gains, which the written set carries; a
+// 12-D checkpoint does not resume as a 16-D run.
+TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
+  const std::string out = ::testing::TempDir() + "/gait_tune_feedback";
+  std::filesystem::remove_all(out);
+  TunerOptions o;
+  o.config_dir = NOMO_CONFIG_DIR;
+  o.out_dir = out;
+  o.mu = 2;
+  o.lambda = 4;
+  o.generations = 1;
+  o.window_s = 1.0;
+  o.sigma0 = 0.3;
+  o.feedback = true;
+  EXPECT_EQ(SearchDimension(o), 16);
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_TRUE(r->best.feedback.Any());
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto loaded = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_NEAR(loaded->feedback.hip_pitch_per_rad, r->best.feedback.hip_pitch_per_rad, 1e-5);
+  o.feedback = false;
+  o.resume = true;
+  o.generations = 2;
+  auto mismatched = RunTuner(o, nullptr);
+  ASSERT_FALSE(mismatched.ok());
+  EXPECT_NE(mismatched.error().message.find("16-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
+}
+
 }  // namespace
 }  // namespace nomo::tune
 

@@ -11,6 +11,12 @@ test "$(wc -l < "$out/run/generations.csv")" -eq 3
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
 json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
 echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d, d'
+# --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
+"$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
+head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"
+lines="$(grep -c '^[0-9]' "$out/trace.txt")"
+test "$lines" -ge 10 && test "$lines" -le 30
+tail -1 "$out/trace.txt" | /usr/bin/python3 -c 'import json,sys; assert json.load(sys.stdin)["trials"]==1'
 if "$bin" evaluate --params "$out/run/type1.toml" --robot-type 0 2>/dev/null; then echo "params of another type accepted" >&2; exit 1; fi
 /usr/bin/python3 "$root/tools/plot_tuning.py" "$out/run" --out "$out/plot.png" && test -s "$out/plot.png"
 echo "nomo-gait-tune CLI: ok"
