@@ -18,5 +18,10 @@ lines="$(grep -c '^[0-9]' "$out/trace.txt")"
 test "$lines" -ge 10 && test "$lines" -le 30
 tail -1 "$out/trace.txt" | /usr/bin/python3 -c 'import json,sys; assert json.load(sys.stdin)["trials"]==1'
 if "$bin" evaluate --params "$out/run/type1.toml" --robot-type 0 2>/dev/null; then echo "params of another type accepted" >&2; exit 1; fi
+# The README's walk table for the tiny run's set: a header and one row for type 1; a bad type list is refused.
+table="$(/usr/bin/python3 "$root/tools/walk_table.py" --bin "$bin" --config-dir "$root/config" --params-dir "$out/run" --types 1 --trials 2)"
+test "$(echo "$table" | wc -l)" -eq 3
+echo "$table" | tail -1 | grep -Eq '^\| 1 \| [0-9.-]+ m( \(fell\))? \| .* \| [0-2] of 2 \| [0-2] of 2 \|$'
+if /usr/bin/python3 "$root/tools/walk_table.py" --bin "$bin" --types one 2>/dev/null; then echo "bad --types accepted" >&2; exit 1; fi
 /usr/bin/python3 "$root/tools/plot_tuning.py" "$out/run" --out "$out/plot.png" && test -s "$out/plot.png"
 echo "nomo-gait-tune CLI: ok"
