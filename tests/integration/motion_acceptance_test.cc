@@ -191,8 +191,10 @@ INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
                                            GetUpCase{3, false, 10, 10, 8}, GetUpCase{4, true}, GetUpCase{4, false}),
                          CaseName);
 // Shipped because standing up sometimes beats lying until the referee moves the robot, but below the bar.
+// Type 2 from the front was 9 / 5 / 9 with the walk set that never stood still (its alpha0 counted as
+// motion); with that fixed and type 2's robust-tuned set it is 10 up within 8 s, none within 5 s, 10 walk on.
 INSTANTIATE_TEST_SUITE_P(BelowTheBar, GetUpTest,
-                         ::testing::Values(GetUpCase{1, true, 10, 9, 10}, GetUpCase{2, true, 9, 5, 9}, GetUpCase{3, true, 9, 5, 7}),
+                         ::testing::Values(GetUpCase{1, true, 10, 9, 10}, GetUpCase{2, true, 10, 0, 10}, GetUpCase{3, true, 9, 5, 7}),
                          CaseName);
 
 }  // namespace
