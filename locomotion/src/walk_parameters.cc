@@ -140,6 +140,8 @@ Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int rob
   return LoadWalkParameters(config_dir + "/walk/type" + std::to_string(robot_type) + ".toml", model);
 }
 
+// Written with 17 significant digits: the walk is chaotic, so a set rounded to 6 decimals can walk
+// differently from the one the tuner measured.
 Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment) {
   std::ofstream out(file);
   if (!out) return Error{file + ": cannot write"};
@@ -147,16 +149,16 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
   std::snprintf(buf, sizeof buf,
                 "# NomoFC CPG walk parameters (Table 1 of the design), robot type %d.\n"
                 "robot_type = %d\ncomment = \"%s\"\n\n[walk]\n"
-                "omega_rad_s = %.6f\nw12 = %.6f\nw23 = %.6f\nalpha_max_m = %.6f\nalpha0_m = %.6f\nstep_increment_m = %.6f\n"
-                "h_m = %.6f\nH_m = %.6f\nr_deg = %.6f\nroll_max_deg = %.6f\np_gain = %.6f\nd_gain = %.6f\n",
+                "omega_rad_s = %.17g\nw12 = %.17g\nw23 = %.17g\nalpha_max_m = %.17g\nalpha0_m = %.17g\nstep_increment_m = %.17g\n"
+                "h_m = %.17g\nH_m = %.17g\nr_deg = %.17g\nroll_max_deg = %.17g\np_gain = %.17g\nd_gain = %.17g\n",
                 robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
                 p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
   out << buf;
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,
                   "\n# Sensory feedback (not one of the twelve): torso pitch and roll from gyro and accelerometer.\n"
-                  "[feedback]\nhip_pitch_per_rad = %.6f\nankle_pitch_per_rad_s = %.6f\nhip_roll_per_rad = %.6f\n"
-                  "ankle_roll_per_rad_s = %.6f\n",
+                  "[feedback]\nhip_pitch_per_rad = %.17g\nankle_pitch_per_rad_s = %.17g\nhip_roll_per_rad = %.17g\n"
+                  "ankle_roll_per_rad_s = %.17g\n",
                   p.feedback.hip_pitch_per_rad, p.feedback.ankle_pitch_per_rad_s, p.feedback.hip_roll_per_rad,
                   p.feedback.ankle_roll_per_rad_s);
     out << buf;

@@ -71,7 +71,13 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
   EXPECT_EQ(reports, 2);
   EXPECT_EQ(r->evaluations, 8);
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
-  ASSERT_TRUE(loco::LoadWalkParameters(r->params_file, model).ok());
+  auto written = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(written.ok()) << written.error().message;
+  // The file walks exactly as the tuner measured it (the walk is chaotic: 6 decimals were not enough).
+  WalkTrialOptions t;
+  t.window_s = o.window_s;
+  t.steering = *loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  EXPECT_EQ(EvaluateWalk(model, *written, t).fitness, r->best_fitness);
   // Resume to 3 generations: one more row in the CSV.
   o.generations = 3;
   o.resume = true;

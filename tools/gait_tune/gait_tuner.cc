@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cmaes.h"
+#include "nomo/core/angles.h"
 
 namespace nomo::tune {
 namespace {
@@ -27,6 +28,9 @@ int SearchDimension(const TunerOptions& o) {
 loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback) {
   const Eigen::VectorXd u = CmaEs::ToUnitBox(x);
   loco::WalkParameters p = ranges.Decode(ToArray(u));
+  // The angles as typeT.toml stores them (degrees): the set measured is bit for bit the set written.
+  p.r_rad = DegToRad(RadToDeg(p.r_rad));
+  p.roll_max_rad = DegToRad(RadToDeg(p.roll_max_rad));
   if (feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
     std::array<double, loco::WalkFeedback::kCount> f{};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
