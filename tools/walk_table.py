@@ -39,7 +39,7 @@ def main():
     except ValueError:
         print(f"walk_table: --types {args.types!r}: expected comma-separated robot types", file=sys.stderr)
         return 2
-    print("| type | forward in 10 s | lateral | speed | robust: mean speed | robust: falls | robust, stop and turn too: falls |")
+    print("| type | D in 10 s | lateral | speed | robust: mean speed | robust: falls | robust, stop and turn too: falls |")
     print("|---|---|---|---|---|---|---|")
     for t in types:
         folder = args.params_dir or os.path.join(args.config_dir, "walk")
@@ -51,9 +51,10 @@ def main():
         except (RuntimeError, json.JSONDecodeError) as e:
             print(f"walk_table: type {t}: {e}", file=sys.stderr)
             return 1
-        forward = det["forward_speed_m_s"] * 10.0
+        # D = fitness + |d_l| (eq. 8), measured where the robot fell if it did.
+        distance = det["fitness"] + det["lateral_drift_m"]
         fell = " (fell)" if det["falls"] else ""
-        print(f"| {t} | {forward:.2f} m{fell} | {det['lateral_drift_m']:.2f} m | {det['forward_speed_m_s']:.2f} m/s "
+        print(f"| {t} | {distance:.2f} m{fell} | {det['lateral_drift_m']:.2f} m | {det['forward_speed_m_s']:.2f} m/s "
               f"| {rob['forward_speed_m_s']:.2f} m/s | {rob['falls']} of {rob['trials']} | {comb['falls']} of {comb['trials']} |",
               flush=True)
     return 0
