@@ -185,16 +185,17 @@ TEST_P(GetUpTest, StandsUpAndWalksOn) {
 
 // Every get-up in config/motions/ (getup_<side>_type<T>.toml). Measured walk-on: type 0 from the front
 // 9 of 10 (one falls in the first steps), type 3 from the back 8, the others 10 of 10; before the controller
-// eased each get-up into the walk's stance (takeover_s), 8 of 10 type-0 robots walked on.
+// eased each get-up into the walk's stance (takeover_s), 8 of 10 type-0 robots walked on. Type 2 from the
+// front was 9 / 5 / 9 (up within 8 s / within 5 s / walk on) until it was searched again with its
+// robust-tuned walk's stance: 10 / 10 / 10, slowest 3.16 s.
 INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
-                         ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, false}, GetUpCase{2, false},
+                         ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, false}, GetUpCase{2, true, 10, 10, 10},
+                                           GetUpCase{2, false},
                                            GetUpCase{3, false, 10, 10, 8}, GetUpCase{4, true}, GetUpCase{4, false}),
                          CaseName);
 // Shipped because standing up sometimes beats lying until the referee moves the robot, but below the bar.
-// Type 2 from the front was 9 / 5 / 9 with the walk set that never stood still (its alpha0 counted as
-// motion); with that fixed and type 2's robust-tuned set it is 10 up within 8 s, none within 5 s, 10 walk on.
 INSTANTIATE_TEST_SUITE_P(BelowTheBar, GetUpTest,
-                         ::testing::Values(GetUpCase{1, true, 10, 9, 10}, GetUpCase{2, true, 10, 0, 10}, GetUpCase{3, true, 9, 5, 7}),
+                         ::testing::Values(GetUpCase{1, true, 10, 9, 10}, GetUpCase{3, true, 9, 5, 7}),
                          CaseName);
 
 }  // namespace
