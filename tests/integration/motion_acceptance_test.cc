@@ -187,15 +187,16 @@ TEST_P(GetUpTest, StandsUpAndWalksOn) {
 // 9 of 10 (one falls in the first steps), type 3 from the back 8, the others 10 of 10; before the controller
 // eased each get-up into the walk's stance (takeover_s), 8 of 10 type-0 robots walked on. Type 2 from the
 // front was 9 / 5 / 9 (up within 8 s / within 5 s / walk on) until it was searched again with its
-// robust-tuned walk's stance: 10 / 10 / 10, slowest 3.16 s.
+// robust-tuned walk's stance: 10 / 10 / 10, slowest 3.16 s. Searched again too: type 1 from the front
+// (10 / 9 / 10 before), and type 3 (9 / 5 / 7 before, 10 / 7 / 9 now, still below the bar).
 INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
-                         ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, false}, GetUpCase{2, true, 10, 10, 10},
+                         ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, true, 10, 10, 10}, GetUpCase{1, false}, GetUpCase{2, true, 10, 10, 10},
                                            GetUpCase{2, false},
                                            GetUpCase{3, false, 10, 10, 8}, GetUpCase{4, true}, GetUpCase{4, false}),
                          CaseName);
 // Shipped because standing up sometimes beats lying until the referee moves the robot, but below the bar.
 INSTANTIATE_TEST_SUITE_P(BelowTheBar, GetUpTest,
-                         ::testing::Values(GetUpCase{1, true, 10, 9, 10}, GetUpCase{3, true, 9, 5, 7}),
+                         ::testing::Values(GetUpCase{3, true, 10, 7, 9}),
                          CaseName);
 
 }  // namespace
