@@ -50,17 +50,23 @@ TEST(WalkFitnessTest, AFallEndsTheTrialWhereTheRobotFell) {
   EXPECT_LT(t.fall_time_s, 10.0);
 }
 
-TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
-  const std::string out = ::testing::TempDir() + "/gait_tune_run";
-  std::filesystem::remove_all(out);
+// A tiny run in a fresh temporary folder: (2, 4), 1 s windows.
+TunerOptions TinyRun(const std::string& name, int generations, double sigma0) {
   TunerOptions o;
   o.config_dir = NOMO_CONFIG_DIR;
-  o.out_dir = out;
+  o.out_dir = ::testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(o.out_dir);
   o.mu = 2;
   o.lambda = 4;
-  o.generations = 2;
+  o.generations = generations;
   o.window_s = 1.0;
-  o.sigma0 = 0.05;
+  o.sigma0 = sigma0;
+  return o;
+}
+
+TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
+  TunerOptions o = TinyRun("gait_tune_run", 2, 0.05);
+  const std::string out = o.out_dir;
   o.start_from_config = true;
   int reports = 0;
   auto r = RunTuner(o, [&](const GenerationReport& g) {
@@ -95,16 +101,7 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
 // --feedback searches 16-D: the twelve and the four feedback gains, which the written set carries; a
 // 12-D checkpoint does not resume as a 16-D run.
 TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
-  const std::string out = ::testing::TempDir() + "/gait_tune_feedback";
-  std::filesystem::remove_all(out);
-  TunerOptions o;
-  o.config_dir = NOMO_CONFIG_DIR;
-  o.out_dir = out;
-  o.mu = 2;
-  o.lambda = 4;
-  o.generations = 1;
-  o.window_s = 1.0;
-  o.sigma0 = 0.3;
+  TunerOptions o = TinyRun("gait_tune_feedback", 1, 0.3);
   o.feedback = true;
   EXPECT_EQ(SearchDimension(o), 16);
   auto r = RunTuner(o, nullptr);
