@@ -86,6 +86,15 @@ TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
   }
 }
 
+// The walk set in `file` with `text` appended, loaded again.
+Result<WalkParameters> LoadAfterAppending(const std::string& file, const char* text, const RobotModel& m) {
+  std::FILE* fh = std::fopen(file.c_str(), "a");
+  if (fh == nullptr) return Error{file + ": cannot append"};
+  std::fputs(text, fh);
+  std::fclose(fh);
+  return LoadWalkParameters(file, m);
+}
+
 TEST(WalkParametersTest, TomlRoundTripAndErrors) {
   const RobotModel m = Model(1);
   WalkParameters p;
@@ -100,10 +109,7 @@ TEST(WalkParametersTest, TomlRoundTripAndErrors) {
   EXPECT_NEAR(q->omega_rad_s, 7.5, 1e-6);
   EXPECT_NEAR(q->r_rad, p.r_rad, 1e-6);
   EXPECT_FALSE(LoadWalkParameters(file, Model(0)).ok());  // parameters of another type
-  std::FILE* fh = std::fopen(file.c_str(), "a");
-  std::fputs("omega = 3\n", fh);
-  std::fclose(fh);
-  auto bad = LoadWalkParameters(file, m);
+  auto bad = LoadAfterAppending(file, "omega = 3\n", m);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("unknown key \"walk.omega\""), std::string::npos) << bad.error().message;
 }
@@ -134,10 +140,8 @@ TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
   ASSERT_TRUE(open.ok()) << open.error().message;
   EXPECT_FALSE(open->feedback.Any());
   // A gain out of its range is named.
-  std::FILE* fh = std::fopen(file.c_str(), "a");
-  std::fputs("\n[feedback]\nhip_pitch_per_rad = 3\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = 0\nankle_roll_per_rad_s = 0\n", fh);
-  std::fclose(fh);
-  auto bad = LoadWalkParameters(file, m);
+  auto bad = LoadAfterAppending(
+      file, "\n[feedback]\nhip_pitch_per_rad = 3\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = 0\nankle_roll_per_rad_s = 0\n", m);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("hip_pitch_per_rad"), std::string::npos) << bad.error().message;
 }
