@@ -2,6 +2,7 @@
 nomo_add_library(locomotion
   SOURCES
     src/cpg_walk.cc
+    src/gait_kinematics.cc
     src/keyframe_motion.cc
     src/kinematics.cc
     src/motion_controller.cc

@@ -179,6 +179,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   state_.roll_phase = oscillators_.roll();
   state_.left_phase = oscillators_.left();
   state_.right_phase = oscillators_.right();
+  state_.left_phase_travel_rad = oscillators_.unwrapped()[1] - kPi;  // from the initial phase pi
   if (state_.left_phase < previous_left_phase_) ++state_.strides;
   previous_left_phase_ = state_.left_phase;
 

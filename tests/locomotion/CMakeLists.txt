@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 nomo_add_test(nomo_locomotion_test
   SOURCES
     cpg_walk_test.cc
+    gait_kinematics_test.cc
     keyframe_motion_test.cc
     kinematics_test.cc
     motion_controller_test.cc

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gait_tune/flat_foot_stride.h"
 #include "gait_tune/walk_fitness.h"
 
 namespace nomo::tune {
@@ -22,6 +23,38 @@ TEST(WalkFitnessTest, DeterministicAndMeasuresTheConfiguredWalk) {
   EXPECT_GT(a.distance_m, 3.0);
   EXPECT_NEAR(a.fitness, a.distance_m - std::abs(a.lateral_m), 1e-12);
   EXPECT_GT(a.speed_m_s, 0.3);
+}
+
+TEST(WalkFitnessTest, StridesAtTheOscillatorsFrequencyWhileTheyHoldTheirPattern) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  WalkTrialOptions o;
+  o.speed_m_s = 0.3;
+  o.window_s = 4.0;
+  const WalkTrial t = EvaluateWalk(model, params, o);
+  ASSERT_FALSE(t.fell);
+  EXPECT_NEAR(t.stride_hz, params.omega_rad_s / (2.0 * 3.141592653589793), 1e-3);
+}
+
+TEST(FlatFootStrideTest, TheFastestStrideIsInTheRangesAndNoShippedSetBeatsIt) {
+  double previous_leg = 0.0, previous_speed = 0.0;
+  for (int type : {0, 3}) {
+    const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, type);
+    const loco::WalkParameterRanges ranges(model.Legs());
+    const FlatFootStride s = SearchFastestFlatFootStride(model, 4);
+    EXPECT_EQ(s.candidates, 3 * 4 * 4 * 4 * 4);
+    EXPECT_TRUE(ranges.Validate(s.best).ok()) << type;
+    const auto shipped = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, type, model);
+    EXPECT_GE(s.kinematics.trackable_speed_m_s, loco::AnalyseGaitKinematics(model, shipped).trackable_speed_m_s) << type;
+    EXPECT_GE(s.reach_only_m_s, s.kinematics.sweep_speed_m_s);
+    // Its joints keep within about their limit (the grid's resolution), or it would not be the fastest.
+    EXPECT_LT(s.kinematics.peak_joint_rate_rad_s, 1.2 * s.kinematics.peak_joint_limit_rad_s) << type;
+    // Longer legs stride faster.
+    EXPECT_GT(ranges.leg_m, previous_leg);
+    EXPECT_GT(s.kinematics.trackable_speed_m_s, previous_speed) << type;
+    previous_leg = ranges.leg_m;
+    previous_speed = s.kinematics.trackable_speed_m_s;
+  }
 }
 
 TEST(WalkFitnessTest, CombinedFitnessAlsoStopsAndTurns) {

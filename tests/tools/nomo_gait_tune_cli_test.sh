@@ -11,6 +11,11 @@ test "$(wc -l < "$out/run/generations.csv")" -eq 3
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
 json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
 echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d, d'
+echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert 0 < d["trackable_speed_m_s"] <= d["sweep_speed_m_s"] and d["peak_joint"].startswith(("l", "r")) and d["stride_hz"] > 0, d'
+# The fastest flat-foot stride of type 1, coarse: a speed with the parameters it is reached at.
+stride="$("$bin" stride --robot-type 1 --steps 3)"
+echo "$stride" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["robot_type"]==1 and 0.3 < d["trackable_speed_m_s"] <= d["reach_only_speed_m_s"] and d["at"]["omega_rad_s"]==10 and d["candidates"]==3*81, d'
+if "$bin" stride --robot-type 5 2>/dev/null; then echo "robot type 5 accepted" >&2; exit 1; fi
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

@@ -178,6 +178,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   t.fitness = (t.forward_m >= 0 ? t.distance_m : -t.distance_m) - std::abs(t.lateral_m);
   if (t.fell_stopping || t.fell_turning) t.fitness -= o.fall_penalty_m;
   t.speed_m_s = walked > 0 ? t.forward_m / (walked * kCycleSeconds) : 0.0;
+  t.stride_hz = walked > 0 ? walk.state().left_phase_travel_rad / kTwoPi / (walked * kCycleSeconds) : 0.0;
   return t;
 }
 

@@ -43,6 +43,9 @@ struct WalkTrial {
   double forward_m = 0.0;   // along the start heading
   double lateral_m = 0.0;   // d_l, to the left of the start heading
   double speed_m_s = 0.0;   // forward / walking time
+  // Straight walk: left-leg cycles per second while walking (up to the window's end or the fall);
+  // omega / 2 pi while the oscillators hold their locked pattern, more when couplings pull them off it.
+  double stride_hz = 0.0;
   bool fell = false;
   double fall_time_s = 0.0;  // since the walk started
   bool fell_stopping = false;  // combined fitness only

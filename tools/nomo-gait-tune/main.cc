@@ -1,6 +1,7 @@
 // nomo-gait-tune: CMA-ES tuning of the CPG walk in the embedded simulator.
 //   nomo-gait-tune --robot-type 0 --mu 5 --lambda 40 --generations 50 --workers 2 --out DIR
 //   nomo-gait-tune evaluate --params FILE --robot-type T --trials K [--window 10] [--robust]
+//   nomo-gait-tune stride --robot-type T [--steps 12]
 
 #include <CLI/CLI.hpp>
 
@@ -12,8 +13,10 @@
 
 #include <cmath>
 #include <functional>
+#include <string>
 
 #include "gait_tune/cmaes.h"
+#include "gait_tune/flat_foot_stride.h"
 #include "gait_tune/gait_tuner.h"
 #include "gait_tune/walk_fitness.h"
 #include "nomo/core/robot_model.h"
@@ -74,6 +77,12 @@ int main(int argc, char** argv) {
   benchmark->add_option("--dim", dim, "dimension")->check(CLI::Range(2, 200));
   benchmark->add_option("--target", target, "stop at this function value")->check(CLI::PositiveNumber);
 
+  auto* stride_cmd = app.add_subcommand("stride", "the fastest flat-foot stride the joints can track within the design's ranges (kinematics only); one JSON object");
+  int stride_type = 0;
+  int stride_steps = 12;
+  stride_cmd->add_option("--robot-type", stride_type, "robot type 0-4")->check(CLI::Range(0, 4));
+  stride_cmd->add_option("--steps", stride_steps, "grid points per searched parameter")->check(CLI::Range(2, 40));
+
   bool use_mpi = false;
   double mpi_timeout_s = 600.0;
   app.add_flag("--mpi", use_mpi, "distribute the evaluations over the ranks of mpirun (rank 0 runs CMA-ES)");
@@ -90,7 +99,7 @@ int main(int argc, char** argv) {
 #ifdef NOMO_WITH_MPI
   std::unique_ptr<nomo::tune::MpiSession> mpi;
   std::unique_ptr<nomo::tune::GenerationEvaluator> mpi_evaluator;
-  if (use_mpi && !*benchmark && !*evaluate) {
+  if (use_mpi && !*benchmark && !*evaluate && !*stride_cmd) {
     mpi = std::make_unique<nomo::tune::MpiSession>(argc, argv);
     if (mpi->rank() > 0) {
       auto fitness = nomo::tune::MakeFitness(o);
@@ -157,6 +166,25 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (*stride_cmd) {
+    auto model = nomo::LoadRobotModel(o.config_dir, stride_type);
+    if (!model) {
+      std::fprintf(stderr, "nomo-gait-tune stride: %s\n", model.error().message.c_str());
+      return 1;
+    }
+    const nomo::tune::FlatFootStride b = nomo::tune::SearchFastestFlatFootStride(*model, stride_steps);
+    const nomo::loco::GaitKinematics& g = b.kinematics;
+    std::printf("{\"robot_type\": %d, \"leg_m\": %.4f, \"trackable_speed_m_s\": %.4f, \"reach_only_speed_m_s\": %.4f, "
+                "\"at\": {\"omega_rad_s\": %.3f, \"H_m\": %.4f, \"alpha_max_m\": %.4f, \"h_m\": %.4f, \"r_deg\": %.2f}, "
+                "\"sweep_speed_m_s\": %.4f, \"commanded_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f, "
+                "\"candidates\": %d}\n",
+                stride_type, nomo::loco::WalkParameterRanges(model->Legs()).leg_m, g.trackable_speed_m_s, b.reach_only_m_s,
+                b.best.omega_rad_s, b.best.H_m, b.best.alpha_max_m, b.best.h_m, b.best.r_rad * 180.0 / 3.141592653589793,
+                g.sweep_speed_m_s, g.commanded_speed_m_s, std::string(nomo::EffectorName(g.peak_joint)).c_str(),
+                g.peak_joint_rate_rad_s, b.candidates);
+    return 0;
+  }
+
   if (*evaluate) {
     auto model = nomo::LoadRobotModel(o.config_dir, type);
     if (!model) {
@@ -173,7 +201,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", steering.error().message.c_str());
       return 1;
     }
-    double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0;
+    double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0, stride_hz = 0;
     int falls = 0;
     for (int k = 0; k < trials; ++k) {
       nomo::tune::WalkTrialOptions t;
@@ -191,14 +219,19 @@ int main(int argc, char** argv) {
       lateral += std::abs(r.lateral_m);
       laps += r.laps;
       radial += r.radial_error_m;
+      stride_hz += r.stride_hz;
       falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
     }
     if (circle) {
       std::printf("{\"fitness\": %.4f, \"speed_along_circle_m_s\": %.4f, \"laps\": %.3f, \"radial_error_m\": %.4f, \"falls\": %d, "
                   "\"trials\": %d}\n", fitness / trials, mean_speed / trials, laps / trials, radial / trials, falls, trials);
     } else {
-      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d}\n",
-                  fitness / trials, mean_speed / trials, lateral / trials, falls, trials);
+      // What the set's full-speed stride asks of the joints (kinematics, see `stride`).
+      const nomo::loco::GaitKinematics g = nomo::loco::AnalyseGaitKinematics(*model, *params);
+      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d, "
+                  "\"stride_hz\": %.4f, \"sweep_speed_m_s\": %.4f, \"trackable_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f}\n",
+                  fitness / trials, mean_speed / trials, lateral / trials, falls, trials, stride_hz / trials, g.sweep_speed_m_s, g.trackable_speed_m_s,
+                  std::string(nomo::EffectorName(g.peak_joint)).c_str(), g.peak_joint_rate_rad_s);
     }
     return 0;
   }

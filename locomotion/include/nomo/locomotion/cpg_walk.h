@@ -54,6 +54,7 @@ struct WalkState {
   double alpha_m = 0.0;  // current step amplitude
   double roll_phase = 0.0, left_phase = 0.0, right_phase = 0.0;
   int strides = 0;
+  double left_phase_travel_rad = 0.0;  // the left leg's unwrapped phase since the walk started
 };
 
 class CpgWalk {
