@@ -131,6 +131,24 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
   EXPECT_FALSE(RunTuner(o, nullptr).ok());  // nothing to resume there
 }
 
+TEST(GaitTunerTest, StartsFromAGivenWalkSet) {
+  TunerOptions o = TinyRun("gait_tune_start", 1, 1e-3);
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto start = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  start.omega_rad_s = 3.0;
+  std::filesystem::create_directories(o.out_dir);
+  o.start_file = o.out_dir + "/start.toml";
+  ASSERT_TRUE(loco::SaveWalkParameters(o.start_file, start, 0, "test start").ok());
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_NEAR(r->best.omega_rad_s, 3.0, 0.05);  // the unit-box centre would be 6
+  // A set of another robot type is refused, naming the file.
+  o.robot_type = 3;
+  auto wrong = RunTuner(o, nullptr);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.error().message.find("start.toml"), std::string::npos) << wrong.error().message;
+}
+
 // --feedback searches 16-D: the twelve and the four feedback gains, which the written set carries; a
 // 12-D checkpoint does not resume as a 16-D run.
 TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {

@@ -16,6 +16,9 @@ echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); ass
 stride="$("$bin" stride --robot-type 1 --steps 3)"
 echo "$stride" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["robot_type"]==1 and 0.3 < d["trackable_speed_m_s"] <= d["reach_only_speed_m_s"] and d["at"]["omega_rad_s"]==10 and d["candidates"]==3*81, d'
 if "$bin" stride --robot-type 5 2>/dev/null; then echo "robot type 5 accepted" >&2; exit 1; fi
+# --start: from a given set (here the run's own best); not together with --from-config.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --start "$out/run/type1.toml" --out "$out/start" 2>/dev/null | grep -q "best fitness"
+if "$bin" --robot-type 1 --generations 1 --from-config --start "$out/run/type1.toml" --out "$out/both" 2>/dev/null; then echo "--start with --from-config accepted" >&2; exit 1; fi
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

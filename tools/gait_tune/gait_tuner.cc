@@ -82,8 +82,9 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   co.sigma0 = o.sigma0;
   co.seed = o.seed;
   Eigen::VectorXd mean = Eigen::VectorXd::Constant(SearchDimension(o), 0.5);
-  if (o.start_from_config) {
-    auto p = loco::LoadWalkParameters(o.config_dir, o.robot_type, *model);
+  if (o.start_from_config || !o.start_file.empty()) {
+    auto p = o.start_from_config ? loco::LoadWalkParameters(o.config_dir, o.robot_type, *model)
+                                 : loco::LoadWalkParameters(o.start_file, *model);
     if (!p) return p.error();
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];

@@ -37,6 +37,7 @@ struct TunerOptions {
   int lambda = 40;
   double sigma0 = 0.5;
   bool start_from_config = false;  // default: the design's mean 0.5 in every unit coordinate
+  std::string start_file;          // else, if set: start from this walk set (a typeT.toml of robot_type)
   int generations = 50;
   long max_evaluations = 0;  // 0 = no limit
   std::uint64_t seed = 1;

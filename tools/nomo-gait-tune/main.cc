@@ -40,7 +40,10 @@ int main(int argc, char** argv) {
   std::string tuner_restarts = "none";
   app.add_option("--restarts", tuner_restarts, "none, ipop or bipop (restart a stagnated run with a new population)")
       ->check(CLI::IsMember({"none", "ipop", "bipop"}));
-  app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
+  auto* from_config = app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
+  app.add_option("--start", o.start_file, "start from this walk parameter file instead of the unit box centre")
+      ->check(CLI::ExistingFile)
+      ->excludes(from_config);
   app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
   app.add_flag("--circle", o.circle_fitness, "curve-walk fitness: arc length along a 1 m-radius circle minus the radial error");
   app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
