@@ -1,9 +1,11 @@
 // nomo-bench-locomotion: one control cycle of the walk (oscillators, trajectories, both legs' IK,
-// PD tracking), and one leg IK alone. Target: <= 50 us per cycle on one core.
+// PD tracking), one leg IK alone, and the kinematic analysis of one full-speed stride (what
+// `nomo-gait-tune stride` runs for every grid point). Target: <= 50 us per cycle on one core.
 
 #include <benchmark/benchmark.h>
 
 #include "nomo/locomotion/cpg_walk.h"
+#include "nomo/locomotion/gait_kinematics.h"
 #include "nomo/locomotion/kinematics.h"
 
 namespace nomo::loco {
@@ -39,6 +41,16 @@ void LegIk(benchmark::State& state) {
   }
 }
 BENCHMARK(LegIk)->Unit(benchmark::kMicrosecond);
+
+void StrideKinematics(benchmark::State& state) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const WalkParameters params = *LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  for (auto _ : state) {
+    const GaitKinematics g = AnalyseGaitKinematics(model, params);
+    benchmark::DoNotOptimize(g.trackable_speed_m_s);
+  }
+}
+BENCHMARK(StrideKinematics)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace nomo::loco
