@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "nomo/core/rng.h"
+
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -136,6 +139,46 @@ TEST(CmaEsTest, IpopAndBipopRestartsSolveRastriginWhereOneRunGetsStuck) {
     EXPECT_GT(runs, 1);
     EXPECT_LE(Minimise(RestartStrategy::kBipop, seed, 300000, &runs), 1e-8) << seed;
   }
+}
+
+TEST(CmaEsTest, ARunWhoseBestStallsRestartsWhenAskedOnANoisyFitness) {
+  // Sphere plus noise (the walk's fitness is chaotic): the generation bests never agree within
+  // tol_fun and the step size never falls to tol_x, so only the stall criterion restarts the run.
+  auto run = [](int stall) {
+    CmaEsOptions o;
+    o.sigma0 = 0.3;
+    o.seed = 5;
+    o.lambda = 12;
+    RestartOptions r;
+    r.strategy = RestartStrategy::kIpop;
+    r.stall_generations = stall;
+    RestartingCmaEs es(Eigen::VectorXd::Constant(6, 0.5), o, r);
+    Rng noise(9);
+    int most_generations_without_gain = 0, since_gain = 0;
+    double best = 1e300;
+    for (int g = 0; g < 400; ++g) {
+      const int restarts_before = es.restarts();
+      const Eigen::MatrixXd& X = es.Ask();
+      std::vector<double> f;
+      for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(X.col(k).squaredNorm() + noise.Uniform(0.0, 1.0));
+      es.Tell(f);
+      const double run_best = *std::min_element(f.begin(), f.end());
+      if (es.restarts() != restarts_before) {
+        best = 1e300;
+        since_gain = 0;
+      } else if (run_best < best) {
+        best = run_best;
+        since_gain = 0;
+      } else {
+        most_generations_without_gain = std::max(most_generations_without_gain, ++since_gain);
+      }
+    }
+    return std::make_pair(es.restarts(), most_generations_without_gain);
+  };
+  EXPECT_EQ(run(0).first, 0);
+  const auto [restarts, longest_stall] = run(25);
+  EXPECT_GE(restarts, 3);
+  EXPECT_LE(longest_stall, 25);
 }
 
 }  // namespace

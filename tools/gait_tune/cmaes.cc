@@ -169,6 +169,8 @@ RestartingCmaEs::RestartingCmaEs(CmaEs resumed, const Eigen::VectorXd& mean0, co
   base_.mu = es_->mu();
   best_f_ = es_->best_fitness();
   best_x_ = es_->best();
+  run_best_ = best_f_;
+  run_best_generation_ = es_->generation();
 }
 
 bool RestartingCmaEs::Stagnated() const {
@@ -177,6 +179,7 @@ bool RestartingCmaEs::Stagnated() const {
   const CmaEs& e = *es_;
   if (e.sigma() < r_.tol_x * base_.sigma0) return true;
   if (e.condition() > 1e14) return true;
+  if (r_.stall_generations > 0 && e.generation() - run_best_generation_ >= r_.stall_generations) return true;
   const std::size_t window = 10 + static_cast<std::size_t>(std::ceil(30.0 * static_cast<double>(mean0_.size()) / e.lambda()));
   if (recent_bests_.size() >= window) {
     const auto [lo, hi] = std::minmax_element(recent_bests_.end() - static_cast<std::ptrdiff_t>(window), recent_bests_.end());
@@ -188,6 +191,10 @@ bool RestartingCmaEs::Stagnated() const {
 void RestartingCmaEs::Tell(const std::vector<double>& fitness) {
   es_->Tell(fitness);
   recent_bests_.push_back(*std::min_element(fitness.begin(), fitness.end()));
+  if (es_->best_fitness() < run_best_) {
+    run_best_ = es_->best_fitness();
+    run_best_generation_ = es_->generation();
+  }
   if (es_->best_fitness() < best_f_) {
     best_f_ = es_->best_fitness();
     best_x_ = es_->best();
@@ -220,6 +227,8 @@ void RestartingCmaEs::Restart() {
   for (Eigen::Index i = 0; i < mean.size(); ++i) mean[i] += base_.sigma0 * rng_.Uniform(-1.0, 1.0);
   es_.emplace(mean, o);
   recent_bests_.clear();
+  run_best_ = 1e300;
+  run_best_generation_ = 0;
 }
 
 }  // namespace nomo::tune

@@ -76,7 +76,9 @@ class CmaEs {
 // tol_x times its start, covariance condition above 1e14, or the generation bests of the last
 // 10 + 30 n / lambda generations within tol_fun), start again from a random point near the initial
 // mean — IPOP with twice the population each time; BIPOP alternating that with small populations
-// and smaller steps, whichever regime has used fewer evaluations.
+// and smaller steps, whichever regime has used fewer evaluations. On a noisy or chaotic fitness (the
+// walk's) those numeric criteria never fire, so a run can also count as stagnated when its best has
+// not improved for `stall_generations`.
 enum class RestartStrategy { kNone, kIpop, kBipop };
 
 struct RestartOptions {
@@ -84,6 +86,7 @@ struct RestartOptions {
   int max_restarts = 9;  // large (population-doubling) restarts
   double tol_x = 1e-11;    // relative to sigma0
   double tol_fun = 1e-12;
+  int stall_generations = 0;  // > 0: also restart when the run's best has not improved for this many generations
 };
 
 class RestartingCmaEs {
@@ -112,6 +115,8 @@ class RestartingCmaEs {
   RestartOptions r_;
   std::optional<CmaEs> es_;
   std::vector<double> recent_bests_;
+  double run_best_ = 1e300;      // the current run's best and the generation it was found in
+  int run_best_generation_ = 0;
   Eigen::VectorXd best_x_;
   double best_f_ = 1e300;
   long evaluations_before_ = 0;

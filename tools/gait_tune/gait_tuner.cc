@@ -76,6 +76,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   std::optional<RestartingCmaEs> es;
   RestartOptions restart_options;
   restart_options.strategy = o.restarts;
+  restart_options.stall_generations = o.restart_stall_generations;
   CmaEsOptions co;
   co.mu = o.mu;
   co.lambda = o.lambda;

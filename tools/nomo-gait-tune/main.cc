@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   std::string tuner_restarts = "none";
   app.add_option("--restarts", tuner_restarts, "none, ipop or bipop (restart a stagnated run with a new population)")
       ->check(CLI::IsMember({"none", "ipop", "bipop"}));
+  app.add_option("--restart-stall", o.restart_stall_generations,
+                 "with --restarts: also restart a run whose best has not improved for N generations (0: only when it converges)")
+      ->check(CLI::Range(0, 100000));
   auto* from_config = app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
   app.add_option("--start", o.start_file, "start from this walk parameter file instead of the unit box centre")
       ->check(CLI::ExistingFile)
