@@ -24,6 +24,11 @@ if "$bin" --robot-type 1 --generations 1 --from-config --start "$out/run/type1.t
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"
 lines="$(grep -c '^[0-9]' "$out/trace.txt")"
 test "$lines" -ge 10 && test "$lines" -le 30
+# --trace-every 1: every 20-ms cycle, up to 150 of them; the feet's pitch is in it.
+"$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace --trace-every 1 > "$out/trace1.txt"
+head -1 "$out/trace1.txt" | grep -q "lfoot_pitch_deg"
+lines="$(grep -c '^[0-9]' "$out/trace1.txt")"
+test "$lines" -ge 50 && test "$lines" -le 150
 tail -1 "$out/trace.txt" | /usr/bin/python3 -c 'import json,sys; assert json.load(sys.stdin)["trials"]==1'
 if "$bin" evaluate --params "$out/run/type1.toml" --robot-type 0 2>/dev/null; then echo "params of another type accepted" >&2; exit 1; fi
 # The README's walk table for the tiny run's set: a header and one row for type 1; a bad type list is refused.

@@ -89,19 +89,23 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
 }
 
 void TraceHeader(std::FILE* out) {
-  std::fprintf(out, "t_s torso_x torso_y torso_z pitch_deg roll_deg lfoot_x lfoot_y lfoot_z rfoot_x rfoot_y rfoot_z alpha_m\n");
+  std::fprintf(out, "t_s torso_x torso_y torso_z pitch_deg roll_deg lfoot_x lfoot_y lfoot_z lfoot_pitch_deg rfoot_x rfoot_y rfoot_z "
+                   "rfoot_pitch_deg alpha_m\n");
 }
 
 void TraceLine(std::FILE* out, double t, sim::LockstepWorld& world, const loco::CpgWalk& walk, int lfoot, int rfoot) {
   const Pose3 torso = world.robot().TorsoPose();
   // The torso's forward axis is its y, its right axis x: pitch = forward axis above the horizon.
-  const Eigen::Vector3d forward = torso.rotation() * Eigen::Vector3d::UnitY();
   const Eigen::Vector3d right = torso.rotation() * Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d l = lfoot >= 0 ? world.robot().BodyPose(lfoot).translation() : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d r = rfoot >= 0 ? world.robot().BodyPose(rfoot).translation() : Eigen::Vector3d::Zero();
-  std::fprintf(out, "%.2f %.3f %.3f %.3f %.1f %.1f %.3f %.3f %.3f %.3f %.3f %.3f %.4f\n", t, torso.translation().x(),
-               torso.translation().y(), torso.translation().z(), RadToDeg(std::asin(std::clamp(forward.z(), -1.0, 1.0))),
-               RadToDeg(std::asin(std::clamp(-right.z(), -1.0, 1.0))), l.x(), l.y(), l.z(), r.x(), r.y(), r.z(),
+  auto pitch_deg = [](const Pose3& p) {  // of the body's forward axis above the horizon (toes up > 0)
+    return RadToDeg(std::asin(std::clamp((p.rotation() * Eigen::Vector3d::UnitY()).z(), -1.0, 1.0)));
+  };
+  const Pose3 l = lfoot >= 0 ? world.robot().BodyPose(lfoot) : Pose3();
+  const Pose3 r = rfoot >= 0 ? world.robot().BodyPose(rfoot) : Pose3();
+  std::fprintf(out, "%.2f %.3f %.3f %.3f %.1f %.1f %.3f %.3f %.3f %.1f %.3f %.3f %.3f %.1f %.4f\n", t, torso.translation().x(),
+               torso.translation().y(), torso.translation().z(), pitch_deg(torso),
+               RadToDeg(std::asin(std::clamp(-right.z(), -1.0, 1.0))), l.translation().x(), l.translation().y(),
+               l.translation().z(), pitch_deg(l), r.translation().x(), r.translation().y(), r.translation().z(), pitch_deg(r),
                walk.state().alpha_m);
 }
 
@@ -130,7 +134,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   const int lfoot = model.BodyIndex("lfoot"), rfoot = model.BodyIndex("rfoot");
   if (o.trace) TraceHeader(o.trace);
   for (int n = 0; n < stand_cycles + walk_cycles; ++n) {
-    if (o.trace && n % 5 == 0) TraceLine(o.trace, n * kCycleSeconds, world, walk, lfoot, rfoot);
+    if (o.trace && n % std::max(o.trace_every_cycles, 1) == 0) TraceLine(o.trace, n * kCycleSeconds, world, walk, lfoot, rfoot);
     if (n == stand_cycles) {
       const Pose3 torso = world.robot().TorsoPose();
       start = torso.translation().head<2>();

@@ -32,9 +32,10 @@ struct WalkTrialOptions {
   // about the circle's centre in the window minus the mean radial error. A fall ends it (as above).
   bool circle = false;
   double circle_radius_m = 1.0;
-  // Straight walk: print the torso (position, pitch and roll), both feet and the step amplitude every
-  // 0.1 s here (one line each, after a header). nullptr = quiet.
+  // Straight walk: print the torso (position, pitch and roll), both feet (position, pitch) and the step
+  // amplitude every `trace_every_cycles` 20-ms cycles here (one line each, after a header). nullptr = quiet.
   std::FILE* trace = nullptr;
+  int trace_every_cycles = 5;
 };
 
 struct WalkTrial {

@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   double speed = -1.0;
   bool trace = false;
   evaluate->add_flag("--trace", trace, "straight walk: print the torso, feet and step amplitude every 0.1 s (then the JSON)");
+  int trace_every = 5;
+  evaluate->add_option("--trace-every", trace_every, "with --trace: a line every N 20-ms cycles")->check(CLI::Range(1, 100000));
   evaluate->add_option("--speed", speed, "forward request in m/s (default: the parameter set's maximum)");
 
   auto* benchmark = app.add_subcommand("benchmark", "CMA-ES on a test function: evaluations to reach the target");
@@ -219,6 +221,7 @@ int main(int argc, char** argv) {
       t.combined = combined;
       t.seed = static_cast<std::uint64_t>(k + 1);
       if (trace) t.trace = stdout;
+      t.trace_every_cycles = trace_every;
       const auto r = nomo::tune::EvaluateWalk(*model, *params, t);
       fitness += r.fitness;
       mean_speed += r.speed_m_s;
