@@ -4,7 +4,9 @@
 // the walk commands per 20-ms cycle, and the speed that sweep could keep within the joints' speed
 // limits (reference: 6.1395 rad/s on every hinge). Time-scaling argument: running the same foot path
 // k times slower divides the body speed and every joint rate by k, so a path whose fastest joint needs
-// `peak` rad/s can be walked at most at sweep * min(1, limit / peak).
+// `peak` rad/s can be walked at most at sweep * min(1, limit / peak). All of it is about the targets:
+// on the robot the PD-tracked joints swing wider than their targets, and tuned walks go up to 1.29x
+// their sweep (docs/tuning/README.md).
 
 #include "nomo/core/joint_id.h"
 #include "nomo/core/robot_model.h"
