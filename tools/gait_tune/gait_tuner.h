@@ -50,7 +50,7 @@ struct TunerOptions {
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
-  int restart_stall_generations = 40;  // with restarts: also restart a run whose best has not improved this long (0: off)
+  int restart_stall_generations = 0;  // with restarts: also restart a run whose best has not improved this long (0: off)
 };
 
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.
