@@ -50,14 +50,14 @@ void Agent::MaybeBeam(const Perception& p) {
   const WorldState& w = world_model_->state();
   const PlayMode mode = p.game.play_mode;
   if (!strategy::BeamAllowed(mode) || w.unum == 0) return;
-  // Once on entering the mode, again every 2 s while it lasts (a robot knocked over keeps its spot).
-  if (mode == last_mode_ && p.server_time_s - last_beam_s_ < 2.0) return;
+  // Once on entering the mode, again every rebeam_interval_s while it lasts (a robot knocked over keeps its spot).
+  if (mode == last_mode_ && p.server_time_s - last_beam_s_ < team_.rebeam_interval_s) return;
   Pose2 target = strategy::KickOffPose(team_, w.unum);
   // The kick-off taker (and the kick challenge) stand lined up behind the ball for the right-foot kick,
-  // 0.5 m back: in BeforeKickOff a robot within AgentRadius (0.4 m) of the halfway line is pushed
-  // back to 2.5 m (beams carry 5 cm of noise).
+  // taker_behind_ball_m back: in BeforeKickOff a robot within AgentRadius (0.4 m) of the halfway line is
+  // pushed back to 2.5 m (beams carry 5 cm of noise).
   const LocomotionLimits l = motion_->Limits();
-  const Pose2 at_ball(-0.5, -l.kick_spot_left_m, 0.0);
+  const Pose2 at_ball(-team_.taker_behind_ball_m, -l.kick_spot_left_m, 0.0);
   if (options_.behavior == Behavior::kKick || (options_.behavior == Behavior::kPlay && w.unum == team_.kickoff_taker)) target = at_ball;
   actions_.beam = BeamRequest{target.x(), target.y(), target.heading()};
   world_model_->OnBeam(target);
@@ -98,12 +98,12 @@ const Actions& Agent::Step(const Perception& p) {
   }
   // The kick-off taker may not touch the ball again before another player has: after its kick it
   // keeps away for a while.
-  if (motion_->kicking() && strategy::IsOurKickOff(w.game.play_mode, w.side)) hands_off_until_s_ = p.server_time_s + 20.0;
+  if (motion_->kicking() && strategy::IsOurKickOff(w.game.play_mode, w.side)) hands_off_until_s_ = p.server_time_s + team_.taker_hands_off_s;
   if (p.server_time_s < hands_off_until_s_) {
     // Until someone else has been at the ball (as far as we can see).
     for (const auto* players : {&w.teammates, &w.opponents}) {
       for (const PlayerState& o : *players) {
-        if (o.age_s < 0.5 && (o.position_in_team_m - w.ball.position_in_team_m).norm() < 0.4) hands_off_until_s_ = p.server_time_s;
+        if (o.age_s < 0.5 && (o.position_in_team_m - w.ball.position_in_team_m).norm() < team_.hands_off_release_m) hands_off_until_s_ = p.server_time_s;
       }
     }
   }

@@ -20,6 +20,10 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.goalie_clear_distance_m = s.Double("goalie_clear_distance_m", 0.0, 30.0, c.goalie_clear_distance_m);
   c.set_piece_distance_m = s.Double("set_piece_distance_m", 0.0, 10.0, c.set_piece_distance_m);
   c.kickoff_taker = static_cast<int>(s.Int("kickoff_taker", 1, kMaxUniformNumber, c.kickoff_taker));
+  c.taker_behind_ball_m = s.Double("taker_behind_ball_m", 0.1, 2.0, c.taker_behind_ball_m);
+  c.taker_hands_off_s = s.Double("taker_hands_off_s", 0.0, 300.0, c.taker_hands_off_s);
+  c.hands_off_release_m = s.Double("hands_off_release_m", 0.0, 5.0, c.hands_off_release_m);
+  c.rebeam_interval_s = s.Double("rebeam_interval_s", 0.1, 60.0, c.rebeam_interval_s);
   std::array<bool, kMaxUniformNumber + 1> seen{};
   for (ConfigTable p : root.TableArray("player")) {
     const int unum = static_cast<int>(p.Int("unum", 1, kMaxUniformNumber, 1));

@@ -164,6 +164,36 @@ TEST_F(DecisionTest, TimeToReachCountsTurning) {
   EXPECT_NEAR(TimeToReach(Pose2(0, 0, kPi), {3, 0}, 0.3, 0.5), 10.0 + kPi / 0.5, 1e-9);
 }
 
+TEST(TeamConfig, TheShippedTeamLoadsItsKickOffAndBeamSettings) {
+  auto t = LoadTeamConfig(std::string(NOMO_CONFIG_DIR) + "/team.toml");
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_EQ(t->kickoff_taker, 10);
+  EXPECT_DOUBLE_EQ(t->taker_behind_ball_m, 0.5);
+  EXPECT_DOUBLE_EQ(t->taker_hands_off_s, 20.0);
+  EXPECT_DOUBLE_EQ(t->hands_off_release_m, 0.4);
+  EXPECT_DOUBLE_EQ(t->rebeam_interval_s, 2.0);
+}
+
+TEST(TeamConfig, ABeamIntervalOfZeroIsRefusedByName) {
+  const std::string path = ::testing::TempDir() + "/bad_beam_team.toml";
+  std::string text;
+  {
+    std::FILE* in = std::fopen((std::string(NOMO_CONFIG_DIR) + "/team.toml").c_str(), "r");
+    ASSERT_NE(in, nullptr);
+    for (int c; (c = std::fgetc(in)) != EOF;) text.push_back(static_cast<char>(c));
+    std::fclose(in);
+  }
+  const std::string key = "rebeam_interval_s = 2.0";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "rebeam_interval_s = 0");
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), out);
+  std::fclose(out);
+  auto t = LoadTeamConfig(path);
+  ASSERT_FALSE(t);
+  EXPECT_NE(t.error().message.find("rebeam_interval_s"), std::string::npos) << t.error().message;
+}
+
 TEST(TeamConfig, BadFilesNameThePlace) {
   const std::string path = ::testing::TempDir() + "/bad_team.toml";
   {

@@ -28,6 +28,12 @@ struct TeamConfig {
   double goalie_clear_distance_m = 2.5;
   double set_piece_distance_m = 2.2;
   int kickoff_taker = 10;  // beamed next to the ball, takes our kick-offs with one kick
+  double taker_behind_ball_m = 0.5;  // the taker's beam spot, this far behind the ball
+  // After its kick-off kick the taker leaves the ball alone (the rules forbid a second touch before
+  // another player's) for this long, or until another player has been within hands_off_release_m of it.
+  double taker_hands_off_s = 20.0;
+  double hands_off_release_m = 0.4;
+  double rebeam_interval_s = 2.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
 };
 
 // Every uniform number 1-11 must appear exactly once.
