@@ -33,6 +33,7 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* env
   w.max_heading_error_rad = DegToRad(s.Double("max_heading_error_deg", 0.0, 180.0, RadToDeg(w.max_heading_error_rad)));
   w.arms_down_rad = DegToRad(s.Double("arms_down_deg", -120.0, 120.0, RadToDeg(w.arms_down_rad)));
   w.takeover_s = s.Double("takeover_s", 0.0, 5.0, w.takeover_s);
+  w.head_speed_rad_s = (*doc)->Root().Table("head").Double("speed_rad_s", 0.1, 6.1395, w.head_speed_rad_s);
   ConfigTable e = (*doc)->Root().Table("envelope");
   WalkEnvelope env;
   env.max_forward_fraction = e.Double("max_forward_fraction", 0.05, 1.0, env.max_forward_fraction);

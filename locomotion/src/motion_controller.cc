@@ -10,9 +10,6 @@
 namespace nomo::loco {
 
 namespace {
-// Head speed for tracking and scanning: fast enough to follow the ball, slow enough not to rock the walk.
-constexpr double kHeadSpeedRadPerS = 2.0;
-
 double Towards(double from, double to, double step) { return from + std::clamp(to - from, -step, step); }
 }  // namespace
 
@@ -82,7 +79,7 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
 MotionController::MotionController(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering,
                                    const WalkEnvelope& envelope)
     : model_(model), walk_(model, params, steering), walk_pd_(PdController::ForWalk(model, params)), motion_pd_(model, 0.8, 0.0),
-      envelope_(envelope) {}
+      envelope_(envelope), head_speed_rad_s_(steering.head_speed_rad_s) {}
 
 LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const {
   LocomotionRequest r = in;
@@ -143,8 +140,8 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
   }
   if (posture != Posture::kUpright && posture != Posture::kFalling) walk_.Reset();
   walk_.Step(walk_request, dt, targets_);
-  head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, kHeadSpeedRadPerS * dt);
-  head_pitch_ = Towards(head_pitch_, request.head_pitch_rad, kHeadSpeedRadPerS * dt);
+  head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, head_speed_rad_s_ * dt);
+  head_pitch_ = Towards(head_pitch_, request.head_pitch_rad, head_speed_rad_s_ * dt);
   if (const JointModel* j = model_.Joint(JointId::kHeadYaw)) targets_.Set(JointId::kHeadYaw, std::clamp(head_yaw_, j->min_rad, j->max_rad));
   if (const JointModel* j = model_.Joint(JointId::kHeadPitch)) {
     targets_.Set(JointId::kHeadPitch, std::clamp(head_pitch_, j->min_rad, j->max_rad));

@@ -37,6 +37,9 @@ struct WalkSteering {
   double arms_down_rad = -1.5707963267948966;
   // After a get-up: from its last pose into the walk's stance over this time (WithTakeover).
   double takeover_s = 0.4;
+  // Head speed for tracking and scanning ([head] speed_rad_s): fast enough to follow the ball, slow
+  // enough not to rock the walk. The motion controller moves the head; it is here with the walk it rocks.
+  double head_speed_rad_s = 2.0;
 };
 
 // The safe part of the walk's range for play ([envelope] of config/locomotion.toml).

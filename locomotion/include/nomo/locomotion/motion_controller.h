@@ -55,6 +55,7 @@ class MotionController {
   WalkEnvelope envelope_;
   PerJoint<double> targets_;
   double head_yaw_ = 0.0, head_pitch_ = 0.0;
+  double head_speed_rad_s_;
   int kicks_ = 0, getups_ = 0;
 };
 
