@@ -45,13 +45,14 @@ Eigen::Vector2d AwayFromBall(const Eigen::Vector2d& spot, const Eigen::Vector2d&
 bool FirstToBall(const WorldState& w, const DecisionContext& c, bool include_goalie) {
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   const double my_time = TimeToReach(w.self.pose_in_team, ball, c.limits.max_forward_m_s, c.limits.max_turn_rad_s) +
-                         (w.self.fallen ? 5.0 : 0.0);
+                         (w.self.fallen ? c.team.chase_fallen_penalty_s : 0.0);
   for (const PlayerState& p : w.teammates) {
-    if (p.age_s > 3.0 || p.fallen) continue;
+    if (p.age_s > c.team.teammate_max_age_s || p.fallen) continue;
     if (!include_goalie && p.unum == kGoalieUniformNumber) continue;
     const Pose2 pose(p.position_in_team_m, p.heading_in_team_rad.value_or(HeadingTo(p.position_in_team_m, ball)));
-    const double t = TimeToReach(pose, ball, c.limits.max_forward_m_s, c.limits.max_turn_rad_s) + 0.02 * p.unum;
-    if (t < my_time + 0.02 * w.unum - 0.3) return false;  // hysteresis: someone is clearly faster
+    const double t = TimeToReach(pose, ball, c.limits.max_forward_m_s, c.limits.max_turn_rad_s) + c.team.chase_tie_break_s_per_unum * p.unum;
+    // Hysteresis: only someone clearly faster takes the ball over.
+    if (t < my_time + c.team.chase_tie_break_s_per_unum * w.unum - c.team.chase_hysteresis_s) return false;
   }
   return true;
 }
@@ -60,7 +61,8 @@ Intent AttackBall(const WorldState& w, const DecisionContext& c) {
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   const Eigen::Vector2d goal(c.field.HalfLength(), 0.0);
   // Aim inside the posts, towards the side the ball is on.
-  const Eigen::Vector2d aim(goal.x(), std::clamp(ball.y() * 0.3, -c.field.goal_width_m * 0.3, c.field.goal_width_m * 0.3));
+  const double aim_max = c.field.goal_width_m * c.team.aim_max_fraction;
+  const Eigen::Vector2d aim(goal.x(), std::clamp(ball.y() * c.team.aim_follow_fraction, -aim_max, aim_max));
   if ((aim - ball).norm() < c.team.kick_range_m) return WithBall(Intent::Kind::kKick, aim);
   return WithBall(Intent::Kind::kDribble, aim);
 }
@@ -73,10 +75,11 @@ Intent Goalie(const WorldState& w, const DecisionContext& c) {
   const double dist = (ball - w.self.pose_in_team.translation()).norm();
   if (w.ball.known && in_area && dist < c.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
     // Clear: away from the goal, towards the touch line on the ball's side.
-    return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? 6.0 : -6.0));
+    return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? c.team.goalie_clear_y_m : -c.team.goalie_clear_y_m));
   }
-  const double y = std::clamp(ball.y() * 0.25, -c.field.goal_width_m * 0.4, c.field.goal_width_m * 0.4);
-  const Eigen::Vector2d spot(goal.x() + 0.6, y);
+  const double y_max = c.field.goal_width_m * c.team.goalie_max_fraction;
+  const double y = std::clamp(ball.y() * c.team.goalie_follow_fraction, -y_max, y_max);
+  const Eigen::Vector2d spot(goal.x() + c.team.goalie_line_offset_m, y);
   return GoTo(spot, HeadingTo(spot, ball));
 }
 

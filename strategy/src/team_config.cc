@@ -24,6 +24,16 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.taker_hands_off_s = s.Double("taker_hands_off_s", 0.0, 300.0, c.taker_hands_off_s);
   c.hands_off_release_m = s.Double("hands_off_release_m", 0.0, 5.0, c.hands_off_release_m);
   c.rebeam_interval_s = s.Double("rebeam_interval_s", 0.1, 60.0, c.rebeam_interval_s);
+  c.chase_fallen_penalty_s = s.Double("chase_fallen_penalty_s", 0.0, 60.0, c.chase_fallen_penalty_s);
+  c.teammate_max_age_s = s.Double("teammate_max_age_s", 0.0, 60.0, c.teammate_max_age_s);
+  c.chase_tie_break_s_per_unum = s.Double("chase_tie_break_s_per_unum", 0.0, 1.0, c.chase_tie_break_s_per_unum);
+  c.chase_hysteresis_s = s.Double("chase_hysteresis_s", 0.0, 10.0, c.chase_hysteresis_s);
+  c.aim_follow_fraction = s.Double("aim_follow_fraction", 0.0, 1.0, c.aim_follow_fraction);
+  c.aim_max_fraction = s.Double("aim_max_fraction", 0.0, 0.5, c.aim_max_fraction);
+  c.goalie_line_offset_m = s.Double("goalie_line_offset_m", 0.0, 5.0, c.goalie_line_offset_m);
+  c.goalie_follow_fraction = s.Double("goalie_follow_fraction", 0.0, 1.0, c.goalie_follow_fraction);
+  c.goalie_max_fraction = s.Double("goalie_max_fraction", 0.0, 0.5, c.goalie_max_fraction);
+  c.goalie_clear_y_m = s.Double("goalie_clear_y_m", 0.0, 10.0, c.goalie_clear_y_m);
   std::array<bool, kMaxUniformNumber + 1> seen{};
   for (ConfigTable p : root.TableArray("player")) {
     const int unum = static_cast<int>(p.Int("unum", 1, kMaxUniformNumber, 1));

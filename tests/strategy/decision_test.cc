@@ -118,6 +118,40 @@ TEST_F(DecisionTest, TheGoalieGuardsAndClears) {
   EXPECT_GT(clear.ball_target_in_team_m.x(), -5.0);  // away from the goal
 }
 
+TEST_F(DecisionTest, TheGoaliesSpotAndClearanceComeFromTheTeamFile) {
+  // The shipped numbers, then changed ones: the decision follows [strategy] of team.toml.
+  const Intent guard = Decide(World(1, Pose2(-14.2, 0.0, 0.0), {0.0, 2.0}), Context());
+  EXPECT_NEAR(guard.target_in_team.x(), -field_.HalfLength() + team_.goalie_line_offset_m, 1e-9);
+  EXPECT_NEAR(guard.target_in_team.y(), 2.0 * team_.goalie_follow_fraction, 1e-9);
+  team_.goalie_line_offset_m = 1.5;
+  team_.goalie_follow_fraction = 0.1;
+  team_.goalie_clear_y_m = 3.0;
+  const Intent moved = Decide(World(1, Pose2(-14.2, 0.0, 0.0), {0.0, 2.0}), Context());
+  EXPECT_NEAR(moved.target_in_team.x(), -field_.HalfLength() + 1.5, 1e-9);
+  EXPECT_NEAR(moved.target_in_team.y(), 0.2, 1e-9);
+  const Intent clear = Decide(World(1, Pose2(-14.0, 0.0, 0.0), {-13.6, -0.5}), Context());
+  EXPECT_NEAR(clear.ball_target_in_team_m.y(), -3.0, 1e-9);
+}
+
+TEST_F(DecisionTest, ATeamMateMustBeClearlyFasterToTakeTheBallOver) {
+  // Two players at the same distance from the ball: within the hysteresis, the one deciding keeps it.
+  WorldState w = World(9, Pose2(-2.0, 0.0, 0.0), {0.0, 0.0});
+  PlayerState mate;
+  mate.unum = 7;
+  mate.position_in_team_m = Eigen::Vector2d(-1.9, 0.0);  // 0.1 m closer: 0.33 s at 0.3 m/s
+  mate.heading_in_team_rad = 0.0;
+  mate.age_s = 0.0;
+  w.teammates.push_back(mate);
+  auto goes_for_ball = [&] {
+    const Intent::Kind k = Decide(w, Context()).kind;
+    return k == Intent::Kind::kKick || k == Intent::Kind::kDribble;
+  };
+  team_.chase_hysteresis_s = 1.0;
+  EXPECT_TRUE(goes_for_ball());
+  team_.chase_hysteresis_s = 0.0;
+  EXPECT_FALSE(goes_for_ball());  // leaves it to the faster team-mate
+}
+
 TEST_F(DecisionTest, PlayModesAreRespected) {
   // Before the kick-off and in goal pauses: stand (the agent beams).
   EXPECT_EQ(Decide(World(9, Pose2(-3, 0, 0), {0, 0}, PlayMode::kBeforeKickOff), Context()).kind, Intent::Kind::kStand);

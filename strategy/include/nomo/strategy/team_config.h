@@ -33,7 +33,24 @@ struct TeamConfig {
   // another player's) for this long, or until another player has been within hands_off_release_m of it.
   double taker_hands_off_s = 20.0;
   double hands_off_release_m = 0.4;
-  double rebeam_interval_s = 2.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
+  double rebeam_interval_s = 2.0;
+  // Who goes to the ball: the team-mate with the least time to reach it (TimeToReach, s). A fallen
+  // robot counts chase_fallen_penalty_s more; a team-mate's position older than teammate_max_age_s
+  // does not count; ties break by chase_tie_break_s_per_unum per uniform number; a team-mate has to be
+  // chase_hysteresis_s faster to take the ball over.
+  double chase_fallen_penalty_s = 5.0;
+  double teammate_max_age_s = 3.0;
+  double chase_tie_break_s_per_unum = 0.02;
+  double chase_hysteresis_s = 0.3;
+  // Attack: aim at ball.y * aim_follow_fraction, within aim_max_fraction of the goal width either side.
+  double aim_follow_fraction = 0.3;
+  double aim_max_fraction = 0.3;
+  // Goalie: stands goalie_line_offset_m in front of its goal line, at ball.y * goalie_follow_fraction
+  // within goalie_max_fraction of the goal width; clears towards the touch line to y = +-goalie_clear_y_m.
+  double goalie_line_offset_m = 0.6;
+  double goalie_follow_fraction = 0.25;
+  double goalie_max_fraction = 0.4;
+  double goalie_clear_y_m = 6.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
 };
 
 // Every uniform number 1-11 must appear exactly once.
