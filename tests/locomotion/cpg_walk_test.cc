@@ -251,19 +251,19 @@ TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_NEAR(s->max_heading_error_rad, d.max_heading_error_rad, 1e-6);
   EXPECT_NEAR(s->arms_down_rad, d.arms_down_rad, 1e-9);
   EXPECT_NEAR(s->head_speed_rad_s, d.head_speed_rad_s, 1e-9);
+  // A bad file is refused, naming the place.
+  auto load = [](const std::string& name, const char* text) {
+    const std::string file = ::testing::TempDir() + "/" + name;
+    std::FILE* fh = std::fopen(file.c_str(), "w");
+    std::fputs(text, fh);
+    std::fclose(fh);
+    return LoadWalkSteering(file);
+  };
   // The head may not be asked to turn faster than its joints can ([head] speed_rad_s, 6.1395 rad/s).
-  const std::string fast_head = ::testing::TempDir() + "/locomotion_fast_head.toml";
-  std::FILE* fh_head = std::fopen(fast_head.c_str(), "w");
-  std::fputs("[head]\nspeed_rad_s = 7\n", fh_head);
-  std::fclose(fh_head);
-  auto h = LoadWalkSteering(fast_head);
+  auto h = load("locomotion_fast_head.toml", "[head]\nspeed_rad_s = 7\n");
   ASSERT_FALSE(h.ok());
   EXPECT_NE(h.error().message.find("speed_rad_s"), std::string::npos) << h.error().message;
-  const std::string bad = ::testing::TempDir() + "/locomotion_bad.toml";
-  std::FILE* fh = std::fopen(bad.c_str(), "w");
-  std::fputs("[steering]\nforward_accel_m_s2 = -1\n", fh);
-  std::fclose(fh);
-  auto b = LoadWalkSteering(bad);
+  auto b = load("locomotion_bad.toml", "[steering]\nforward_accel_m_s2 = -1\n");
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.error().message.find("locomotion_bad.toml:2:"), std::string::npos) << b.error().message;
 }

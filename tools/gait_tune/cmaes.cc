@@ -169,7 +169,6 @@ RestartingCmaEs::RestartingCmaEs(CmaEs resumed, const Eigen::VectorXd& mean0, co
   base_.mu = es_->mu();
   best_f_ = es_->best_fitness();
   best_x_ = es_->best();
-  run_best_ = best_f_;
   run_best_generation_ = es_->generation();
 }
 
@@ -189,12 +188,10 @@ bool RestartingCmaEs::Stagnated() const {
 }
 
 void RestartingCmaEs::Tell(const std::vector<double>& fitness) {
+  const double run_best_before = es_->best_fitness();
   es_->Tell(fitness);
   recent_bests_.push_back(*std::min_element(fitness.begin(), fitness.end()));
-  if (es_->best_fitness() < run_best_) {
-    run_best_ = es_->best_fitness();
-    run_best_generation_ = es_->generation();
-  }
+  if (es_->best_fitness() < run_best_before) run_best_generation_ = es_->generation();
   if (es_->best_fitness() < best_f_) {
     best_f_ = es_->best_fitness();
     best_x_ = es_->best();
@@ -227,7 +224,6 @@ void RestartingCmaEs::Restart() {
   for (Eigen::Index i = 0; i < mean.size(); ++i) mean[i] += base_.sigma0 * rng_.Uniform(-1.0, 1.0);
   es_.emplace(mean, o);
   recent_bests_.clear();
-  run_best_ = 1e300;
   run_best_generation_ = 0;
 }
 

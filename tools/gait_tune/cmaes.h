@@ -115,8 +115,7 @@ class RestartingCmaEs {
   RestartOptions r_;
   std::optional<CmaEs> es_;
   std::vector<double> recent_bests_;
-  double run_best_ = 1e300;      // the current run's best and the generation it was found in
-  int run_best_generation_ = 0;
+  int run_best_generation_ = 0;  // the generation the current run last improved its best in
   Eigen::VectorXd best_x_;
   double best_f_ = 1e300;
   long evaluations_before_ = 0;

@@ -34,34 +34,32 @@ FlatFootStride SearchFastestFlatFootStride(const RobotModel& model, int steps) {
   FlatFootStride out;
   std::array<double, kSearched> centre{0.5, 0.5, 0.5, 0.5};
   double half_width = 0.5;
-  double best_speed = -1.0;
+  out.kinematics.trackable_speed_m_s = -1.0;  // below any stride's
   for (int pass = 0; pass < 3; ++pass) {
     std::array<double, kSearched> best_u = centre;
     // Every grid point of the box centre +- half_width (clipped to [0,1]).
-    const int n = steps;
     long total = 1;
-    for (std::size_t d = 0; d < kSearched; ++d) total *= n;
+    for (std::size_t d = 0; d < kSearched; ++d) total *= steps;
     for (long index = 0; index < total; ++index) {
       std::array<double, kSearched> u{};
       long rest = index;
       for (std::size_t d = 0; d < kSearched; ++d) {
-        const double t = static_cast<double>(rest % n) / (n - 1);
-        rest /= n;
+        const double t = static_cast<double>(rest % steps) / (steps - 1);
+        rest /= steps;
         u[d] = std::clamp(centre[d] - half_width + 2.0 * half_width * t, 0.0, 1.0);
       }
       const loco::WalkParameters p = Candidate(ranges, u);
       const loco::GaitKinematics g = loco::AnalyseGaitKinematics(model, p);
       ++out.candidates;
       out.reach_only_m_s = std::max(out.reach_only_m_s, g.sweep_speed_m_s);
-      if (g.trackable_speed_m_s > best_speed) {
-        best_speed = g.trackable_speed_m_s;
+      if (g.trackable_speed_m_s > out.kinematics.trackable_speed_m_s) {
         best_u = u;
         out.best = p;
         out.kinematics = g;
       }
     }
     centre = best_u;
-    half_width = 2.0 * half_width / (n - 1);  // the neighbouring grid points
+    half_width = 2.0 * half_width / (steps - 1);  // the neighbouring grid points
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "gait_tune/flat_foot_stride.h"
 #include "gait_tune/gait_tuner.h"
 #include "gait_tune/walk_fitness.h"
+#include "nomo/core/angles.h"
 #include "nomo/core/robot_model.h"
 
 int main(int argc, char** argv) {
@@ -187,7 +188,7 @@ int main(int argc, char** argv) {
                 "\"sweep_speed_m_s\": %.4f, \"commanded_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f, "
                 "\"candidates\": %d}\n",
                 stride_type, nomo::loco::WalkParameterRanges(model->Legs()).leg_m, g.trackable_speed_m_s, b.reach_only_m_s,
-                b.best.omega_rad_s, b.best.H_m, b.best.alpha_max_m, b.best.h_m, b.best.r_rad * 180.0 / 3.141592653589793,
+                b.best.omega_rad_s, b.best.H_m, b.best.alpha_max_m, b.best.h_m, nomo::RadToDeg(b.best.r_rad),
                 g.sweep_speed_m_s, g.commanded_speed_m_s, std::string(nomo::EffectorName(g.peak_joint)).c_str(),
                 g.peak_joint_rate_rad_s, b.candidates);
     return 0;

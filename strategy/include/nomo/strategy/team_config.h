@@ -33,7 +33,7 @@ struct TeamConfig {
   // another player's) for this long, or until another player has been within hands_off_release_m of it.
   double taker_hands_off_s = 20.0;
   double hands_off_release_m = 0.4;
-  double rebeam_interval_s = 2.0;
+  double rebeam_interval_s = 2.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
   // Who goes to the ball: the team-mate with the least time to reach it (TimeToReach, s). A fallen
   // robot counts chase_fallen_penalty_s more; a team-mate's position older than teammate_max_age_s
   // does not count; ties break by chase_tie_break_s_per_unum per uniform number; a team-mate has to be
@@ -50,7 +50,7 @@ struct TeamConfig {
   double goalie_line_offset_m = 0.6;
   double goalie_follow_fraction = 0.25;
   double goalie_max_fraction = 0.4;
-  double goalie_clear_y_m = 6.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
+  double goalie_clear_y_m = 6.0;
 };
 
 // Every uniform number 1-11 must appear exactly once.
