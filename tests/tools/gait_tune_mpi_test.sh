@@ -15,6 +15,12 @@ cmp "$out/one/type0.toml" "$out/mpi/type0.toml"
 grep -q "2 MPI ranks" "$out/mpi.txt"
 rank1=$(sed -n 's/.*MPI rank 1: \([0-9]*\) evaluations.*/\1/p' "$out/mpi.txt")
 test "${rank1:-0}" -gt 0
+# Fresh noise: the noise round travels with each candidate, so the ranks score what one process does.
+fresh=(--robust 1 --fresh-noise)
+"$bin" --workers 1 "${args[@]}" "${fresh[@]}" --out "$out/one_fresh" 2>/dev/null >/dev/null
+timeout 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" "${fresh[@]}" --out "$out/mpi_fresh" > /dev/null 2>&1
+diff "$out/one_fresh/generations.csv" "$out/mpi_fresh/generations.csv"
+cmp "$out/one_fresh/type0.toml" "$out/mpi_fresh/type0.toml"
 
 set +e
 NOMO_MPI_TEST_HANG_RANK=1 timeout 120 "${mpi[@]}" -x NOMO_MPI_TEST_HANG_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include "gait_tune/flat_foot_stride.h"
 #include "gait_tune/walk_fitness.h"
@@ -168,6 +170,57 @@ TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
   auto mismatched = RunTuner(o, nullptr);
   ASSERT_FALSE(mismatched.ok());
   EXPECT_NE(mismatched.error().message.find("16-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
+}
+
+// Robust trials: the same K seeds in every generation unless fresh noise is asked for, in which case
+// every generation draws its own (shared by all its candidates) and no two rounds share a seed.
+TEST(GaitTunerTest, FreshNoiseDrawsNewSeedsEveryGenerationAndSharesThemWithinOne) {
+  TunerOptions o = TinyRun("gait_tune_noise_rounds", 1, 0.05);
+  o.robust_trials = 3;
+  EXPECT_EQ(NoiseRound(o, 1), 0u);
+  EXPECT_EQ(NoiseRound(o, 7), 0u);
+  EXPECT_EQ(RobustTrialSeed(o.seed, 0, 2), o.seed * 100003 + 2);  // the seeds runs always had
+  o.fresh_noise = true;
+  EXPECT_EQ(NoiseRound(o, 1), 1u);
+  EXPECT_EQ(NoiseRound(o, 7), 7u);
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t round = 0; round < 50; ++round) {
+    for (int k = 0; k < 1000; ++k) seeds.insert(RobustTrialSeed(o.seed, round, k));
+  }
+  EXPECT_EQ(seeds.size(), 50u * 1000u);
+  // The fitness sees the round: the same candidate scores the same within a round, and differently in
+  // another (other noise, a chaotic walk).
+  auto fitness = MakeFitness(o);
+  ASSERT_TRUE(fitness.ok()) << fitness.error().message;
+  const Eigen::VectorXd x = CmaEs::FromUnitBox(Eigen::VectorXd::Constant(12, 0.5));
+  EXPECT_EQ((*fitness)(x, 3), (*fitness)(x, 3));
+  EXPECT_NE((*fitness)(x, 3), (*fitness)(x, 4));
+}
+
+// With fresh noise the written set is the search's final mean (the checkpoint's), scored on seeds of a
+// round no generation used; not the best single noisy score.
+TEST(GaitTunerTest, FreshNoiseWritesTheFinalMeanScoredOnUnusedSeeds) {
+  TunerOptions o = TinyRun("gait_tune_fresh_noise", 2, 0.05);
+  o.start_from_config = true;
+  o.robust_trials = 2;
+  o.fresh_noise = true;
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  std::ifstream in(o.out_dir + "/checkpoint.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  auto es = CmaEs::Restore(text.str());
+  ASSERT_TRUE(es.has_value());
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const loco::WalkParameterRanges ranges(model.Legs());
+  const loco::WalkParameters mean = DecodeCandidate(ranges, es->mean(), false);
+  EXPECT_EQ(r->best.AsArray(), mean.AsArray());
+  auto fitness = MakeFitness(o);
+  ASSERT_TRUE(fitness.ok());
+  EXPECT_EQ(r->best_fitness, (*fitness)(es->mean(), 3));  // rounds 1 and 2 were the generations'
+  auto written = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(written.ok()) << written.error().message;
+  EXPECT_NEAR(written->omega_rad_s, mean.omega_rad_s, 1e-12);
 }
 
 }  // namespace

@@ -19,6 +19,11 @@ if "$bin" stride --robot-type 5 2>/dev/null; then echo "robot type 5 accepted" >
 # --start: from a given set (here the run's own best); not together with --from-config.
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --start "$out/run/type1.toml" --out "$out/start" 2>/dev/null | grep -q "best fitness"
 if "$bin" --robot-type 1 --generations 1 --from-config --start "$out/run/type1.toml" --out "$out/both" 2>/dev/null; then echo "--start with --from-config accepted" >&2; exit 1; fi
+# --fresh-noise: new noise seeds per generation, so it needs --robust; the written set is the final mean.
+if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$out/fresh0.err"; then echo "--fresh-noise without --robust accepted" >&2; exit 1; fi
+grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --robust 1 --fresh-noise --from-config --out "$out/fresh" 2>/dev/null | grep -q "final mean's fitness on unused seeds"
+test -f "$out/fresh/type1.toml"
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

@@ -21,6 +21,15 @@ std::array<double, loco::WalkParameters::kCount> ToArray(const Eigen::VectorXd& 
 
 }  // namespace
 
+std::uint64_t RobustTrialSeed(std::uint64_t run_seed, std::uint64_t noise_round, int trial) {
+  // Round 0 keeps the seeds runs always had. K is at most 1000, so rounds never share a seed.
+  return run_seed * 100003 + noise_round * 1000003 + static_cast<std::uint64_t>(trial);
+}
+
+std::uint64_t NoiseRound(const TunerOptions& o, int generation) {
+  return o.fresh_noise ? static_cast<std::uint64_t>(generation) : 0;
+}
+
 int SearchDimension(const TunerOptions& o) {
   return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0));
 }
@@ -45,7 +54,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
   auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
   if (!steering) return steering.error();
   const loco::WalkParameterRanges ranges(model->Legs());
-  return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x) {
+  return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x, std::uint64_t noise_round) {
     const loco::WalkParameters p = DecodeCandidate(ranges, x, o.feedback);
     WalkTrialOptions t;
     t.steering = steering;
@@ -56,7 +65,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
     double sum = 0.0;
     for (int k = 0; k < o.robust_trials; ++k) {
       t.noisy = true;
-      t.seed = o.seed * 100003 + static_cast<std::uint64_t>(k);
+      t.seed = RobustTrialSeed(o.seed, noise_round, k);
       sum += EvaluateWalk(model, p, t).fitness;
     }
     return sum / o.robust_trials;
@@ -121,16 +130,17 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   while (es->generations() < o.generations && (o.max_evaluations <= 0 || es->evaluations() < o.max_evaluations)) {
     const auto start = std::chrono::steady_clock::now();
     const Eigen::MatrixXd X = es->Ask();
+    const std::uint64_t round = NoiseRound(o, es->generations() + 1);
     std::vector<double> minimise(static_cast<std::size_t>(X.cols()));
     if (o.evaluator) {
-      const std::vector<double> f = o.evaluator->Evaluate(X, fitness_of);
+      const std::vector<double> f = o.evaluator->Evaluate(X, round, fitness_of);
       for (std::size_t k = 0; k < minimise.size(); ++k) minimise[k] = -f[k];
     } else {
       std::atomic<int> next{0};
       std::vector<std::thread> pool;
       for (int w = 0; w < workers; ++w) {
         pool.emplace_back([&] {
-          for (int k = next++; k < X.cols(); k = next++) minimise[static_cast<std::size_t>(k)] = -fitness_of(X.col(k));
+          for (int k = next++; k < X.cols(); k = next++) minimise[static_cast<std::size_t>(k)] = -fitness_of(X.col(k), round);
         });
       }
       for (auto& t : pool) t.join();
@@ -157,8 +167,14 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   }
 
   TunerResult result;
-  result.best = DecodeCandidate(ranges, es->best(), o.feedback);
-  result.best_fitness = -es->best_fitness();
+  if (o.fresh_noise && o.robust_trials > 0) {
+    // A round past every generation's: seeds the search never saw.
+    result.best = DecodeCandidate(ranges, es->current().mean(), o.feedback);
+    result.best_fitness = fitness_of(es->current().mean(), NoiseRound(o, es->generations() + 1));
+  } else {
+    result.best = DecodeCandidate(ranges, es->best(), o.feedback);
+    result.best_fitness = -es->best_fitness();
+  }
   result.evaluations = es->evaluations();
   result.generations = es->generations();
   result.final_sigma = es->sigma();

@@ -18,15 +18,17 @@
 
 namespace nomo::tune {
 
-// Fitness (maximised) of one point of the CMA-ES search space.
-using Fitness = std::function<double(const Eigen::VectorXd&)>;
+// Fitness (maximised) of one point of the CMA-ES search space. `noise_round` picks the noise seeds of a
+// robust evaluation: every candidate of a generation gets the same round (common random numbers, so the
+// ranking within a generation is fair); with fresh noise the round is the generation, else always 0.
+using Fitness = std::function<double(const Eigen::VectorXd& x, std::uint64_t noise_round)>;
 
 // Evaluates one generation: the fitness of every column of X, in order. The default (no evaluator in
 // the options) runs `workers` threads on this machine; the MPI evaluator spreads them over ranks.
 class GenerationEvaluator {
  public:
   virtual ~GenerationEvaluator() = default;
-  virtual std::vector<double> Evaluate(const Eigen::MatrixXd& X, const Fitness& fitness) = 0;
+  virtual std::vector<double> Evaluate(const Eigen::MatrixXd& X, std::uint64_t noise_round, const Fitness& fitness) = 0;
 };
 
 struct TunerOptions {
@@ -44,6 +46,10 @@ struct TunerOptions {
   double window_s = 10.0;
   int workers = 2;
   int robust_trials = 0;  // 0 = one deterministic trial per candidate; K = mean of K noisy trials
+  // With robust_trials: draw the K noise seeds anew every generation instead of the same K throughout
+  // (which the search overfits). The written set is then the search's final mean, evaluated once more
+  // on seeds no generation used, since the best single score of a noisy run is biased upwards.
+  bool fresh_noise = false;
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
@@ -56,6 +62,11 @@ struct TunerOptions {
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.
 int SearchDimension(const TunerOptions& options);
 loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback);
+
+// The noise seed of robust trial `trial` (0..K-1) in `noise_round`, and the round generation
+// `generation` (1-based) evaluates in: always 0 unless the options ask for fresh noise.
+std::uint64_t RobustTrialSeed(std::uint64_t run_seed, std::uint64_t noise_round, int trial);
+std::uint64_t NoiseRound(const TunerOptions& options, int generation);
 
 // The fitness these options define (what every worker, local or remote, evaluates).
 Result<Fitness> MakeFitness(const TunerOptions& options);
@@ -71,8 +82,8 @@ struct GenerationReport {
 };
 
 struct TunerResult {
-  loco::WalkParameters best;
-  double best_fitness = 0.0;
+  loco::WalkParameters best;  // the best candidate, or with fresh noise the final mean
+  double best_fitness = 0.0;  // with fresh noise: the written (final mean) set's fitness on unused seeds
   long evaluations = 0;
   int generations = 0;
   double final_sigma = 0.0;

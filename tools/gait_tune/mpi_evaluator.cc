@@ -38,7 +38,7 @@ class MpiEvaluator final : public GenerationEvaluator {
     s_.lost.assign(static_cast<std::size_t>(s_.world.size()), false);
   }
 
-  std::vector<double> Evaluate(const Eigen::MatrixXd& X, const Fitness& fitness) override {
+  std::vector<double> Evaluate(const Eigen::MatrixXd& X, std::uint64_t noise_round, const Fitness& fitness) override {
     const int n = static_cast<int>(X.cols());
     const int dim = static_cast<int>(X.rows());
     std::vector<double> out(static_cast<std::size_t>(n), 0.0);
@@ -52,7 +52,10 @@ class MpiEvaluator final : public GenerationEvaluator {
       double reply[2] = {0, 0};  // index, fitness
     };
     std::vector<std::optional<Busy>> busy(static_cast<std::size_t>(s_.world.size()));
-    std::vector<double> message(static_cast<std::size_t>(dim) + 1);
+    // A work message: candidate index, noise round, the candidate's coordinates (doubles hold both
+    // integers exactly).
+    std::vector<double> message(static_cast<std::size_t>(dim) + 2);
+    message[1] = static_cast<double>(noise_round);
     ++generation_;
     while (done < n) {
       // Hand out work to idle, live workers.
@@ -62,8 +65,8 @@ class MpiEvaluator final : public GenerationEvaluator {
         const int k = pending.front();
         pending.pop_front();
         message[0] = k;
-        for (int i = 0; i < dim; ++i) message[static_cast<std::size_t>(i) + 1] = X(i, k);
-        s_.world.send(r, kTagWork, message.data(), dim + 1);
+        for (int i = 0; i < dim; ++i) message[static_cast<std::size_t>(i) + 2] = X(i, k);
+        s_.world.send(r, kTagWork, message.data(), dim + 2);
         b.emplace();
         b->index = k;
         b->since = Clock::now();
@@ -98,7 +101,7 @@ class MpiEvaluator final : public GenerationEvaluator {
         if (!idle_worker) {
           const int k = pending.front();
           pending.pop_front();
-          out[static_cast<std::size_t>(k)] = fitness(X.col(k));
+          out[static_cast<std::size_t>(k)] = fitness(X.col(k), noise_round);
           ++s_.evaluated[0];
           ++done;
           progressed = true;
@@ -138,13 +141,13 @@ void MpiSession::ServeAsWorker(const Fitness& fitness) {
       return;
     }
     const int count = st.count<double>().value_or(0);
-    if (count < 1) return;
+    if (count < 2) return;
     if (static_cast<std::size_t>(count) > message.size()) message.resize(static_cast<std::size_t>(count));
     impl_->world.recv(0, kTagWork, message.data(), count);
     while (hang_here) std::this_thread::sleep_for(std::chrono::seconds(1));
-    Eigen::VectorXd x(count - 1);
-    for (int i = 0; i + 1 < count; ++i) x[i] = message[static_cast<std::size_t>(i) + 1];
-    const double reply[2] = {message[0], fitness(x)};
+    Eigen::VectorXd x(count - 2);
+    for (int i = 0; i + 2 < count; ++i) x[i] = message[static_cast<std::size_t>(i) + 2];
+    const double reply[2] = {message[0], fitness(x, static_cast<std::uint64_t>(message[1]))};
     impl_->world.send(0, kTagResult, reply, 2);
   }
 }

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--window", o.window_s, "walking window in seconds")->check(CLI::Range(0.5, 600.0));
   app.add_option("--workers", o.workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
   app.add_option("--robust", o.robust_trials, "mean of K noisy trials per candidate (0: one deterministic trial)")->check(CLI::Range(0, 1000));
+  app.add_flag("--fresh-noise", o.fresh_noise, "with --robust: new noise seeds every generation; writes the final mean, scored on unused seeds");
   app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
   std::string tuner_restarts = "none";
   app.add_option("--restarts", tuner_restarts, "none, ipop or bipop (restart a stagnated run with a new population)")
@@ -101,6 +102,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (o.fresh_noise && o.robust_trials <= 0) {
+    std::fprintf(stderr, "nomo-gait-tune: --fresh-noise needs --robust K with K >= 1 (deterministic trials have no noise)\n");
+    return 2;
   }
   o.restarts = tuner_restarts == "ipop"    ? nomo::tune::RestartStrategy::kIpop
                : tuner_restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop
@@ -269,8 +274,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nomo-gait-tune: %s\n", result.error().message.c_str());
     return 1;
   }
-  std::printf("nomo-gait-tune: best fitness %.3f after %d generations, %ld evaluations, sigma %.4f -> %s\n",
-              result->best_fitness, result->generations, result->evaluations, result->final_sigma,
+  std::printf("nomo-gait-tune: %s %.3f after %d generations, %ld evaluations, sigma %.4f -> %s\n",
+              o.fresh_noise ? "final mean's fitness on unused seeds" : "best fitness", result->best_fitness, result->generations, result->evaluations, result->final_sigma,
               result->params_file.c_str());
   return 0;
 }
