@@ -46,7 +46,20 @@ std::array<double, WalkFeedback::kCount> WalkFeedback::Encode() const {
           unit(hip_roll_per_rad, kMaxAngleGain), unit(ankle_roll_per_rad_s, kMaxRateGain)};
 }
 
-WalkParameterRanges::WalkParameterRanges(const LegLengths& legs) : leg_m(legs.thigh_m + legs.shank_m) {}
+WalkParameterRanges::WalkParameterRanges(const LegLengths& legs, WalkRanges b) : leg_m(legs.thigh_m + legs.shank_m), box(b) {}
+
+const char* WalkRangesName(WalkRanges r) { return r == WalkRanges::kExtended ? "extended" : "design"; }
+
+std::optional<WalkRanges> ParseWalkRanges(std::string_view name) {
+  if (name == "design") return WalkRanges::kDesign;
+  if (name == "extended") return WalkRanges::kExtended;
+  return std::nullopt;
+}
+
+namespace {
+double MaxOmega(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxOmega : 10.0; }
+double MaxTiltDeg(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxTiltDeg : 30.0; }
+}  // namespace
 
 std::array<double, WalkParameters::kCount> WalkParameterRanges::Lower(const WalkParameters&) const {
   return {2.0, -1.0, -1.0, 0.0, 0.0, 0.0, 0.0, leg_m / 2.0, 0.0, 0.0, 0.0, -5.0};
@@ -56,7 +69,7 @@ std::array<double, WalkParameters::kCount> WalkParameterRanges::Upper(const Walk
   const double h = std::clamp(p.H_m, leg_m / 2.0, leg_m);
   const double alpha_max = 2.0 * std::sqrt(std::max(0.0, leg_m * leg_m - h * h));
   const double a = std::clamp(p.alpha_max_m, 0.0, alpha_max);
-  return {10.0, 1.0, 1.0, alpha_max, a, a, leg_m / 2.0, leg_m, DegToRad(30.0), DegToRad(10.0), 5.0, 5.0};
+  return {MaxOmega(box), 1.0, 1.0, alpha_max, a, a, leg_m / 2.0, leg_m, DegToRad(MaxTiltDeg(box)), DegToRad(10.0), 5.0, 5.0};
 }
 
 Status WalkParameterRanges::Validate(const WalkParameters& p) const {
@@ -87,7 +100,9 @@ WalkParameters WalkParameterRanges::Decode(const std::array<double, WalkParamete
   for (std::size_t i = 0; i < WalkParameters::kCount; ++i) v[i] = value(i, hi[i]);
   v[7] = p.H_m;
   v[3] = p.alpha_max_m;
-  return WalkParameters::FromArray(v);
+  WalkParameters decoded = WalkParameters::FromArray(v);
+  decoded.ranges = box;
+  return decoded;
 }
 
 std::array<double, WalkParameters::kCount> WalkParameterRanges::Encode(const WalkParameters& p) const {
@@ -110,7 +125,12 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   (void)root.OptionalString("comment");
   ConfigTable w = root.Table("walk");
   WalkParameters p;
-  p.omega_rad_s = w.Double("omega_rad_s", 2.0, 10.0);
+  if (auto name = w.OptionalString("ranges")) {
+    auto box = ParseWalkRanges(*name);
+    if (!box) w.Fail("ranges", "\"" + *name + "\" is neither \"design\" nor \"extended\"");
+    p.ranges = box.value_or(WalkRanges::kDesign);
+  }
+  p.omega_rad_s = w.Double("omega_rad_s", 2.0, MaxOmega(p.ranges));
   p.w12 = w.Double("w12", -1.0, 1.0);
   p.w23 = w.Double("w23", -1.0, 1.0);
   p.alpha_max_m = w.Double("alpha_max_m", 0.0, 1.0);
@@ -118,12 +138,12 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.step_increment_m = w.Double("step_increment_m", 0.0, 1.0);
   p.h_m = w.Double("h_m", 0.0, 1.0);
   p.H_m = w.Double("H_m", 0.0, 1.0);
-  p.r_rad = DegToRad(w.Double("r_deg", 0.0, 30.0));
+  p.r_rad = DegToRad(w.Double("r_deg", 0.0, MaxTiltDeg(p.ranges)));
   p.roll_max_rad = DegToRad(w.Double("roll_max_deg", 0.0, 10.0));
   p.p_gain = w.Double("p_gain", 0.0, 5.0);
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
   // The bounds that depend on the leg lengths and on other parameters.
-  if (auto s = WalkParameterRanges(model.Legs()).Validate(p); !s) w.Fail("H_m", s.error().message);
+  if (auto s = WalkParameterRanges(model.Legs(), p.ranges).Validate(p); !s) w.Fail("H_m", s.error().message);
   if (root.Has("feedback")) {
     ConfigTable f = root.Table("feedback");
     constexpr double a = WalkFeedback::kMaxAngleGain, r = WalkFeedback::kMaxRateGain;
@@ -154,6 +174,10 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
                 robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
                 p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
   out << buf;
+  if (p.ranges != WalkRanges::kDesign) {
+    out << "# Beyond Table 1: omega up to " << kExtendedMaxOmega << " rad/s, r up to " << kExtendedMaxTiltDeg << " deg.\n"
+        << "ranges = \"" << WalkRangesName(p.ranges) << "\"\n";
+  }
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,
                   "\n# Sensory feedback (not one of the twelve): torso pitch and roll from gyro and accelerometer.\n"

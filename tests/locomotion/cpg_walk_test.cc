@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
@@ -70,19 +72,21 @@ TEST(TrajectoryTest, StepLengthAndHeight) {
 TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
   Rng rng(9);
   for (int type = 0; type < kRobotTypeCount; ++type) {
-    const WalkParameterRanges ranges(Model(type).Legs());
-    for (int trial = 0; trial < 200; ++trial) {
-      std::array<double, WalkParameters::kCount> u{};
-      for (double& x : u) x = rng.Uniform01();
-      const WalkParameters p = ranges.Decode(u);
-      EXPECT_TRUE(ranges.Validate(p).ok()) << ranges.Validate(p).error().message;
-      const auto back = ranges.Encode(p);
-      for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(back[i], u[i], 1e-9) << kWalkParameterNames[i];
+    for (WalkRanges box : {WalkRanges::kDesign, WalkRanges::kExtended}) {
+      const WalkParameterRanges ranges(Model(type).Legs(), box);
+      for (int trial = 0; trial < 200; ++trial) {
+        std::array<double, WalkParameters::kCount> u{};
+        for (double& x : u) x = rng.Uniform01();
+        const WalkParameters p = ranges.Decode(u);
+        EXPECT_TRUE(ranges.Validate(p).ok()) << ranges.Validate(p).error().message;
+        const auto back = ranges.Encode(p);
+        for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(back[i], u[i], 1e-9) << kWalkParameterNames[i];
+      }
+      // The ranges follow the leg: H in [(L1+L2)/2, L1+L2].
+      WalkParameters p;
+      p.H_m = ranges.leg_m * 1.01;
+      EXPECT_FALSE(ranges.Validate(p).ok());
     }
-    // The ranges follow the leg: H in [(L1+L2)/2, L1+L2].
-    WalkParameters p;
-    p.H_m = ranges.leg_m * 1.01;
-    EXPECT_FALSE(ranges.Validate(p).ok());
   }
 }
 
@@ -114,6 +118,65 @@ TEST(WalkParametersTest, TomlRoundTripAndErrors) {
   EXPECT_NE(bad.error().message.find("unknown key \"walk.omega\""), std::string::npos) << bad.error().message;
 }
 
+// The extended box: omega up to 20 rad/s and r up to 50 deg, the rest as Table 1. A set in it says so
+// in its file; without that, the design's bounds hold and the file is refused naming the key.
+TEST(WalkParametersTest, ExtendedRangesWidenOnlyFrequencyAndTiltAndAreStatedInTheFile) {
+  const RobotModel m = Model(0);
+  const WalkParameterRanges design(m.Legs());
+  const WalkParameterRanges extended(m.Legs(), WalkRanges::kExtended);
+  std::array<double, WalkParameters::kCount> centre{};
+  centre.fill(0.5);
+  const WalkParameters d = design.Decode(centre);
+  const WalkParameters e = extended.Decode(centre);
+  EXPECT_DOUBLE_EQ(d.omega_rad_s, 6.0);
+  EXPECT_DOUBLE_EQ(e.omega_rad_s, 11.0);
+  EXPECT_NEAR(RadToDeg(d.r_rad), 15.0, 1e-12);
+  EXPECT_NEAR(RadToDeg(e.r_rad), 25.0, 1e-12);
+  EXPECT_EQ(d.ranges, WalkRanges::kDesign);
+  EXPECT_EQ(e.ranges, WalkRanges::kExtended);
+  const auto da = d.AsArray(), ea = e.AsArray();
+  for (std::size_t i = 1; i < WalkParameters::kCount; ++i) {
+    if (i != 8) {
+      EXPECT_DOUBLE_EQ(da[i], ea[i]) << kWalkParameterNames[i];
+    }
+  }
+  EXPECT_FALSE(design.Validate(e).ok());  // omega 11 is beyond Table 1
+  EXPECT_TRUE(extended.Validate(e).ok());
+
+  const std::string file = ::testing::TempDir() + "/walk_extended_type0.toml";
+  WalkParameters fast = e;
+  fast.omega_rad_s = 13.5;
+  fast.r_rad = DegToRad(40.0);
+  ASSERT_TRUE(SaveWalkParameters(file, fast, 0, "extended").ok());
+  auto loaded = LoadWalkParameters(file, m);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->ranges, WalkRanges::kExtended);
+  EXPECT_EQ(loaded->AsArray(), fast.AsArray());
+  // The same numbers claimed as a design set: refused, naming omega.
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string body = text.str();
+  body.replace(body.find("ranges = \"extended\""), std::string("ranges = \"extended\"").size(), "ranges = \"design\"");
+  const std::string design_file = ::testing::TempDir() + "/walk_extended_as_design_type0.toml";
+  std::ofstream(design_file) << body;
+  auto refused = LoadWalkParameters(design_file, m);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("omega_rad_s"), std::string::npos) << refused.error().message;
+  // An unknown box name is refused by name.
+  body.replace(body.find("ranges = \"design\""), std::string("ranges = \"design\"").size(), "ranges = \"wide\"");
+  std::ofstream(design_file) << body;
+  auto unknown = LoadWalkParameters(design_file, m);
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("\"wide\" is neither"), std::string::npos) << unknown.error().message;
+  // A design set is written without the key, as before.
+  ASSERT_TRUE(SaveWalkParameters(file, d, 0, "design").ok());
+  std::ifstream plain(file);
+  std::stringstream plain_text;
+  plain_text << plain.rdbuf();
+  EXPECT_EQ(plain_text.str().find("ranges"), std::string::npos);
+}
+
 TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
   const WalkFeedback none = WalkFeedback::Decode({0.5, 0.5, 0.5, 0.5});
   EXPECT_FALSE(none.Any());
@@ -140,8 +203,10 @@ TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
   ASSERT_TRUE(open.ok()) << open.error().message;
   EXPECT_FALSE(open->feedback.Any());
   // A gain out of its range is named.
-  auto bad = LoadAfterAppending(
-      file, "\n[feedback]\nhip_pitch_per_rad = 3\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = 0\nankle_roll_per_rad_s = 0\n", m);
+  auto bad = LoadAfterAppending(file,
+                                "\n[feedback]\nhip_pitch_per_rad = 3\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = "
+                                "0\nankle_roll_per_rad_s = 0\n",
+                                m);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("hip_pitch_per_rad"), std::string::npos) << bad.error().message;
 }

@@ -172,6 +172,30 @@ TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
   EXPECT_NE(mismatched.error().message.find("16-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
 }
 
+// --ranges extended: decoded into the wider box, the written set says so and loads; an extended set
+// cannot start a design-range run (it would be clamped into Table 1 without a word).
+TEST(GaitTunerTest, ExtendedRangesRunWritesAnExtendedSetThatADesignRunRefusesToStartFrom) {
+  TunerOptions o = TinyRun("gait_tune_extended", 1, 0.05);
+  o.ranges = loco::WalkRanges::kExtended;
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->best.ranges, loco::WalkRanges::kExtended);
+  EXPECT_GT(r->best.omega_rad_s, 10.0);  // near the extended centre, 11 rad/s
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto loaded = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->ranges, loco::WalkRanges::kExtended);
+  TunerOptions design = TinyRun("gait_tune_extended_start", 1, 0.05);
+  design.start_file = r->params_file;
+  auto refused = RunTuner(design, nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("give --ranges extended"), std::string::npos) << refused.error().message;
+  design.ranges = loco::WalkRanges::kExtended;
+  auto started = RunTuner(design, nullptr);
+  ASSERT_TRUE(started.ok()) << started.error().message;
+  EXPECT_NEAR(started->best.omega_rad_s, loaded->omega_rad_s, 0.5);
+}
+
 // Robust trials: the same K seeds in every generation unless fresh noise is asked for, in which case
 // every generation draws its own (shared by all its candidates) and no two rounds share a seed.
 TEST(GaitTunerTest, FreshNoiseDrawsNewSeedsEveryGenerationAndSharesThemWithinOne) {

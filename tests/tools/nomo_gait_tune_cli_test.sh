@@ -24,6 +24,11 @@ if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$o
 grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --robust 1 --fresh-noise --from-config --out "$out/fresh" 2>/dev/null | grep -q "final mean's fitness on unused seeds"
 test -f "$out/fresh/type1.toml"
+# --ranges extended: the wider box, stated in the written set; an unknown box is refused.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --ranges extended --out "$out/extended" 2>/dev/null | grep -q "best fitness"
+grep -q '^ranges = "extended"' "$out/extended/type1.toml"
+"$bin" evaluate --params "$out/extended/type1.toml" --robot-type 1 --window 1 | grep -q '"trials": 1'
+if "$bin" --robot-type 1 --generations 1 --ranges wide --out "$out/wide" 2>/dev/null; then echo "--ranges wide accepted" >&2; exit 1; fi
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

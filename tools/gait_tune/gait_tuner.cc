@@ -53,7 +53,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
   if (!model) return model.error();
   auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
   if (!steering) return steering.error();
-  const loco::WalkParameterRanges ranges(model->Legs());
+  const loco::WalkParameterRanges ranges(model->Legs(), o.ranges);
   return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x, std::uint64_t noise_round) {
     const loco::WalkParameters p = DecodeCandidate(ranges, x, o.feedback);
     WalkTrialOptions t;
@@ -75,7 +75,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
 Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(const GenerationReport&)>& progress) {
   auto model = LoadRobotModel(o.config_dir, o.robot_type);
   if (!model) return model.error();
-  const loco::WalkParameterRanges ranges(model->Legs());
+  const loco::WalkParameterRanges ranges(model->Legs(), o.ranges);
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
@@ -96,6 +96,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     auto p = o.start_from_config ? loco::LoadWalkParameters(o.config_dir, o.robot_type, *model)
                                  : loco::LoadWalkParameters(o.start_file, *model);
     if (!p) return p.error();
+    if (p->ranges == loco::WalkRanges::kExtended && o.ranges == loco::WalkRanges::kDesign) {
+      return Error{(o.start_from_config ? o.config_dir + "/walk/type" + std::to_string(o.robot_type) + ".toml" : o.start_file) +
+                   ": an extended-range set does not fit a design-range run (give --ranges extended)"};
+    }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
     if (o.feedback) {

@@ -54,6 +54,7 @@ struct TunerOptions {
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
+  loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
   int restart_stall_generations = 0;  // with restarts: also restart a run whose best has not improved this long (0: off)

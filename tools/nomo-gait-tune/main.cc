@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--window", o.window_s, "walking window in seconds")->check(CLI::Range(0.5, 600.0));
   app.add_option("--workers", o.workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
   app.add_option("--robust", o.robust_trials, "mean of K noisy trials per candidate (0: one deterministic trial)")->check(CLI::Range(0, 1000));
+  std::string ranges_name = "design";
+  app.add_option("--ranges", ranges_name, "the parameter box: design (Table 1) or extended (omega to 20 rad/s, r to 50 deg)")
+      ->check(CLI::IsMember({"design", "extended"}));
   app.add_flag("--fresh-noise", o.fresh_noise, "with --robust: new noise seeds every generation; writes the final mean, scored on unused seeds");
   app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
   std::string tuner_restarts = "none";
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nomo-gait-tune: --fresh-noise needs --robust K with K >= 1 (deterministic trials have no noise)\n");
     return 2;
   }
+  o.ranges = nomo::loco::ParseWalkRanges(ranges_name).value_or(nomo::loco::WalkRanges::kDesign);
   o.restarts = tuner_restarts == "ipop"    ? nomo::tune::RestartStrategy::kIpop
                : tuner_restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop
                                            : nomo::tune::RestartStrategy::kNone;

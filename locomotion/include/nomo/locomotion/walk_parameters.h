@@ -4,6 +4,8 @@
 // and stored per robot type in config/walk/typeT.toml.
 
 #include <array>
+#include <optional>
+#include <string_view>
 #include <string>
 
 #include "nomo/core/error.h"
@@ -30,6 +32,14 @@ struct WalkFeedback {
   std::array<double, kCount> Encode() const;
 };
 
+// The box the twelve live in. kDesign is Table 1. kExtended, an extension for speed, lets the
+// oscillator frequency go up to kExtendedMaxOmega and the forward tilt up to kExtendedMaxTilt, the rest
+// as Table 1: every fast set found in Table 1 sits at its omega = 10 rad/s and r = 30 deg bounds, and in
+// the extended box the tuner's bests lie inside both (docs/tuning/README.md).
+enum class WalkRanges { kDesign, kExtended };
+inline constexpr double kExtendedMaxOmega = 20.0;     // rad/s
+inline constexpr double kExtendedMaxTiltDeg = 50.0;
+
 struct WalkParameters {
   double omega_rad_s = 6.0;        // oscillator frequency (all three)
   double w12 = 0.5;                // coupling roll <-> legs (w12 = w21 = w13 = w31)
@@ -44,6 +54,7 @@ struct WalkParameters {
   double p_gain = 0.5;             // PD tracking: PdController::ForWalk corrects 0.12 p_gain of the error per cycle
   double d_gain = 0.0;
   WalkFeedback feedback;           // not one of the twelve (see WalkFeedback)
+  WalkRanges ranges = WalkRanges::kDesign;  // the box the set was tuned in and is checked against
 
   static constexpr std::size_t kCount = 12;
   std::array<double, kCount> AsArray() const;
@@ -58,8 +69,9 @@ inline constexpr std::array<const char*, WalkParameters::kCount> kWalkParameterN
 // alpha_max, and alpha_max up to 2 sqrt((L1+L2)^2 - H^2): those bounds depend on other parameters, so
 // the [0,1] mapping decodes H first, then alpha_max, then alpha0 and St.
 struct WalkParameterRanges {
-  explicit WalkParameterRanges(const LegLengths& legs);
+  explicit WalkParameterRanges(const LegLengths& legs, WalkRanges box = WalkRanges::kDesign);
   double leg_m;  // L1 + L2
+  WalkRanges box;
   std::array<double, WalkParameters::kCount> Lower(const WalkParameters& p) const;
   std::array<double, WalkParameters::kCount> Upper(const WalkParameters& p) const;
   Status Validate(const WalkParameters& p) const;
@@ -68,6 +80,9 @@ struct WalkParameterRanges {
 };
 
 Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotModel& model);
+// The file's `ranges` key: "design" (the default when absent) or "extended".
+const char* WalkRangesName(WalkRanges r);
+std::optional<WalkRanges> ParseWalkRanges(std::string_view name);
 // config_dir/walk/type<T>.toml
 Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int robot_type, const RobotModel& model);
 Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment);
