@@ -18,7 +18,7 @@ double Approach(double current, double target, double max_delta) {
 
 }  // namespace
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope) {
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope, WalkSprint* sprint) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();
   ConfigTable s = (*doc)->Root().Table("steering");
@@ -41,6 +41,14 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* env
   env.max_walking_turn_rad_s = e.Double("max_walking_turn_rad_s", 0.01, 5.0, env.max_walking_turn_rad_s);
   env.max_spot_turn_rad_s = e.Double("max_spot_turn_rad_s", 0.01, 5.0, env.max_spot_turn_rad_s);
   if (envelope) *envelope = env;
+  ConfigTable sp = (*doc)->Root().Table("sprint");
+  WalkSprint gear;
+  gear.entry_s = sp.Double("entry_s", 0.0, 60.0, gear.entry_s);
+  gear.blend_s = sp.Double("blend_s", 0.02, 10.0, gear.blend_s);
+  gear.leave_blend_s = sp.Double("leave_blend_s", 0.02, 10.0, gear.leave_blend_s);
+  gear.min_forward_fraction = sp.Double("min_forward_fraction", 0.1, 1.0, gear.min_forward_fraction);
+  gear.max_turn_rad_s = sp.Double("max_turn_rad_s", 0.0, 1.0, gear.max_turn_rad_s);
+  if (sprint) *sprint = gear;
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return w;
 }
@@ -57,6 +65,36 @@ void CpgWalk::Reset() {
   smoothed_ = WalkRequest{};
   start_ramp_ = 0.0;
   previous_left_phase_ = oscillators_.left();
+}
+
+namespace {
+WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) {
+  const auto x = a.AsArray(), y = b.AsArray();
+  std::array<double, WalkParameters::kCount> v{};
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = x[i] + u * (y[i] - x[i]);
+  WalkParameters p = WalkParameters::FromArray(v);
+  const auto fa = a.feedback.Encode(), fb = b.feedback.Encode();
+  std::array<double, WalkFeedback::kCount> f{};
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = fa[i] + u * (fb[i] - fa[i]);
+  p.feedback = WalkFeedback::Decode(f);
+  p.ranges = u < 1.0 ? WalkRanges::kExtended : b.ranges;  // in between, a blend may leave either box
+  return p;
+}
+}  // namespace
+
+void CpgWalk::BlendTo(const WalkParameters& target, double blend_s) {
+  blend_from_ = params_;
+  blend_to_ = target;
+  blend_elapsed_s_ = 0.0;
+  blend_s_ = std::max(blend_s, 1e-9);
+}
+
+void CpgWalk::SetParameters(const WalkParameters& params) {
+  params_ = params;
+  blend_s_ = 0.0;
+  oscillators_.SetFrequency(params_.omega_rad_s);
+  oscillators_.SetCouplings(params_.w12, params_.w23);
+  state_.alpha_m = std::clamp(state_.alpha_m, -params_.alpha_max_m, params_.alpha_max_m);
 }
 
 LocomotionLimits CpgWalk::Limits() const {
@@ -140,6 +178,15 @@ void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, d
 }
 
 void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targets) {
+  if (blending()) {
+    blend_elapsed_s_ += dt;
+    const double u = std::min(1.0, blend_elapsed_s_ / blend_s_);
+    params_ = u >= 1.0 ? blend_to_ : Lerp(blend_from_, blend_to_, u);
+    if (u >= 1.0) blend_s_ = 0.0;
+    oscillators_.SetFrequency(params_.omega_rad_s);
+    oscillators_.SetCouplings(params_.w12, params_.w23);
+    state_.alpha_m = std::clamp(state_.alpha_m, -params_.alpha_max_m, params_.alpha_max_m);
+  }
   const LocomotionLimits limits = Limits();
   WalkRequest goal = request;
   goal.forward_m_s = std::clamp(goal.forward_m_s, -limits.max_backward_m_s, limits.max_forward_m_s);

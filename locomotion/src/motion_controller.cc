@@ -17,9 +17,18 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   auto params = LoadWalkParameters(config_dir, model.type, model);
   if (!params) return params.error();
   WalkEnvelope envelope;
-  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope);
+  WalkSprint sprint;
+  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope, &sprint);
   if (!steering) return steering.error();
   std::unique_ptr<MotionController> c(new MotionController(model, *params, *steering, envelope));
+  c->sprint_ = sprint;
+  const std::string sprint_file = config_dir + "/walk/sprint_type" + std::to_string(model.type) + ".toml";
+  if (std::filesystem::exists(sprint_file)) {
+    auto sprint_params = LoadWalkParameters(sprint_file, model);
+    if (!sprint_params) return sprint_params.error();
+    c->sprint_params_ = *sprint_params;
+    c->sprint_top_m_s_ = CpgWalk(model, *sprint_params).Limits().max_forward_m_s;
+  }
   auto kick = LoadKeyframeMotion(config_dir + "/motions/kick_right.toml", model);
   if (!kick) return kick.error();
   // The kick was made (and measured) from the zero pose: legs straight, arms forward. From the walk's
@@ -79,7 +88,7 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
 MotionController::MotionController(const RobotModel& model, const WalkParameters& params, const WalkSteering& steering,
                                    const WalkEnvelope& envelope)
     : model_(model), walk_(model, params, steering), walk_pd_(PdController::ForWalk(model, params)), motion_pd_(model, 0.8, 0.0),
-      envelope_(envelope), head_speed_rad_s_(steering.head_speed_rad_s) {}
+      envelope_(envelope), params_(params), head_speed_rad_s_(steering.head_speed_rad_s) {}
 
 LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const {
   LocomotionRequest r = in;
@@ -94,7 +103,53 @@ LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const 
   return r;
 }
 
+void MotionController::LeaveSprint(double blend_s) {
+  sprint_wish_s_ = 0.0;
+  if (!sprinting_) return;
+  sprinting_ = false;
+  walk_.BlendTo(params_, blend_s);
+}
+
+WalkRequest MotionController::Gear(const LocomotionRequest& request, const WalkRequest& enveloped, double dt) {
+  if (!sprint_params_) return enveloped;
+  const double top = limits_.max_forward_m_s;
+  // "Falling" counts: the fall detector says so for any pitch or roll rate above 2 rad/s, which a fast
+  // gait's torso reaches on its own; a real fall ends lying, and that leaves the sprint.
+  const Posture posture = fall_.posture();
+  const bool on_feet = posture == Posture::kUpright || posture == Posture::kFalling;
+  const bool qualifies = request.motion == LocomotionRequest::Motion::kWalk && on_feet &&
+                         request.forward_m_s >= sprint_.min_forward_fraction * top &&
+                         std::abs(request.turn_rad_s) <= sprint_.max_turn_rad_s && std::abs(request.side_m_s) <= 0.05 * top;
+  if (!qualifies) {
+    if (sprinting_) leaving_ = true;
+    LeaveSprint(sprint_.leave_blend_s);
+    // Out of a sprint: straight on until the set is back and the gait has slowed to what is asked
+    // (turning at sprint speed threw the robot over in 8 of 10 trials).
+    if (leaving_) {
+      leaving_ = walk_.blending() || walk_.Odometry().forward_m_s > std::max(0.0, enveloped.forward_m_s) + 0.02;
+      if (leaving_) return {enveloped.forward_m_s, 0.0, 0.0};
+    }
+    return enveloped;
+  }
+  leaving_ = false;
+  if (!sprinting_) {
+    sprint_wish_s_ += dt;
+    if (sprint_wish_s_ < sprint_.entry_s || !walk_.state().walking) return enveloped;
+    sprinting_ = true;
+    ++sprints_;
+    walk_.BlendTo(*sprint_params_, sprint_.blend_s);
+  }
+  // The sprint set at its own top speed (the walk clamps to what the blended set can do), straight on.
+  return {sprint_top_m_s_, 0.0, request.turn_rad_s};
+}
+
 void MotionController::StartMotion(const KeyframeMotion* motion, const Perception& p, double p_gain) {
+  // After a kick or get-up the walk starts from its own set, even if it was on its way back.
+  if (sprint_params_) {
+    sprinting_ = leaving_ = false;
+    sprint_wish_s_ = 0.0;
+    walk_.SetParameters(params_);
+  }
   current_ = motion;
   player_.Start(*motion, p.joint_angle_rad);
   motion_pd_.SetGains(p_gain, 0.0);
@@ -138,8 +193,11 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
     const LocomotionRequest safe = Envelope(request);
     walk_request = {safe.forward_m_s, safe.side_m_s, safe.turn_rad_s};
   }
+  walk_request = Gear(request, walk_request, dt);
   if (posture != Posture::kUpright && posture != Posture::kFalling) walk_.Reset();
   walk_.Step(walk_request, dt, targets_);
+  // The tracker's gains are the walk set's own, blended with it.
+  walk_pd_.SetGains(PdController::kWalkGainPerCycle * walk_.params().p_gain, PdController::kWalkGainPerCycle * walk_.params().d_gain);
   head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, head_speed_rad_s_ * dt);
   head_pitch_ = Towards(head_pitch_, request.head_pitch_rad, head_speed_rad_s_ * dt);
   if (const JointModel* j = model_.Joint(JointId::kHeadYaw)) targets_.Set(JointId::kHeadYaw, std::clamp(head_yaw_, j->min_rad, j->max_rad));

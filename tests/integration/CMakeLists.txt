@@ -5,6 +5,7 @@ nomo_add_test(nomo_integration_test
     agent_pipeline_test.cc
     localizer_test.cc
     motion_acceptance_test.cc
+    sprint_test.cc
     walk_acceptance_test.cc
     world_model_sim_test.cc
   DEPS nomo::agent nomo::locomotion nomo::simserver nomo::simserver_client)

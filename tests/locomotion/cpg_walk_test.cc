@@ -307,6 +307,48 @@ TEST(CpgWalkTest, StartAmplitudeIsNotMotion) {
   EXPECT_EQ(walk.state().strides, strides);
 }
 
+// BlendTo: the parameters move linearly to the target's over the blend time, the oscillators keep
+// their phases (no jump), and the step amplitude follows a smaller alpha_max down.
+TEST(CpgWalkTest, BlendsIntoAnotherSetWithoutAPhaseJump) {
+  const RobotModel m = Model(1);
+  const WalkParameters from = *LoadWalkParameters(NOMO_CONFIG_DIR, 1, m);
+  WalkParameters to = from;
+  to.omega_rad_s = from.omega_rad_s + 2.0;
+  to.H_m = from.H_m - 0.01;
+  to.alpha_max_m = 0.5 * from.alpha_max_m;
+  to.p_gain = from.p_gain + 1.0;
+  CpgWalk walk(m, from);
+  PerJoint<double> t;
+  for (int i = 0; i < 300; ++i) walk.Step({1.0, 0, 0}, 0.02, t);  // at full step amplitude
+  ASSERT_NEAR(walk.state().alpha_m, from.alpha_max_m, 1e-9);
+  walk.BlendTo(to, 1.0);
+  EXPECT_TRUE(walk.blending());
+  EXPECT_EQ(walk.target_params().omega_rad_s, to.omega_rad_s);
+  double phase = walk.state().left_phase_travel_rad;
+  for (int i = 0; i < 25; ++i) {
+    walk.Step({1.0, 0, 0}, 0.02, t);
+    const double advance = walk.state().left_phase_travel_rad - phase;
+    phase = walk.state().left_phase_travel_rad;
+    EXPECT_GT(advance, 0.0);
+    EXPECT_LT(advance, 2.0 * to.omega_rad_s * 0.02) << "cycle " << i;  // no jump
+    EXPECT_LE(walk.state().alpha_m, walk.params().alpha_max_m + 1e-12);
+  }
+  // Half-way: every parameter half-way.
+  EXPECT_NEAR(walk.params().omega_rad_s, 0.5 * (from.omega_rad_s + to.omega_rad_s), 1e-9);
+  EXPECT_NEAR(walk.params().H_m, from.H_m - 0.005, 1e-9);
+  EXPECT_NEAR(walk.params().p_gain, from.p_gain + 0.5, 1e-9);
+  EXPECT_NEAR(walk.state().alpha_m, 0.75 * from.alpha_max_m, 1e-9);
+  for (int i = 0; i < 25; ++i) walk.Step({1.0, 0, 0}, 0.02, t);
+  EXPECT_FALSE(walk.blending());
+  EXPECT_EQ(walk.params().AsArray(), to.AsArray());
+  EXPECT_NEAR(walk.state().alpha_m, to.alpha_max_m, 1e-9);
+  EXPECT_TRUE(walk.state().walking);
+  // At once: the set is the given one straight away.
+  walk.SetParameters(from);
+  EXPECT_FALSE(walk.blending());
+  EXPECT_EQ(walk.params().AsArray(), from.AsArray());
+}
+
 TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
   auto s = LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
   ASSERT_TRUE(s.ok()) << s.error().message;
@@ -316,6 +358,13 @@ TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_NEAR(s->max_heading_error_rad, d.max_heading_error_rad, 1e-6);
   EXPECT_NEAR(s->arms_down_rad, d.arms_down_rad, 1e-9);
   EXPECT_NEAR(s->head_speed_rad_s, d.head_speed_rad_s, 1e-9);
+  WalkSprint sprint{0, 0, 0, 0};
+  ASSERT_TRUE(LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml", nullptr, &sprint).ok());
+  const WalkSprint ds;
+  EXPECT_NEAR(sprint.entry_s, ds.entry_s, 1e-9);
+  EXPECT_NEAR(sprint.blend_s, ds.blend_s, 1e-9);
+  EXPECT_NEAR(sprint.min_forward_fraction, ds.min_forward_fraction, 1e-9);
+  EXPECT_NEAR(sprint.max_turn_rad_s, ds.max_turn_rad_s, 1e-9);
   // A bad file is refused, naming the place.
   auto load = [](const std::string& name, const char* text) {
     const std::string file = ::testing::TempDir() + "/" + name;

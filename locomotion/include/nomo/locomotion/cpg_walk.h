@@ -50,7 +50,18 @@ struct WalkEnvelope {
   double max_spot_turn_rad_s = 0.5;
 };
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr);
+// When the motion controller shifts into its sprint set (walk/sprint_typeT.toml, optional per type) and
+// back ([sprint] of config/locomotion.toml): only for a straight request at the envelope's top speed,
+// held for entry_s; the parameters blend over blend_s each way (CpgWalk::BlendTo).
+struct WalkSprint {
+  double entry_s = 1.0;               // the straight full-speed request held this long before shifting up
+  double blend_s = 2.0;               // parameter blend into the sprint set
+  double leave_blend_s = 1.0;         // ... and back
+  double min_forward_fraction = 0.95;  // of the envelope's forward limit: what counts as "full speed"
+  double max_turn_rad_s = 0.05;        // a request turning more leaves (or never enters) the sprint
+};
+
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr);
 
 struct WalkState {
   bool walking = false;
@@ -82,6 +93,16 @@ class CpgWalk {
   // The request as the gait currently realises it (after smoothing): the walk's odometry.
   WalkRequest Odometry() const { return state_.walking ? smoothed_ : WalkRequest{}; }
   const WalkParameters& params() const { return params_; }
+  // Changes to another parameter set without stopping: each of the twelve (and the feedback gains)
+  // moves linearly from its current value to `target`'s over `blend_s`, so the oscillators keep their
+  // phases, the stance height changes smoothly and the step amplitude follows the blended alpha_max
+  // down. Used by the motion controller to shift into its sprint set and back.
+  void BlendTo(const WalkParameters& target, double blend_s);
+  // At once (and ends a blend): for a walk that is about to be reset anyway.
+  void SetParameters(const WalkParameters& params);
+  bool blending() const { return blend_s_ > 0.0; }
+  // Where the current blend is heading (the current set when not blending).
+  const WalkParameters& target_params() const { return blending() ? blend_to_ : params_; }
 
   // Ankle target of one leg relative to its hip, ground-aligned frame (x right, y forward, z up), for a
   // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line.
@@ -100,6 +121,8 @@ class CpgWalk {
   double previous_left_phase_ = 0.0;
   double start_ramp_ = 0.0;  // 0 standing .. 1 full gait amplitude (h, sway)
   double measured_yaw_rate_ = 0.0;
+  WalkParameters blend_from_, blend_to_;
+  double blend_s_ = 0.0, blend_elapsed_s_ = 0.0;  // blend_s_ 0: not blending
   // Torso attitude for the feedback: complementary filter of gyro and accelerometer (rad, rad/s).
   double pitch_rad_ = 0.0, roll_rad_ = 0.0, pitch_rate_ = 0.0, roll_rate_ = 0.0;
   bool attitude_valid_ = false;

@@ -19,7 +19,8 @@ namespace nomo::loco {
 class MotionController {
  public:
   // Loads walk/typeT.toml, locomotion.toml and the motions under config_dir (motions/kick_right.toml;
-  // motions/getup_front_typeT.toml and getup_back_typeT.toml when present for this type).
+  // motions/getup_front_typeT.toml and getup_back_typeT.toml when present for this type), and the
+  // sprint set walk/sprint_typeT.toml when present.
   static Result<std::unique_ptr<MotionController>> Create(const RobotModel& model, const std::string& config_dir);
 
   // One cycle: the request and the latest perception in, joint velocities out.
@@ -34,6 +35,11 @@ class MotionController {
   // How the body moved last cycle according to the gait (robot ground frame).
   WalkRequest Odometry() const { return player_.active() ? WalkRequest{} : walk_.Odometry(); }
   int kicks_started() const { return kicks_; }
+  // The sprint gear ([sprint] of locomotion.toml): this type has a sprint set, and is in it (or
+  // blending into it) now.
+  bool has_sprint() const { return sprint_params_.has_value(); }
+  bool sprinting() const { return sprinting_; }
+  int sprints_started() const { return sprints_; }
   int getups_started() const { return getups_; }
 
  private:
@@ -41,6 +47,9 @@ class MotionController {
   // The request clamped to the envelope: less forward speed while turning.
   LocomotionRequest Envelope(const LocomotionRequest& request) const;
   void StartMotion(const KeyframeMotion* motion, const Perception& p, double p_gain);
+  // Shifts into the sprint set or back for this cycle's request; returns the request for the walk.
+  WalkRequest Gear(const LocomotionRequest& request, const WalkRequest& enveloped, double dt_s);
+  void LeaveSprint(double blend_s);
 
   RobotModel model_;
   CpgWalk walk_;
@@ -53,6 +62,14 @@ class MotionController {
   LocomotionLimits limits_;
   LocomotionLimits gait_limits_;  // what the gait can do at most
   WalkEnvelope envelope_;
+  WalkParameters params_;                       // the walk set (walk/typeT.toml)
+  std::optional<WalkParameters> sprint_params_;  // walk/sprint_typeT.toml
+  double sprint_top_m_s_ = 0.0;                 // its forward limit
+  WalkSprint sprint_;
+  bool sprinting_ = false;
+  bool leaving_ = false;        // out of the sprint, slowing down straight before anything else
+  double sprint_wish_s_ = 0.0;  // how long the request has qualified for the sprint
+  int sprints_ = 0;
   PerJoint<double> targets_;
   double head_yaw_ = 0.0, head_pitch_ = 0.0;
   double head_speed_rad_s_;

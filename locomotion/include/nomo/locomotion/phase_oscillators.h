@@ -5,7 +5,7 @@
 // oscillator in phase with the right leg (the initial conditions of eq. 5, phi = (0, pi, 0)).
 //
 // Integrator: classic Runge-Kutta 4 at the 20 ms control step. The right-hand side is smooth and the
-// step is a sizeable fraction of a gait period (omega up to 10 rad/s: 0.2 rad per step), where Euler's
+// step is a sizeable fraction of a gait period (omega up to 10 rad/s in Table 1, 20 extended: 0.2-0.4 rad per step), where Euler's
 // phase error would shift the legs' relative timing; RK4's local error is O(dt^5) for four cheap
 // evaluations.
 
@@ -18,6 +18,10 @@ class PhaseOscillators {
   PhaseOscillators(double omega_rad_s, double w12, double w23);
   void Reset(const std::array<double, 3>& phases = {0.0, 3.14159265358979323846, 0.0}) { phi_ = phases; }
   void SetFrequency(double omega_rad_s) { omega_ = omega_rad_s; }
+  void SetCouplings(double w12, double w23) {
+    w12_ = w12;
+    w23_ = w23;
+  }
   void Step(double dt_s);
   // Phases wrapped into [0, 2 pi).
   double roll() const { return Wrap(phi_[0]); }
