@@ -41,6 +41,11 @@ endif()
 if(NOMO_BUILD_TESTS)
   add_test(NAME tools.gait_grid_small COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/gait_grid.py
            --bin $<TARGET_FILE:nomo-gait-tune> --out ${CMAKE_CURRENT_BINARY_DIR}/gait_grid_small --small)
+  # The extended box, one run per (mu, lambda): the summary says which box it searched.
+  add_test(NAME tools.gait_grid_small_extended COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/gait_grid.py
+           --bin $<TARGET_FILE:nomo-gait-tune> --out ${CMAKE_CURRENT_BINARY_DIR}/gait_grid_small_extended --small --runs 1
+           --ranges extended)
+  set_tests_properties(tools.gait_grid_small_extended PROPERTIES PASS_REGULAR_EXPRESSION "extended ranges")
 endif()
 
 if(NOMO_BUILD_TESTS)

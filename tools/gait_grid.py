@@ -26,6 +26,8 @@ def main():
     ap.add_argument("--feedback", action="store_true", help="tune the walk's feedback gains too (16-D)")
     ap.add_argument("--max-evals", type=int, default=0, help="evaluation budget per run (0: generations only)")
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--ranges", choices=["design", "extended"], default="design",
+                    help="the parameter box: Table 1 (the paper's grid) or extended (omega to 20 rad/s, r to 50 deg)")
     args = ap.parse_args()
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
     runs, generations, window, target = args.runs, args.generations, 10.0, 9.0
@@ -42,6 +44,8 @@ def main():
                    "--seed", str(1000 * mu + 10 * lam + run), "--out", out]
             if args.feedback:
                 cmd.append("--feedback")
+            if args.ranges != "design":
+                cmd += ["--ranges", args.ranges]
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
             run_start = time.monotonic()
@@ -67,7 +71,7 @@ def main():
                      f"| {evals} | {wall:.0f} s |\n")
         hits = sum(1 for r in rows if r[3])
         total_evals = sum(r[6] for r in rows)
-        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {generations} generations each, "
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges, {generations} generations each, "
                  f"{total_evals} evaluations in {grid_wall:.0f} s ({total_evals / max(grid_wall, 1e-9):.1f} evaluations/s "
                  f"with {args.workers} workers).\n")
     print(open(summary).read())
