@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -80,12 +81,14 @@ SprintRun RunSprint(int type, const std::string& config_dir, double straight_s, 
   return r;
 }
 
-TEST(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) {
-  const int type = 1;
+class SprintGearTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) {
+  const int type = GetParam();
   const std::string with = ConfigCopy("sprint_with", type, true);
   const std::string without = ConfigCopy("sprint_without", type, false);
-  ASSERT_TRUE(fs::exists(fs::path(with) / "walk" / "sprint_type1.toml")) << "type 1 ships a sprint set";
-  constexpr int kVariants = 10;
+  ASSERT_TRUE(fs::exists(fs::path(with) / "walk" / ("sprint_type" + std::to_string(type) + ".toml"))) << "type " << type << " ships a sprint set";
+  const int kVariants = std::getenv("NOMO_SPRINT_VARIANTS") ? std::atoi(std::getenv("NOMO_SPRINT_VARIANTS")) : 10;
   int falls_with = 0, falls_without = 0, turned = 0, turn_falls = 0;
   double with_m = 0.0, without_m = 0.0;
   for (int k = 0; k < kVariants; ++k) {
@@ -117,6 +120,9 @@ TEST(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) {
   EXPECT_GT(with_m, 1.6 * without_m);
   EXPECT_GE(turned, kVariants - 1);  // and it does turn afterwards
 }
+
+// The types that ship a sprint set.
+INSTANTIATE_TEST_SUITE_P(Shipped, SprintGearTest, ::testing::Values(1));
 
 }  // namespace
 }  // namespace nomo

@@ -137,15 +137,16 @@ int main(int argc, char** argv) {
   }
   const double p50 = Percentile(think_ms, 0.5), p99 = Percentile(think_ms, 0.99);
   const double max = think_ms.empty() ? 0.0 : *std::max_element(think_ms.begin(), think_ms.end());
-  std::fprintf(stderr, "nomo-agent %s (type %d): %s; %lld cycles, think p50 %.3f ms p99 %.3f ms max %.2f ms, %lld kicks, %lld beams\n",
+  std::fprintf(stderr, "nomo-agent %s (type %d): %s; %lld cycles, think p50 %.3f ms p99 %.3f ms max %.2f ms, %lld kicks, %lld sprints, %lld beams\n",
                who.c_str(), (*agent)->robot_type(), reason.c_str(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
-               static_cast<long long>((*agent)->motion().kicks_started()), static_cast<long long>((*agent)->beams()));
+               static_cast<long long>((*agent)->motion().kicks_started()), static_cast<long long>((*agent)->motion().sprints_started()),
+               static_cast<long long>((*agent)->beams()));
   if (!stats_file.empty()) {
     if (std::FILE* f = std::fopen(stats_file.c_str(), "w")) {
       std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
-                      "\"kicks\": %d, \"exit\": \"%s\"}\n",
+                      "\"kicks\": %d, \"sprints\": %d, \"exit\": \"%s\"}\n",
                    options.team_name.c_str(), options.unum, (*agent)->robot_type(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
-                   (*agent)->motion().kicks_started(), exit_code == 0 ? "ok" : "error");
+                   (*agent)->motion().kicks_started(), (*agent)->motion().sprints_started(), exit_code == 0 ? "ok" : "error");
       std::fclose(f);
     }
   }
