@@ -48,6 +48,8 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* env
   gear.leave_blend_s = sp.Double("leave_blend_s", 0.02, 10.0, gear.leave_blend_s);
   gear.min_forward_fraction = sp.Double("min_forward_fraction", 0.1, 1.0, gear.min_forward_fraction);
   gear.max_turn_rad_s = sp.Double("max_turn_rad_s", 0.0, 1.0, gear.max_turn_rad_s);
+  gear.max_side_fraction = sp.Double("max_side_fraction", 0.0, 1.0, gear.max_side_fraction);
+  gear.slowed_margin_m_s = sp.Double("slowed_margin_m_s", 0.0, 1.0, gear.slowed_margin_m_s);
   if (sprint) *sprint = gear;
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return w;

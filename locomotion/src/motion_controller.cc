@@ -119,14 +119,14 @@ WalkRequest MotionController::Gear(const LocomotionRequest& request, const WalkR
   const bool on_feet = posture == Posture::kUpright || posture == Posture::kFalling;
   const bool qualifies = request.motion == LocomotionRequest::Motion::kWalk && on_feet &&
                          request.forward_m_s >= sprint_.min_forward_fraction * top &&
-                         std::abs(request.turn_rad_s) <= sprint_.max_turn_rad_s && std::abs(request.side_m_s) <= 0.05 * top;
+                         std::abs(request.turn_rad_s) <= sprint_.max_turn_rad_s && std::abs(request.side_m_s) <= sprint_.max_side_fraction * top;
   if (!qualifies) {
     if (sprinting_) leaving_ = true;
     LeaveSprint(sprint_.leave_blend_s);
     // Out of a sprint: straight on until the set is back and the gait has slowed to what is asked
     // (turning at sprint speed threw the robot over in 8 of 10 trials).
     if (leaving_) {
-      leaving_ = walk_.blending() || walk_.Odometry().forward_m_s > std::max(0.0, enveloped.forward_m_s) + 0.02;
+      leaving_ = walk_.blending() || walk_.Odometry().forward_m_s > std::max(0.0, enveloped.forward_m_s) + sprint_.slowed_margin_m_s;
       if (leaving_) return {enveloped.forward_m_s, 0.0, 0.0};
     }
     return enveloped;

@@ -358,13 +358,16 @@ TEST(WalkSteeringTest, ConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_NEAR(s->max_heading_error_rad, d.max_heading_error_rad, 1e-6);
   EXPECT_NEAR(s->arms_down_rad, d.arms_down_rad, 1e-9);
   EXPECT_NEAR(s->head_speed_rad_s, d.head_speed_rad_s, 1e-9);
-  WalkSprint sprint{0, 0, 0, 0};
+  WalkSprint sprint{0, 0, 0, 0, 0, 0, 0};
   ASSERT_TRUE(LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml", nullptr, &sprint).ok());
   const WalkSprint ds;
   EXPECT_NEAR(sprint.entry_s, ds.entry_s, 1e-9);
   EXPECT_NEAR(sprint.blend_s, ds.blend_s, 1e-9);
   EXPECT_NEAR(sprint.min_forward_fraction, ds.min_forward_fraction, 1e-9);
   EXPECT_NEAR(sprint.max_turn_rad_s, ds.max_turn_rad_s, 1e-9);
+  EXPECT_NEAR(sprint.leave_blend_s, ds.leave_blend_s, 1e-9);
+  EXPECT_NEAR(sprint.max_side_fraction, ds.max_side_fraction, 1e-9);
+  EXPECT_NEAR(sprint.slowed_margin_m_s, ds.slowed_margin_m_s, 1e-9);
   // A bad file is refused, naming the place.
   auto load = [](const std::string& name, const char* text) {
     const std::string file = ::testing::TempDir() + "/" + name;

@@ -19,6 +19,22 @@ Perception Lying(const RobotModel& model, const Eigen::Vector3d& up_in_torso, do
   return p;
 }
 
+// The sprint set is optional per type; a broken one is refused naming its file, not ignored.
+TEST(MotionController, LoadsASprintSetWhereThereIsOneAndRefusesABrokenOne) {
+  EXPECT_TRUE(std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 1), NOMO_CONFIG_DIR)).value()->has_sprint());
+  auto type0 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 0), NOMO_CONFIG_DIR)).value();
+  EXPECT_FALSE(type0->has_sprint());
+  EXPECT_FALSE(type0->sprinting());
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_broken_sprint";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);
+  std::ofstream(dir / "walk" / "sprint_type1.toml") << "robot_type = 1\n[walk]\nomega_rad_s = 11\n";
+  auto broken = MotionController::Create(*LoadRobotModel(dir.string(), 1), dir.string());
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.error().message.find("sprint_type1.toml"), std::string::npos) << broken.error().message;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MotionController, PublishesTheEnvelopeAndClampsRequestsToIt) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
   auto mc = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();

@@ -52,13 +52,15 @@ struct WalkEnvelope {
 
 // When the motion controller shifts into its sprint set (walk/sprint_typeT.toml, optional per type) and
 // back ([sprint] of config/locomotion.toml): only for a straight request at the envelope's top speed,
-// held for entry_s; the parameters blend over blend_s each way (CpgWalk::BlendTo).
+// held for entry_s; the parameters blend over blend_s in and leave_blend_s out (CpgWalk::BlendTo).
 struct WalkSprint {
   double entry_s = 1.0;               // the straight full-speed request held this long before shifting up
   double blend_s = 2.0;               // parameter blend into the sprint set
-  double leave_blend_s = 1.0;         // ... and back
+  double leave_blend_s = 0.3;         // ... and back out of it
   double min_forward_fraction = 0.95;  // of the envelope's forward limit: what counts as "full speed"
   double max_turn_rad_s = 0.05;        // a request turning more leaves (or never enters) the sprint
+  double max_side_fraction = 0.05;     // ... or stepping sideways more than this of the forward limit
+  double slowed_margin_m_s = 0.02;     // on the way out: straight on until the gait is this close to the request
 };
 
 Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr);
