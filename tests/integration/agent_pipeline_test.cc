@@ -115,6 +115,12 @@ TEST(AgentInTheSimulator, WalkForwardChallengeWalksStraightAtTheOpponentGoal) {
   EXPECT_FALSE(fell);
   EXPECT_GT(end.x() - start.x(), 2.5);
   EXPECT_LT(std::abs(end.y() - start.y()), 0.6);
+  // Type 0 ships a sprint set: the straight full-speed request shifts into it once and stays there
+  // (10.80 m in the 15 s, against 4.62 m without it), and the belief keeps up.
+  ASSERT_EQ(agent->robot_type(), 0);
+  EXPECT_EQ(agent->motion().sprints_started(), 1);
+  EXPECT_TRUE(agent->motion().sprinting());
+  EXPECT_GT(end.x() - start.x(), 8.0);
   EXPECT_LT((agent->world().self.pose_in_team.translation() - end.head<2>()).norm(), 0.15);
 }
 

@@ -85,11 +85,11 @@ class SprintGearTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) {
   const int type = GetParam();
-  const std::string with = ConfigCopy("sprint_with", type, true);
-  const std::string without = ConfigCopy("sprint_without", type, false);
+  const std::string with = ConfigCopy("sprint_with_type" + std::to_string(type), type, true);
+  const std::string without = ConfigCopy("sprint_without_type" + std::to_string(type), type, false);
   ASSERT_TRUE(fs::exists(fs::path(with) / "walk" / ("sprint_type" + std::to_string(type) + ".toml"))) << "type " << type << " ships a sprint set";
   const int kVariants = std::getenv("NOMO_SPRINT_VARIANTS") ? std::atoi(std::getenv("NOMO_SPRINT_VARIANTS")) : 10;
-  int falls_with = 0, falls_without = 0, turned = 0, turn_falls = 0;
+  int falls_with = 0, falls_without = 0, turn_falls = 0;
   double with_m = 0.0, without_m = 0.0;
   for (int k = 0; k < kVariants; ++k) {
     const SprintRun s = RunSprint(type, with, 10.0, 4.0, k);
@@ -107,22 +107,22 @@ TEST_P(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) 
     EXPECT_EQ(s.sprints, 1) << k;
     EXPECT_GE(s.seconds_to_leave, 0.0) << k;
     EXPECT_LE(s.seconds_to_leave, 0.05) << k;  // the first turn request leaves it (the blend back follows)
-    turned += s.turned_rad > DegToRad(20.0) ? 1 : 0;
+    if (!s.fell && !s.fell_turning) {
+      EXPECT_GT(s.turned_rad, DegToRad(20.0)) << k;  // standing, it does turn afterwards
+    }
     turn_falls += s.fell_turning ? 1 : 0;
   }
   std::printf("type %d over %d variants: %.2f m with the sprint gear (%d falls), %.2f m without (%d falls)\n", type, kVariants,
               with_m / kVariants, falls_with, without_m / kVariants, falls_without);
-  // Measured over 30 variants: 6.72 m against 3.42 m in the 10 s; 1 fall in the straight part with the
-  // gear and 1 without; in the turn after it 0 with the gear, 4 without (the configured type-1 set
-  // itself falls now and then in this turn).
+  // Measured over 30 variants (10 s straight; falls straight, then in the 4 s turn), with the gear and
+  // without: type 0 6.71 m (0, 0) against 2.95 m (0, 0); type 1 6.72 m (1, 2) against 3.42 m (1, 4).
   EXPECT_LE(falls_with, 1);
   EXPECT_LE(turn_falls, 1);
   EXPECT_GT(with_m, 1.6 * without_m);
-  EXPECT_GE(turned, kVariants - 1);  // and it does turn afterwards
 }
 
 // The types that ship a sprint set.
-INSTANTIATE_TEST_SUITE_P(Shipped, SprintGearTest, ::testing::Values(1));
+INSTANTIATE_TEST_SUITE_P(Shipped, SprintGearTest, ::testing::Values(0, 1));
 
 }  // namespace
 }  // namespace nomo

@@ -22,9 +22,9 @@ Perception Lying(const RobotModel& model, const Eigen::Vector3d& up_in_torso, do
 // The sprint set is optional per type; a broken one is refused naming its file, not ignored.
 TEST(MotionController, LoadsASprintSetWhereThereIsOneAndRefusesABrokenOne) {
   EXPECT_TRUE(std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 1), NOMO_CONFIG_DIR)).value()->has_sprint());
-  auto type0 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 0), NOMO_CONFIG_DIR)).value();
-  EXPECT_FALSE(type0->has_sprint());
-  EXPECT_FALSE(type0->sprinting());
+  auto type2 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 2), NOMO_CONFIG_DIR)).value();
+  EXPECT_FALSE(type2->has_sprint());
+  EXPECT_FALSE(type2->sprinting());
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_broken_sprint";
   std::filesystem::remove_all(dir);
   std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);

@@ -56,7 +56,7 @@ struct WalkEnvelope {
 struct WalkSprint {
   double entry_s = 1.0;               // the straight full-speed request held this long before shifting up
   double blend_s = 2.0;               // parameter blend into the sprint set
-  double leave_blend_s = 0.3;         // ... and back out of it
+  double leave_blend_s = 1.0;         // ... and back out of it
   double min_forward_fraction = 0.95;  // of the envelope's forward limit: what counts as "full speed"
   double max_turn_rad_s = 0.05;        // a request turning more leaves (or never enters) the sprint
   double max_side_fraction = 0.05;     // ... or stepping sideways more than this of the forward limit
