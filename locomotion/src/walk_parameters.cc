@@ -167,11 +167,11 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
   if (!out) return Error{file + ": cannot write"};
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "# NomoFC CPG walk parameters (Table 1 of the design), robot type %d.\n"
+                "# NomoFC CPG walk parameters (the twelve of Table 1 of the design%s), robot type %d.\n"
                 "robot_type = %d\ncomment = \"%s\"\n\n[walk]\n"
                 "omega_rad_s = %.17g\nw12 = %.17g\nw23 = %.17g\nalpha_max_m = %.17g\nalpha0_m = %.17g\nstep_increment_m = %.17g\n"
                 "h_m = %.17g\nH_m = %.17g\nr_deg = %.17g\nroll_max_deg = %.17g\np_gain = %.17g\nd_gain = %.17g\n",
-                robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
+                p.ranges == WalkRanges::kExtended ? ", in the extended box" : "", robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
                 p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
   out << buf;
   if (p.ranges != WalkRanges::kDesign) {
