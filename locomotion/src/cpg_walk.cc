@@ -92,8 +92,12 @@ void CpgWalk::BlendTo(const WalkParameters& target, double blend_s) {
 }
 
 void CpgWalk::SetParameters(const WalkParameters& params) {
-  params_ = params;
   blend_s_ = 0.0;
+  Apply(params);
+}
+
+void CpgWalk::Apply(const WalkParameters& params) {
+  params_ = params;
   oscillators_.SetFrequency(params_.omega_rad_s);
   oscillators_.SetCouplings(params_.w12, params_.w23);
   state_.alpha_m = std::clamp(state_.alpha_m, -params_.alpha_max_m, params_.alpha_max_m);
@@ -183,11 +187,8 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   if (blending()) {
     blend_elapsed_s_ += dt;
     const double u = std::min(1.0, blend_elapsed_s_ / blend_s_);
-    params_ = u >= 1.0 ? blend_to_ : Lerp(blend_from_, blend_to_, u);
     if (u >= 1.0) blend_s_ = 0.0;
-    oscillators_.SetFrequency(params_.omega_rad_s);
-    oscillators_.SetCouplings(params_.w12, params_.w23);
-    state_.alpha_m = std::clamp(state_.alpha_m, -params_.alpha_max_m, params_.alpha_max_m);
+    Apply(u >= 1.0 ? blend_to_ : Lerp(blend_from_, blend_to_, u));
   }
   const LocomotionLimits limits = Limits();
   WalkRequest goal = request;

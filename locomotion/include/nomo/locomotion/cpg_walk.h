@@ -113,6 +113,8 @@ class CpgWalk {
  private:
   void LegTargets(Side leg, double phase, double alpha_fwd, double lateral, double yaw, double roll,
                   PerJoint<double>& targets) const;
+  // The set, the oscillators' frequency and couplings, and the step amplitude within its alpha_max.
+  void Apply(const WalkParameters& params);
 
   RobotModel model_;
   WalkParameters params_;
