@@ -103,11 +103,11 @@ LocomotionRequest MotionController::Envelope(const LocomotionRequest& in) const 
   return r;
 }
 
-void MotionController::LeaveSprint(double blend_s) {
+void MotionController::LeaveSprint() {
   sprint_wish_s_ = 0.0;
   if (!sprinting_) return;
   sprinting_ = false;
-  walk_.BlendTo(params_, blend_s);
+  walk_.BlendTo(params_, sprint_.leave_blend_s);
 }
 
 WalkRequest MotionController::Gear(const LocomotionRequest& request, const WalkRequest& enveloped, double dt) {
@@ -122,7 +122,7 @@ WalkRequest MotionController::Gear(const LocomotionRequest& request, const WalkR
                          std::abs(request.turn_rad_s) <= sprint_.max_turn_rad_s && std::abs(request.side_m_s) <= sprint_.max_side_fraction * top;
   if (!qualifies) {
     if (sprinting_) leaving_ = true;
-    LeaveSprint(sprint_.leave_blend_s);
+    LeaveSprint();
     // Out of a sprint: straight on until the set is back and the gait has slowed to what is asked
     // (turning at sprint speed threw the robot over in 8 of 10 trials).
     if (leaving_) {

@@ -57,8 +57,8 @@ std::optional<WalkRanges> ParseWalkRanges(std::string_view name) {
 }
 
 namespace {
-double MaxOmega(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxOmega : 10.0; }
-double MaxTiltDeg(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxTiltDeg : 30.0; }
+double MaxOmega(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxOmega : kDesignMaxOmega; }
+double MaxTiltDeg(WalkRanges r) { return r == WalkRanges::kExtended ? kExtendedMaxTiltDeg : kDesignMaxTiltDeg; }
 }  // namespace
 
 std::array<double, WalkParameters::kCount> WalkParameterRanges::Lower(const WalkParameters&) const {

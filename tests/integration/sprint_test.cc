@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -88,7 +89,9 @@ TEST_P(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) 
   const std::string with = ConfigCopy("sprint_with_type" + std::to_string(type), type, true);
   const std::string without = ConfigCopy("sprint_without_type" + std::to_string(type), type, false);
   ASSERT_TRUE(fs::exists(fs::path(with) / "walk" / ("sprint_type" + std::to_string(type) + ".toml"))) << "type " << type << " ships a sprint set";
-  const int kVariants = std::getenv("NOMO_SPRINT_VARIANTS") ? std::atoi(std::getenv("NOMO_SPRINT_VARIANTS")) : 10;
+  // NOMO_SPRINT_VARIANTS=30 reproduces the measurements below; the thresholds are for the default 10.
+  const char* variants = std::getenv("NOMO_SPRINT_VARIANTS");
+  const int kVariants = variants ? std::max(1, std::atoi(variants)) : 10;
   int falls_with = 0, falls_without = 0, turn_falls = 0;
   double with_m = 0.0, without_m = 0.0;
   for (int k = 0; k < kVariants; ++k) {

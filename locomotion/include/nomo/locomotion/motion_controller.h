@@ -49,7 +49,8 @@ class MotionController {
   void StartMotion(const KeyframeMotion* motion, const Perception& p, double p_gain);
   // Shifts into the sprint set or back for this cycle's request; returns the request for the walk.
   WalkRequest Gear(const LocomotionRequest& request, const WalkRequest& enveloped, double dt_s);
-  void LeaveSprint(double blend_s);
+  // Ends a sprint: back to the walk set over leave_blend_s.
+  void LeaveSprint();
 
   RobotModel model_;
   CpgWalk walk_;
