@@ -83,6 +83,43 @@ TEST(WalkFitnessTest, AFallEndsTheTrialWhereTheRobotFell) {
   EXPECT_TRUE(t.fell);
   EXPECT_GT(t.fall_time_s, 0.0);
   EXPECT_LT(t.fall_time_s, 10.0);
+  EXPECT_NEAR(t.fitness, (t.forward_m >= 0 ? t.distance_m : -t.distance_m) - std::abs(t.lateral_m), 1e-12);
+  // With a fall penalty the same trial (bit for bit) costs that much more.
+  o.window_fall_penalty_m = 4.0;
+  const WalkTrial penalised = EvaluateWalk(model, p, o);
+  EXPECT_TRUE(penalised.fell);
+  EXPECT_EQ(penalised.distance_m, t.distance_m);
+  EXPECT_NEAR(penalised.fitness, t.fitness - 4.0, 1e-12);
+}
+
+TEST(WalkFitnessTest, TheFallPenaltyLeavesAWalkThatStaysUpAlone) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
+  WalkTrialOptions o;
+  o.speed_m_s = 0.4;
+  o.window_s = 4.0;
+  const WalkTrial a = EvaluateWalk(model, params, o);
+  o.window_fall_penalty_m = 4.0;
+  const WalkTrial b = EvaluateWalk(model, params, o);
+  ASSERT_FALSE(a.fell);
+  EXPECT_EQ(a.fitness, b.fitness);
+  // And a tuner run with it scores its candidates with the penalty: the same falling candidate scores 4 less.
+  TunerOptions with, without;
+  with.config_dir = without.config_dir = NOMO_CONFIG_DIR;
+  with.window_s = without.window_s = 2.0;
+  with.fall_penalty_m = 4.0;
+  auto f_with = MakeFitness(with);
+  auto f_without = MakeFitness(without);
+  ASSERT_TRUE(f_with.ok() && f_without.ok());
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(SearchDimension(with), 0.5);
+  x[0] = 0.0;  // the slowest oscillators and ...
+  x[6] = 1.0;  // ... the highest lift of the design's box topple the robot
+  WalkTrialOptions check;
+  check.window_s = 2.0;
+  check.steering = *loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
+  ASSERT_TRUE(EvaluateWalk(model, DecodeCandidate(loco::WalkParameterRanges(model.Legs()), x, false), check).fell);
+  const double fw = (*f_with)(x, 0), fo = (*f_without)(x, 0);
+  EXPECT_NEAR(fw, fo - 4.0, 1e-12);
 }
 
 // A tiny run in a fresh temporary folder: (2, 4), 1 s windows.

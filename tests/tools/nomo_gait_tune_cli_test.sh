@@ -40,6 +40,20 @@ head -1 "$out/trace1.txt" | grep -q "lfoot_pitch_deg"
 lines="$(grep -c '^[0-9]' "$out/trace1.txt")"
 test "$lines" -ge 50 && test "$lines" -le 150
 tail -1 "$out/trace.txt" | /usr/bin/python3 -c 'import json,sys; assert json.load(sys.stdin)["trials"]==1'
+# --fall-penalty: a set that topples (no sway, a high lift, slow) scores that much less per fall.
+sed -e 's/^roll_max_deg = .*/roll_max_deg = 0.0/' -e 's/^h_m = .*/h_m = 0.1/' -e 's/^omega_rad_s = .*/omega_rad_s = 3.0/' \
+  "$root/config/walk/type0.toml" > "$out/topples.toml"
+plain="$("$bin" evaluate --params "$out/topples.toml" --robot-type 0 --window 4)"
+penalised="$("$bin" evaluate --params "$out/topples.toml" --robot-type 0 --window 4 --fall-penalty 3)"
+before="$("$bin" --fall-penalty 3 evaluate --params "$out/topples.toml" --robot-type 0 --window 4)"
+/usr/bin/python3 - "$plain" "$penalised" "$before" <<'PY'
+import json, sys
+a, b, c = (json.loads(s) for s in sys.argv[1:])
+assert a["falls"] == 1 and b["falls"] == 1, (a, b)
+assert abs(b["fitness"] - (a["fitness"] - 3.0)) < 1e-3, (a, b)
+assert c["fitness"] == b["fitness"], (b, c)
+PY
+if "$bin" --fall-penalty -1 --generations 1 --out "$out/neg" 2>/dev/null; then echo "a negative fall penalty accepted" >&2; exit 1; fi
 if "$bin" evaluate --params "$out/run/type1.toml" --robot-type 0 2>/dev/null; then echo "params of another type accepted" >&2; exit 1; fi
 # The README's walk table for the tiny run's set: a header and one row for type 1; a bad type list is refused.
 table="$(/usr/bin/python3 "$root/tools/walk_table.py" --bin "$bin" --config-dir "$root/config" --params-dir "$out/run" --types 1 --trials 2)"

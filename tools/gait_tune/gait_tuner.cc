@@ -61,6 +61,7 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
     t.combined = o.combined_fitness;
     t.circle = o.circle_fitness;
     t.window_s = o.window_s;
+    t.window_fall_penalty_m = o.fall_penalty_m;
     if (o.robust_trials <= 0) return EvaluateWalk(model, p, t).fitness;
     double sum = 0.0;
     for (int k = 0; k < o.robust_trials; ++k) {

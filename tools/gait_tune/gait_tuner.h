@@ -53,6 +53,7 @@ struct TunerOptions {
   bool resume = false;
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
+  double fall_penalty_m = 0.0;    // a fall within the window costs this much more (see WalkTrialOptions)
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads

@@ -82,7 +82,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   t.arc_m = angle * o.circle_radius_m;
   t.radial_error_m = walked > 0 ? radial_sum / walked : 0.0;
   t.laps = angle / kTwoPi;
-  t.fitness = t.arc_m - t.radial_error_m;
+  t.fitness = t.arc_m - t.radial_error_m - (t.fell ? o.window_fall_penalty_m : 0.0);
   t.speed_m_s = walked > 0 ? t.arc_m / (walked * kCycleSeconds) : 0.0;
   t.distance_m = t.arc_m;
   return t;
@@ -180,6 +180,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   t.lateral_m = forward_axis.x() * d.y() - forward_axis.y() * d.x();
   // D counts backwards as negative: a gait that walks backwards must not score.
   t.fitness = (t.forward_m >= 0 ? t.distance_m : -t.distance_m) - std::abs(t.lateral_m);
+  if (t.fell) t.fitness -= o.window_fall_penalty_m;
   if (t.fell_stopping || t.fell_turning) t.fitness -= o.fall_penalty_m;
   t.speed_m_s = walked > 0 ? t.forward_m / (walked * kCycleSeconds) : 0.0;
   t.stride_hz = walked > 0 ? walk.state().left_phase_travel_rad / kTwoPi / (walked * kCycleSeconds) : 0.0;

@@ -3,7 +3,8 @@
 // from standstill for a fixed window in the embedded simulator (sync-mode timing, wire rounding);
 // fitness = D - |d_l|, D the straight-line distance from start to end, d_l the lateral offset, from
 // ground truth. Fall rule: the trial ends in the first cycle in which the torso centre is below 0.25 m
-// (the referee's "not standing" height), and D and d_l are measured where the robot fell.
+// (the referee's "not standing" height), and D and d_l are measured where the robot fell. Optionally
+// (window_fall_penalty_m, an extension) such a fall also costs a fixed number of metres.
 
 #include <cstdint>
 #include <cstdio>
@@ -23,6 +24,9 @@ struct WalkTrialOptions {
   bool noisy = false;
   std::uint64_t seed = 1;
   loco::WalkSteering steering;  // from config/locomotion.toml
+  // A fall within the window (straight or circle) also costs this much: eq. 8 alone (0) charges a late
+  // fall only the little distance it did not walk, and a search trades a late fall for speed.
+  double window_fall_penalty_m = 0.0;
   // Combined fitness: after the straight window the robot must also stop and stand (3 s) and turn on
   // the spot (4 s at the full turn rate) without falling; each fall there costs `fall_penalty_m`.
   bool combined = false;

@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
       ->excludes(from_config);
   app.add_flag("--combined", o.combined_fitness, "fitness also requires stopping and turning on the spot without falling");
   app.add_flag("--circle", o.circle_fitness, "curve-walk fitness: arc length along a 1 m-radius circle minus the radial error");
+  app.add_option("--fall-penalty", o.fall_penalty_m, "a fall within the window costs this many metres more (0: the design's eq. 8 alone)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
@@ -72,6 +74,9 @@ int main(int argc, char** argv) {
   evaluate->add_flag("--combined", combined, "also stop and turn on the spot after the window");
   bool circle = false;
   evaluate->add_flag("--circle", circle, "walk a 1 m-radius circle instead (prints arc length, laps, radial error)");
+  double eval_fall_penalty = -1.0;  // not given: the one before `evaluate` (default 0)
+  evaluate->add_option("--fall-penalty", eval_fall_penalty, "a fall within the window costs this many metres more in the printed fitness")
+      ->check(CLI::Range(0.0, 1000.0));
   double speed = -1.0;
   bool trace = false;
   evaluate->add_flag("--trace", trace, "straight walk: print the torso, feet and step amplitude every 0.1 s (then the JSON)");
@@ -229,6 +234,7 @@ int main(int argc, char** argv) {
       t.steering = *steering;
       t.circle = circle;
       t.combined = combined;
+      t.window_fall_penalty_m = eval_fall_penalty >= 0.0 ? eval_fall_penalty : o.fall_penalty_m;
       t.seed = static_cast<std::uint64_t>(k + 1);
       if (trace) t.trace = stdout;
       t.trace_every_cycles = trace_every;
