@@ -35,6 +35,9 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.kick_lineup_timeout_s = t.Double("kick_lineup_timeout_s", 0.0, 60.0, c.kick_lineup_timeout_s);
   c.lineup_forward_m_s = t.Double("lineup_forward_m_s", 0.0, 1.0, c.lineup_forward_m_s);
   c.lineup_side_m_s = t.Double("lineup_side_m_s", 0.0, 1.0, c.lineup_side_m_s);
+  c.sprint_run_min_m = t.Double("sprint_run_min_m", 0.0, 100.0, c.sprint_run_min_m);
+  c.sprint_bearing_rad = DegToRad(t.Double("sprint_bearing_deg", 0.0, 45.0, RadToDeg(c.sprint_bearing_rad)));
+  c.sprint_keep_bearing_rad = DegToRad(t.Double("sprint_keep_bearing_deg", 0.0, 90.0, RadToDeg(c.sprint_keep_bearing_rad)));
   c.watch_ball_within_m = t.Double("watch_ball_within_m", 0.0, 30.0, c.watch_ball_within_m);
   c.head_pitch_offset_rad = DegToRad(t.Double("head_pitch_offset_deg", -45.0, 45.0, RadToDeg(c.head_pitch_offset_rad)));
   c.head_scan_amplitude_rad = DegToRad(t.Double("head_scan_amplitude_deg", 0.0, 120.0, RadToDeg(c.head_scan_amplitude_rad)));
@@ -43,7 +46,7 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   return c;
 }
 
-void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) const {
+void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) {
   const Eigen::Vector2d d = InRobot(me, target.translation());
   const double dist = d.norm();
   const double vmax = limits_.max_forward_m_s * std::clamp(speed_fraction, 0.1, 1.0);
@@ -51,11 +54,27 @@ void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, L
   if (dist > config_.far_m) {
     // Far: turn towards the target and walk, slower while the bearing is large.
     const double bearing = std::atan2(d.y(), d.x());
+    // A long run on a robot with a sprint gear: straight on at full speed, steering only as much as the
+    // gear allows, until it is time to shift back and slow down before the target.
+    if (limits_.has_sprint && speed_fraction >= 1.0) {
+      straight_run_ = straight_run_ ? std::abs(bearing) <= config_.sprint_keep_bearing_rad && dist > config_.far_m + limits_.sprint_stop_m
+                                    : std::abs(bearing) <= config_.sprint_bearing_rad && dist >= config_.sprint_run_min_m;
+    } else {
+      straight_run_ = false;
+    }
+    if (straight_run_) {
+      const double gentle = limits_.sprint_max_turn_rad_s;
+      r.turn_rad_s = std::clamp(config_.far_turn_gain_per_s * bearing, -gentle, gentle);
+      r.forward_m_s = vmax;
+      r.side_m_s = 0.0;
+      return;
+    }
     r.turn_rad_s = std::clamp(config_.far_turn_gain_per_s * bearing, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
     r.forward_m_s = vmax * std::clamp(1.0 - std::abs(bearing) / 1.0, 0.0, 1.0);
     r.side_m_s = 0.0;
     return;
   }
+  straight_run_ = false;
   // Near: omnidirectional, and face the target heading.
   const double heading_error = AngleDifference(target.heading(), me.heading());
   if (dist < config_.arrive_m && std::abs(heading_error) < 0.15) {
@@ -67,7 +86,7 @@ void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, L
   r.turn_rad_s = std::clamp(config_.near_gain_per_s * heading_error, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
 }
 
-void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) const {
+void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) {
   const Pose2& me = w.self.pose_in_team;
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   Eigen::Vector2d g = target - ball;
@@ -140,12 +159,14 @@ LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, dou
   LocomotionRequest r;
   Head(intent, w, t, r);
   if (w.self.fallen) {
+    straight_run_ = false;
     r.motion = limits_.can_get_up ? LocomotionRequest::Motion::kGetUp : LocomotionRequest::Motion::kStand;
     lineup_started_s_ = -1.0;
     return r;
   }
   switch (intent.kind) {
     case Intent::Kind::kStand:
+      straight_run_ = false;
       r.motion = LocomotionRequest::Motion::kStand;
       break;
     case Intent::Kind::kWalkForward:

@@ -82,6 +82,12 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   l.kick_spot_forward_m = foot.y() + spot.x();   // torso +y is forward
   l.kick_spot_left_m = -foot.x() + spot.y();     // torso +x is right
   l.can_get_up = c->getup_front_ || c->getup_back_;
+  if (c->sprint_params_) {
+    l.has_sprint = true;
+    l.sprint_max_turn_rad_s = sprint.max_turn_rad_s;
+    // Out of a sprint the set blends back over leave_blend_s, straight on at up to the sprint's speed.
+    l.sprint_stop_m = c->sprint_top_m_s_ * sprint.leave_blend_s;
+  }
   return c;
 }
 

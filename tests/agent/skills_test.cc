@@ -61,6 +61,59 @@ TEST(Skills, GoToArrivesAndStands) {
   EXPECT_GT(r.turn_rad_s, 0.3);
 }
 
+LocomotionLimits SprintLimits() {
+  LocomotionLimits l = Limits();
+  l.has_sprint = true;
+  l.sprint_max_turn_rad_s = 0.05;
+  l.sprint_stop_m = 0.8;
+  return l;
+}
+
+// A long go-to on a robot with a sprint gear runs straight at full speed, steering only within what the
+// gear allows, with hysteresis on the bearing, and hands back to the usual steering before the target.
+TEST(Skills, ALongRunHoldsStraightForTheSprintGearUntilItMustSlowDown) {
+  const WorldState at_origin = World(Pose2(0, 0, 0), {9, 9});
+  {
+    Skills plain(Limits());  // no gear: steers on the bearing as always
+    const LocomotionRequest r = plain.Execute(GoTo(6, 0.3, 0), at_origin, 0.0);
+    EXPECT_NEAR(r.turn_rad_s, 1.5 * std::atan2(0.3, 6.0), 1e-9);
+  }
+  Skills s(SprintLimits());
+  LocomotionRequest r = s.Execute(GoTo(6, 0.3, 0), at_origin, 0.0);  // bearing 0.05 rad, 6 m
+  EXPECT_EQ(r.motion, LocomotionRequest::Motion::kWalk);
+  EXPECT_DOUBLE_EQ(r.forward_m_s, 0.3);
+  EXPECT_NEAR(r.turn_rad_s, 0.05, 1e-12);  // 1.5 x 0.05 rad, clamped to the gear's limit
+  EXPECT_EQ(r.side_m_s, 0.0);
+  // Once running, a bearing of 0.25 rad keeps it (it would not have started it) ...
+  r = s.Execute(GoTo(6, 6 * std::tan(0.25), 0), at_origin, 0.1);
+  EXPECT_NEAR(r.turn_rad_s, 0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(r.forward_m_s, 0.3);
+  // ... 0.4 rad ends it: the usual turn, and slower.
+  r = s.Execute(GoTo(6, 6 * std::tan(0.4), 0), at_origin, 0.2);
+  EXPECT_NEAR(r.turn_rad_s, 0.5, 1e-12);
+  EXPECT_LT(r.forward_m_s, 0.3);
+  // And 0.25 rad does not start it again.
+  r = s.Execute(GoTo(6, 6 * std::tan(0.25), 0), at_origin, 0.3);
+  EXPECT_NEAR(r.turn_rad_s, 0.375, 1e-9);
+  // A target nearer than sprint_run_min_m does not start it ...
+  Skills near(SprintLimits());
+  r = near.Execute(GoTo(3, 0.1, 0), at_origin, 0.0);
+  EXPECT_NEAR(r.turn_rad_s, 1.5 * std::atan2(0.1, 3.0), 1e-9);
+  // ... and a started run hands back within far_m + the gear's stopping distance (0.6 + 0.8 m).
+  Skills run(SprintLimits());
+  run.Execute(GoTo(6, 0.3, 0), at_origin, 0.0);
+  r = run.Execute(GoTo(1.5, 0.3, 0), at_origin, 0.1);
+  EXPECT_NEAR(r.turn_rad_s, 0.05, 1e-12);  // 1.53 m: still running
+  r = run.Execute(GoTo(1.3, 0.3, 0), at_origin, 0.2);
+  EXPECT_NEAR(r.turn_rad_s, 1.5 * std::atan2(0.3, 1.3), 1e-9);
+  // Less than full speed never runs for the gear.
+  Skills slow(SprintLimits());
+  Intent i = GoTo(6, 0.3, 0);
+  i.speed_fraction = 0.8;
+  r = slow.Execute(i, at_origin, 0.0);
+  EXPECT_NEAR(r.turn_rad_s, 1.5 * std::atan2(0.3, 6.0), 1e-9);
+}
+
 TEST(Skills, DribbleGoesAroundTheBallBeforePushingIt) {
   Skills s(Limits());
   Intent d;

@@ -21,9 +21,16 @@ Perception Lying(const RobotModel& model, const Eigen::Vector3d& up_in_torso, do
 
 // The sprint set is optional per type; a broken one is refused naming its file, not ignored.
 TEST(MotionController, LoadsASprintSetWhereThereIsOneAndRefusesABrokenOne) {
-  EXPECT_TRUE(std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 1), NOMO_CONFIG_DIR)).value()->has_sprint());
+  auto type1 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 1), NOMO_CONFIG_DIR)).value();
+  EXPECT_TRUE(type1->has_sprint());
+  // Published for behaviour: the gear's turn tolerance, and a stopping run longer than the plain walk's top speed for 1 s.
+  EXPECT_TRUE(type1->Limits().has_sprint);
+  EXPECT_GT(type1->Limits().sprint_max_turn_rad_s, 0.0);
+  EXPECT_GT(type1->Limits().sprint_stop_m, type1->Limits().max_forward_m_s);
   auto type2 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 2), NOMO_CONFIG_DIR)).value();
   EXPECT_FALSE(type2->has_sprint());
+  EXPECT_FALSE(type2->Limits().has_sprint);
+  EXPECT_EQ(type2->Limits().sprint_stop_m, 0.0);
   EXPECT_FALSE(type2->sprinting());
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_broken_sprint";
   std::filesystem::remove_all(dir);

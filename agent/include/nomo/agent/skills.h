@@ -1,7 +1,8 @@
 #pragma once
 // Skills turn the strategy's Intent into the one LocomotionRequest of the cycle: walking to a pose,
 // dribbling (approach from behind the ball, then walk through it), lining up and kicking, getting up,
-// and where the head looks. They keep a little state (which foot, how long the line-up has taken).
+// and where the head looks. They keep a little state (which foot, how long the line-up has taken,
+// whether a long run is holding straight for the sprint gear).
 
 #include <string>
 
@@ -29,6 +30,13 @@ struct SkillConfig {
   double kick_lineup_timeout_s = 6.0; // then dribble for a while instead
   double lineup_forward_m_s = 0.08;   // the fine steps onto the kick spot
   double lineup_side_m_s = 0.06;
+  // A far go-to at full speed on a robot with a sprint gear: when the target is at least
+  // sprint_run_min_m away and within sprint_bearing_rad, run straight (turning no more than the gear
+  // allows) so that locomotion shifts up; keep it while the bearing stays within sprint_keep_bearing_rad
+  // and the target is farther than the sprint needs to shift back and slow down (then the usual steering).
+  double sprint_run_min_m = 4.0;
+  double sprint_bearing_rad = 0.14;
+  double sprint_keep_bearing_rad = 0.35;
   double watch_ball_within_m = 4.0;   // the head tracks a ball this near, else scans
   double head_pitch_offset_rad = 0.35;  // look this much above the ball (keeps landmarks in view)
   double head_scan_amplitude_rad = 0.8;
@@ -45,8 +53,8 @@ class Skills {
   LocomotionRequest Execute(const Intent& intent, const WorldState& world, double time_s);
 
  private:
-  void GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) const;
-  void Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) const;
+  void GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r);
+  void Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r);
   bool LineUpKick(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r);
   void Head(const Intent& intent, const WorldState& w, double time_s, LocomotionRequest& r) const;
 
@@ -55,6 +63,7 @@ class Skills {
   double lineup_started_s_ = -1.0;
   double dribble_until_s_ = -1.0;
   bool kick_left_ = false;
+  bool straight_run_ = false;  // a far go-to running straight for the sprint gear (SkillConfig::sprint_*)
 };
 
 }  // namespace nomo::agent

@@ -29,6 +29,12 @@ struct LocomotionLimits {
   double kick_spot_forward_m = 0.0;
   double kick_spot_left_m = 0.0;
   bool can_get_up = false;       // get-up motions are available for this robot
+  // The sprint gear (a faster walk set locomotion shifts into on a long straight run at top speed):
+  // whether this robot has one, the most a request may turn and still keep it, and about how far a
+  // sprint runs on, straight, after the request for it ends (while it shifts back and slows).
+  bool has_sprint = false;
+  double sprint_max_turn_rad_s = 0.0;
+  double sprint_stop_m = 0.0;
 };
 
 }  // namespace nomo
