@@ -15,6 +15,7 @@ nomo_add_library(simserver
     src/referee.cc
     src/rules.cc
     src/sim_ball.cc
+    src/self_collision_rule.cc
     src/sim_robot.cc
     src/simulation.cc
     src/soak.cc

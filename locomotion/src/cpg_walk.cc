@@ -79,6 +79,7 @@ WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) 
   std::array<double, WalkFeedback::kCount> f{};
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = fa[i] + u * (fb[i] - fa[i]);
   p.feedback = WalkFeedback::Decode(f);
+  p.arms_out_rad = a.arms_out_rad + u * (b.arms_out_rad - a.arms_out_rad);
   p.ranges = u < 1.0 ? WalkRanges::kExtended : b.ranges;  // in between, a blend may leave either box
   return p;
 }
@@ -149,8 +150,14 @@ void CpgWalk::StandPose(PerJoint<double>& targets) const {
   for (const auto& j : model_.joints) {
     if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
   }
+  SetArms(targets);
+}
+
+void CpgWalk::SetArms(PerJoint<double>& targets) const {
   targets.Set(JointId::kLShoulderPitch, steering_.arms_down_rad);
   targets.Set(JointId::kRShoulderPitch, steering_.arms_down_rad);
+  targets.Set(JointId::kLShoulderRoll, params_.arms_out_rad);  // the left arm's roll is positive outwards
+  targets.Set(JointId::kRShoulderRoll, -params_.arms_out_rad);
 }
 
 void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, double yaw, double roll,
@@ -265,8 +272,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   for (const auto& j : model_.joints) {
     if (!targets.Has(j.id)) targets.Set(j.id, 0.0);
   }
-  targets.Set(JointId::kLShoulderPitch, steering_.arms_down_rad);
-  targets.Set(JointId::kRShoulderPitch, steering_.arms_down_rad);
+  SetArms(targets);
 }
 
 void PdController::Command(const PerJoint<double>& targets, const PerJoint<double>& measured, double dt,

@@ -200,8 +200,13 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
     walk_request = {safe.forward_m_s, safe.side_m_s, safe.turn_rad_s};
   }
   walk_request = Gear(request, walk_request, dt);
-  if (posture != Posture::kUpright && posture != Posture::kFalling) walk_.Reset();
+  const bool lying = posture != Posture::kUpright && posture != Posture::kFalling;
+  if (lying) walk_.Reset();
   walk_.Step(walk_request, dt, targets_);
+  if (lying) {  // arms out of the thighs' way (kLyingArmsOutRad) until a get-up takes over
+    targets_.Set(JointId::kLShoulderRoll, std::max(kLyingArmsOutRad, targets_[JointId::kLShoulderRoll]));
+    targets_.Set(JointId::kRShoulderRoll, std::min(-kLyingArmsOutRad, targets_[JointId::kRShoulderRoll]));
+  }
   // The tracker's gains are the walk set's own, blended with it.
   walk_pd_.SetGains(PdController::kWalkGainPerCycle * walk_.params().p_gain, PdController::kWalkGainPerCycle * walk_.params().d_gain);
   head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, head_speed_rad_s_ * dt);

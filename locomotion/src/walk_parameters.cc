@@ -142,6 +142,7 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.roll_max_rad = DegToRad(w.Double("roll_max_deg", 0.0, 10.0));
   p.p_gain = w.Double("p_gain", 0.0, 5.0);
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
+  p.arms_out_rad = DegToRad(w.OptionalDouble("arms_out_deg", 0.0, kMaxArmsOutDeg).value_or(0.0));
   // The bounds that depend on the leg lengths and on other parameters.
   if (auto s = WalkParameterRanges(model.Legs(), p.ranges).Validate(p); !s) w.Fail("H_m", s.error().message);
   if (root.Has("feedback")) {
@@ -177,6 +178,11 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
   if (p.ranges != WalkRanges::kDesign) {
     out << "# Beyond Table 1: omega up to " << kExtendedMaxOmega << " rad/s, r up to " << kExtendedMaxTiltDeg << " deg.\n"
         << "ranges = \"" << WalkRangesName(p.ranges) << "\"\n";
+  }
+  if (p.arms_out_rad != 0.0) {
+    std::snprintf(buf, sizeof buf, "# Not one of the twelve: shoulder roll outwards (arms clear of the thighs).\narms_out_deg = %.17g\n",
+                  RadToDeg(p.arms_out_rad));
+    out << buf;
   }
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,

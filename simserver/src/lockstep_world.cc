@@ -14,13 +14,22 @@ LockstepWorld::LockstepWorld(const RobotModel& model, double x, double y, double
 
 void LockstepWorld::Act(const PerJoint<double>& v) { current_ = v; }
 
+void LockstepWorld::SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings) {
+  self_collision_enabled_ = enabled;
+  self_collision_settings_ = settings;
+}
+
 void LockstepWorld::Step() {
+  const double t = sim_.clock().seconds();
   for (std::size_t i = 0; i < kJointCount; ++i) {
-    if (pending_.present[i]) robot_->SetJointVelocity(static_cast<JointId>(i), pending_.value[i]);
+    const auto id = static_cast<JointId>(i);
+    // As the server's effectors: a joint frozen by the self-collision rule takes no command.
+    if (pending_.present[i]) robot_->SetJointVelocity(id, self_collision_enabled_ && self_collision_.Frozen(id, t) ? 0.0 : pending_.value[i]);
   }
   pending_ = current_;
   sim_.Step();
   if (!sim_.recovered().empty()) robot_ = sim_.Robot(sim_.robots().begin()->first);
+  if (self_collision_enabled_ && self_collision_.Update(*robot_, sim_.clock().seconds(), self_collision_settings_)) ++self_collision_fouls_;
   Sense();
 }
 

@@ -85,8 +85,7 @@ bool Referee::Paused() const {
 
 bool Referee::JointFrozen(int robot_id, JointId joint) const {
   auto it = players_.find(robot_id);
-  if (it == players_.end() || it->second.frozen_until_s < state_.game_time_s) return false;
-  return std::find(it->second.frozen.begin(), it->second.frozen.end(), joint) != it->second.frozen.end();
+  return it != players_.end() && it->second.self_collision.Frozen(joint, state_.game_time_s);
 }
 
 Status Referee::CheckComposition(const std::vector<int>& types, int type) const {
@@ -328,20 +327,7 @@ void Referee::SelfCollisions(Simulation& sim, const std::vector<Player>& players
   for (const Player& p : players) {
     SimRobot* r = sim.Robot(p.robot_id);
     if (!r) continue;
-    PlayerState& ps = players_[p.robot_id];
-    const double t = state_.game_time_s;
-    if (ps.frozen_until_s >= t) {
-      for (JointId j : ps.frozen) r->FreezeJoint(j);
-      continue;
-    }
-    if (ps.thawed_until_s >= t) continue;  // thaw period: cannot be frozen again yet
-    const std::vector<JointId> joints = r->SelfCollisionJoints(rules_.self_collision_tolerance_m);
-    if (joints.empty()) continue;
-    ps.frozen = joints;
-    ps.frozen_until_s = t + rules_.self_collision_freeze_s;
-    ps.thawed_until_s = ps.frozen_until_s + rules_.self_collision_thaw_s;
-    for (JointId j : joints) r->FreezeJoint(j);
-    RecordFoul(FoulType::kSelfCollision, p);
+    if (players_[p.robot_id].self_collision.Update(*r, state_.game_time_s, SelfCollisionSettingsOf(rules_))) RecordFoul(FoulType::kSelfCollision, p);
   }
 }
 

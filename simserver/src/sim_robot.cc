@@ -254,7 +254,7 @@ bool IsLeg(const std::string& limb) { return limb == "thigh" || limb == "shank" 
 
 }  // namespace
 
-std::vector<JointId> SimRobot::SelfCollisionJoints(double tolerance_m) const {
+std::vector<JointId> SimRobot::SelfCollisionJoints(double tolerance_m, std::vector<SelfContact>* pairs) const {
   std::vector<JointId> freeze;
   auto add_limb = [&](const std::string& name) {
     const std::string limb = Limb(name);
@@ -291,6 +291,7 @@ std::vector<JointId> SimRobot::SelfCollisionJoints(double tolerance_m) const {
       if (n > 0 && depth > tolerance_m) {
         add_limb(na);
         add_limb(nb);
+        if (pairs) pairs->push_back({na, nb, depth});
       }
     }
   }

@@ -19,6 +19,7 @@ namespace {
 struct KickResult {
   double distance_m = 0.0;
   bool fell = false;
+  int self_collisions = 0;  // the referee's fouls (each freezes the colliding limbs for 1 s)
 };
 
 KickResult Kick(int type, bool left, double spot_error_m = 0.0) {
@@ -51,6 +52,7 @@ KickResult Kick(int type, bool left, double spot_error_m = 0.0) {
     r.fell |= world.robot().TorsoPose().translation().z() < 0.25;
   }
   r.distance_m = (world.simulation().ball().Position() - ball).head<2>().norm();
+  r.self_collisions = world.self_collision_fouls();
   return r;
 }
 
@@ -62,6 +64,7 @@ TEST_P(KickTest, SendsTheBallThreeMetresAndStaysUp) {
     std::printf("type %d %s kick: %.2f m\n", GetParam(), left ? "left" : "right", r.distance_m);
     EXPECT_GE(r.distance_m, 3.0);
     EXPECT_FALSE(r.fell);
+    EXPECT_EQ(r.self_collisions, 0);
   }
 }
 
@@ -84,6 +87,7 @@ struct GetUpResult {
   bool up = false;
   double seconds = 0.0;  // from the get-up request to standing still
   bool walked_after = false;
+  int self_collisions = 0;  // the referee's fouls from the get-up request on
 };
 
 // The torso's height above the soles in the walk's stance (where the controller hands a get-up over
@@ -120,6 +124,7 @@ GetUpResult GetUp(int type, bool front, int k) {
     world.Step();
   }
   GetUpResult r;
+  const int fouls_lying = world.self_collision_fouls();
   LocomotionRequest getup;
   getup.motion = LocomotionRequest::Motion::kGetUp;
   const double stand_z = StanceHeightM(model);
@@ -135,6 +140,7 @@ GetUpResult GetUp(int type, bool front, int k) {
       r.seconds = (n + 1) * kCycleSeconds;
     }
   }
+  r.self_collisions = world.self_collision_fouls() - fouls_lying;
   if (!r.up) return r;
   LocomotionRequest walk;
   walk.motion = LocomotionRequest::Motion::kWalk;
@@ -146,6 +152,7 @@ GetUpResult GetUp(int type, bool front, int k) {
     world.Step();
     r.walked_after &= world.robot().TorsoPose().translation().z() > 0.25;
   }
+  r.self_collisions = world.self_collision_fouls() - fouls_lying;
   return r;
 }
 
@@ -157,6 +164,7 @@ struct GetUpCase {
   int min_up_within_8_s = 10;
   int min_up_within_5_s = 10;
   int min_walked_on = 9;
+  int max_self_collisions = 0;  // fouls in all 10, from the get-up request until 3 s of walking after it
 };
 
 class GetUpTest : public ::testing::TestWithParam<GetUpCase> {};
@@ -167,7 +175,7 @@ std::string CaseName(const ::testing::TestParamInfo<GetUpCase>& i) {
 
 TEST_P(GetUpTest, StandsUpAndWalksOn) {
   const GetUpCase c = GetParam();
-  int up = 0, within_5_s = 0, walked = 0;
+  int up = 0, within_5_s = 0, walked = 0, fouls = 0;
   double slowest = 0.0;
   for (int k = 0; k < 10; ++k) {
     const GetUpResult r = GetUp(c.type, c.front, k);
@@ -175,28 +183,34 @@ TEST_P(GetUpTest, StandsUpAndWalksOn) {
     within_5_s += r.up && r.seconds <= 5.0 ? 1 : 0;
     slowest = std::max(slowest, r.seconds);
     walked += r.walked_after ? 1 : 0;
+    fouls += r.self_collisions;
   }
-  std::printf("type %d: up from the %s %d/10 within 8 s, %d within 5 s, slowest %.2f s, then walked 3 s without falling %d\n", c.type,
-              c.front ? "front" : "back", up, within_5_s, slowest, walked);
+  std::printf("type %d: up from the %s %d/10 within 8 s, %d within 5 s, slowest %.2f s, then walked 3 s without falling %d; %d self-collision fouls\n",
+              c.type, c.front ? "front" : "back", up, within_5_s, slowest, walked, fouls);
   EXPECT_GE(up, c.min_up_within_8_s);
   EXPECT_GE(within_5_s, c.min_up_within_5_s);
   EXPECT_GE(walked, c.min_walked_on);
+  EXPECT_LE(fouls, c.max_self_collisions);
 }
 
-// Every get-up in config/motions/ (getup_<side>_type<T>.toml). Measured walk-on: type 0 from the front
-// 9 of 10 (one falls in the first steps), type 3 from the back 8, the others 10 of 10; before the controller
-// eased each get-up into the walk's stance (takeover_s), 8 of 10 type-0 robots walked on. Type 2 from the
-// front was 9 / 5 / 9 (up within 8 s / within 5 s / walk on) until it was searched again with its
-// robust-tuned walk's stance: 10 / 10 / 10, slowest 3.16 s. Searched again too: type 1 from the front
-// (10 / 9 / 10 before), and type 3 (9 / 5 / 7 before, 10 / 7 / 9 now, still below the bar).
+// Every get-up in config/motions/ (getup_<side>_type<T>.toml), with the referee's self-collision rule
+// (since session 8; LockstepWorld applies it as nomo-sim and the real server do). Without it, all ten had
+// met their floors (nine the bar); with it, seven fell below, freezing 1 s at a time: crossed shanks
+// (type 2 from the front, 5-7 cm deep), lower arms pressed into the thighs (type 0 from the back, 4.7 cm)
+// and, in the lying pose a fall leaves, arms along the body (3.1-3.8 cm, past 4 cm with the fall's joint
+// angles; the controller now rolls a lying robot's arms out). Type 0 from the back, type 2 from the front
+// and type 4 from the back were searched again; the others keep their motions with the arms rolled out in
+// the last frame.
 INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
-                         ::testing::Values(GetUpCase{0, true}, GetUpCase{0, false}, GetUpCase{1, true, 10, 10, 10}, GetUpCase{1, false}, GetUpCase{2, true, 10, 10, 10},
-                                           GetUpCase{2, false},
-                                           GetUpCase{3, false, 10, 10, 8}, GetUpCase{4, true}, GetUpCase{4, false}),
+                         ::testing::Values(GetUpCase{0, true, 10, 10, 10}, GetUpCase{1, false, 10, 10, 10}, GetUpCase{2, false, 10, 10, 10},
+                                           GetUpCase{3, false, 10, 10, 9}, GetUpCase{4, true, 10, 10, 10}),
                          CaseName);
 // Shipped because standing up sometimes beats lying until the referee moves the robot, but below the bar.
+// The searched ones are slower (type 0 from the back 5.04 s, type 4 5.48 s at the slowest) and their
+// floors say so. Types 1 and 3 from the front still foul (type 1 once in every get-up, and stands up frozen).
 INSTANTIATE_TEST_SUITE_P(BelowTheBar, GetUpTest,
-                         ::testing::Values(GetUpCase{3, true, 10, 7, 9}),
+                         ::testing::Values(GetUpCase{0, false, 9, 0, 9}, GetUpCase{2, true, 9, 9, 9}, GetUpCase{4, false, 10, 0, 10},
+                                           GetUpCase{1, true, 10, 10, 10, 10}, GetUpCase{3, true, 7, 0, 6, 10}),
                          CaseName);
 
 }  // namespace

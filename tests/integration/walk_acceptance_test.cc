@@ -18,6 +18,7 @@ struct WalkRun {
   double turned_rad = 0.0;  // accumulated heading change
   double max_distance_from_start_m = 0.0;
   bool fell = false;
+  int self_collisions = 0;  // the referee's fouls (each freezes the colliding limbs for 1 s)
 };
 
 // Stands for 1 s, then walks `cycles` cycles with the request, through the lockstep world.
@@ -51,6 +52,7 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
     }
   }
   r.end = world.robot().TorsoPose().translation().head<2>();
+  r.self_collisions = world.self_collision_fouls();
   return r;
 }
 
@@ -62,6 +64,7 @@ TEST_P(StraightWalkTest, ThreeMetresInTenSecondsWithoutFalling) {
   const Eigen::Vector2d d = r.end - r.start;
   std::printf("type %d: %.2f m forward, %.2f m lateral in 10 s\n", type, d.x(), d.y());
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collisions, 0);
   EXPECT_GE(d.x(), 3.0);  // started facing +x
   EXPECT_LE(std::abs(d.y()), 0.5);
 }
@@ -73,6 +76,7 @@ TEST(CurveWalkTest, ACircleOfRadiusUnderOneAndAHalfMetres) {
   const WalkRun r = Walk(0, loco::WalkRequest{0.15, 0.0, 0.8}, 1500);
   std::printf("circle: turned %.0f deg, farthest %.2f m from the start\n", RadToDeg(r.turned_rad), r.max_distance_from_start_m);
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collisions, 0);
   EXPECT_GE(r.turned_rad, kTwoPi);
   EXPECT_LE(r.max_distance_from_start_m, 3.0);
 }
@@ -81,6 +85,7 @@ TEST(CurveWalkTest, NinetyDegreesOnTheSpot) {
   const WalkRun r = Walk(0, loco::WalkRequest{0.0, 0.0, 0.8}, 300);
   std::printf("turn on the spot: %.0f deg in 6 s, moved %.2f m\n", RadToDeg(r.turned_rad), (r.end - r.start).norm());
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collisions, 0);
   EXPECT_GE(r.turned_rad, DegToRad(90.0));
   EXPECT_LE((r.end - r.start).norm(), 0.3);
   const WalkRun right = Walk(0, loco::WalkRequest{0.0, 0.0, -0.8}, 300);
@@ -111,6 +116,7 @@ TEST(CurveWalkTest, StopsFromFullSpeedAndStands) {
 TEST(CurveWalkTest, SidestepsToTheLeft) {
   const WalkRun r = Walk(0, loco::WalkRequest{0.0, 0.1, 0.0}, 500);
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collisions, 0);
   EXPECT_GE(r.end.y() - r.start.y(), 0.5);  // facing +x, left is +y
 }
 

@@ -211,6 +211,48 @@ TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
   EXPECT_NE(bad.error().message.find("hip_pitch_per_rad"), std::string::npos) << bad.error().message;
 }
 
+// arms_out_deg: optional in a set (0 = arms hanging straight down), written back when set, bounded; the
+// walk's stance and gait roll both arms outwards by it, and a blend moves it with the twelve.
+TEST(WalkParametersTest, ArmsOutRollsTheArmsOutwardsAndRoundTrips) {
+  const RobotModel m = Model(3);
+  WalkParameters p = *LoadWalkParameters(NOMO_CONFIG_DIR, 3, m);
+  p.arms_out_rad = DegToRad(10.0);
+  const std::string file = ::testing::TempDir() + "/walk_arms.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 3, "arms").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_DOUBLE_EQ(q->arms_out_rad, p.arms_out_rad);
+  PerJoint<double> stand, gait;
+  CpgWalk walk(m, *q);
+  walk.StandPose(stand);
+  EXPECT_NEAR(stand[JointId::kLShoulderRoll], DegToRad(10.0), 1e-12);
+  EXPECT_NEAR(stand[JointId::kRShoulderRoll], -DegToRad(10.0), 1e-12);
+  walk.Step(WalkRequest{0.2, 0.0, 0.0}, 0.02, gait);
+  EXPECT_NEAR(gait[JointId::kLShoulderRoll], DegToRad(10.0), 1e-12);
+  // Halfway through a blend to a set with the arms hanging: half the roll.
+  WalkParameters hanging = *q;
+  hanging.arms_out_rad = 0.0;
+  walk.BlendTo(hanging, 1.0);
+  for (int n = 0; n < 25; ++n) walk.Step(WalkRequest{0.2, 0.0, 0.0}, 0.02, gait);
+  EXPECT_NEAR(gait[JointId::kLShoulderRoll], DegToRad(5.0), DegToRad(0.5));
+  // Without the key: hanging straight down.
+  ASSERT_TRUE(SaveWalkParameters(file, hanging, 3, "hanging").ok());
+  EXPECT_EQ(LoadWalkParameters(file, m)->arms_out_rad, 0.0);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str().find("arms_out_deg"), std::string::npos);
+  // Out of its range: named.
+  {
+    std::ofstream out(file);
+    out << "robot_type = 3\n[walk]\nomega_rad_s = 9\nw12 = 0\nw23 = 0\nalpha_max_m = 0.05\nalpha0_m = 0\nstep_increment_m = 0.01\n"
+           "h_m = 0.02\nH_m = 0.22\nr_deg = 5\nroll_max_deg = 5\np_gain = 1\nd_gain = 0\narms_out_deg = 60\n";
+  }
+  auto bad = LoadWalkParameters(file, m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("arms_out_deg"), std::string::npos) << bad.error().message;
+}
+
 // The feedback meets the torso's attitude as the gyro and accelerometer report it: a torso leaning
 // forward moves the hip pitch targets by gain x lean; without feedback the lean changes nothing.
 TEST(CpgWalkTest, FeedbackMeetsALeaningTorso) {

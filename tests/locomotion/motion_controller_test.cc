@@ -62,6 +62,21 @@ TEST(MotionController, PublishesTheEnvelopeAndClampsRequestsToIt) {
   std::filesystem::remove_all(dir);
 }
 
+// Lying (and no get-up asked for), the arms roll out of the thighs' way: at the referee's self-collision
+// check, arms along the body overlap the thighs by nearly its tolerance. Standing, they hang as the walk has them.
+TEST(MotionController, ALyingRobotRollsItsArmsOutOfTheThighsWay) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto mc = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();
+  LocomotionRequest stand;
+  PerJoint<double> v;
+  for (int n = 0; n < 100; ++n) mc->Step(stand, Lying(model, {0, -1, 0}, n * 0.02), 0.02, v);
+  EXPECT_GT(v[JointId::kLShoulderRoll], 0.5);  // from 0 towards +12 deg: left is positive outwards
+  EXPECT_LT(v[JointId::kRShoulderRoll], -0.5);
+  auto upright = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();
+  for (int n = 0; n < 100; ++n) upright->Step(stand, Lying(model, {0, 0, 1}, n * 0.02), 0.02, v);
+  EXPECT_NEAR(v[JointId::kLShoulderRoll], 0.0, 1e-9);  // type 0's set keeps its arms hanging straight
+}
+
 TEST(MotionController, StartsAGetUpWhenLyingAndOneIsConfigured) {
   // A config folder like the real one with a (trivial) front get-up for type 0 and none from the back.
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_config";

@@ -225,6 +225,30 @@ TEST_F(RefereeTest, IncapableRobotIsTakenOffTheField) {
   EXPECT_EQ(referee_.fouls().back().type, static_cast<int>(FoulType::kIncapable));
 }
 
+// Crossing legs (hip rolls driven towards each other): a self-collision foul, and the leg's joints take
+// no commands for 1 s (the arm's do).
+TEST_F(RefereeTest, SelfCollisionIsAFoulAndFreezesTheCollidingLimbs) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  const Player p = Add(Side::kLeft, 5, -4, 2);
+  SimRobot& r = *sim_.Robot(p.robot_id);
+  bool fouled = false;
+  for (int n = 0; n < 60 && !fouled; ++n) {
+    for (auto [j, v] : {std::pair{JointId::kLHipRoll, -2.0}, std::pair{JointId::kRHipRoll, 2.0}}) {
+      r.SetJointVelocity(j, referee_.JointFrozen(p.robot_id, j) ? 0.0 : v);
+    }
+    Run(1);
+    fouled = !referee_.fouls().empty();
+  }
+  ASSERT_TRUE(fouled);
+  EXPECT_EQ(referee_.fouls().back().type, static_cast<int>(FoulType::kSelfCollision));
+  EXPECT_EQ(referee_.fouls().back().unum, 5);
+  EXPECT_TRUE(referee_.JointFrozen(p.robot_id, JointId::kLHipRoll));
+  EXPECT_TRUE(referee_.JointFrozen(p.robot_id, JointId::kRAnklePitch));
+  EXPECT_FALSE(referee_.JointFrozen(p.robot_id, JointId::kLShoulderPitch));
+  Run(static_cast<int>(1.1 / 0.02));
+  EXPECT_FALSE(referee_.JointFrozen(p.robot_id, JointId::kLHipRoll));
+}
+
 TEST_F(RefereeTest, TeamCompositionRules) {
   EXPECT_TRUE(referee_.CheckComposition({}, 0).ok());
   EXPECT_FALSE(referee_.CheckComposition({0, 0, 0, 0, 0, 0, 0}, 0).ok());  // an 8th of one type

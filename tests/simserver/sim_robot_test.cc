@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "nomo/core/angles.h"
+#include "nomo/simserver/lockstep_world.h"
 #include "nomo/simserver/simulation.h"
 
 namespace nomo::sim {
@@ -119,6 +120,65 @@ TEST(SimulationTest, ANonFiniteRobotIsRebuiltInsteadOfAbortingInOde) {
   EXPECT_NEAR(p.y(), 1.0, 0.05);
   for (int i = 0; i < 50; ++i) sim.Step();
   EXPECT_TRUE(sim.Robot(id)->Healthy());
+}
+
+}  // namespace
+}  // namespace nomo::sim
+namespace nomo::sim {
+namespace {
+
+// Hip rolls driven towards each other: the legs cross and their boxes overlap (within 0.4 s).
+PerJoint<double> CrossLegs() {
+  PerJoint<double> v;
+  v.Set(JointId::kLHipRoll, -2.0);
+  v.Set(JointId::kRHipRoll, 2.0);
+  v.Set(JointId::kLShoulderPitch, 1.0);  // an arm keeps moving: not part of the collision
+  return v;
+}
+
+// The referee's self-collision rule in the lockstep world (as on the server): the crossing legs freeze
+// for 1 s while the arm moves on, the robot cannot be frozen again for 2 s after that, then it can.
+TEST(LockstepWorldTest, CrossingLegsFreezeForASecondThenThawAsOnTheServer) {
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  LockstepWorld w(model, 0, 0, 0);
+  EXPECT_TRUE(w.robot().SelfCollisionJoints(0.04).empty());  // standing: nothing overlaps
+  int first = -1;
+  for (int n = 0; n < 50 && first < 0; ++n) {
+    w.Act(CrossLegs());
+    w.Step();
+    if (w.self_collision_fouls() > 0) first = n;
+  }
+  ASSERT_GE(first, 0) << "the legs never collided";
+  const double hip = w.perception().joint_angle_rad[JointId::kLHipRoll];
+  const double arm = w.perception().joint_angle_rad[JointId::kLShoulderPitch];
+  for (int n = 0; n < 45; ++n) {  // 0.9 s: still frozen
+    w.Act(CrossLegs());
+    w.Step();
+  }
+  EXPECT_NEAR(w.perception().joint_angle_rad[JointId::kLHipRoll], hip, DegToRad(2.0));
+  EXPECT_GT(w.perception().joint_angle_rad[JointId::kLShoulderPitch], arm + 0.5);
+  EXPECT_EQ(w.self_collision_fouls(), 1);
+  // Thawed: the legs move again, and colliding during the 2 s that follow is no foul ...
+  for (int n = 0; n < 100; ++n) {
+    w.Act(CrossLegs());
+    w.Step();
+  }
+  EXPECT_EQ(w.self_collision_fouls(), 1);
+  // ... after them, it is.
+  for (int n = 0; n < 50; ++n) {
+    w.Act(CrossLegs());
+    w.Step();
+  }
+  EXPECT_EQ(w.self_collision_fouls(), 2);
+
+  LockstepWorld off(model, 0, 0, 0);
+  off.SetSelfCollisionRule(false);
+  for (int n = 0; n < 100; ++n) {
+    off.Act(CrossLegs());
+    off.Step();
+  }
+  EXPECT_EQ(off.self_collision_fouls(), 0);
+  EXPECT_FALSE(off.robot().SelfCollisionJoints(0.04).empty());  // they overlap, and nothing froze them
 }
 
 }  // namespace

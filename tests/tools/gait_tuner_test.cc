@@ -117,7 +117,7 @@ TEST(WalkFitnessTest, TheFallPenaltyLeavesAWalkThatStaysUpAlone) {
   WalkTrialOptions check;
   check.window_s = 2.0;
   check.steering = *loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
-  ASSERT_TRUE(EvaluateWalk(model, DecodeCandidate(loco::WalkParameterRanges(model.Legs()), x, false), check).fell);
+  ASSERT_TRUE(EvaluateWalk(model, DecodeCandidate(loco::WalkParameterRanges(model.Legs()), x, TunerOptions{}), check).fell);
   const double fw = (*f_with)(x, 0), fo = (*f_without)(x, 0);
   EXPECT_NEAR(fw, fo - 4.0, 1e-12);
 }
@@ -274,7 +274,7 @@ TEST(GaitTunerTest, FreshNoiseWritesTheFinalMeanScoredOnUnusedSeeds) {
   ASSERT_TRUE(es.has_value());
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
   const loco::WalkParameterRanges ranges(model.Legs());
-  const loco::WalkParameters mean = DecodeCandidate(ranges, es->mean(), false);
+  const loco::WalkParameters mean = DecodeCandidate(ranges, es->mean(), TunerOptions{});
   EXPECT_EQ(r->best.AsArray(), mean.AsArray());
   auto fitness = MakeFitness(o);
   ASSERT_TRUE(fitness.ok());

@@ -10,7 +10,7 @@ test -f "$out/run/type1.toml" && test -f "$out/run/checkpoint.txt"
 test "$(wc -l < "$out/run/generations.csv")" -eq 3
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
 json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
-echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d, d'
+echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d and d["self_collision_fouls"] >= d["trials_with_self_collisions"] >= 0, d'
 echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert 0 < d["trackable_speed_m_s"] <= d["sweep_speed_m_s"] and d["peak_joint"].startswith(("l", "r")) and d["stride_hz"] > 0, d'
 # The fastest flat-foot stride of type 1, coarse: a speed with the parameters it is reached at.
 stride="$("$bin" stride --robot-type 1 --steps 3)"
@@ -29,6 +29,11 @@ test -f "$out/fresh/type1.toml"
 grep -q '^ranges = "extended"' "$out/extended/type1.toml"
 "$bin" evaluate --params "$out/extended/type1.toml" --robot-type 1 --window 1 | grep -q '"trials": 1'
 if "$bin" --robot-type 1 --generations 1 --ranges wide --out "$out/wide" 2>/dev/null; then echo "--ranges wide accepted" >&2; exit 1; fi
+# --arms-out: every candidate's shoulder roll, written into the set; a start set with other arms is refused.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --arms-out 10 --out "$out/arms" 2>/dev/null | grep -q "best fitness"
+grep -q '^arms_out_deg = 10$' "$out/arms/type1.toml"
+if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/arms/type1.toml" --out "$out/arms2" 2>"$out/arms2.err"; then echo "mismatched arms accepted" >&2; exit 1; fi
+grep -q "arms_out_deg is 10" "$out/arms2.err"
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"
@@ -45,7 +50,7 @@ sed -e 's/^roll_max_deg = .*/roll_max_deg = 0.0/' -e 's/^h_m = .*/h_m = 0.1/' -e
   "$root/config/walk/type0.toml" > "$out/topples.toml"
 plain="$("$bin" evaluate --params "$out/topples.toml" --robot-type 0 --window 4)"
 penalised="$("$bin" evaluate --params "$out/topples.toml" --robot-type 0 --window 4 --fall-penalty 3)"
-before="$("$bin" --fall-penalty 3 evaluate --params "$out/topples.toml" --robot-type 0 --window 4)"
+before="$("$bin" --fall-penalty 3 --no-self-collision-rule evaluate --params "$out/topples.toml" --robot-type 0 --window 4)"
 /usr/bin/python3 - "$plain" "$penalised" "$before" <<'PY'
 import json, sys
 a, b, c = (json.loads(s) for s in sys.argv[1:])

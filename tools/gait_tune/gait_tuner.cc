@@ -34,13 +34,14 @@ int SearchDimension(const TunerOptions& o) {
   return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0));
 }
 
-loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback) {
+loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, const TunerOptions& o) {
   const Eigen::VectorXd u = CmaEs::ToUnitBox(x);
   loco::WalkParameters p = ranges.Decode(ToArray(u));
   // The angles as typeT.toml stores them (degrees): the set measured is bit for bit the set written.
   p.r_rad = DegToRad(RadToDeg(p.r_rad));
   p.roll_max_rad = DegToRad(RadToDeg(p.roll_max_rad));
-  if (feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
+  p.arms_out_rad = o.arms_out_rad;
+  if (o.feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
     std::array<double, loco::WalkFeedback::kCount> f{};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
     p.feedback = loco::WalkFeedback::Decode(f);
@@ -55,13 +56,14 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
   if (!steering) return steering.error();
   const loco::WalkParameterRanges ranges(model->Legs(), o.ranges);
   return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x, std::uint64_t noise_round) {
-    const loco::WalkParameters p = DecodeCandidate(ranges, x, o.feedback);
+    const loco::WalkParameters p = DecodeCandidate(ranges, x, o);
     WalkTrialOptions t;
     t.steering = steering;
     t.combined = o.combined_fitness;
     t.circle = o.circle_fitness;
     t.window_s = o.window_s;
     t.window_fall_penalty_m = o.fall_penalty_m;
+    t.self_collision_rule = o.self_collision_rule;
     if (o.robust_trials <= 0) return EvaluateWalk(model, p, t).fitness;
     double sum = 0.0;
     for (int k = 0; k < o.robust_trials; ++k) {
@@ -97,9 +99,13 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     auto p = o.start_from_config ? loco::LoadWalkParameters(o.config_dir, o.robot_type, *model)
                                  : loco::LoadWalkParameters(o.start_file, *model);
     if (!p) return p.error();
+    const std::string start = o.start_from_config ? o.config_dir + "/walk/type" + std::to_string(o.robot_type) + ".toml" : o.start_file;
     if (p->ranges == loco::WalkRanges::kExtended && o.ranges == loco::WalkRanges::kDesign) {
-      return Error{(o.start_from_config ? o.config_dir + "/walk/type" + std::to_string(o.robot_type) + ".toml" : o.start_file) +
-                   ": an extended-range set does not fit a design-range run (give --ranges extended)"};
+      return Error{start + ": an extended-range set does not fit a design-range run (give --ranges extended)"};
+    }
+    if (std::abs(RadToDeg(p->arms_out_rad) - RadToDeg(o.arms_out_rad)) > 1e-9) {
+      return Error{start + ": its arms_out_deg is " + std::to_string(RadToDeg(p->arms_out_rad)) + ", the run's " +
+                   std::to_string(RadToDeg(o.arms_out_rad)) + " (give --arms-out to match; the arms are not searched)"};
     }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];
@@ -174,10 +180,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   TunerResult result;
   if (o.fresh_noise && o.robust_trials > 0) {
     // A round past every generation's: seeds the search never saw.
-    result.best = DecodeCandidate(ranges, es->current().mean(), o.feedback);
+    result.best = DecodeCandidate(ranges, es->current().mean(), o);
     result.best_fitness = fitness_of(es->current().mean(), NoiseRound(o, es->generations() + 1));
   } else {
-    result.best = DecodeCandidate(ranges, es->best(), o.feedback);
+    result.best = DecodeCandidate(ranges, es->best(), o);
     result.best_fitness = -es->best_fitness();
   }
   result.evaluations = es->evaluations();

@@ -54,6 +54,8 @@ struct TunerOptions {
   bool combined_fitness = false;  // straight walk, then stop and turn on the spot (see WalkTrialOptions)
   bool circle_fitness = false;    // the curve walk: a 1 m-radius circle (see WalkTrialOptions)
   double fall_penalty_m = 0.0;    // a fall within the window costs this much more (see WalkTrialOptions)
+  bool self_collision_rule = true;  // the referee's rule in every trial (see WalkTrialOptions)
+  double arms_out_rad = 0.0;        // every candidate's (and the written set's) arms_out_rad (not searched)
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
@@ -63,7 +65,7 @@ struct TunerOptions {
 
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.
 int SearchDimension(const TunerOptions& options);
-loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, bool feedback);
+loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, const TunerOptions& options);
 
 // The noise seed of robust trial `trial` (0..K-1) in `noise_round`, and the round generation
 // `generation` (1-based) evaluates in: always 0 unless the options ask for fresh noise.

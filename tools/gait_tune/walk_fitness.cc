@@ -38,6 +38,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   Rng rng(o.seed);
   double heading = 0.0;
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
+  world.SetSelfCollisionRule(o.self_collision_rule);
   loco::CpgWalk walk(model, params, o.steering);
   auto pd = loco::PdController::ForWalk(model, params);
   const LocomotionLimits limits = walk.Limits();
@@ -85,6 +86,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   t.fitness = t.arc_m - t.radial_error_m - (t.fell ? o.window_fall_penalty_m : 0.0);
   t.speed_m_s = walked > 0 ? t.arc_m / (walked * kCycleSeconds) : 0.0;
   t.distance_m = t.arc_m;
+  t.self_collision_fouls = world.self_collision_fouls();
   return t;
 }
 
@@ -109,6 +111,15 @@ void TraceLine(std::FILE* out, double t, sim::LockstepWorld& world, const loco::
                walk.state().alpha_m);
 }
 
+// A self-collision foul in the trace, as a comment line: the overlapping bodies and how deep.
+void TraceSelfCollision(std::FILE* out, double t, sim::LockstepWorld& world) {
+  std::vector<sim::SimRobot::SelfContact> pairs;
+  world.robot().SelfCollisionJoints(0.0, &pairs);
+  std::fprintf(out, "# %.2f s: self-collision foul:", t);
+  for (const auto& c : pairs) std::fprintf(out, " %s-%s %.3f m", c.body_a.c_str(), c.body_b.c_str(), c.depth_m);
+  std::fprintf(out, "\n");
+}
+
 }  // namespace
 
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& o) {
@@ -116,6 +127,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   Rng rng(o.seed);
   double heading = 0.0;
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
+  world.SetSelfCollisionRule(o.self_collision_rule);
   // The full speed is asked for at once and the gait's own step-length ramp (St, the design's eq. 7)
   // is the acceleration: the play-time request smoothing of config/locomotion.toml does not apply.
   constexpr double kUnlimitedAccelM_S2 = 100.0;  // reaches any walk speed within one cycle
@@ -146,7 +158,9 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
     walk.Step(request, kCycleSeconds, targets);
     pd.Command(targets, p.joint_angle_rad, kCycleSeconds, velocities);
     world.Act(velocities);
+    const int fouls_before = world.self_collision_fouls();
     world.Step();
+    if (o.trace && world.self_collision_fouls() > fouls_before) TraceSelfCollision(o.trace, (n + 1) * kCycleSeconds, world);
     if (n >= stand_cycles) ++walked;
     if (world.robot().TorsoPose().translation().z() < 0.25) {
       t.fell = true;
@@ -184,6 +198,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   if (t.fell_stopping || t.fell_turning) t.fitness -= o.fall_penalty_m;
   t.speed_m_s = walked > 0 ? t.forward_m / (walked * kCycleSeconds) : 0.0;
   t.stride_hz = walked > 0 ? walk.state().left_phase_travel_rad / kTwoPi / (walked * kCycleSeconds) : 0.0;
+  t.self_collision_fouls = world.self_collision_fouls();
   return t;
 }
 

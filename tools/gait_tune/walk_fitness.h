@@ -27,6 +27,9 @@ struct WalkTrialOptions {
   // A fall within the window (straight or circle) also costs this much: eq. 8 alone (0) charges a late
   // fall only the little distance it did not walk, and a search trades a late fall for speed.
   double window_fall_penalty_m = 0.0;
+  // The referee's self-collision rule (colliding limbs freeze for 1 s), as on the server. Runs before
+  // it existed here had it off, which a walk whose legs or arms touch exploits.
+  bool self_collision_rule = true;
   // Combined fitness: after the straight window the robot must also stop and stand (3 s) and turn on
   // the spot (4 s at the full turn rate) without falling; each fall there costs `fall_penalty_m`.
   bool combined = false;
@@ -58,6 +61,7 @@ struct WalkTrial {
   double arc_m = 0.0;            // circle fitness: along the circle
   double radial_error_m = 0.0;   // mean |distance to the centre - radius|
   double laps = 0.0;
+  int self_collision_fouls = 0;  // in the whole trial (each froze the colliding limbs for 1 s)
 };
 
 WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& params, const WalkTrialOptions& options);

@@ -3,7 +3,8 @@
 // roll, hip roll, pitch and yaw-pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
 // fixed final frame (legs straight, arms down). Fitness: from several perturbed lying poses, upright and
 // at the walk stance's height after the motion, the motion controller's takeover into the stance and
-// 1.5 s of the walk's PD holding it, faster is better. Writes the best motion as
+// 1.5 s of the walk's PD holding it, faster is better; the referee's self-collision rule applies (the
+// colliding limbs freeze for 1 s), and each such foul costs score as well. Writes the best motion as
 // a config/motions/*.toml file; --evaluate measures one on poses of its choosing.
 #include <algorithm>
 #include <atomic>
@@ -53,12 +54,23 @@ bool Standing(const nomo::Pose3& torso, double stand_z) {
   return torso.RotationMatrix()(2, 2) > kUprightMin && torso.translation().z() > kStandHeightFraction * stand_z;
 }
 
-// Legs straight, arms along the body: where every motion starts (lying) and ends (standing).
+// Legs straight, arms along the body: where every motion starts (lying flat). Rolling the arms out
+// here as well (as a lying robot holds them) made type 0's front get-up stand in 4 of 10 trials, not 8.
 nomo::PerJoint<double> StraightPose(const nomo::RobotModel& model) {
   nomo::PerJoint<double> pose;
   for (const auto& j : model.joints) pose.Set(j.id, 0.0);
   pose.Set(JointId::kLShoulderPitch, kArmsAlongBodyRad);
   pose.Set(JointId::kRShoulderPitch, kArmsAlongBodyRad);
+  return pose;
+}
+
+// Where every motion ends (standing): the same with the arms rolled out of the thighs' way
+// (kLyingArmsOutRad, at least as far as in the walk's stance). Hanging straight down, the lower arms
+// overlap the thighs' boxes, and a robot springing up swings them past the self-collision tolerance.
+nomo::PerJoint<double> StandingPose(const nomo::RobotModel& model, const nomo::PerJoint<double>& stance) {
+  nomo::PerJoint<double> pose = StraightPose(model);
+  pose.Set(JointId::kLShoulderRoll, std::max(nomo::loco::kLyingArmsOutRad, stance[JointId::kLShoulderRoll]));
+  pose.Set(JointId::kRShoulderRoll, std::min(-nomo::loco::kLyingArmsOutRad, stance[JointId::kRShoulderRoll]));
   return pose;
 }
 
@@ -80,7 +92,8 @@ nomo::loco::Keyframe Flatten(const nomo::RobotModel& model) {
   return flat;
 }
 
-nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const std::string& name) {
+nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const std::string& name,
+                                 const nomo::PerJoint<double>& stance) {
   nomo::loco::KeyframeMotion m;
   m.name = name;
   m.p_gain = 0.9;
@@ -100,7 +113,7 @@ nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::Vec
     m.frames.push_back(k);
   }
   nomo::loco::Keyframe stand;
-  stand.target_rad = StraightPose(model);
+  stand.target_rad = StandingPose(model, stance);
   stand.duration_s = 0.3 + 1.2 * unit[kPerFrame * kFrames];
   stand.hold_s = 0.2;
   m.frames.push_back(stand);
@@ -143,6 +156,7 @@ struct Trial {
   double up_after_s = 0.0;  // from the start of the motion until upright and high (up only)
   double score = 0.0;
   double duration_s = 0.0;
+  int self_collisions = 0;  // self-collision fouls (each froze the colliding limbs for 1 s)
 };
 
 // Drops the robot onto its front (face down) or back, perturbed by trial `k` (any heading, tilt +-6 deg,
@@ -160,6 +174,9 @@ void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, cons
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitY()).toRotationMatrix();
   world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   targets = fallen_pose;
+  // As the motion controller holds a lying robot's arms.
+  targets.Set(JointId::kLShoulderRoll, std::max(nomo::loco::kLyingArmsOutRad, targets[JointId::kLShoulderRoll]));
+  targets.Set(JointId::kRShoulderRoll, std::min(-nomo::loco::kLyingArmsOutRad, targets[JointId::kRShoulderRoll]));
   nomo::Rng rng(static_cast<std::uint64_t>(1000 + k));
   for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
     if (targets.present[i]) targets.value[i] += rng.Uniform(-0.12, 0.12) * (k > 0 ? 1.0 : 0.0);
@@ -188,6 +205,19 @@ void Trace(int n, const nomo::Pose3& torso) {
               torso.translation().z());
 }
 
+// Each self-collision foul costs this much score beyond what the frozen limbs cost the motion: a
+// motion that collides but happens to stand up anyway is a foul in every match and a risk elsewhere.
+constexpr double kSelfCollisionCost = 2.0;
+
+// --trace: a self-collision foul after n cycles of the motion, with the limbs it froze.
+void TraceSelfCollision(int n, nomo::sim::LockstepWorld& world) {
+  std::vector<nomo::sim::SimRobot::SelfContact> pairs;
+  world.robot().SelfCollisionJoints(0.0, &pairs);
+  std::printf("  %.2f s: self-collision foul:", n * kDt);
+  for (const auto& c : pairs) std::printf(" %s-%s %.3f m", c.body_a.c_str(), c.body_b.c_str(), c.depth_m);
+  std::printf("\n");
+}
+
 // Lying on the front or the back (LieDown), then the motion with the takeover, then 1.5 s of the walk's
 // PD holding the stance.
 Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_pose, const nomo::loco::KeyframeMotion& motion,
@@ -208,6 +238,8 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     ++n;
     const nomo::Pose3 T = world.robot().TorsoPose();
     if (trace && n % 5 == 0) Trace(n, T);
+    if (trace && world.self_collision_fouls() > t.self_collisions) TraceSelfCollision(n, world);
+    t.self_collisions = world.self_collision_fouls();
     if (t.up_after_s == 0.0 && Standing(T, stance_z)) t.up_after_s = n * kDt;
     best_height = std::max(best_height, T.translation().z());
     // How far towards standing it got: upright and high at the same time.
@@ -227,8 +259,9 @@ Trial Run(const nomo::RobotModel& model, const nomo::PerJoint<double>& fallen_po
     if (t.up_after_s == 0.0 && Standing(T, stance_z)) t.up_after_s = (n + m + 1) * kDt;
   }
   t.up = up;
+  t.self_collisions = world.self_collision_fouls();
   t.score = (up ? 10.0 : 0.0) + 2.0 * upright_sum / 75.0 + 2.0 * (z_sum / 75.0) / stance_z + 4.0 * best_pose +
-            0.5 * best_height / stance_z - 0.3 * t.duration_s;
+            0.5 * best_height / stance_z - 0.3 * t.duration_s - kSelfCollisionCost * t.self_collisions;
   return t;
 }
 
@@ -377,8 +410,8 @@ int main(int argc, char** argv) {
         std::printf("trial %d: %s, score %.3f\n", first_trial + k, fronts[i] ? "on the front" : "not on the front", roll_scores[i]);
       } else {
         ok += results[i].up;
-        std::printf("trial %d: %s, %.2f s, score %.3f\n", first_trial + k, results[i].up ? "up" : "down", results[i].up ? results[i].up_after_s : results[i].duration_s,
-                    results[i].score);
+        std::printf("trial %d: %s, %.2f s, score %.3f, %d self-collision fouls\n", first_trial + k, results[i].up ? "up" : "down",
+                    results[i].up ? results[i].up_after_s : results[i].duration_s, results[i].score, results[i].self_collisions);
       }
     }
     std::printf("%s %d of %d (motion %.2f s)\n", roll ? "on the front in" : "up in", ok, trials, m->Duration());
@@ -453,7 +486,7 @@ int main(int argc, char** argv) {
     std::vector<nomo::loco::KeyframeMotion> motions;
     for (int c = 0; c < pop.cols(); ++c) {
       const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(pop.col(c));
-      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name));
+      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name, fallen_pose));
     }
     // One job per (candidate, trial); a candidate's score is the mean over its trials.
     const int jobs = static_cast<int>(pop.cols()) * trials;
@@ -497,7 +530,7 @@ int main(int argc, char** argv) {
     // With new poses every generation the best single score is partly luck; the distribution's mean is
     // the robust estimate. Written beside --out as <out>.mean.toml.
     const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(cma.mean());
-    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name);
+    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name, fallen_pose);
     Write(out + ".mean.toml", motion, "The search distribution's mean after " + std::to_string(generations) + " generations, robot type " + std::to_string(type) + ".");
     std::printf("mean motion written to %s.mean.toml\n", out.c_str());
   }

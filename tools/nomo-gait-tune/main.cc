@@ -56,6 +56,12 @@ int main(int argc, char** argv) {
   app.add_flag("--circle", o.circle_fitness, "curve-walk fitness: arc length along a 1 m-radius circle minus the radial error");
   app.add_option("--fall-penalty", o.fall_penalty_m, "a fall within the window costs this many metres more (0: the design's eq. 8 alone)")
       ->check(CLI::Range(0.0, 1000.0));
+  double arms_out_deg = 0.0;
+  app.add_option("--arms-out", arms_out_deg, "shoulder roll outwards in degrees for every candidate, written into the set (not searched)")
+      ->check(CLI::Range(0.0, nomo::loco::kMaxArmsOutDeg));
+  bool no_self_collision_rule = false;
+  app.add_flag("--no-self-collision-rule", no_self_collision_rule,
+               "trials without the referee's self-collision rule (as every run before it was modelled here)");
   app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
@@ -111,6 +117,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  o.self_collision_rule = !no_self_collision_rule;
+  o.arms_out_rad = nomo::DegToRad(arms_out_deg);
   if (o.fresh_noise && o.robust_trials <= 0) {
     std::fprintf(stderr, "nomo-gait-tune: --fresh-noise needs --robust K with K >= 1 (deterministic trials have no noise)\n");
     return 2;
@@ -225,7 +233,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0, stride_hz = 0;
-    int falls = 0;
+    int falls = 0, self_collisions = 0, collided = 0;
     for (int k = 0; k < trials; ++k) {
       nomo::tune::WalkTrialOptions t;
       t.window_s = window;
@@ -235,6 +243,7 @@ int main(int argc, char** argv) {
       t.circle = circle;
       t.combined = combined;
       t.window_fall_penalty_m = eval_fall_penalty >= 0.0 ? eval_fall_penalty : o.fall_penalty_m;
+      t.self_collision_rule = o.self_collision_rule;
       t.seed = static_cast<std::uint64_t>(k + 1);
       if (trace) t.trace = stdout;
       t.trace_every_cycles = trace_every;
@@ -246,16 +255,19 @@ int main(int argc, char** argv) {
       radial += r.radial_error_m;
       stride_hz += r.stride_hz;
       falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
+      self_collisions += r.self_collision_fouls;
+      collided += r.self_collision_fouls > 0 ? 1 : 0;
     }
     if (circle) {
       std::printf("{\"fitness\": %.4f, \"speed_along_circle_m_s\": %.4f, \"laps\": %.3f, \"radial_error_m\": %.4f, \"falls\": %d, "
-                  "\"trials\": %d}\n", fitness / trials, mean_speed / trials, laps / trials, radial / trials, falls, trials);
+                  "\"self_collision_fouls\": %d, \"trials_with_self_collisions\": %d, \"trials\": %d}\n", fitness / trials,
+                  mean_speed / trials, laps / trials, radial / trials, falls, self_collisions, collided, trials);
     } else {
       // What the set's full-speed stride asks of the joints (kinematics, see `stride`).
       const nomo::loco::GaitKinematics g = nomo::loco::AnalyseGaitKinematics(*model, *params);
-      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"trials\": %d, "
-                  "\"stride_hz\": %.4f, \"sweep_speed_m_s\": %.4f, \"trackable_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f}\n",
-                  fitness / trials, mean_speed / trials, lateral / trials, falls, trials, stride_hz / trials, g.sweep_speed_m_s, g.trackable_speed_m_s,
+      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"self_collision_fouls\": %d, "
+                  "\"trials_with_self_collisions\": %d, \"trials\": %d, \"stride_hz\": %.4f, \"sweep_speed_m_s\": %.4f, \"trackable_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f}\n",
+                  fitness / trials, mean_speed / trials, lateral / trials, falls, self_collisions, collided, trials, stride_hz / trials, g.sweep_speed_m_s, g.trackable_speed_m_s,
                   std::string(nomo::EffectorName(g.peak_joint)).c_str(), g.peak_joint_rate_rad_s);
     }
     return 0;

@@ -111,6 +111,7 @@ class CpgWalk {
   static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m);
 
  private:
+  void SetArms(PerJoint<double>& targets) const;  // hanging, rolled out by the set's arms_out_rad
   void LegTargets(Side leg, double phase, double alpha_fwd, double lateral, double yaw, double roll,
                   PerJoint<double>& targets) const;
   // The set, the oscillators' frequency and couplings, and the step amplitude within its alpha_max.

@@ -41,6 +41,11 @@ inline constexpr double kDesignMaxOmega = 10.0;       // rad/s, Table 1
 inline constexpr double kDesignMaxTiltDeg = 30.0;     // Table 1
 inline constexpr double kExtendedMaxOmega = 20.0;     // rad/s
 inline constexpr double kExtendedMaxTiltDeg = 50.0;
+inline constexpr double kMaxArmsOutDeg = 45.0;         // WalkParameters::arms_out_rad, in a set file
+// Lying and getting up, the arms are held at least this far out (shoulder roll): legs straight and arms
+// along the body, the lower arms overlap the thighs' boxes by 3.1-3.8 cm, and the joint angles a fall
+// leaves take that past the referee's 4 cm self-collision tolerance (1 s frozen).
+inline constexpr double kLyingArmsOutRad = 0.20943951023931953;  // 12 deg
 
 struct WalkParameters {
   double omega_rad_s = 6.0;        // oscillator frequency (all three)
@@ -56,6 +61,11 @@ struct WalkParameters {
   double p_gain = 0.5;             // PD tracking: PdController::ForWalk corrects 0.12 p_gain of the error per cycle
   double d_gain = 0.0;
   WalkFeedback feedback;           // not one of the twelve (see WalkFeedback)
+  // Not one of the twelve either: shoulder roll outwards while walking and standing ([walk] arms_out_deg,
+  // default 0 = the design's arms hanging straight down). Hanging straight, a type-3 robot's lower arms
+  // overlap its thighs' boxes by 3.2 cm, and walking brings that past the referee's 4 cm self-collision
+  // tolerance; for types 0-2 and 4 it is 1.7 cm.
+  double arms_out_rad = 0.0;
   WalkRanges ranges = WalkRanges::kDesign;  // the box the set was tuned in and is checked against
 
   static constexpr std::size_t kCount = 12;

@@ -1,7 +1,8 @@
 #pragma once
 // One robot in the embedded simulator's physics, driven in-process with exactly the timing an agent
 // sees in sync mode: perceptions are formatted and decoded as on the wire (two decimals), and the
-// reply to the perception after step n acts in step n+2. For locomotion tests and gait tuning, where
+// reply to the perception after step n acts in step n+2. The referee's self-collision rule applies
+// (colliding limbs freeze for 1 s), as on the server. For locomotion tests and gait tuning, where
 // sockets would only add cost.
 
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
 #include "nomo/core/rng.h"
+#include "nomo/simserver/self_collision_rule.h"
 #include "nomo/simserver/simulation.h"
 #include "nomo/simserver/vision.h"
 #include "nomo/simserver_client/perception_codec.h"
@@ -35,6 +37,11 @@ class LockstepWorld {
   // From now on every third perception carries vision (the real noise model, seeded), as on the server.
   void EnableVision(const FieldGeometry& field, std::uint64_t seed);
 
+  // The self-collision rule's settings (default: the server's); `enabled` false turns it off.
+  void SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings = SelfCollisionSettingsOf(Rules{}));
+  // Self-collision fouls so far: each froze the colliding limbs' joints.
+  int self_collision_fouls() const { return self_collision_fouls_; }
+
   Simulation& simulation() { return sim_; }
   SimRobot& robot() { return *robot_; }
   double time_s() const { return sim_.clock().seconds(); }
@@ -53,6 +60,10 @@ class LockstepWorld {
   std::unique_ptr<Rng> vision_rng_;
   std::unique_ptr<VisionSensor> vision_;
   std::int64_t perceptions_ = 0;
+  bool self_collision_enabled_ = true;
+  SelfCollisionSettings self_collision_settings_ = SelfCollisionSettingsOf(Rules{});
+  SelfCollisionRule self_collision_;
+  int self_collision_fouls_ = 0;
 };
 
 }  // namespace nomo::sim

@@ -11,6 +11,7 @@
 #include "nomo/core/field.h"
 #include "nomo/core/game_state.h"
 #include "nomo/simserver/rules.h"
+#include "nomo/simserver/self_collision_rule.h"
 #include "nomo/simserver/simulation.h"
 #include "nomo/simserver_client/monitor_scene.h"
 
@@ -65,9 +66,7 @@ class Referee {
     double not_standing_s = 0.0;
     double on_ground_s = 0.0;
     double standing_s = 0.0;
-    double frozen_until_s = -1.0;
-    double thawed_until_s = -1.0;
-    std::vector<JointId> frozen;
+    SelfCollisionRule self_collision;
     bool in_own_area = false;
     int area_entry_order = 0;
   };

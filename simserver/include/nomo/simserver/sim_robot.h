@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -59,7 +60,12 @@ class SimRobot {
   // referee's self-collision check; ODE never collides them). Pairs joined by a joint and the
   // server's "not collide" pairs (thigh-torso, shank-thigh, foot-shank, toe-foot) are skipped.
   // Returns the joints to freeze: those listed on both boxes (arm boxes: that arm; leg boxes: that leg).
-  std::vector<JointId> SelfCollisionJoints(double tolerance_m) const;
+  // `pairs`, when given, receives the colliding bodies' names and the depth (for diagnostics).
+  struct SelfContact {
+    std::string body_a, body_b;
+    double depth_m = 0.0;
+  };
+  std::vector<JointId> SelfCollisionJoints(double tolerance_m, std::vector<SelfContact>* pairs = nullptr) const;
   // Forces a joint's motor to zero (self-collision freeze) without changing the stored command rule.
   void FreezeJoint(JointId id);
 
