@@ -203,10 +203,7 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
   const bool lying = posture != Posture::kUpright && posture != Posture::kFalling;
   if (lying) walk_.Reset();
   walk_.Step(walk_request, dt, targets_);
-  if (lying) {  // arms out of the thighs' way (kLyingArmsOutRad) until a get-up takes over
-    targets_.Set(JointId::kLShoulderRoll, std::max(kLyingArmsOutRad, targets_[JointId::kLShoulderRoll]));
-    targets_.Set(JointId::kRShoulderRoll, std::min(-kLyingArmsOutRad, targets_[JointId::kRShoulderRoll]));
-  }
+  if (lying) RollArmsOut(targets_, kLyingArmsOutRad);  // out of the thighs' way until a get-up takes over
   // The tracker's gains are the walk set's own, blended with it.
   walk_pd_.SetGains(PdController::kWalkGainPerCycle * walk_.params().p_gain, PdController::kWalkGainPerCycle * walk_.params().d_gain);
   head_yaw_ = Towards(head_yaw_, request.head_yaw_rad, head_speed_rad_s_ * dt);

@@ -1,7 +1,7 @@
 // nomo-getup-search: finds get-up motions (from the front and from the back) by CMA-ES in nomo-sim's
 // physics. A motion is a fixed lie-flat frame, four symmetric keyframes (shoulder pitch and roll, elbow
 // roll, hip roll, pitch and yaw-pitch, knee, ankle pitch, each within the joint's limits, plus a duration) and a
-// fixed final frame (legs straight, arms down). Fitness: from several perturbed lying poses, upright and
+// fixed final frame (legs straight, arms down and rolled out of the thighs' way). Fitness: from several perturbed lying poses, upright and
 // at the walk stance's height after the motion, the motion controller's takeover into the stance and
 // 1.5 s of the walk's PD holding it, faster is better; the referee's self-collision rule applies (the
 // colliding limbs freeze for 1 s), and each such foul costs score as well. Writes the best motion as
@@ -69,8 +69,9 @@ nomo::PerJoint<double> StraightPose(const nomo::RobotModel& model) {
 // overlap the thighs' boxes, and a robot springing up swings them past the self-collision tolerance.
 nomo::PerJoint<double> StandingPose(const nomo::RobotModel& model, const nomo::PerJoint<double>& stance) {
   nomo::PerJoint<double> pose = StraightPose(model);
-  pose.Set(JointId::kLShoulderRoll, std::max(nomo::loco::kLyingArmsOutRad, stance[JointId::kLShoulderRoll]));
-  pose.Set(JointId::kRShoulderRoll, std::min(-nomo::loco::kLyingArmsOutRad, stance[JointId::kRShoulderRoll]));
+  pose.Set(JointId::kLShoulderRoll, stance[JointId::kLShoulderRoll]);
+  pose.Set(JointId::kRShoulderRoll, stance[JointId::kRShoulderRoll]);
+  nomo::loco::RollArmsOut(pose, nomo::loco::kLyingArmsOutRad);
   return pose;
 }
 
@@ -174,9 +175,7 @@ void LieDown(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, cons
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitY()).toRotationMatrix();
   world.robot().Place(nomo::Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
   targets = fallen_pose;
-  // As the motion controller holds a lying robot's arms.
-  targets.Set(JointId::kLShoulderRoll, std::max(nomo::loco::kLyingArmsOutRad, targets[JointId::kLShoulderRoll]));
-  targets.Set(JointId::kRShoulderRoll, std::min(-nomo::loco::kLyingArmsOutRad, targets[JointId::kRShoulderRoll]));
+  nomo::loco::RollArmsOut(targets, nomo::loco::kLyingArmsOutRad);  // as the motion controller holds a lying robot's arms
   nomo::Rng rng(static_cast<std::uint64_t>(1000 + k));
   for (std::size_t i = 0; i < nomo::kJointCount; ++i) {
     if (targets.present[i]) targets.value[i] += rng.Uniform(-0.12, 0.12) * (k > 0 ? 1.0 : 0.0);

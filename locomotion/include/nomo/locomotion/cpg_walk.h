@@ -6,6 +6,7 @@
 // its left/right difference, lateral foot placement and hip yaw during swing; requests change
 // smoothly, and the walk starts and stops from standing.
 
+#include <algorithm>
 #include <string>
 
 #include "nomo/core/error.h"
@@ -17,6 +18,12 @@
 #include "nomo/locomotion/walk_parameters.h"
 
 namespace nomo::loco {
+
+// Rolls both arms at least `at_least_rad` outwards (shoulder roll; the left arm's is positive outwards).
+inline void RollArmsOut(PerJoint<double>& targets, double at_least_rad) {
+  targets.Set(JointId::kLShoulderRoll, std::max(at_least_rad, targets.Has(JointId::kLShoulderRoll) ? targets[JointId::kLShoulderRoll] : 0.0));
+  targets.Set(JointId::kRShoulderRoll, std::min(-at_least_rad, targets.Has(JointId::kRShoulderRoll) ? targets[JointId::kRShoulderRoll] : 0.0));
+}
 
 struct WalkRequest {
   double forward_m_s = 0.0;
