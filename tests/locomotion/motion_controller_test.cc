@@ -27,11 +27,11 @@ TEST(MotionController, LoadsASprintSetWhereThereIsOneAndRefusesABrokenOne) {
   EXPECT_TRUE(type1->Limits().has_sprint);
   EXPECT_GT(type1->Limits().sprint_max_turn_rad_s, 0.0);
   EXPECT_GT(type1->Limits().sprint_stop_m, type1->Limits().max_forward_m_s);
-  auto type2 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 2), NOMO_CONFIG_DIR)).value();
-  EXPECT_FALSE(type2->has_sprint());
-  EXPECT_FALSE(type2->Limits().has_sprint);
-  EXPECT_EQ(type2->Limits().sprint_stop_m, 0.0);
-  EXPECT_FALSE(type2->sprinting());
+  auto type3 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 3), NOMO_CONFIG_DIR)).value();
+  EXPECT_FALSE(type3->has_sprint());
+  EXPECT_FALSE(type3->Limits().has_sprint);
+  EXPECT_EQ(type3->Limits().sprint_stop_m, 0.0);
+  EXPECT_FALSE(type3->sprinting());
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mc_broken_sprint";
   std::filesystem::remove_all(dir);
   std::filesystem::copy(NOMO_CONFIG_DIR, dir, std::filesystem::copy_options::recursive);
