@@ -114,7 +114,7 @@ void TraceLine(std::FILE* out, double t, sim::LockstepWorld& world, const loco::
 // A self-collision foul in the trace, as a comment line: the overlapping bodies and how deep.
 void TraceSelfCollision(std::FILE* out, double t, sim::LockstepWorld& world) {
   std::vector<sim::SimRobot::SelfContact> pairs;
-  world.robot().SelfCollisionJoints(0.0, &pairs);
+  world.robot().SelfCollisionJoints(0.0, &pairs);  // every overlap, not only those past the tolerance
   std::fprintf(out, "# %.2f s: self-collision foul:", t);
   for (const auto& c : pairs) std::fprintf(out, " %s-%s %.3f m", c.body_a.c_str(), c.body_b.c_str(), c.depth_m);
   std::fprintf(out, "\n");

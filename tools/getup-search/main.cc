@@ -211,7 +211,7 @@ constexpr double kSelfCollisionCost = 2.0;
 // --trace: a self-collision foul after n cycles of the motion, with the limbs it froze.
 void TraceSelfCollision(int n, nomo::sim::LockstepWorld& world) {
   std::vector<nomo::sim::SimRobot::SelfContact> pairs;
-  world.robot().SelfCollisionJoints(0.0, &pairs);
+  world.robot().SelfCollisionJoints(0.0, &pairs);  // every overlap, not only those past the tolerance
   std::printf("  %.2f s: self-collision foul:", n * kDt);
   for (const auto& c : pairs) std::printf(" %s-%s %.3f m", c.body_a.c_str(), c.body_b.c_str(), c.depth_m);
   std::printf("\n");

@@ -38,7 +38,7 @@ class LockstepWorld {
   void EnableVision(const FieldGeometry& field, std::uint64_t seed);
 
   // The self-collision rule's settings (default: the server's); `enabled` false turns it off.
-  void SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings = SelfCollisionSettingsOf(Rules{}));
+  void SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings = {});
   // Self-collision fouls so far: each froze the colliding limbs' joints.
   int self_collision_fouls() const { return self_collision_fouls_; }
 
@@ -61,7 +61,7 @@ class LockstepWorld {
   std::unique_ptr<VisionSensor> vision_;
   std::int64_t perceptions_ = 0;
   bool self_collision_enabled_ = true;
-  SelfCollisionSettings self_collision_settings_ = SelfCollisionSettingsOf(Rules{});
+  SelfCollisionSettings self_collision_settings_;
   SelfCollisionRule self_collision_;
   int self_collision_fouls_ = 0;
 };

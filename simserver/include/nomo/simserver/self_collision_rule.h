@@ -12,10 +12,11 @@
 
 namespace nomo::sim {
 
+// Defaults: the server's (Rules{}).
 struct SelfCollisionSettings {
-  double tolerance_m = 0.0;  // SelfCollisionsTolerance
-  double freeze_s = 0.0;
-  double thaw_s = 0.0;
+  double tolerance_m = Rules{}.self_collision_tolerance_m;  // SelfCollisionsTolerance
+  double freeze_s = Rules{}.self_collision_freeze_s;
+  double thaw_s = Rules{}.self_collision_thaw_s;
 };
 // The rule as the referee's rules set it (config/rules.toml; Rules{} = the server's).
 inline SelfCollisionSettings SelfCollisionSettingsOf(const Rules& rules) {
