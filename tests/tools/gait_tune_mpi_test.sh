@@ -9,7 +9,7 @@ args=(--robot-type 0 --mu 2 --lambda 6 --generations 2 --window 1)
 mpi=(mpirun --allow-run-as-root --oversubscribe)
 
 "$bin" --workers 1 "${args[@]}" --out "$out/one" 2>/dev/null >/dev/null
-timeout 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" --out "$out/mpi" > "$out/mpi.txt" 2>&1
+timeout -k 10 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" --out "$out/mpi" > "$out/mpi.txt" 2>&1
 diff "$out/one/generations.csv" "$out/mpi/generations.csv"
 cmp "$out/one/type0.toml" "$out/mpi/type0.toml"
 grep -q "2 MPI ranks" "$out/mpi.txt"
@@ -18,16 +18,22 @@ test "${rank1:-0}" -gt 0
 # Fresh noise: the noise round travels with each candidate, so the ranks score what one process does.
 fresh=(--robust 1 --fresh-noise)
 "$bin" --workers 1 "${args[@]}" "${fresh[@]}" --out "$out/one_fresh" 2>/dev/null >/dev/null
-timeout 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" "${fresh[@]}" --out "$out/mpi_fresh" > /dev/null 2>&1
+timeout -k 10 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" "${fresh[@]}" --out "$out/mpi_fresh" > /dev/null 2>&1
 diff "$out/one_fresh/generations.csv" "$out/mpi_fresh/generations.csv"
 cmp "$out/one_fresh/type0.toml" "$out/mpi_fresh/type0.toml"
 
 set +e
-NOMO_MPI_TEST_HANG_RANK=1 timeout 120 "${mpi[@]}" -x NOMO_MPI_TEST_HANG_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
+# After rank 0 has reported the lost rank and exited, mpirun (Open MPI 4.1.4) now and then hangs tearing
+# the job down (2 of 8 runs here, with rank 1 gone too): 45 s bounds that, and the checks below are of
+# what rank 0 wrote.
+NOMO_MPI_TEST_HANG_RANK=1 timeout -k 5 45 "${mpi[@]}" -x NOMO_MPI_TEST_HANG_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
   --out "$out/lost" > "$out/lost.txt" 2>&1
 code=$?
 set -e
-test "$code" -ne 0 && test "$code" -ne 124   # a reported failure, not the timeout's kill
+pkill -f -- "--out $out/lost" || true   # whatever mpirun left behind if the timeout had to end it
+test "$code" -ne 0
+# Rank 0 itself finished and said so (whether mpirun then ended at once or had to be ended).
+grep -q "a rank was lost; results are written" "$out/lost.txt"
 grep -q "MPI rank 1 gave no answer" "$out/lost.txt"
 grep -q "rank 1: 0 evaluations (lost)" "$out/lost.txt"
 diff "$out/one/generations.csv" "$out/lost/generations.csv"

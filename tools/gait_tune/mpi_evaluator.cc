@@ -17,6 +17,8 @@ namespace nomo::tune {
 namespace mpi = boost::mpi;
 
 namespace {
+
+constexpr int kInjectedHangS = 20;  // far beyond the test's --mpi-timeout 2
 constexpr int kTagWork = 1;
 constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;
@@ -130,7 +132,8 @@ std::unique_ptr<GenerationEvaluator> MpiSession::MakeEvaluator(double timeout_s)
 void MpiSession::ServeAsWorker(const Fitness& fitness) {
   std::vector<double> message(256);
   // Fault injection for the tests (tests/tools/gait_tune_mpi_test.sh): this rank hangs on its first
-  // candidate, as a worker on a dead machine would.
+  // candidate, as a worker on a dead machine would, and leaves after kInjectedHangS. Hanging for good
+  // left mpirun (Open MPI 4.1) stuck now and then while it tore the job down after rank 0's exit.
   const char* hang = std::getenv("NOMO_MPI_TEST_HANG_RANK");
   const bool hang_here = hang && std::atoi(hang) == rank();
   while (true) {
@@ -144,7 +147,10 @@ void MpiSession::ServeAsWorker(const Fitness& fitness) {
     if (count < 2) return;
     if (static_cast<std::size_t>(count) > message.size()) message.resize(static_cast<std::size_t>(count));
     impl_->world.recv(0, kTagWork, message.data(), count);
-    while (hang_here) std::this_thread::sleep_for(std::chrono::seconds(1));
+    if (hang_here) {
+      std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
+      std::_Exit(1);
+    }
     Eigen::VectorXd x(count - 2);
     for (int i = 0; i + 2 < count; ++i) x[i] = message[static_cast<std::size_t>(i) + 2];
     const double reply[2] = {message[0], fitness(x, static_cast<std::uint64_t>(message[1]))};
