@@ -28,6 +28,10 @@ if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_tools_test SOURCES tools/cmaes_test.cc tools/gait_tuner_test.cc DEPS nomo::gait_tune)
 endif()
 
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-gait-tune SOURCES tools/gait_tune_bench.cc DEPS nomo::gait_tune)
+endif()
+
 if(NOMO_BUILD_TESTS)
   add_test(NAME tools.nomo_gait_tune_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_gait_tune_cli_test.sh
            $<TARGET_FILE:nomo-gait-tune> ${CMAKE_SOURCE_DIR})
@@ -46,6 +50,8 @@ if(NOMO_BUILD_TESTS)
            --bin $<TARGET_FILE:nomo-gait-tune> --out ${CMAKE_CURRENT_BINARY_DIR}/gait_grid_small_extended --small --runs 1
            --ranges extended)
   set_tests_properties(tools.gait_grid_small_extended PROPERTIES PASS_REGULAR_EXPRESSION "extended ranges")
+  add_test(NAME tools.gait_grid_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gait_grid_resume_test.sh
+           ${CMAKE_SOURCE_DIR}/tools/gait_grid.py $<TARGET_FILE:nomo-gait-tune>)
 endif()
 
 if(NOMO_BUILD_TESTS)

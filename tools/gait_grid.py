@@ -4,8 +4,10 @@ sigma0 = 0.5, mean 0.5, with nomo-gait-tune, and a summary table (markdown) of e
 reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness, final sigma.
 
 Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--max-evals N]
-                    [--runs 3] [--feedback] [--small]
---small is the budget mode CI runs: (5,8) x 1 run, 2 generations, 1 s window.
+                    [--runs 3] [--feedback] [--ranges design|extended] [--resume] [--small]
+--small is the budget mode CI runs: (2,4) x 1 run, 2 generations (unless --generations), 1 s window.
+--resume continues every run of an earlier grid in DIR from its checkpoint up to --generations (same
+seeds and settings); the wall times are then those of the continuation.
 """
 import argparse
 import csv
@@ -20,19 +22,20 @@ def main():
     ap.add_argument("--bin", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--robot-type", type=int, default=0)
-    ap.add_argument("--generations", type=int, default=100)
+    ap.add_argument("--generations", type=int, default=None, help="per run (default 100; 2 with --small)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--small", action="store_true")
     ap.add_argument("--feedback", action="store_true", help="tune the walk's feedback gains too (16-D)")
     ap.add_argument("--max-evals", type=int, default=0, help="evaluation budget per run (0: generations only)")
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--resume", action="store_true", help="continue the runs in --out from their checkpoints")
     ap.add_argument("--ranges", choices=["design", "extended"], default="design",
                     help="the parameter box: Table 1 (the paper's grid) or extended (omega to 20 rad/s, r to 50 deg)")
     args = ap.parse_args()
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
-    runs, generations, window, target = args.runs, args.generations, 10.0, 9.0
+    runs, generations, window, target = args.runs, args.generations or 100, 10.0, 9.0
     if args.small:
-        grid, runs, generations, window, target = [(2, 4)], 1, 2, 1.0, 9.0
+        grid, runs, generations, window, target = [(2, 4)], 1, args.generations or 2, 1.0, 9.0
     os.makedirs(args.out, exist_ok=True)
     rows = []
     grid_start = time.monotonic()
@@ -48,6 +51,17 @@ def main():
                 cmd += ["--ranges", args.ranges]
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
+            if args.resume:
+                cmd.append("--resume")
+            before = 0  # evaluations of the part resumed from
+            if args.resume:
+                try:
+                    with open(os.path.join(out, "generations.csv")) as fh:
+                        done = list(csv.DictReader(fh))
+                    before = int(done[-1]["evaluations"]) if done else 0
+                except OSError as e:
+                    print(f"gait_grid: --resume: {out}/generations.csv: {e.strerror}", file=sys.stderr)
+                    return 1
             run_start = time.monotonic()
             r = subprocess.run(cmd, capture_output=True, text=True)
             wall = time.monotonic() - run_start
@@ -58,7 +72,7 @@ def main():
                 gens = list(csv.DictReader(fh))
             reached = next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
             rows.append((mu, lam, run, reached, float(gens[-1]["best"]), float(gens[-1]["sigma2"]) ** 0.5,
-                         int(gens[-1]["evaluations"]), wall))
+                         int(gens[-1]["evaluations"]), wall, int(gens[-1]["evaluations"]) - before))
             print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1][4]:.3f} in {wall:.0f} s", flush=True)
     grid_wall = time.monotonic() - grid_start
     summary = os.path.join(args.out, "summary.md")
@@ -66,14 +80,17 @@ def main():
         fh.write(f"| mu | lambda | run | reached {target:g} m | evaluations to {target:g} | best fitness | final sigma "
                  "| evaluations | wall time |\n")
         fh.write("|---|---|---|---|---|---|---|---|---|\n")
-        for mu, lam, run, reached, best, sigma, evals, wall in rows:
+        for mu, lam, run, reached, best, sigma, evals, wall, _ in rows:
             fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} "
                      f"| {evals} | {wall:.0f} s |\n")
         hits = sum(1 for r in rows if r[3])
         total_evals = sum(r[6] for r in rows)
+        new_evals = sum(r[8] for r in rows)
+        timing = (f"{total_evals} evaluations in {grid_wall:.0f} s" if not args.resume else
+                  f"{total_evals} evaluations, of which {new_evals} resumed in {grid_wall:.0f} s")
         fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges, {generations} generations each, "
-                 f"{total_evals} evaluations in {grid_wall:.0f} s ({total_evals / max(grid_wall, 1e-9):.1f} evaluations/s "
-                 f"with {args.workers} workers).\n")
+                 f"{timing} ({new_evals / max(grid_wall, 1e-9):.1f} evaluations/s with {args.workers} workers"
+                 f"{'; wall times of the resumed part' if args.resume else ''}).\n")
     print(open(summary).read())
     return 0
 

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# gait_grid.py --resume: a grid continued from its checkpoints to more generations is the grid that
+# ran that many generations at once (deterministic fitness), and its summary says it was resumed.
+set -euo pipefail
+grid="$1"; bin="$2"; out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+run=mu2_lambda4_run0
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/once" --small --generations 3 > /dev/null
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/twice" --small --generations 2 > /dev/null
+test "$(wc -l < "$out/twice/$run/generations.csv")" -eq 3   # header + 2 generations
+cp -r "$out/twice" "$out/no_checkpoint"
+rm "$out/no_checkpoint/$run/checkpoint.txt"
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/twice" --small --generations 3 --resume > /dev/null
+# It did continue from the checkpoint (without one the tuner refuses), rather than run again from scratch.
+if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/no_checkpoint" --small --generations 3 --resume 2> "$out/err0.txt"; then
+  echo "resumed without a checkpoint"; exit 1
+fi
+grep -q "checkpoint" "$out/err0.txt"
+diff "$out/once/$run/generations.csv" "$out/twice/$run/generations.csv"
+cmp "$out/once/$run/type0.toml" "$out/twice/$run/type0.toml"
+grep -q "resumed" "$out/twice/summary.md"
+# Nothing to resume from: a clear error naming the file, and a failing exit.
+if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/none" --small --resume 2> "$out/err.txt"; then
+  echo "resuming a grid that never ran succeeded"; exit 1
+fi
+grep -q "generations.csv" "$out/err.txt"
+echo "gait_grid --resume: ok"
