@@ -10,11 +10,17 @@ Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generatio
 seeds and settings); the wall times are then those of the continuation.
 """
 import argparse
+import collections
 import csv
 import os
 import subprocess
 import sys
 import time
+
+
+# One run of the grid as the summary reports it. new_evaluations: those this invocation ran (all of
+# them, or with --resume those after the checkpoint), which the evaluation rate is of.
+Run = collections.namedtuple("Run", "mu lam run reached best sigma evaluations wall new_evaluations")
 
 
 def main():
@@ -33,9 +39,12 @@ def main():
                     help="the parameter box: Table 1 (the paper's grid) or extended (omega to 20 rad/s, r to 50 deg)")
     args = ap.parse_args()
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
-    runs, generations, window, target = args.runs, args.generations or 100, 10.0, 9.0
+    if args.generations is not None and args.generations < 1:
+        print("gait_grid: --generations must be at least 1", file=sys.stderr)
+        return 2
+    runs, generations, window, target = args.runs, 100 if args.generations is None else args.generations, 10.0, 9.0
     if args.small:
-        grid, runs, generations, window, target = [(2, 4)], 1, args.generations or 2, 1.0, 9.0
+        grid, runs, generations, window, target = [(2, 4)], 1, 2 if args.generations is None else args.generations, 1.0, 9.0
     os.makedirs(args.out, exist_ok=True)
     rows = []
     grid_start = time.monotonic()
@@ -51,10 +60,9 @@ def main():
                 cmd += ["--ranges", args.ranges]
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
-            if args.resume:
-                cmd.append("--resume")
             before = 0  # evaluations of the part resumed from
             if args.resume:
+                cmd.append("--resume")
                 try:
                     with open(os.path.join(out, "generations.csv")) as fh:
                         done = list(csv.DictReader(fh))
@@ -71,9 +79,10 @@ def main():
             with open(os.path.join(out, "generations.csv")) as fh:
                 gens = list(csv.DictReader(fh))
             reached = next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
-            rows.append((mu, lam, run, reached, float(gens[-1]["best"]), float(gens[-1]["sigma2"]) ** 0.5,
-                         int(gens[-1]["evaluations"]), wall, int(gens[-1]["evaluations"]) - before))
-            print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1][4]:.3f} in {wall:.0f} s", flush=True)
+            last = gens[-1]
+            rows.append(Run(mu, lam, run, reached, float(last["best"]), float(last["sigma2"]) ** 0.5,
+                            int(last["evaluations"]), wall, int(last["evaluations"]) - before))
+            print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1].best:.3f} in {wall:.0f} s", flush=True)
     grid_wall = time.monotonic() - grid_start
     summary = os.path.join(args.out, "summary.md")
     with open(summary, "w") as fh:
@@ -83,9 +92,9 @@ def main():
         for mu, lam, run, reached, best, sigma, evals, wall, _ in rows:
             fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} "
                      f"| {evals} | {wall:.0f} s |\n")
-        hits = sum(1 for r in rows if r[3])
-        total_evals = sum(r[6] for r in rows)
-        new_evals = sum(r[8] for r in rows)
+        hits = sum(1 for r in rows if r.reached)
+        total_evals = sum(r.evaluations for r in rows)
+        new_evals = sum(r.new_evaluations for r in rows)
         timing = (f"{total_evals} evaluations in {grid_wall:.0f} s" if not args.resume else
                   f"{total_evals} evaluations, of which {new_evals} resumed in {grid_wall:.0f} s")
         fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges, {generations} generations each, "

@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <filesystem>
 #include <string>
 
@@ -21,13 +22,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr std::uint64_t kRobustSeed = 7;  // any seed: a robust trial costs the same on every one
+constexpr int kGenerationLambda = 8;      // candidates of the benchmarked generation (mu = half of them)
+constexpr double kGenerationSigma0 = 0.01;  // small, so the candidates walk like the sprint set
+
 std::string SprintSet(int type) { return std::string(NOMO_CONFIG_DIR) + "/walk/sprint_type" + std::to_string(type) + ".toml"; }
 
 WalkTrialOptions TunerTrial(bool robust) {
   WalkTrialOptions o;
   o.steering = *loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
   o.noisy = robust;
-  o.seed = 7;
+  o.seed = kRobustSeed;
   return o;
 }
 
@@ -76,9 +81,9 @@ void Generation(benchmark::State& state) {
   o.robot_type = 0;
   o.start_file = SprintSet(0);
   o.ranges = loco::WalkRanges::kExtended;
-  o.mu = 4;
-  o.lambda = 8;
-  o.sigma0 = 0.01;
+  o.mu = kGenerationLambda / 2;
+  o.lambda = kGenerationLambda;
+  o.sigma0 = kGenerationSigma0;
   o.generations = 1;
   o.workers = static_cast<int>(state.range(0));
   for (auto _ : state) {
