@@ -5,9 +5,11 @@ reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness,
 
 Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--max-evals N]
                     [--runs 3] [--feedback] [--ranges design|extended] [--resume] [--small]
+                    [--restarts none|ipop|bipop|local] [--restart-stall N] [--restart-sigma S]
 --small is the budget mode CI runs: (2,4) x 1 run, 2 generations (unless --generations), 1 s window.
 --resume continues every run of an earlier grid in DIR from its checkpoint up to --generations (same
-seeds and settings); the wall times are then those of the continuation.
+seeds and settings); the wall times are then those of the continuation. The restart options are passed
+to every run (with --resume they may differ from the part resumed from; the summary says which).
 """
 import argparse
 import collections
@@ -37,7 +39,17 @@ def main():
     ap.add_argument("--resume", action="store_true", help="continue the runs in --out from their checkpoints")
     ap.add_argument("--ranges", choices=["design", "extended"], default="design",
                     help="the parameter box: Table 1 (the paper's grid) or extended (omega to 20 rad/s, r to 50 deg)")
+    ap.add_argument("--restarts", choices=["none", "ipop", "bipop", "local"], default="none",
+                    help="nomo-gait-tune --restarts for every run")
+    ap.add_argument("--restart-stall", type=int, default=0, help="nomo-gait-tune --restart-stall (generations)")
+    ap.add_argument("--restart-sigma", type=float, default=None, help="nomo-gait-tune --restart-sigma (with --restarts local)")
     args = ap.parse_args()
+    if args.restart_stall < 0:
+        print("gait_grid: --restart-stall must not be negative", file=sys.stderr)
+        return 2
+    if args.restart_sigma is not None and args.restarts != "local":
+        print("gait_grid: --restart-sigma needs --restarts local", file=sys.stderr)
+        return 2
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
     if args.generations is not None and args.generations < 1:
         print("gait_grid: --generations must be at least 1", file=sys.stderr)
@@ -58,6 +70,10 @@ def main():
                 cmd.append("--feedback")
             if args.ranges != "design":
                 cmd += ["--ranges", args.ranges]
+            if args.restarts != "none":
+                cmd += ["--restarts", args.restarts, "--restart-stall", str(args.restart_stall)]
+                if args.restart_sigma is not None:
+                    cmd += ["--restart-sigma", str(args.restart_sigma)]
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
             before = 0  # evaluations of the part resumed from
@@ -97,7 +113,11 @@ def main():
         new_evals = sum(r.new_evaluations for r in rows)
         timing = (f"{total_evals} evaluations in {grid_wall:.0f} s" if not args.resume else
                   f"{total_evals} evaluations, of which {new_evals} resumed in {grid_wall:.0f} s")
-        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges, {generations} generations each, "
+        restarts = ("" if args.restarts == "none" else
+                    f", restarts {args.restarts} (stall {args.restart_stall}"
+                    f"{'' if args.restart_sigma is None else f', sigma {args.restart_sigma:g}'}"
+                    f"{', in the resumed part' if args.resume else ''})")
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {generations} generations each, "
                  f"{timing} ({new_evals / max(grid_wall, 1e-9):.1f} evaluations/s with {args.workers} workers"
                  f"{'; wall times of the resumed part' if args.resume else ''}).\n")
     print(open(summary).read())

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
+#include <sstream>
+#include <string>
 
 namespace nomo::tune {
 namespace {
@@ -97,8 +100,38 @@ TEST(CmaEsTest, CheckpointResumesExactly) {
     generation(a);
     generation(*b);
   }
-  EXPECT_LT((a.mean() - b->mean()).norm(), 1e-9);
-  EXPECT_NEAR(a.sigma(), b->sigma(), 1e-12);
+  EXPECT_EQ(a.Save(), b->Save());  // bit for bit: the eigendecomposition is in the checkpoint too
+  // C is exactly symmetric (its symmetrisation once read C while writing it, leaving the last bits apart).
+  std::vector<std::string> lines;
+  std::istringstream text(a.Save());
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1U + 1U + 4U + 6U + 6U + 1U + 1U);  // magic, header, 4 vectors, C, B, D, generation
+  std::vector<std::vector<double>> c_rows;
+  for (int r = 0; r < 6; ++r) {
+    std::istringstream row(lines[static_cast<std::size_t>(6 + r)]);
+    c_rows.emplace_back(std::istream_iterator<double>(row), std::istream_iterator<double>());
+  }
+  for (int r = 0; r < 6; ++r) {
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(c_rows[r][k], c_rows[k][r]) << r << "," << k;
+  }
+  // A version-1 checkpoint (no B and D; written before session 10, when C's upper triangle could be off
+  // in its last bits) restores from C's lower triangle, which the run sampled with, and continues exactly.
+  std::ostringstream row0;
+  row0.precision(17);
+  for (int k = 0; k < 6; ++k) row0 << (k == 1 ? c_rows[0][k] * (1.0 + 1e-15) : c_rows[0][k]) << ' ';
+  std::string v1 = "cmaes 1\n";
+  for (std::size_t i = 1; i < 12; ++i) v1 += (i == 6 ? row0.str() : lines[i]) + "\n";
+  v1 += lines.back() + "\n";
+  auto old = CmaEs::Restore(v1);
+  ASSERT_TRUE(old.has_value());
+  EXPECT_EQ(old->generation(), a.generation());
+  CmaEs reference = *CmaEs::Restore(a.Save());
+  for (int g = 0; g < 20; ++g) {
+    generation(reference);
+    generation(*old);
+  }
+  EXPECT_EQ(old->mean(), reference.mean());
+  EXPECT_EQ(old->sigma(), reference.sigma());
   EXPECT_FALSE(CmaEs::Restore("garbage").has_value());
   EXPECT_FALSE(CmaEs::Restore("cmaes 1\n-3 0 0 0 0 0 0 0 0\n").has_value());
 }
@@ -179,6 +212,142 @@ TEST(CmaEsTest, ARunWhoseBestStallsRestartsWhenAskedOnANoisyFitness) {
   const auto [restarts, longest_stall] = run(25);
   EXPECT_GE(restarts, 3);
   EXPECT_LE(longest_stall, 25);
+}
+
+
+// One generation of Rastrigin through a restarting run.
+void RastriginGeneration(RestartingCmaEs& es) {
+  const Eigen::MatrixXd& X = es.Ask();
+  std::vector<double> f;
+  for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(Rastrigin(X.col(k)));
+  es.Tell(f);
+}
+
+TEST(CmaEsTest, ARestartingRunsCheckpointResumesExactlyAfterItRestarted) {
+  // IPOP, BIPOP and local restarts, saved after the run has restarted at least twice: the restored run
+  // goes on exactly as the one that never stopped (the counts, the best so far, the population, the
+  // next run's random start all carried over).
+  for (RestartStrategy strategy : {RestartStrategy::kIpop, RestartStrategy::kBipop, RestartStrategy::kLocal}) {
+    CmaEsOptions o;
+    o.sigma0 = 2.0;
+    o.seed = 11;
+    RestartOptions r;
+    r.strategy = strategy;
+    r.stall_generations = 8;
+    const Eigen::VectorXd mean0 = Eigen::VectorXd::Constant(10, 0.5);
+    RestartingCmaEs a(mean0, o, r);
+    while (a.restarts() < 2) RastriginGeneration(a);
+    RastriginGeneration(a);
+    auto b = RestartingCmaEs::Restore(a.Save(), mean0, o, r);
+    ASSERT_TRUE(b.has_value());
+    EXPECT_EQ(b->restarts(), a.restarts());
+    EXPECT_EQ(b->evaluations(), a.evaluations());
+    EXPECT_EQ(b->generations(), a.generations());
+    EXPECT_EQ(b->best_fitness(), a.best_fitness());
+    for (int g = 0; g < 1000 && (g < 60 || a.restarts() < 3); ++g) {
+      RastriginGeneration(a);
+      RastriginGeneration(*b);
+    }
+    EXPECT_GE(a.restarts(), 3) << static_cast<int>(strategy);  // the continuation restarted too
+    EXPECT_EQ(b->restarts(), a.restarts());
+    EXPECT_EQ(b->lambda(), a.lambda());
+    EXPECT_EQ(b->evaluations(), a.evaluations());
+    EXPECT_EQ(b->generations(), a.generations());
+    EXPECT_EQ(b->best_fitness(), a.best_fitness());
+    EXPECT_LT((b->current().mean() - a.current().mean()).norm(), 1e-12);
+  }
+}
+
+TEST(CmaEsTest, APlainCheckpointRestoresAsARunThatHasNotRestartedAndBrokenOnesAreRefused) {
+  CmaEsOptions o;
+  o.sigma0 = 2.0;
+  o.seed = 3;
+  RestartOptions r;
+  r.strategy = RestartStrategy::kIpop;
+  const Eigen::VectorXd mean0 = Eigen::VectorXd::Constant(10, 0.5);
+  CmaEs plain(mean0, o);
+  for (int g = 0; g < 5; ++g) {
+    const Eigen::MatrixXd& X = plain.Ask();
+    std::vector<double> f;
+    for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(Rastrigin(X.col(k)));
+    plain.Tell(f);
+  }
+  auto resumed = RestartingCmaEs::Restore(plain.Save(), mean0, o, r);
+  ASSERT_TRUE(resumed.has_value());
+  EXPECT_EQ(resumed->restarts(), 0);
+  EXPECT_EQ(resumed->generations(), 5);
+  EXPECT_EQ(resumed->best_fitness(), plain.best_fitness());
+
+  RestartingCmaEs a(mean0, o, r);
+  RastriginGeneration(a);
+  const std::string good = a.Save();
+  EXPECT_TRUE(RestartingCmaEs::Restore(good, mean0, o, r).has_value());
+  EXPECT_FALSE(RestartingCmaEs::Restore("restarting 1\n", mean0, o, r).has_value());
+  EXPECT_FALSE(RestartingCmaEs::Restore(good.substr(0, good.size() / 2), mean0, o, r).has_value());
+  EXPECT_FALSE(RestartingCmaEs::Restore(good, Eigen::VectorXd::Constant(6, 0.5), o, r).has_value());  // another dimension
+  const std::size_t header_end = good.find('\n') + 1;
+  const std::string negative = good.substr(0, header_end) + "-" + good.substr(header_end);  // a negative base population
+  EXPECT_FALSE(RestartingCmaEs::Restore(negative, mean0, o, r).has_value());
+}
+
+TEST(CmaEsTest, ACutOrGarbledCheckpointIsRefusedOrRestoredNeverACrash) {
+  CmaEsOptions o;
+  o.sigma0 = 2.0;
+  o.seed = 13;
+  RestartOptions r;
+  r.strategy = RestartStrategy::kBipop;
+  r.stall_generations = 4;
+  const Eigen::VectorXd mean0 = Eigen::VectorXd::Constant(6, 0.5);
+  RestartingCmaEs a(mean0, o, r);
+  while (a.restarts() < 2) RastriginGeneration(a);
+  const std::string good = a.Save();
+  int refused = 0;
+  for (std::size_t cut = 0; cut < good.size(); cut += 5) {
+    if (!RestartingCmaEs::Restore(good.substr(0, cut), mean0, o, r)) ++refused;
+  }
+  EXPECT_GT(refused, 0);
+  Rng rng(4);
+  for (int k = 0; k < 300; ++k) {
+    std::string bad = good;
+    const std::size_t at = static_cast<std::size_t>(rng.Uniform(0.0, static_cast<double>(bad.size())));
+    const char* junk[] = {"-", "9", "e9", "nan", "inf", " ", "x", "99999999999"};
+    bad = bad.substr(0, at) + junk[k % 8] + bad.substr(at + 1);
+    auto restored = RestartingCmaEs::Restore(bad, mean0, o, r);
+    if (restored) {
+      EXPECT_GE(restored->lambda(), 2);
+      EXPECT_TRUE(std::isfinite(restored->sigma()) && restored->sigma() > 0.0);
+    }
+  }
+}
+
+TEST(CmaEsTest, ALocalRestartStartsAgainAtTheBestSoFarWithItsOwnStepAndTheSamePopulation) {
+  CmaEsOptions o;
+  o.sigma0 = 2.0;
+  o.seed = 7;
+  o.lambda = 12;
+  RestartOptions r;
+  r.strategy = RestartStrategy::kLocal;
+  r.stall_generations = 6;
+  r.local_sigma = 0.25;
+  r.max_restarts = 4;
+  RestartingCmaEs es(Eigen::VectorXd::Constant(10, 0.5), o, r);
+  int checked = 0;
+  for (int g = 0; g < 600; ++g) {
+    const int before = es.restarts();
+    const Eigen::VectorXd best_before = es.best();
+    RastriginGeneration(es);
+    if (es.restarts() != before) {
+      ++checked;
+      EXPECT_EQ(es.lambda(), 12);
+      EXPECT_DOUBLE_EQ(es.sigma(), 0.25);
+      EXPECT_EQ(es.current().generation(), 0);
+      // The new run's mean is the best point so far (this generation's, if it improved on the best).
+      EXPECT_LT((es.current().mean() - es.best()).norm(), 1e-15);
+      EXPECT_LE(es.best_fitness(), Rastrigin(best_before) + 1e-12);
+    }
+  }
+  EXPECT_EQ(checked, 4);  // max_restarts counts every local restart
+  EXPECT_EQ(es.restarts(), 4);
 }
 
 }  // namespace

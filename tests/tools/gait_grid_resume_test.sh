@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # gait_grid.py --resume: a grid continued from its checkpoints to more generations is the grid that
-# ran that many generations at once (deterministic fitness), and its summary says it was resumed.
+# ran that many generations at once (deterministic fitness), and its summary says it was resumed; the
+# restart options reach every run.
 set -euo pipefail
 grid="$1"; bin="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
@@ -24,4 +25,17 @@ if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/none" --small --resume 2> "
   echo "resuming a grid that never ran succeeded"; exit 1
 fi
 grep -q "generations.csv" "$out/err.txt"
+# Local restarts in the resumed part only: the runs restart from the checkpoint on (the first two
+# generations are the plain grid's), and the summary says so.
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/local" --small --generations 2 > /dev/null
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/local" --small --generations 5 --resume --restarts local --restart-stall 1 \
+  --restart-sigma 0.02 > /dev/null
+head -3 "$out/local/$run/generations.csv" | diff - <(head -3 "$out/twice/$run/generations.csv")
+test "$(wc -l < "$out/local/$run/generations.csv")" -eq 6
+head -1 "$out/local/$run/checkpoint.txt" | grep -q "^restarting 1$"
+grep -q "restarts local (stall 1, sigma 0.02, in the resumed part)" "$out/local/summary.md"
+if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/sigma" --small --restart-sigma 0.1 2> "$out/err1.txt"; then
+  echo "--restart-sigma without local restarts accepted"; exit 1
+fi
+grep -q "needs --restarts local" "$out/err1.txt"
 echo "gait_grid --resume: ok"

@@ -122,6 +122,13 @@ TEST(WalkFitnessTest, TheFallPenaltyLeavesAWalkThatStaysUpAlone) {
   EXPECT_NEAR(fw, fo - 4.0, 1e-12);
 }
 
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 // A tiny run in a fresh temporary folder: (2, 4), 1 s windows.
 TunerOptions TinyRun(const std::string& name, int generations, double sigma0) {
   TunerOptions o;
@@ -168,6 +175,41 @@ TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
   EXPECT_EQ(lines, 4);  // header + 3 generations
   o.out_dir = out + "/none";
   EXPECT_FALSE(RunTuner(o, nullptr).ok());  // nothing to resume there
+}
+
+// A run with local restarts, stopped after it restarted and resumed, writes the CSV and the set that
+// running it in one go does: the checkpoint carries the restarts, the best so far and the counts.
+TEST(GaitTunerTest, ARunWithRestartsResumedAfterARestartIsTheRunDoneAtOnce) {
+  auto run = [](const std::string& name, bool twice) {
+    TunerOptions o = TinyRun(name, 6, 0.05);
+    o.start_from_config = true;
+    o.restarts = RestartStrategy::kLocal;
+    o.restart_stall_generations = 1;
+    o.restart_local_sigma = 0.02;
+    if (twice) {
+      o.generations = 4;
+      EXPECT_TRUE(RunTuner(o, nullptr).ok());
+      o.generations = 6;
+      o.resume = true;
+    }
+    auto r = RunTuner(o, nullptr);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    return std::make_tuple(ReadAll(o.out_dir + "/generations.csv"), r.ok() ? r->best.AsArray() : decltype(r->best.AsArray()){},
+                           ReadAll(o.out_dir + "/checkpoint.txt"));
+  };
+  const auto [once_csv, once_best, once_checkpoint] = run("gait_tune_restarts_once", false);
+  const auto [twice_csv, twice_best, twice_checkpoint] = run("gait_tune_restarts_twice", true);
+  EXPECT_EQ(once_csv, twice_csv);
+  EXPECT_EQ(once_best, twice_best);
+  EXPECT_EQ(once_checkpoint, twice_checkpoint);
+  // It did restart: the checkpoint counts the restarts on its second line.
+  std::istringstream lines(once_checkpoint);
+  std::string magic;
+  int version = 0, base_lambda = 0, base_mu = 0, restarts = 0;
+  lines >> magic >> version >> base_lambda >> base_mu >> restarts;
+  EXPECT_EQ(magic, "restarting");
+  EXPECT_EQ(base_lambda, 4);
+  EXPECT_GE(restarts, 2) << once_checkpoint.substr(0, 80);
 }
 
 TEST(GaitTunerTest, StartsFromAGivenWalkSet) {
@@ -267,11 +309,9 @@ TEST(GaitTunerTest, FreshNoiseWritesTheFinalMeanScoredOnUnusedSeeds) {
   o.fresh_noise = true;
   auto r = RunTuner(o, nullptr);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  std::ifstream in(o.out_dir + "/checkpoint.txt");
-  std::stringstream text;
-  text << in.rdbuf();
-  auto es = CmaEs::Restore(text.str());
-  ASSERT_TRUE(es.has_value());
+  auto restarting = RestartingCmaEs::Restore(ReadAll(o.out_dir + "/checkpoint.txt"), Eigen::VectorXd::Constant(12, 0.5), CmaEsOptions{}, RestartOptions{});
+  ASSERT_TRUE(restarting.has_value());
+  const CmaEs* es = &restarting->current();
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
   const loco::WalkParameterRanges ranges(model.Legs());
   const loco::WalkParameters mean = DecodeCandidate(ranges, es->mean(), TunerOptions{});

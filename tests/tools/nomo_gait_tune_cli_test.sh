@@ -11,7 +11,9 @@ test "$(wc -l < "$out/run/generations.csv")" -eq 3
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
 json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
 echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d and d["self_collision_fouls"] >= d["trials_with_self_collisions"] >= 0, d'
-echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert 0 < d["trackable_speed_m_s"] <= d["sweep_speed_m_s"] and d["peak_joint"].startswith(("l", "r")) and d["stride_hz"] > 0, d'
+# The kinematics fields, of a set that walks (the tiny run's best may fall at once).
+walks="$("$bin" evaluate --params "$root/config/walk/type1.toml" --robot-type 1 --trials 1 --window 2)"
+echo "$walks" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert 0 < d["trackable_speed_m_s"] <= d["sweep_speed_m_s"] and d["peak_joint"].startswith(("l", "r")) and d["stride_hz"] > 0, d'
 # The fastest flat-foot stride of type 1, coarse: a speed with the parameters it is reached at.
 stride="$("$bin" stride --robot-type 1 --steps 3)"
 echo "$stride" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["robot_type"]==1 and 0.3 < d["trackable_speed_m_s"] <= d["reach_only_speed_m_s"] and d["at"]["omega_rad_s"]==10 and d["candidates"]==3*81, d'
@@ -19,6 +21,15 @@ if "$bin" stride --robot-type 5 2>/dev/null; then echo "robot type 5 accepted" >
 # --start: from a given set (here the run's own best); not together with --from-config.
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --start "$out/run/type1.toml" --out "$out/start" 2>/dev/null | grep -q "best fitness"
 if "$bin" --robot-type 1 --generations 1 --from-config --start "$out/run/type1.toml" --out "$out/both" 2>/dev/null; then echo "--start with --from-config accepted" >&2; exit 1; fi
+# --restarts local: restarts from the best so far; the checkpoint carries the restarts, so a resumed
+# run keeps them; --restart-sigma is refused without local restarts.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --from-config --restarts local --restart-stall 1 \
+  --restart-sigma 0.02 --out "$out/local" 2>/dev/null | grep -q "best fitness"
+head -1 "$out/local/checkpoint.txt" | grep -q "^restarting 1$"
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 4 --window 1 --from-config --restarts local --restart-stall 1 \
+  --restart-sigma 0.02 --resume --out "$out/local" 2>/dev/null | grep -q "after 4 generations"
+if "$bin" --robot-type 1 --generations 1 --restart-sigma 0.1 --out "$out/sigma" 2>"$out/sigma.err"; then echo "--restart-sigma without local restarts accepted" >&2; exit 1; fi
+grep -q -- "--restart-sigma is the step size of local restarts" "$out/sigma.err"
 # --fresh-noise: new noise seeds per generation, so it needs --robust; the written set is the final mean.
 if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$out/fresh0.err"; then echo "--fresh-noise without --robust accepted" >&2; exit 1; fi
 grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"

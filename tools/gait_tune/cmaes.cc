@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 #include <sstream>
 
@@ -90,7 +91,8 @@ void CmaEs::Tell(const std::vector<double>& fitness) {
 
 void CmaEs::UpdateEigen() {
   eigen_evaluation_ = evaluations_;
-  C_ = 0.5 * (C_ + C_.transpose());
+  // eval(): the transpose reads C_ while it is written (aliasing), which left C_ asymmetric in its last bits.
+  C_ = (0.5 * (C_ + C_.transpose())).eval();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C_);
   B_ = es.eigenvectors();
   D_ = es.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
@@ -109,7 +111,7 @@ Eigen::VectorXd CmaEs::FromUnitBox(const Eigen::VectorXd& u) {
 std::string CmaEs::Save() const {
   std::ostringstream out;
   out.precision(17);
-  out << "cmaes 1\n" << n_ << ' ' << lambda_ << ' ' << mu_ << ' ' << sigma_ << ' ' << generation_ << ' ' << evaluations_
+  out << "cmaes 2\n" << n_ << ' ' << lambda_ << ' ' << mu_ << ' ' << sigma_ << ' ' << generation_ << ' ' << evaluations_
       << ' ' << eigen_evaluation_ << ' ' << best_f_ << ' ' << seed_ << '\n';
   auto vec = [&](const Eigen::VectorXd& v) {
     for (int i = 0; i < v.size(); ++i) out << v[i] << ' ';
@@ -120,6 +122,10 @@ std::string CmaEs::Save() const {
   vec(ps_);
   vec(best_x_.size() ? best_x_ : Eigen::VectorXd::Zero(n_));
   for (int r = 0; r < n_; ++r) vec(C_.row(r).transpose());
+  // The eigendecomposition the next generation samples with: it is only updated every few
+  // generations, so recomputing it from C on restore would sample differently.
+  for (int r = 0; r < n_; ++r) vec(B_.row(r).transpose());
+  vec(D_);
   out << generation_ << '\n';  // the RNG is re-seeded from seed and generation on restore
   return out.str();
 }
@@ -129,11 +135,12 @@ std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
   std::string magic;
   int version = 0;
   CmaEs c;
-  if (!(in >> magic >> version) || magic != "cmaes" || version != 1) return std::nullopt;
+  // Version 1 (before session 10) had no eigendecomposition; it is recomputed from C.
+  if (!(in >> magic >> version) || magic != "cmaes" || (version != 1 && version != 2)) return std::nullopt;
   if (!(in >> c.n_ >> c.lambda_ >> c.mu_ >> c.sigma_ >> c.generation_ >> c.evaluations_ >> c.eigen_evaluation_ >> c.best_f_ >> c.seed_)) {
     return std::nullopt;
   }
-  if (c.n_ <= 0 || c.n_ > 1000 || c.lambda_ < 2 || c.mu_ < 1 || c.mu_ > c.lambda_ || !(c.sigma_ > 0)) return std::nullopt;
+  if (c.n_ <= 0 || c.n_ > 1000 || c.lambda_ < 2 || c.mu_ < 1 || c.mu_ > c.lambda_ || !(c.sigma_ > 0) || !std::isfinite(c.sigma_)) return std::nullopt;
   auto vec = [&](Eigen::VectorXd& v) {
     v.resize(c.n_);
     for (int i = 0; i < c.n_; ++i) {
@@ -149,8 +156,31 @@ std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
     }
   }
   c.Setup();
-  c.UpdateEigen();
+  if (version == 1) {
+    // Its C can be asymmetric in the last bits (see UpdateEigen); the eigendecomposition the run sampled
+    // with saw the lower triangle, so mirror that rather than average the two.
+    c.C_ = c.C_.selfadjointView<Eigen::Lower>();
+    const long eigen_evaluation = c.eigen_evaluation_;  // when the run last refreshed it
+    c.UpdateEigen();
+    c.eigen_evaluation_ = eigen_evaluation;
+    return c;
+  }
+  c.B_.resize(c.n_, c.n_);
+  for (int r = 0; r < c.n_; ++r) {
+    for (int k = 0; k < c.n_; ++k) {
+      if (!(in >> c.B_(r, k))) return std::nullopt;
+    }
+  }
+  if (!vec(c.D_) || !(c.D_.array() > 0.0).all()) return std::nullopt;
   return c;
+}
+
+std::optional<RestartStrategy> ParseRestartStrategy(const std::string& name) {
+  if (name == "none") return RestartStrategy::kNone;
+  if (name == "ipop") return RestartStrategy::kIpop;
+  if (name == "bipop") return RestartStrategy::kBipop;
+  if (name == "local") return RestartStrategy::kLocal;
+  return std::nullopt;
 }
 
 RestartingCmaEs::RestartingCmaEs(const Eigen::VectorXd& mean0, const CmaEsOptions& options, const RestartOptions& restarts)
@@ -174,7 +204,8 @@ RestartingCmaEs::RestartingCmaEs(CmaEs resumed, const Eigen::VectorXd& mean0, co
 
 bool RestartingCmaEs::Stagnated() const {
   // The limit counts the large (doubling) restarts; BIPOP's small runs in between come on top.
-  if (r_.strategy == RestartStrategy::kNone || large_restarts_ >= r_.max_restarts) return false;
+  if (r_.strategy == RestartStrategy::kNone) return false;
+  if ((r_.strategy == RestartStrategy::kLocal ? restarts_ : large_restarts_) >= r_.max_restarts) return false;
   const CmaEs& e = *es_;
   if (e.sigma() < r_.tol_x * base_.sigma0) return true;
   if (e.condition() > 1e14) return true;
@@ -206,6 +237,13 @@ void RestartingCmaEs::Restart() {
   ++restarts_;
   CmaEsOptions o = base_;
   o.seed = base_.seed + static_cast<std::uint64_t>(restarts_) * 1000003ULL;
+  if (r_.strategy == RestartStrategy::kLocal) {
+    o.sigma0 = r_.local_sigma;
+    es_.emplace(best_x_, o);
+    recent_bests_.clear();
+    run_best_generation_ = 0;
+    return;
+  }
   const bool small = r_.strategy == RestartStrategy::kBipop && large_restarts_ > 0 && small_evaluations_ < large_evaluations_;
   if (small) {
     // BIPOP's small regime: a population between the default and half the last large one, a smaller step.
@@ -225,6 +263,89 @@ void RestartingCmaEs::Restart() {
   es_.emplace(mean, o);
   recent_bests_.clear();
   run_best_generation_ = 0;
+}
+
+std::string RestartingCmaEs::Save() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "restarting 1\n"
+      << base_.lambda << ' ' << base_.mu << ' ' << restarts_ << ' ' << large_restarts_ << ' ' << evaluations_before_ << ' ' << generations_before_ << ' '
+      << large_evaluations_ << ' ' << small_evaluations_ << ' ' << (current_is_small_ ? 1 : 0) << ' ' << run_best_generation_
+      << ' ' << best_f_ << ' ' << best_x_.size() << '\n';
+  for (Eigen::Index i = 0; i < best_x_.size(); ++i) out << best_x_[i] << ' ';
+  out << '\n' << recent_bests_.size();
+  for (double b : recent_bests_) out << ' ' << b;
+  const Rng::State rs = rng_.state();
+  out << '\n' << rs.words[0] << ' ' << rs.words[1] << ' ' << rs.words[2] << ' ' << rs.words[3] << ' ' << rs.spare_normal << ' '
+      << (rs.has_spare_normal ? 1 : 0) << '\n';
+  out << es_->Save();
+  return out.str();
+}
+
+std::optional<RestartingCmaEs> RestartingCmaEs::Restore(const std::string& text, const Eigen::VectorXd& mean0,
+                                                        const CmaEsOptions& options, const RestartOptions& restarts) {
+  if (text.rfind("cmaes ", 0) == 0) {  // a plain CmaEs checkpoint
+    auto plain = CmaEs::Restore(text);
+    if (!plain) return std::nullopt;
+    return RestartingCmaEs(std::move(*plain), mean0, options, restarts);
+  }
+  std::istringstream in(text);
+  std::string magic;
+  int version = 0;
+  if (!(in >> magic >> version) || magic != "restarting" || version != 1) return std::nullopt;
+  int base_lambda = 0, base_mu = 0, restarts_done = 0, large = 0, small_flag = 0, run_best_generation = 0;
+  long evaluations_before = 0, large_evaluations = 0, small_evaluations = 0;
+  int generations_before = 0;
+  double best_f = 0;
+  long best_size = 0;
+  if (!(in >> base_lambda >> base_mu >> restarts_done >> large >> evaluations_before >> generations_before >> large_evaluations >> small_evaluations >> small_flag >>
+        run_best_generation >> best_f >> best_size)) {
+    return std::nullopt;
+  }
+  if (base_lambda < 2 || base_mu < 1 || base_mu > base_lambda || restarts_done < 0 || large < 0 || large > restarts_done || large > 30 || evaluations_before < 0 || generations_before < 0 ||
+      large_evaluations < 0 || small_evaluations < 0 || (small_flag != 0 && small_flag != 1) || run_best_generation < 0 ||
+      (best_size != 0 && best_size != mean0.size())) {
+    return std::nullopt;
+  }
+  Eigen::VectorXd best_x(best_size);
+  for (Eigen::Index i = 0; i < best_size; ++i) {
+    if (!(in >> best_x[i])) return std::nullopt;
+  }
+  std::size_t recent = 0;
+  if (!(in >> recent) || recent > 1000000) return std::nullopt;
+  std::vector<double> recent_bests(recent);
+  for (double& b : recent_bests) {
+    if (!(in >> b)) return std::nullopt;
+  }
+  Rng::State rs;
+  int has_spare = 0;
+  if (!(in >> rs.words[0] >> rs.words[1] >> rs.words[2] >> rs.words[3] >> rs.spare_normal >> has_spare) || (has_spare != 0 && has_spare != 1) ||
+      (rs.words[0] | rs.words[1] | rs.words[2] | rs.words[3]) == 0) {
+    return std::nullopt;
+  }
+  rs.has_spare_normal = has_spare == 1;
+  std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t start = rest.find_first_not_of(" \n");
+  if (start == std::string::npos) return std::nullopt;
+  auto current = CmaEs::Restore(rest.substr(start));
+  if (!current || current->mean().size() != mean0.size()) return std::nullopt;
+  RestartingCmaEs r(std::move(*current), mean0, options, restarts);
+  // The base population is that of the first run, not of the (possibly doubled) current one.
+  r.base_.lambda = base_lambda;
+  r.base_.mu = base_mu;
+  r.restarts_ = restarts_done;
+  r.large_restarts_ = large;
+  r.evaluations_before_ = evaluations_before;
+  r.generations_before_ = generations_before;
+  r.large_evaluations_ = large_evaluations;
+  r.small_evaluations_ = small_evaluations;
+  r.current_is_small_ = small_flag == 1;
+  r.run_best_generation_ = run_best_generation;
+  r.best_f_ = best_f;
+  r.best_x_ = best_x;
+  r.recent_bests_ = std::move(recent_bests);
+  r.rng_.set_state(rs);
+  return r;
 }
 
 }  // namespace nomo::tune

@@ -79,14 +79,21 @@ class CmaEs {
 // and smaller steps, whichever regime has used fewer evaluations. On a noisy or chaotic fitness (the
 // walk's) those numeric criteria never fire, so a run can also count as stagnated when its best has
 // not improved for `stall_generations`.
-enum class RestartStrategy { kNone, kIpop, kBipop };
+// Local restarts (ours, for such a fitness): start again from the best point found so far, with the
+// same population, a fresh (isotropic) covariance and the step size `local_sigma` — a run that has
+// converged onto a narrow ridge of a chaotic fitness explores that point's neighbourhood again.
+enum class RestartStrategy { kNone, kIpop, kBipop, kLocal };
+
+// "none", "ipop", "bipop" or "local" (the CLI's names); nullopt for anything else.
+std::optional<RestartStrategy> ParseRestartStrategy(const std::string& name);
 
 struct RestartOptions {
   RestartStrategy strategy = RestartStrategy::kNone;
-  int max_restarts = 9;  // large (population-doubling) restarts
+  int max_restarts = 9;  // large (population-doubling) restarts; with kLocal, all restarts
   double tol_x = 1e-11;    // relative to sigma0
   double tol_fun = 1e-12;
   int stall_generations = 0;  // > 0: also restart when the run's best has not improved for this many generations
+  double local_sigma = 0.1;   // kLocal: the restarted run's step size
 };
 
 class RestartingCmaEs {
@@ -105,6 +112,15 @@ class RestartingCmaEs {
   int lambda() const { return es_->lambda(); }
   double sigma() const { return es_->sigma(); }
   const CmaEs& current() const { return *es_; }
+
+  // Checkpoint of everything a restarting run carries between its runs (the restart counts, the
+  // evaluations and generations before the current run, the best so far, the restart RNG) and the
+  // current run (CmaEs::Save). Restore continues exactly; it also takes a plain CmaEs checkpoint (one
+  // written before restarts were checkpointed, or by a run without restarts) as a run that has not
+  // restarted yet. mean0, options and restarts must be the run's own.
+  std::string Save() const;
+  static std::optional<RestartingCmaEs> Restore(const std::string& text, const Eigen::VectorXd& mean0, const CmaEsOptions& options,
+                                                const RestartOptions& restarts);
 
  private:
   bool Stagnated() const;

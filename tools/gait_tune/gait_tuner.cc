@@ -89,6 +89,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   RestartOptions restart_options;
   restart_options.strategy = o.restarts;
   restart_options.stall_generations = o.restart_stall_generations;
+  restart_options.local_sigma = o.restart_local_sigma;
   CmaEsOptions co;
   co.mu = o.mu;
   co.lambda = o.lambda;
@@ -119,13 +120,19 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     if (!in) return Error{checkpoint + ": no checkpoint to resume from"};
     std::stringstream text;
     text << in.rdbuf();
-    auto restored = CmaEs::Restore(text.str());
-    if (!restored) return Error{checkpoint + ": not a valid checkpoint"};
-    if (restored->mean().size() != mean.size()) {
-      return Error{checkpoint + ": a " + std::to_string(restored->mean().size()) + "-D run, resumed as " +
-                   std::to_string(mean.size()) + "-D (give --feedback exactly when the run had it)"};
+    auto restored = RestartingCmaEs::Restore(text.str(), CmaEs::FromUnitBox(mean), co, restart_options);
+    if (!restored) {
+      // Name a dimension mismatch rather than calling the file broken.
+      const std::string all = text.str();
+      const std::size_t at = all.rfind("cmaes ");
+      auto current = at == std::string::npos ? std::nullopt : CmaEs::Restore(all.substr(at));
+      if (current && current->mean().size() != mean.size()) {
+        return Error{checkpoint + ": a " + std::to_string(current->mean().size()) + "-D run, resumed as " +
+                     std::to_string(mean.size()) + "-D (give --feedback exactly when the run had it)"};
+      }
+      return Error{checkpoint + ": not a valid checkpoint"};
     }
-    es.emplace(std::move(*restored), CmaEs::FromUnitBox(mean), co, restart_options);
+    es.emplace(std::move(*restored));
   } else {
     es.emplace(CmaEs::FromUnitBox(mean), co, restart_options);
     std::ofstream csv(csv_file);
@@ -171,7 +178,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     std::ofstream csv(csv_file, std::ios::app);
     csv << r.generation << ',' << r.best << ',' << r.mean << ',' << r.sigma * r.sigma << ',' << r.evaluations << '\n';
     std::ofstream cp(checkpoint + ".tmp");
-    cp << es->current().Save();
+    cp << es->Save();
     cp.close();
     std::filesystem::rename(checkpoint + ".tmp", checkpoint, ec);  // atomic: a crash leaves the old one
     if (progress) progress(r);

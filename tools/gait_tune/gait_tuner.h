@@ -59,8 +59,9 @@ struct TunerOptions {
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
-  RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP; `generations` counts all runs
+  RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP/local; `generations` counts all runs
   int restart_stall_generations = 0;  // with restarts: also restart a run whose best has not improved this long (0: off)
+  double restart_local_sigma = 0.1;   // RestartStrategy::kLocal: the restarted run's step size
 };
 
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.

@@ -43,11 +43,14 @@ int main(int argc, char** argv) {
   app.add_flag("--fresh-noise", o.fresh_noise, "with --robust: new noise seeds every generation; writes the final mean, scored on unused seeds");
   app.add_flag("--resume", o.resume, "continue the run in --out from its checkpoint");
   std::string tuner_restarts = "none";
-  app.add_option("--restarts", tuner_restarts, "none, ipop or bipop (restart a stagnated run with a new population)")
-      ->check(CLI::IsMember({"none", "ipop", "bipop"}));
+  app.add_option("--restarts", tuner_restarts,
+                 "none, ipop, bipop (restart a stagnated run with a new population) or local (from the best so far, with --restart-sigma)")
+      ->check(CLI::IsMember({"none", "ipop", "bipop", "local"}));
   app.add_option("--restart-stall", o.restart_stall_generations,
                  "with --restarts: also restart a run whose best has not improved for N generations (0: only when it converges)")
       ->check(CLI::Range(0, 100000));
+  auto* restart_sigma = app.add_option("--restart-sigma", o.restart_local_sigma, "with --restarts local: the restarted run's step size")
+      ->check(CLI::Range(1e-6, 10.0));
   auto* from_config = app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
   app.add_option("--start", o.start_file, "start from this walk parameter file instead of the unit box centre")
       ->check(CLI::ExistingFile)
@@ -95,7 +98,7 @@ int main(int argc, char** argv) {
   int dim = 10;
   double target = 1e-8;
   std::string restarts = "none";
-  benchmark->add_option("--restarts", restarts, "none, ipop or bipop")->check(CLI::IsMember({"none", "ipop", "bipop"}));
+  benchmark->add_option("--restarts", restarts, "none, ipop, bipop or local")->check(CLI::IsMember({"none", "ipop", "bipop", "local"}));
   benchmark->add_option("--function", function, "sphere, ellipsoid, rosenbrock or rastrigin")
       ->check(CLI::IsMember({"sphere", "ellipsoid", "rosenbrock", "rastrigin"}));
   benchmark->add_option("--dim", dim, "dimension")->check(CLI::Range(2, 200));
@@ -124,9 +127,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.ranges = nomo::loco::ParseWalkRanges(ranges_name).value_or(nomo::loco::WalkRanges::kDesign);
-  o.restarts = tuner_restarts == "ipop"    ? nomo::tune::RestartStrategy::kIpop
-               : tuner_restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop
-                                           : nomo::tune::RestartStrategy::kNone;
+  o.restarts = nomo::tune::ParseRestartStrategy(tuner_restarts).value_or(nomo::tune::RestartStrategy::kNone);  // checked by CLI11
+  if (restart_sigma->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kLocal) {
+    std::fprintf(stderr, "nomo-gait-tune: --restart-sigma is the step size of local restarts; it needs --restarts local\n");
+    return 2;
+  }
 #ifdef NOMO_WITH_MPI
   std::unique_ptr<nomo::tune::MpiSession> mpi;
   std::unique_ptr<nomo::tune::GenerationEvaluator> mpi_evaluator;
@@ -180,8 +185,7 @@ int main(int argc, char** argv) {
     co.seed = o.seed;
     if (o.lambda != 40) co.lambda = o.lambda;  // default: the CMA-ES default population
     nomo::tune::RestartOptions ro;
-    ro.strategy = restarts == "ipop" ? nomo::tune::RestartStrategy::kIpop
-                  : restarts == "bipop" ? nomo::tune::RestartStrategy::kBipop : nomo::tune::RestartStrategy::kNone;
+    ro.strategy = nomo::tune::ParseRestartStrategy(restarts).value_or(nomo::tune::RestartStrategy::kNone);  // checked by CLI11
     nomo::tune::RestartingCmaEs es(Eigen::VectorXd::Constant(dim, 0.5), co, ro);
     const long budget = o.max_evaluations > 0 ? o.max_evaluations : 1000000;
     while (es.evaluations() < budget && !(es.best_fitness() < target)) {

@@ -61,6 +61,25 @@ class Rng {
   // An independent stream derived from this one (e.g. one per robot).
   Rng Fork() { return Rng(NextU64()); }
 
+  // The whole state, for checkpoints: a generator set to a saved state continues the same stream.
+  struct State {
+    std::uint64_t words[4]{};
+    double spare_normal = 0.0;
+    bool has_spare_normal = false;
+  };
+  State state() const {
+    State s;
+    for (int i = 0; i < 4; ++i) s.words[i] = state_[i];
+    s.spare_normal = spare_normal_;
+    s.has_spare_normal = has_spare_normal_;
+    return s;
+  }
+  void set_state(const State& s) {
+    for (int i = 0; i < 4; ++i) state_[i] = s.words[i];
+    spare_normal_ = s.spare_normal;
+    has_spare_normal_ = s.has_spare_normal;
+  }
+
  private:
   static std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
