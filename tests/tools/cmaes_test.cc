@@ -101,39 +101,67 @@ TEST(CmaEsTest, CheckpointResumesExactly) {
     generation(*b);
   }
   EXPECT_EQ(a.Save(), b->Save());  // bit for bit: the eigendecomposition is in the checkpoint too
-  // C is exactly symmetric (its symmetrisation once read C while writing it, leaving the last bits apart).
+  EXPECT_FALSE(CmaEs::Restore("garbage").has_value());
+  EXPECT_FALSE(CmaEs::Restore("cmaes 1\n-3 0 0 0 0 0 0 0 0\n").has_value());
+}
+
+// The checkpoint's lines: magic, header, mean, pc, ps, best, n rows of C (version 2: then n rows of B
+// and D), the generation.
+std::vector<std::string> CheckpointLines(const std::string& text) {
   std::vector<std::string> lines;
-  std::istringstream text(a.Save());
-  for (std::string line; std::getline(text, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 1U + 1U + 4U + 6U + 6U + 1U + 1U);  // magic, header, 4 vectors, C, B, D, generation
-  std::vector<std::vector<double>> c_rows;
-  for (int r = 0; r < 6; ++r) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+bool AsymmetricC(const std::vector<std::string>& lines, int n) {
+  std::vector<std::vector<double>> rows;
+  for (int r = 0; r < n; ++r) {
     std::istringstream row(lines[static_cast<std::size_t>(6 + r)]);
-    c_rows.emplace_back(std::istream_iterator<double>(row), std::istream_iterator<double>());
+    rows.emplace_back(std::istream_iterator<double>(row), std::istream_iterator<double>());
   }
-  for (int r = 0; r < 6; ++r) {
-    for (int k = 0; k < 6; ++k) EXPECT_EQ(c_rows[r][k], c_rows[k][r]) << r << "," << k;
+  for (int r = 0; r < n; ++r) {
+    for (int k = 0; k < n; ++k) {
+      if (rows[r][k] != rows[k][r]) return true;
+    }
   }
-  // A version-1 checkpoint (no B and D; written before session 10, when C's upper triangle could be off
-  // in its last bits) restores from C's lower triangle, which the run sampled with, and continues exactly.
-  std::ostringstream row0;
-  row0.precision(17);
-  for (int k = 0; k < 6; ++k) row0 << (k == 1 ? c_rows[0][k] * (1.0 + 1e-15) : c_rows[0][k]) << ' ';
+  return false;
+}
+
+TEST(CmaEsTest, AVersionOneCheckpointWhoseCovarianceIsAsymmetricInItsLastBitsResumesExactly) {
+  // Before session 10 a checkpoint had no B and D, and the restore symmetrised C again, which moved it
+  // by the last bits its two triangles differ in (CmaEs::UpdateEigen), so the resumed run drifted.
+  CmaEsOptions o;
+  o.sigma0 = 0.3;
+  o.seed = 21;
+  o.lambda = 40;
+  o.mu = 5;  // the walk grid's (5,40), in 12-D
+  CmaEs a(Eigen::VectorXd::Constant(12, 0.5), o);
+  auto generation = [](CmaEs& es) {
+    const Eigen::MatrixXd& X = es.Ask();
+    std::vector<double> fit;
+    for (int k = 0; k < X.cols(); ++k) fit.push_back(Rosenbrock(X.col(k)));
+    es.Tell(fit);
+  };
+  std::vector<std::string> lines;
+  for (int g = 0; g < 200; ++g) {
+    generation(a);
+    lines = CheckpointLines(a.Save());
+    if (AsymmetricC(lines, 12)) break;
+  }
+  ASSERT_TRUE(AsymmetricC(lines, 12)) << "no generation left C asymmetric: the case this test is about";
+  ASSERT_EQ(lines.size(), 1U + 1U + 4U + 12U + 12U + 1U + 1U);
   std::string v1 = "cmaes 1\n";
-  for (std::size_t i = 1; i < 12; ++i) v1 += (i == 6 ? row0.str() : lines[i]) + "\n";
+  for (std::size_t i = 1; i < 6 + 12; ++i) v1 += lines[i] + "\n";
   v1 += lines.back() + "\n";
   auto old = CmaEs::Restore(v1);
   ASSERT_TRUE(old.has_value());
   EXPECT_EQ(old->generation(), a.generation());
-  CmaEs reference = *CmaEs::Restore(a.Save());
   for (int g = 0; g < 20; ++g) {
-    generation(reference);
+    generation(a);
     generation(*old);
   }
-  EXPECT_EQ(old->mean(), reference.mean());
-  EXPECT_EQ(old->sigma(), reference.sigma());
-  EXPECT_FALSE(CmaEs::Restore("garbage").has_value());
-  EXPECT_FALSE(CmaEs::Restore("cmaes 1\n-3 0 0 0 0 0 0 0 0\n").has_value());
+  EXPECT_EQ(old->Save(), a.Save());
 }
 
 double Rastrigin(const Eigen::VectorXd& x) {

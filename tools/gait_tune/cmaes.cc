@@ -91,8 +91,14 @@ void CmaEs::Tell(const std::vector<double>& fitness) {
 
 void CmaEs::UpdateEigen() {
   eigen_evaluation_ = evaluations_;
-  // eval(): the transpose reads C_ while it is written (aliasing), which left C_ asymmetric in its last bits.
-  C_ = (0.5 * (C_ + C_.transpose())).eval();
+  // In place, the transpose read while C_ is written (aliasing), so C_'s triangles can end up apart in
+  // their last bits. Kept as it is: every committed run's samples depend on these exact bits, and the
+  // checkpoint carries C_, B_ and D_ as they are, so a resume does not depend on them being symmetric.
+  C_ = 0.5 * (C_ + C_.transpose());
+  Decompose();
+}
+
+void CmaEs::Decompose() {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C_);
   B_ = es.eigenvectors();
   D_ = es.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
@@ -157,12 +163,10 @@ std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
   }
   c.Setup();
   if (version == 1) {
-    // Its C can be asymmetric in the last bits (see UpdateEigen); the eigendecomposition the run sampled
-    // with saw the lower triangle, so mirror that rather than average the two.
-    c.C_ = c.C_.selfadjointView<Eigen::Lower>();
-    const long eigen_evaluation = c.eigen_evaluation_;  // when the run last refreshed it
-    c.UpdateEigen();
-    c.eigen_evaluation_ = eigen_evaluation;
+    // The eigendecomposition is that of C as saved, if the run refreshed it in its last generation (as
+    // it does whenever lambda is not small against the dimension). Symmetrising C again first, as this
+    // used to, moves it by the last bits its triangles differ in (see UpdateEigen).
+    c.Decompose();
     return c;
   }
   c.B_.resize(c.n_, c.n_);

@@ -53,7 +53,8 @@ class CmaEs {
  private:
   CmaEs() = default;
   void Setup();
-  void UpdateEigen();
+  void UpdateEigen();  // symmetrise C, then Decompose
+  void Decompose();    // B and D from C
 
   int n_ = 0, lambda_ = 0, mu_ = 0;
   Eigen::VectorXd weights_;
