@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "nomo/core/angles.h"
 #include "nomo/core/config.h"
@@ -116,6 +117,50 @@ std::array<double, WalkParameters::kCount> WalkParameterRanges::Encode(const Wal
   return u;
 }
 
+std::optional<double> ExactDegrees(double rad) {
+  double up = RadToDeg(rad), down = up;
+  if (DegToRad(up) == rad) return up;
+  for (int k = 0; k < 16; ++k) {
+    up = std::nextafter(up, std::numeric_limits<double>::infinity());
+    down = std::nextafter(down, -std::numeric_limits<double>::infinity());
+    if (DegToRad(up) == rad) return up;
+    if (DegToRad(down) == rad) return down;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// An angle the file holds in degrees (`<name>_deg`) and, where no degree value converts back to it
+// exactly, also in radians (`<name>_rad`, which must agree with the degrees).
+double LoadAngle(ConfigTable& w, const std::string& name, double max_deg, bool optional) {
+  const std::string deg_key = name + "_deg", rad_key = name + "_rad";
+  const double deg = optional ? w.OptionalDouble(deg_key, 0.0, max_deg).value_or(0.0) : w.Double(deg_key, 0.0, max_deg);
+  double rad = DegToRad(deg);
+  if (auto exact = w.OptionalDouble(rad_key, 0.0, DegToRad(max_deg) + 1e-9)) {
+    if (std::abs(*exact - rad) > 1e-12) {
+      w.Fail(rad_key, "is " + std::to_string(*exact) + " rad, but " + deg_key + " says " + std::to_string(rad) +
+                          " rad (edit both, or delete " + rad_key + ")");
+    }
+    rad = *exact;
+  }
+  return rad;
+}
+
+// The lines that write such an angle back.
+std::string AngleLines(const std::string& name, double rad) {
+  char buf[256];
+  if (auto deg = ExactDegrees(rad)) {
+    std::snprintf(buf, sizeof buf, "%s_deg = %.17g\n", name.c_str(), *deg);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s_deg = %.17g\n%s_rad = %.17g  # exact: no degree value converts back to it\n", name.c_str(),
+                  RadToDeg(rad), name.c_str(), rad);
+  }
+  return buf;
+}
+
+}  // namespace
+
 Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotModel& model) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();
@@ -138,11 +183,11 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.step_increment_m = w.Double("step_increment_m", 0.0, 1.0);
   p.h_m = w.Double("h_m", 0.0, 1.0);
   p.H_m = w.Double("H_m", 0.0, 1.0);
-  p.r_rad = DegToRad(w.Double("r_deg", 0.0, MaxTiltDeg(p.ranges)));
-  p.roll_max_rad = DegToRad(w.Double("roll_max_deg", 0.0, 10.0));
+  p.r_rad = LoadAngle(w, "r", MaxTiltDeg(p.ranges), false);
+  p.roll_max_rad = LoadAngle(w, "roll_max", 10.0, false);
   p.p_gain = w.Double("p_gain", 0.0, 5.0);
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
-  p.arms_out_rad = DegToRad(w.OptionalDouble("arms_out_deg", 0.0, kMaxArmsOutDeg).value_or(0.0));
+  p.arms_out_rad = LoadAngle(w, "arms_out", kMaxArmsOutDeg, true);
   // The bounds that depend on the leg lengths and on other parameters.
   if (auto s = WalkParameterRanges(model.Legs(), p.ranges).Validate(p); !s) w.Fail("H_m", s.error().message);
   if (root.Has("feedback")) {
@@ -161,8 +206,9 @@ Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int rob
   return LoadWalkParameters(config_dir + "/walk/type" + std::to_string(robot_type) + ".toml", model);
 }
 
-// Written with 17 significant digits: the walk is chaotic, so a set rounded to 6 decimals can walk
-// differently from the one the tuner measured.
+// Written with 17 significant digits, and the angles so that they load back bit for bit: the walk is
+// chaotic, so a set rounded to 6 decimals, or an angle off by its last bit, can walk differently from
+// the one the tuner measured.
 Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment) {
   std::ofstream out(file);
   if (!out) return Error{file + ": cannot write"};
@@ -171,18 +217,18 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
                 "# NomoFC CPG walk parameters (the twelve of Table 1 of the design%s), robot type %d.\n"
                 "robot_type = %d\ncomment = \"%s\"\n\n[walk]\n"
                 "omega_rad_s = %.17g\nw12 = %.17g\nw23 = %.17g\nalpha_max_m = %.17g\nalpha0_m = %.17g\nstep_increment_m = %.17g\n"
-                "h_m = %.17g\nH_m = %.17g\nr_deg = %.17g\nroll_max_deg = %.17g\np_gain = %.17g\nd_gain = %.17g\n",
+                "h_m = %.17g\nH_m = %.17g\n",
                 p.ranges == WalkRanges::kExtended ? ", in the extended box" : "", robot_type, robot_type, comment.c_str(), p.omega_rad_s, p.w12, p.w23, p.alpha_max_m, p.alpha0_m,
-                p.step_increment_m, p.h_m, p.H_m, RadToDeg(p.r_rad), RadToDeg(p.roll_max_rad), p.p_gain, p.d_gain);
+                p.step_increment_m, p.h_m, p.H_m);
+  out << buf << AngleLines("r", p.r_rad) << AngleLines("roll_max", p.roll_max_rad);
+  std::snprintf(buf, sizeof buf, "p_gain = %.17g\nd_gain = %.17g\n", p.p_gain, p.d_gain);
   out << buf;
   if (p.ranges != WalkRanges::kDesign) {
     out << "# Beyond Table 1: omega up to " << kExtendedMaxOmega << " rad/s, r up to " << kExtendedMaxTiltDeg << " deg.\n"
         << "ranges = \"" << WalkRangesName(p.ranges) << "\"\n";
   }
   if (p.arms_out_rad != 0.0) {
-    std::snprintf(buf, sizeof buf, "# Not one of the twelve: shoulder roll outwards (arms clear of the thighs).\narms_out_deg = %.17g\n",
-                  RadToDeg(p.arms_out_rad));
-    out << buf;
+    out << "# Not one of the twelve: shoulder roll outwards (arms clear of the thighs).\n" << AngleLines("arms_out", p.arms_out_rad);
   }
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,

@@ -118,6 +118,47 @@ TEST(WalkParametersTest, TomlRoundTripAndErrors) {
   EXPECT_NE(bad.error().message.find("unknown key \"walk.omega\""), std::string::npos) << bad.error().message;
 }
 
+// The angles load back bit for bit: most as degrees that convert back exactly, the rest also as radians
+// (about 1 in 10; one in a tuned type-0 set walked 8.76 m instead of its measured 9.04 m, roll off by its
+// last bit). The two must agree, so a hand-edited degree value is not silently overridden.
+TEST(WalkParametersTest, AnglesLoadBackBitForBitAndTheirRadiansMustAgreeWithTheDegrees) {
+  const RobotModel m = Model(0);
+  WalkParameters p;
+  p.H_m = 0.19;
+  p.alpha_max_m = 0.05;
+  // A roll and a tilt that no degree value converts back to, and arms out that one does.
+  double roll = 0.0001217506, tilt = 0.3;
+  while (ExactDegrees(roll)) roll = std::nextafter(roll, 1.0);
+  while (ExactDegrees(tilt)) tilt = std::nextafter(tilt, 1.0);
+  p.roll_max_rad = roll;
+  p.r_rad = tilt;
+  p.arms_out_rad = DegToRad(10.0);
+  ASSERT_TRUE(ExactDegrees(p.arms_out_rad).has_value());
+  EXPECT_NE(DegToRad(RadToDeg(roll)), roll);  // what the file used to give back
+  const std::string file = ::testing::TempDir() + "/walk_angles.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 0, "angles").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->roll_max_rad, roll);
+  EXPECT_EQ(q->r_rad, tilt);
+  EXPECT_EQ(q->arms_out_rad, p.arms_out_rad);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("roll_max_rad = "), std::string::npos);
+  EXPECT_EQ(text.str().find("arms_out_rad"), std::string::npos);  // 10 degrees converts back exactly
+  // A degree value edited by hand while the radians stayed: refused, naming both keys.
+  std::string edited = text.str();
+  const std::size_t at = edited.find("roll_max_deg = ");
+  edited = edited.substr(0, at) + "roll_max_deg = 5.0" + edited.substr(edited.find('\n', at));
+  const std::string edited_file = ::testing::TempDir() + "/walk_angles_edited.toml";
+  std::ofstream(edited_file) << edited;
+  auto bad = LoadWalkParameters(edited_file, m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("roll_max_rad"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("roll_max_deg"), std::string::npos) << bad.error().message;
+}
+
 // The extended box: omega up to 20 rad/s and r up to 50 deg, the rest as Table 1. A set in it says so
 // in its file; without that, the design's bounds hold and the file is refused naming the key.
 TEST(WalkParametersTest, ExtendedRangesWidenOnlyFrequencyAndTiltAndAreStatedInTheFile) {

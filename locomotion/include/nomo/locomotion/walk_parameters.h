@@ -99,4 +99,8 @@ std::optional<WalkRanges> ParseWalkRanges(std::string_view name);
 Result<WalkParameters> LoadWalkParameters(const std::string& config_dir, int robot_type, const RobotModel& model);
 Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int robot_type, const std::string& comment);
 
+// A value in degrees whose DegToRad is `rad` exactly, if a double next to RadToDeg(rad) has one (about
+// 9 in 10 angles); the files hold angles in degrees, and SaveWalkParameters adds the radians otherwise.
+std::optional<double> ExactDegrees(double rad);
+
 }  // namespace nomo::loco
