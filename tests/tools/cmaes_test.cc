@@ -83,22 +83,24 @@ TEST(CmaEsTest, AnyMuAndLambdaAndTheUnitBox) {
   EXPECT_LT((CmaEs::ToUnitBox(CmaEs::FromUnitBox(Eigen::VectorXd::Constant(3, 0.25))).array() - 0.25).abs().maxCoeff(), 1e-12);
 }
 
+// One generation of Rosenbrock.
+void RosenbrockGeneration(CmaEs& es) {
+  const Eigen::MatrixXd& X = es.Ask();
+  std::vector<double> fit;
+  for (int k = 0; k < X.cols(); ++k) fit.push_back(Rosenbrock(X.col(k)));
+  es.Tell(fit);
+}
+
 TEST(CmaEsTest, CheckpointResumesExactly) {
   CmaEsOptions o;
   o.seed = 5;
   CmaEs a(Eigen::VectorXd::Constant(6, 1.0), o);
-  auto generation = [](CmaEs& es) {
-    const Eigen::MatrixXd& X = es.Ask();
-    std::vector<double> fit;
-    for (int k = 0; k < X.cols(); ++k) fit.push_back(Rosenbrock(X.col(k)));
-    es.Tell(fit);
-  };
-  for (int g = 0; g < 30; ++g) generation(a);
+  for (int g = 0; g < 30; ++g) RosenbrockGeneration(a);
   auto b = CmaEs::Restore(a.Save());
   ASSERT_TRUE(b.has_value());
   for (int g = 0; g < 30; ++g) {
-    generation(a);
-    generation(*b);
+    RosenbrockGeneration(a);
+    RosenbrockGeneration(*b);
   }
   EXPECT_EQ(a.Save(), b->Save());  // bit for bit: the eigendecomposition is in the checkpoint too
   EXPECT_FALSE(CmaEs::Restore("garbage").has_value());
@@ -137,15 +139,9 @@ TEST(CmaEsTest, AVersionOneCheckpointWhoseCovarianceIsAsymmetricInItsLastBitsRes
   o.lambda = 40;
   o.mu = 5;  // the walk grid's (5,40), in 12-D
   CmaEs a(Eigen::VectorXd::Constant(12, 0.5), o);
-  auto generation = [](CmaEs& es) {
-    const Eigen::MatrixXd& X = es.Ask();
-    std::vector<double> fit;
-    for (int k = 0; k < X.cols(); ++k) fit.push_back(Rosenbrock(X.col(k)));
-    es.Tell(fit);
-  };
   std::vector<std::string> lines;
   for (int g = 0; g < 200; ++g) {
-    generation(a);
+    RosenbrockGeneration(a);
     lines = CheckpointLines(a.Save());
     if (AsymmetricC(lines, 12)) break;
   }
@@ -158,8 +154,8 @@ TEST(CmaEsTest, AVersionOneCheckpointWhoseCovarianceIsAsymmetricInItsLastBitsRes
   ASSERT_TRUE(old.has_value());
   EXPECT_EQ(old->generation(), a.generation());
   for (int g = 0; g < 20; ++g) {
-    generation(a);
-    generation(*old);
+    RosenbrockGeneration(a);
+    RosenbrockGeneration(*old);
   }
   EXPECT_EQ(old->Save(), a.Save());
 }
