@@ -118,9 +118,10 @@ std::array<double, WalkParameters::kCount> WalkParameterRanges::Encode(const Wal
 }
 
 std::optional<double> ExactDegrees(double rad) {
+  constexpr int kNeighboursEachSide = 16;  // doubles tried either side of RadToDeg(rad); past a few ulps none converts back
   double up = RadToDeg(rad), down = up;
   if (DegToRad(up) == rad) return up;
-  for (int k = 0; k < 16; ++k) {
+  for (int k = 0; k < kNeighboursEachSide; ++k) {
     up = std::nextafter(up, std::numeric_limits<double>::infinity());
     down = std::nextafter(down, -std::numeric_limits<double>::infinity());
     if (DegToRad(up) == rad) return up;
@@ -137,8 +138,9 @@ double LoadAngle(ConfigTable& w, const std::string& name, double max_deg, bool o
   const std::string deg_key = name + "_deg", rad_key = name + "_rad";
   const double deg = optional ? w.OptionalDouble(deg_key, 0.0, max_deg).value_or(0.0) : w.Double(deg_key, 0.0, max_deg);
   double rad = DegToRad(deg);
-  if (auto exact = w.OptionalDouble(rad_key, 0.0, DegToRad(max_deg) + 1e-9)) {
-    if (std::abs(*exact - rad) > 1e-12) {
+  constexpr double kAgreementRad = 1e-12;  // the radians may differ from the degrees by rounding only
+  if (auto exact = w.OptionalDouble(rad_key, 0.0, DegToRad(max_deg) + kAgreementRad)) {
+    if (std::abs(*exact - rad) > kAgreementRad) {
       w.Fail(rad_key, "is " + std::to_string(*exact) + " rad, but " + deg_key + " says " + std::to_string(rad) +
                           " rad (edit both, or delete " + rad_key + ")");
     }

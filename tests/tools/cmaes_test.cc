@@ -166,11 +166,17 @@ double Rastrigin(const Eigen::VectorXd& x) {
   return v;
 }
 
-// Runs until the target, the budget, or (without restarts) convergence; the best value found.
-double Minimise(RestartStrategy strategy, std::uint64_t seed, long budget, int* runs) {
+// CMA-ES options for 10-D (or 6-D) Rastrigin from 0.5: a wide first step, as the restart tests use.
+CmaEsOptions RastriginOptions(std::uint64_t seed) {
   CmaEsOptions o;
   o.sigma0 = 2.0;
   o.seed = seed;
+  return o;
+}
+
+// Runs until the target, the budget, or (without restarts) convergence; the best value found.
+double Minimise(RestartStrategy strategy, std::uint64_t seed, long budget, int* runs) {
+  CmaEsOptions o = RastriginOptions(seed);
   RestartOptions r;
   r.strategy = strategy;
   RestartingCmaEs es(Eigen::VectorXd::Constant(10, 0.5), o, r);
@@ -239,8 +245,9 @@ TEST(CmaEsTest, ARunWhoseBestStallsRestartsWhenAskedOnANoisyFitness) {
 }
 
 
-// One generation of Rastrigin through a restarting run.
-void RastriginGeneration(RestartingCmaEs& es) {
+// One generation of Rastrigin, through a CmaEs or a RestartingCmaEs.
+template <class Es>
+void RastriginGeneration(Es& es) {
   const Eigen::MatrixXd& X = es.Ask();
   std::vector<double> f;
   for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(Rastrigin(X.col(k)));
@@ -252,9 +259,7 @@ TEST(CmaEsTest, ARestartingRunsCheckpointResumesExactlyAfterItRestarted) {
   // goes on exactly as the one that never stopped (the counts, the best so far, the population, the
   // next run's random start all carried over).
   for (RestartStrategy strategy : {RestartStrategy::kIpop, RestartStrategy::kBipop, RestartStrategy::kLocal}) {
-    CmaEsOptions o;
-    o.sigma0 = 2.0;
-    o.seed = 11;
+    CmaEsOptions o = RastriginOptions(11);
     RestartOptions r;
     r.strategy = strategy;
     r.stall_generations = 8;
@@ -283,19 +288,12 @@ TEST(CmaEsTest, ARestartingRunsCheckpointResumesExactlyAfterItRestarted) {
 }
 
 TEST(CmaEsTest, APlainCheckpointRestoresAsARunThatHasNotRestartedAndBrokenOnesAreRefused) {
-  CmaEsOptions o;
-  o.sigma0 = 2.0;
-  o.seed = 3;
+  CmaEsOptions o = RastriginOptions(3);
   RestartOptions r;
   r.strategy = RestartStrategy::kIpop;
   const Eigen::VectorXd mean0 = Eigen::VectorXd::Constant(10, 0.5);
   CmaEs plain(mean0, o);
-  for (int g = 0; g < 5; ++g) {
-    const Eigen::MatrixXd& X = plain.Ask();
-    std::vector<double> f;
-    for (Eigen::Index k = 0; k < X.cols(); ++k) f.push_back(Rastrigin(X.col(k)));
-    plain.Tell(f);
-  }
+  for (int g = 0; g < 5; ++g) RastriginGeneration(plain);
   auto resumed = RestartingCmaEs::Restore(plain.Save(), mean0, o, r);
   ASSERT_TRUE(resumed.has_value());
   EXPECT_EQ(resumed->restarts(), 0);
@@ -315,9 +313,7 @@ TEST(CmaEsTest, APlainCheckpointRestoresAsARunThatHasNotRestartedAndBrokenOnesAr
 }
 
 TEST(CmaEsTest, ACutOrGarbledCheckpointIsRefusedOrRestoredNeverACrash) {
-  CmaEsOptions o;
-  o.sigma0 = 2.0;
-  o.seed = 13;
+  CmaEsOptions o = RastriginOptions(13);
   RestartOptions r;
   r.strategy = RestartStrategy::kBipop;
   r.stall_generations = 4;
@@ -345,9 +341,7 @@ TEST(CmaEsTest, ACutOrGarbledCheckpointIsRefusedOrRestoredNeverACrash) {
 }
 
 TEST(CmaEsTest, ALocalRestartStartsAgainAtTheBestSoFarWithItsOwnStepAndTheSamePopulation) {
-  CmaEsOptions o;
-  o.sigma0 = 2.0;
-  o.seed = 7;
+  CmaEsOptions o = RastriginOptions(7);
   o.lambda = 12;
   RestartOptions r;
   r.strategy = RestartStrategy::kLocal;

@@ -128,8 +128,9 @@ std::string CmaEs::Save() const {
   vec(ps_);
   vec(best_x_.size() ? best_x_ : Eigen::VectorXd::Zero(n_));
   for (int r = 0; r < n_; ++r) vec(C_.row(r).transpose());
-  // The eigendecomposition the next generation samples with: it is only updated every few
-  // generations, so recomputing it from C on restore would sample differently.
+  // The eigendecomposition the next generation samples with, as it is: it is only refreshed every few
+  // generations, and C's triangles can differ in their last bits (UpdateEigen), so recomputing it on
+  // restore could sample differently.
   for (int r = 0; r < n_; ++r) vec(B_.row(r).transpose());
   vec(D_);
   out << generation_ << '\n';  // the RNG is re-seeded from seed and generation on restore
@@ -141,7 +142,7 @@ std::optional<CmaEs> CmaEs::Restore(const std::string& text) {
   std::string magic;
   int version = 0;
   CmaEs c;
-  // Version 1 (before session 10) had no eigendecomposition; it is recomputed from C.
+  // Version 1 (before session 10) had no eigendecomposition; it is computed from C as saved.
   if (!(in >> magic >> version) || magic != "cmaes" || (version != 1 && version != 2)) return std::nullopt;
   if (!(in >> c.n_ >> c.lambda_ >> c.mu_ >> c.sigma_ >> c.generation_ >> c.evaluations_ >> c.eigen_evaluation_ >> c.best_f_ >> c.seed_)) {
     return std::nullopt;
@@ -306,7 +307,8 @@ std::optional<RestartingCmaEs> RestartingCmaEs::Restore(const std::string& text,
         run_best_generation >> best_f >> best_size)) {
     return std::nullopt;
   }
-  if (base_lambda < 2 || base_mu < 1 || base_mu > base_lambda || restarts_done < 0 || large < 0 || large > restarts_done || large > 30 || evaluations_before < 0 || generations_before < 0 ||
+  constexpr int kMaxLargeRestarts = 30;  // lambda << large must stay an int
+  if (base_lambda < 2 || base_mu < 1 || base_mu > base_lambda || restarts_done < 0 || large < 0 || large > restarts_done || large > kMaxLargeRestarts || evaluations_before < 0 || generations_before < 0 ||
       large_evaluations < 0 || small_evaluations < 0 || (small_flag != 0 && small_flag != 1) || run_best_generation < 0 ||
       (best_size != 0 && best_size != mean0.size())) {
     return std::nullopt;

@@ -61,7 +61,7 @@ struct TunerOptions {
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP/local; `generations` counts all runs
   int restart_stall_generations = 0;  // with restarts: also restart a run whose best has not improved this long (0: off)
-  double restart_local_sigma = 0.1;   // RestartStrategy::kLocal: the restarted run's step size
+  double restart_local_sigma = RestartOptions{}.local_sigma;  // RestartStrategy::kLocal: the restarted run's step size
 };
 
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.
