@@ -6,10 +6,15 @@ reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness,
 Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--max-evals N]
                     [--runs 3] [--feedback] [--ranges design|extended] [--resume] [--small]
                     [--restarts none|ipop|bipop|local] [--restart-stall N] [--restart-sigma S]
+                    [--target F] [--skip-reached]
 --small is the budget mode CI runs: (2,4) x 1 run, 2 generations (unless --generations), 1 s window.
 --resume continues every run of an earlier grid in DIR from its checkpoint up to --generations (same
 seeds and settings); the wall times are then those of the continuation. The restart options are passed
 to every run (with --resume they may differ from the part resumed from; the summary says which).
+--skip-reached (with --resume) continues only the runs that have not reached the target yet; the others
+keep the generations they have (a run's best never falls, so one that reached it stays there), and the
+summary lists them as they stand, saying how many were not continued.
+--target is the fitness a run counts as reaching (default 9, the paper's 9 m in 10 s).
 """
 import argparse
 import collections
@@ -22,7 +27,21 @@ import time
 
 # One run of the grid as the summary reports it. new_evaluations: those this invocation ran (all of
 # them, or with --resume those after the checkpoint), which the evaluation rate is of.
-Run = collections.namedtuple("Run", "mu lam run reached best sigma evaluations wall new_evaluations")
+Run = collections.namedtuple("Run", "mu lam run reached best sigma generations evaluations wall new_evaluations")
+
+
+def read_generations(out):
+    """The rows of a run's generations.csv; ValueError when it has none."""
+    with open(os.path.join(out, "generations.csv")) as fh:
+        gens = list(csv.DictReader(fh))
+    if not gens:
+        raise ValueError("no generations")
+    return gens
+
+
+def first_reaching(gens, target):
+    """The evaluations after which a run's best first reached the target, or None."""
+    return next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
 
 
 def main():
@@ -43,7 +62,13 @@ def main():
                     help="nomo-gait-tune --restarts for every run")
     ap.add_argument("--restart-stall", type=int, default=0, help="nomo-gait-tune --restart-stall (generations)")
     ap.add_argument("--restart-sigma", type=float, default=None, help="nomo-gait-tune --restart-sigma (with --restarts local)")
+    ap.add_argument("--target", type=float, default=9.0, help="the fitness a run counts as reaching (default 9)")
+    ap.add_argument("--skip-reached", action="store_true",
+                    help="with --resume: continue only the runs that have not reached --target yet")
     args = ap.parse_args()
+    if args.skip_reached and not args.resume:
+        print("gait_grid: --skip-reached needs --resume", file=sys.stderr)
+        return 2
     if args.restart_stall < 0:
         print("gait_grid: --restart-stall must not be negative", file=sys.stderr)
         return 2
@@ -54,11 +79,12 @@ def main():
     if args.generations is not None and args.generations < 1:
         print("gait_grid: --generations must be at least 1", file=sys.stderr)
         return 2
-    runs, generations, window, target = args.runs, 100 if args.generations is None else args.generations, 10.0, 9.0
+    runs, generations, window, target = args.runs, 100 if args.generations is None else args.generations, 10.0, args.target
     if args.small:
-        grid, runs, generations, window, target = [(2, 4)], 1, 2 if args.generations is None else args.generations, 1.0, 9.0
+        grid, runs, generations, window = [(2, 4)], 1, 2 if args.generations is None else args.generations, 1.0
     os.makedirs(args.out, exist_ok=True)
     rows = []
+    skipped = 0  # runs --skip-reached left as they were
     grid_start = time.monotonic()
     for mu, lam in grid:
         for run in range(runs):
@@ -77,37 +103,44 @@ def main():
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
             before = 0  # evaluations of the part resumed from
+            wall = 0.0
             if args.resume:
                 cmd.append("--resume")
                 try:
-                    with open(os.path.join(out, "generations.csv")) as fh:
-                        done = list(csv.DictReader(fh))
-                    before = int(done[-1]["evaluations"]) if done else 0
+                    done = read_generations(out)
                 except OSError as e:
                     print(f"gait_grid: --resume: {out}/generations.csv: {e.strerror}", file=sys.stderr)
                     return 1
-            run_start = time.monotonic()
-            r = subprocess.run(cmd, capture_output=True, text=True)
-            wall = time.monotonic() - run_start
-            if r.returncode != 0:
-                print(f"gait_grid: {' '.join(cmd)} failed: {r.stderr.strip()}", file=sys.stderr)
-                return 1
-            with open(os.path.join(out, "generations.csv")) as fh:
-                gens = list(csv.DictReader(fh))
-            reached = next((int(g["evaluations"]) for g in gens if float(g["best"]) >= target), None)
+                except (ValueError, KeyError) as e:
+                    print(f"gait_grid: --resume: {out}/generations.csv: not a generations table ({e})", file=sys.stderr)
+                    return 1
+                before = int(done[-1]["evaluations"])
+            keep = args.skip_reached and first_reaching(done, target) is not None
+            if keep:
+                skipped += 1
+                gens = done
+            else:
+                run_start = time.monotonic()
+                r = subprocess.run(cmd, capture_output=True, text=True)
+                wall = time.monotonic() - run_start
+                if r.returncode != 0:
+                    print(f"gait_grid: {' '.join(cmd)} failed: {r.stderr.strip()}", file=sys.stderr)
+                    return 1
+                gens = read_generations(out)
             last = gens[-1]
-            rows.append(Run(mu, lam, run, reached, float(last["best"]), float(last["sigma2"]) ** 0.5,
-                            int(last["evaluations"]), wall, int(last["evaluations"]) - before))
-            print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1].best:.3f} in {wall:.0f} s", flush=True)
+            rows.append(Run(mu, lam, run, first_reaching(gens, target), float(last["best"]), float(last["sigma2"]) ** 0.5,
+                            int(last["generation"]), int(last["evaluations"]), wall, int(last["evaluations"]) - before))
+            print(f"gait_grid: mu {mu} lambda {lam} run {run}: best {rows[-1].best:.3f} in {wall:.0f} s"
+                  f"{' (already at the target, not continued)' if keep else ''}", flush=True)
     grid_wall = time.monotonic() - grid_start
     summary = os.path.join(args.out, "summary.md")
     with open(summary, "w") as fh:
         fh.write(f"| mu | lambda | run | reached {target:g} m | evaluations to {target:g} | best fitness | final sigma "
-                 "| evaluations | wall time |\n")
-        fh.write("|---|---|---|---|---|---|---|---|---|\n")
-        for mu, lam, run, reached, best, sigma, evals, wall, _ in rows:
+                 "| generations | evaluations | wall time |\n")
+        fh.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for mu, lam, run, reached, best, sigma, gens, evals, wall, _ in rows:
             fh.write(f"| {mu} | {lam} | {run} | {'yes' if reached else 'no'} | {reached or '-'} | {best:.3f} | {sigma:.4f} "
-                     f"| {evals} | {wall:.0f} s |\n")
+                     f"| {gens} | {evals} | {wall:.0f} s |\n")
         hits = sum(1 for r in rows if r.reached)
         total_evals = sum(r.evaluations for r in rows)
         new_evals = sum(r.new_evaluations for r in rows)
@@ -117,7 +150,8 @@ def main():
                     f", restarts {args.restarts} (stall {args.restart_stall}"
                     f"{'' if args.restart_sigma is None else f', sigma {args.restart_sigma:g}'}"
                     f"{', in the resumed part' if args.resume else ''})")
-        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {generations} generations each, "
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {generations} generations each"
+                 f"{f'; {skipped} already at the target, not continued (they keep the generations they have)' if skipped else ''}, "
                  f"{timing} ({new_evals / max(grid_wall, 1e-9):.1f} evaluations/s with {args.workers} workers"
                  f"{'; wall times of the resumed part' if args.resume else ''}).\n")
     print(open(summary).read())

@@ -38,4 +38,19 @@ if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/sigma" --small --restart-si
   echo "--restart-sigma without local restarts accepted"; exit 1
 fi
 grep -q "needs --restarts local" "$out/err1.txt"
+# --skip-reached: a run already at --target is not continued (its generations stay as they were, and
+# the summary says so); one below it is.
+cp -r "$out/twice" "$out/skip"
+best="$(tail -1 "$out/skip/$run/generations.csv" | cut -d, -f2)"
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --generations 4 --resume --skip-reached --target "$best" > /dev/null
+diff "$out/twice/$run/generations.csv" "$out/skip/$run/generations.csv"
+grep -q "1 already at the target, not continued" "$out/skip/summary.md"
+grep -q "| 2 | 4 | 0 | yes | .* | 3 | " "$out/skip/summary.md"   # its row: reached, 3 generations
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --generations 4 --resume --skip-reached > /dev/null
+test "$(wc -l < "$out/skip/$run/generations.csv")" -eq 5
+if grep -q "not continued" "$out/skip/summary.md"; then echo "a run below the target was not continued"; exit 1; fi
+if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --skip-reached 2> "$out/err2.txt"; then
+  echo "--skip-reached without --resume accepted"; exit 1
+fi
+grep -q "needs --resume" "$out/err2.txt"
 echo "gait_grid --resume: ok"
