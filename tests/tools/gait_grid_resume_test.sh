@@ -44,7 +44,7 @@ cp -r "$out/twice" "$out/skip"
 best="$(tail -1 "$out/skip/$run/generations.csv" | cut -d, -f2)"
 /usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --generations 4 --resume --skip-reached --target "$best" > /dev/null
 diff "$out/twice/$run/generations.csv" "$out/skip/$run/generations.csv"
-grep -q "1 already at the target, not continued" "$out/skip/summary.md"
+grep -q "except 1 already at the target, not continued" "$out/skip/summary.md"
 grep -q "| 2 | 4 | 0 | yes | .* | 3 | " "$out/skip/summary.md"   # its row: reached, 3 generations
 /usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --generations 4 --resume --skip-reached > /dev/null
 test "$(wc -l < "$out/skip/$run/generations.csv")" -eq 5
