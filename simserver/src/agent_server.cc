@@ -101,6 +101,7 @@ struct AgentServer::Impl {
   wire::SexpParser trainer_parser;
   std::array<char, 64 * 1024> buffer{};
   std::int64_t cycles = 0;
+  std::int64_t sync_stalls = 0;  // agents silent past sync_timeout (each warned once per cycle)
   bool kill_requested = false;
   Clock::time_point next_cycle = Clock::now();
 
@@ -265,6 +266,7 @@ struct AgentServer::Impl {
         for (Connection* c : waiting) {
           if (!c->warned) {
             c->warned = true;
+            ++sync_stalls;
             Log(LogLevel::kWarning, c->peer.name + ": no (syn) for " + std::to_string(options.sync_timeout.count()) +
                                         " ms; it will be dropped if it stays silent");
           }
@@ -792,6 +794,7 @@ Referee& AgentServer::referee() { return impl_->referee; }
 Status AgentServer::TrainerCommand(std::string_view command) { return impl_->HandleTrainer(command, nullptr); }
 bool AgentServer::kill_requested() const { return impl_->kill_requested; }
 std::int64_t AgentServer::cycles() const { return impl_->cycles; }
+std::int64_t AgentServer::sync_stalls() const { return impl_->sync_stalls; }
 std::size_t AgentServer::connection_count() const { return impl_->connections.size(); }
 std::size_t AgentServer::agent_count() const {
   return static_cast<std::size_t>(std::count_if(impl_->connections.begin(), impl_->connections.end(),

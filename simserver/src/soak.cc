@@ -129,6 +129,8 @@ SoakResult RunSoak(const SoakOptions& options) {
   result.mean_cycle_ms = total_ms / static_cast<double>(std::max<std::int64_t>(1, result.cycles));
   result.rss_end_kb = RssKb();
   result.recoveries = (*server)->simulation().recoveries();
+  result.robots_at_end = static_cast<int>((*server)->agent_count());
+  result.sync_stalls = (*server)->sync_stalls();
   stop = true;
   for (int i = 0; i < 5; ++i) (*server)->RunCycle();
   server.value().reset();

@@ -213,6 +213,8 @@ TEST(AgentServerTest, SilentAgentIsWarnedThenDroppedOthersGoOn) {
   EXPECT_EQ(got, 40);
   EXPECT_TRUE(st.LogContains("no (syn) for 300 ms"));
   EXPECT_TRUE(st.LogContains("no (syn) within 600 ms; dropped"));
+  st.Stop();
+  EXPECT_GE(st.server().sync_stalls(), 1);  // the soak test counts on it
 }
 
 TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {

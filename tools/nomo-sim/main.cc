@@ -248,11 +248,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf("nomo-sim soak: %d robots, %lld cycles, %.1f cycles/s, cycle mean %.2f ms max %.1f ms, finite %s, inside walls %s, "
-                "%lld recoveries, RSS %ld / %ld / %ld kB (start / warm / end)\n",
+                "%lld recoveries, %lld sync stalls, %d robots at the end, RSS %ld / %ld / %ld kB (start / warm / end)\n",
                 r.robots_connected, static_cast<long long>(r.cycles), r.cycles_per_s, r.mean_cycle_ms, r.max_cycle_ms,
-                r.finite ? "yes" : "NO", r.inside_walls ? "yes" : "NO", static_cast<long long>(r.recoveries), r.rss_start_kb,
+                r.finite ? "yes" : "NO", r.inside_walls ? "yes" : "NO", static_cast<long long>(r.recoveries),
+                static_cast<long long>(r.sync_stalls), r.robots_at_end, r.rss_start_kb,
                 r.rss_warm_kb, r.rss_end_kb);
-    return r.finite && r.inside_walls ? 0 : 1;
+    return r.finite && r.inside_walls && r.sync_stalls == 0 && r.robots_at_end == r.robots_connected ? 0 : 1;
   }
   return RunServer(server, cycles);
 }

@@ -67,6 +67,8 @@ class AgentServer {
   std::size_t agent_count() const;     // connections that created a robot
   std::size_t connection_count() const;
   std::int64_t cycles() const;
+  // Sync mode: how often an agent stayed silent past sync_timeout in a cycle (the warnings logged).
+  std::int64_t sync_stalls() const;
 
  private:
   struct Impl;

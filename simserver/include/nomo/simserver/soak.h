@@ -20,6 +20,8 @@ struct SoakOptions {
 struct SoakResult {
   std::int64_t cycles = 0;
   int robots_connected = 0;
+  int robots_at_end = 0;       // still connected when the run ended (a stalled agent is dropped)
+  std::int64_t sync_stalls = 0; // cycles an agent stayed silent past the sync timeout (AgentServer::sync_stalls)
   bool finite = true;          // no NaN/inf anywhere
   bool inside_walls = true;    // every body stayed within the outer walls
   std::string first_escape;    // when not: which robot's body, where, in which cycle
