@@ -245,7 +245,13 @@ TEST(SoccerServerTest, KilledAgentKeepsItsLastPerceptionAndKillSimStops) {
     times.push_back(p.server_time_s);
   });
   wire::MonitorClient monitor(Connect(server.get().monitor_port()));
-  std::this_thread::sleep_for(200ms);
+  // Kill it once it has seen a few cycles go by (counted, not timed: a loaded machine runs fewer per second).
+  const auto seen = [&] {
+    std::lock_guard<std::mutex> lock(m);
+    return times.size();
+  };
+  for (int i = 0; i < 3000 && seen() < 20; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_GE(seen(), 20u);
   ASSERT_TRUE(monitor.SendTrainerCommand(wire::trainer::Kill(Side::kLeft, 1)).ok());
   a.Join();
   ASSERT_TRUE(a.done()) << a.error();
