@@ -144,14 +144,14 @@ def main():
         hits = sum(1 for r in rows if r.reached)
         total_evals = sum(r.evaluations for r in rows)
         new_evals = sum(r.new_evaluations for r in rows)
-        budget = f"{generations} generations" + (f" or {args.max_evals} evaluations, whichever comes first" if args.max_evals > 0 else "")
+        budget = f"{generations} generations a run" + (f" or {args.max_evals} evaluations, whichever comes first" if args.max_evals > 0 else "")
         timing = (f"{total_evals} evaluations in {grid_wall:.0f} s" if not args.resume else
                   f"{total_evals} evaluations, of which {new_evals} resumed in {grid_wall:.0f} s")
         restarts = ("" if args.restarts == "none" else
                     f", restarts {args.restarts} (stall {args.restart_stall}"
                     f"{'' if args.restart_sigma is None else f', sigma {args.restart_sigma:g}'}"
                     f"{', in the resumed part' if args.resume else ''})")
-        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {budget} each"
+        fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {budget}"
                  f"{f' except {skipped} already at the target, not continued (they keep the generations they have)' if skipped else ''}; "
                  f"{timing} ({new_evals / max(grid_wall, 1e-9):.1f} evaluations/s with {args.workers} workers"
                  f"{'; wall times of the resumed part' if args.resume else ''}).\n")
