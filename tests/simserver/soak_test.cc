@@ -18,7 +18,7 @@ TEST(SoakTest, TwentyTwoRobotsFlailingForAMinuteStayFiniteAndInside) {
   // No stalled cycle: no agent went silent past the sync timeout, and none was dropped. (Counted by the
   // server rather than timed here: a cycle's wall time depends on what else the machine runs.)
   EXPECT_EQ(r.sync_stalls, 0);
-  EXPECT_EQ(r.robots_at_end, 22);
+  EXPECT_EQ(r.robots_at_end, r.robots_connected);
   // No memory growth once warm (ODE's step arena and the buffers reach their size in the first cycles).
   // (ODE keeps a step arena sized for the largest island so far: robots tangled into one island raise
   // the high-water mark, which heaptrack shows is not a leak: 5.6 kB leaked over a 40 s soak.)

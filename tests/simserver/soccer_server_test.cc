@@ -244,17 +244,26 @@ TEST(SoccerServerTest, KilledAgentKeepsItsLastPerceptionAndKillSimStops) {
     std::lock_guard<std::mutex> lock(m);
     times.push_back(p.server_time_s);
   });
+  // A second agent keeps the server in lock-step after the kill (it no longer waits for the killed
+  // one): alone, it would run cycles as fast as it can and flood the killed agent's connection.
+  Agent keeper(server.get().port(), 2, "NomoFC", 0, 400, [](int, const Perception&, Actions&) {});
   wire::MonitorClient monitor(Connect(server.get().monitor_port()));
-  // Kill it once it has seen a few cycles go by (counted, not timed: a loaded machine runs fewer per second).
+  // Kill it once it has seen a few cycles go by (counted, not timed: a loaded machine runs fewer per
+  // second). The times checked below (cycles 10 and 11) are then from before the kill.
+  constexpr std::size_t kCyclesBeforeKill = 20;
+  constexpr auto kPoll = 5ms;
+  constexpr int kMaxPolls = 3000;  // 15 s: the agent's own receive timeout is 3 s per cycle
   const auto seen = [&] {
     std::lock_guard<std::mutex> lock(m);
     return times.size();
   };
-  for (int i = 0; i < 3000 && seen() < 20; ++i) std::this_thread::sleep_for(5ms);
-  ASSERT_GE(seen(), 20u);
+  for (int i = 0; i < kMaxPolls && seen() < kCyclesBeforeKill; ++i) std::this_thread::sleep_for(kPoll);
+  ASSERT_GE(seen(), kCyclesBeforeKill);
   ASSERT_TRUE(monitor.SendTrainerCommand(wire::trainer::Kill(Side::kLeft, 1)).ok());
   a.Join();
   ASSERT_TRUE(a.done()) << a.error();
+  keeper.Join();
+  ASSERT_TRUE(keeper.done()) << keeper.error();
   // After the kill the agent keeps receiving its last perception, with the same time stamp.
   ASSERT_GE(times.size(), 200u);
   EXPECT_EQ(times[198], times[199]);
