@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # nomo-gait-tune under Open MPI on localhost: the same generations as a single-process run (the
-# evaluation is deterministic), work on every rank, and a hung rank reported and worked around
-# (its candidate re-dispatched, the run finished, a non-zero exit) instead of a silent hang.
+# evaluation is deterministic), work on every rank, and a hung or frozen rank reported and worked
+# around (its candidate re-dispatched, the run finished, exit code 3) instead of a silent hang.
 set -euo pipefail
 bin="$1"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
@@ -22,19 +22,34 @@ timeout -k 10 120 "${mpi[@]}" -np 2 "$bin" --mpi "${args[@]}" "${fresh[@]}" --ou
 diff "$out/one_fresh/generations.csv" "$out/mpi_fresh/generations.csv"
 cmp "$out/one_fresh/type0.toml" "$out/mpi_fresh/type0.toml"
 
+# A rank whose evaluation hangs: reported as lost, its candidate re-dispatched, the run finished with
+# the same generations, and - since the rank's own thread still answers the stop - the job ends
+# normally with rank 0's exit code 3, nothing left running.
 set +e
-# After rank 0 has reported the lost rank and exited, mpirun (Open MPI 4.1.4) now and then hangs tearing
-# the job down (2 of 8 runs here, with rank 1 gone too): 45 s bounds that, and the checks below are of
-# what rank 0 wrote.
-NOMO_MPI_TEST_HANG_RANK=1 timeout -k 5 45 "${mpi[@]}" -x NOMO_MPI_TEST_HANG_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
+NOMO_MPI_TEST_HANG_RANK=1 timeout -k 5 60 "${mpi[@]}" -x NOMO_MPI_TEST_HANG_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
   --out "$out/lost" > "$out/lost.txt" 2>&1
 code=$?
 set -e
-pkill -f -- "--out $out/lost" || true   # whatever mpirun left behind if the timeout had to end it
-test "$code" -ne 0
-# Rank 0 itself finished and said so (whether mpirun then ended at once or had to be ended).
-grep -q "a rank was lost; results are written" "$out/lost.txt"
+left=$(pgrep -fc -- "--out $out/lost" || true)
+pkill -f -- "--out $out/lost" || true
+test "$code" -eq 3 || { cat "$out/lost.txt"; echo "exit code $code, expected 3"; exit 1; }
+test "$left" -eq 0 || { echo "$left processes left running"; exit 1; }
+grep -q "a rank was lost; results are written (exit code 3)" "$out/lost.txt"
 grep -q "MPI rank 1 gave no answer" "$out/lost.txt"
-grep -q "rank 1: 0 evaluations (lost)" "$out/lost.txt"
+grep -q "rank 1: 0 evaluations (lost)$" "$out/lost.txt"
 diff "$out/one/generations.csv" "$out/lost/generations.csv"
+
+# A rank that stops as a whole (a dead machine) cannot answer the stop either: rank 0 writes its
+# results, says so and ends the job with MPI_Abort. mpirun (Open MPI 4.1.4) now and then crashes or
+# hangs tearing an aborted job down, so the checks are of what rank 0 wrote, within a bound.
+set +e
+NOMO_MPI_TEST_FREEZE_RANK=1 timeout -k 5 60 "${mpi[@]}" -x NOMO_MPI_TEST_FREEZE_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
+  --out "$out/frozen" > "$out/frozen.txt" 2>&1
+code=$?
+set -e
+pkill -f -- "--out $out/frozen" || true
+test "$code" -ne 0
+grep -q "rank 1: 0 evaluations (lost), no answer to stop" "$out/frozen.txt"
+grep -q "a rank did not answer the stop either, ending the job (MPI_Abort)" "$out/frozen.txt"
+diff "$out/one/generations.csv" "$out/frozen/generations.csv"
 echo "nomo-gait-tune MPI: ok"

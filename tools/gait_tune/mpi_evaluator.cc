@@ -1,9 +1,14 @@
 #include "mpi_evaluator.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -18,10 +23,11 @@ namespace mpi = boost::mpi;
 
 namespace {
 
-constexpr int kInjectedHangS = 20;  // far beyond the test's --mpi-timeout 2
+constexpr int kInjectedHangS = 600;  // for good, next to the test's --mpi-timeout 2
 constexpr int kTagWork = 1;
 constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;
+constexpr int kTagStopped = 4;
 using Clock = std::chrono::steady_clock;
 }  // namespace
 
@@ -31,6 +37,7 @@ struct MpiSession::Impl {
   mpi::communicator world;
   std::vector<long> evaluated;  // per rank
   std::vector<bool> lost;
+  std::vector<bool> unresponsive;  // gave no answer to StopWorkers
 };
 
 class MpiEvaluator final : public GenerationEvaluator {
@@ -129,45 +136,149 @@ std::unique_ptr<GenerationEvaluator> MpiSession::MakeEvaluator(double timeout_s)
   return std::make_unique<MpiEvaluator>(*impl_, timeout_s);
 }
 
-void MpiSession::ServeAsWorker(const Fitness& fitness) {
-  std::vector<double> message(256);
-  // Fault injection for the tests (tests/tools/gait_tune_mpi_test.sh): this rank hangs on its first
-  // candidate, as a worker on a dead machine would, and leaves after kInjectedHangS. Hanging for good
-  // left mpirun (Open MPI 4.1) stuck now and then while it tore the job down after rank 0's exit.
-  const char* hang = std::getenv("NOMO_MPI_TEST_HANG_RANK");
-  const bool hang_here = hang && std::atoi(hang) == rank();
+namespace {
+
+// A worker's evaluations run on their own thread, so the rank's main thread always answers rank 0,
+// even while an evaluation hangs. Shared through a shared_ptr: a hung evaluation's thread is left
+// behind (detached) when the rank stops, and must not outlive what it uses.
+struct EvaluationSlot {
+  explicit EvaluationSlot(Fitness f) : fitness(std::move(f)) {}
+  Fitness fitness;
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<double> job;            // candidate index, noise round, coordinates; empty = none
+  std::optional<std::array<double, 2>> result;  // index, fitness
+  bool quit = false;
+};
+
+void RunEvaluations(const std::shared_ptr<EvaluationSlot>& slot, bool hang_on_first) {
   while (true) {
-    const mpi::status st = impl_->world.probe(0, mpi::any_tag);
-    if (st.tag() == kTagStop) {
-      int dummy = 0;
-      impl_->world.recv(0, kTagStop, dummy);
-      return;
+    std::vector<double> job;
+    {
+      std::unique_lock lock(slot->m);
+      slot->cv.wait(lock, [&] { return slot->quit || !slot->job.empty(); });
+      if (slot->quit) return;
+      job.swap(slot->job);
     }
-    const int count = st.count<double>().value_or(0);
-    if (count < 2) return;
-    if (static_cast<std::size_t>(count) > message.size()) message.resize(static_cast<std::size_t>(count));
-    impl_->world.recv(0, kTagWork, message.data(), count);
-    if (hang_here) {
+    if (hang_on_first) {
+      hang_on_first = false;
       std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
-      std::_Exit(1);
     }
-    Eigen::VectorXd x(count - 2);
-    for (int i = 0; i + 2 < count; ++i) x[i] = message[static_cast<std::size_t>(i) + 2];
-    const double reply[2] = {message[0], fitness(x, static_cast<std::uint64_t>(message[1]))};
-    impl_->world.send(0, kTagResult, reply, 2);
+    Eigen::VectorXd x(static_cast<Eigen::Index>(job.size()) - 2);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = job[static_cast<std::size_t>(i) + 2];
+    const double f = slot->fitness(x, static_cast<std::uint64_t>(job[1]));
+    std::lock_guard lock(slot->m);
+    slot->result = std::array<double, 2>{job[0], f};
   }
 }
 
-std::vector<std::string> MpiSession::StopWorkers() {
+}  // namespace
+
+bool MpiSession::ServeAsWorker(const Fitness& fitness) {
+  // Fault injection for the tests (tests/tools/gait_tune_mpi_test.sh): HANG_RANK's first evaluation
+  // hangs, as a simulation stuck for good would; FREEZE_RANK stops as a whole on its first candidate,
+  // as a process on a dead machine would.
+  const char* hang = std::getenv("NOMO_MPI_TEST_HANG_RANK");
+  const char* freeze = std::getenv("NOMO_MPI_TEST_FREEZE_RANK");
+  auto slot = std::make_shared<EvaluationSlot>(fitness);
+  std::thread evaluations(RunEvaluations, slot, hang && std::atoi(hang) == rank());
+  bool busy = false;
+  while (true) {
+    if (busy) {
+      std::unique_lock lock(slot->m);
+      if (slot->result) {
+        const std::array<double, 2> reply = *slot->result;
+        slot->result.reset();
+        busy = false;
+        lock.unlock();
+        impl_->world.send(0, kTagResult, reply.data(), 2);
+      }
+    }
+    const boost::optional<mpi::status> st = impl_->world.iprobe(0, mpi::any_tag);
+    if (!st) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      continue;
+    }
+    if (st->tag() == kTagWork) {
+      std::vector<double> message(static_cast<std::size_t>(st->count<double>().value_or(0)));
+      impl_->world.recv(0, kTagWork, message.data(), static_cast<int>(message.size()));
+      if (message.size() < 2 || busy) break;  // not what rank 0 sends: leave (rank 0 reports the rank)
+      if (freeze && std::atoi(freeze) == rank()) {
+        std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
+        std::_Exit(1);
+      }
+      std::lock_guard lock(slot->m);
+      slot->job = std::move(message);
+      busy = true;
+      slot->cv.notify_one();
+    } else {
+      int dummy = 0;
+      impl_->world.recv(0, st->tag(), dummy);
+      impl_->world.send(0, kTagStopped, 0);
+      break;
+    }
+  }
+  bool running = false;  // an evaluation is under way (a job not yet taken is dropped by `quit`)
+  {
+    std::lock_guard lock(slot->m);
+    slot->quit = true;
+    running = busy && slot->job.empty() && !slot->result;
+  }
+  slot->cv.notify_one();
+  if (running) {
+    evaluations.detach();  // still evaluating (rank 0 has given up on it): left to the process's exit
+    return false;
+  }
+  evaluations.join();
+  return true;
+}
+
+std::vector<std::string> MpiSession::StopWorkers(double answer_timeout_s) {
   std::vector<std::string> lines;
-  if (impl_->evaluated.empty()) impl_->evaluated.assign(static_cast<std::size_t>(size()), 0);
-  if (impl_->lost.empty()) impl_->lost.assign(static_cast<std::size_t>(size()), false);
-  for (int r = 0; r < size(); ++r) {
-    if (r > 0 && !impl_->lost[static_cast<std::size_t>(r)]) impl_->world.send(r, kTagStop, 0);
-    lines.push_back("rank " + std::to_string(r) + ": " + std::to_string(impl_->evaluated[static_cast<std::size_t>(r)]) +
-                    " evaluations" + (impl_->lost[static_cast<std::size_t>(r)] ? " (lost)" : ""));
+  const auto n = static_cast<std::size_t>(size());
+  if (impl_->evaluated.empty()) impl_->evaluated.assign(n, 0);
+  if (impl_->lost.empty()) impl_->lost.assign(n, false);
+  // Every rank, lost ones too, is told to stop and answers; a late result from a lost rank comes
+  // before its answer (messages between two ranks keep their order) and is dropped.
+  for (int r = 1; r < size(); ++r) impl_->world.send(r, kTagStop, 0);
+  std::vector<bool> answered(n, false);
+  answered[0] = true;
+  const Clock::time_point since = Clock::now();
+  auto all_answered = [&] { return std::all_of(answered.begin(), answered.end(), [](bool a) { return a; }); };
+  while (!all_answered() && std::chrono::duration<double>(Clock::now() - since).count() < answer_timeout_s) {
+    bool got = false;
+    for (int r = 1; r < size(); ++r) {
+      if (answered[static_cast<std::size_t>(r)]) continue;
+      const boost::optional<mpi::status> st = impl_->world.iprobe(r, mpi::any_tag);
+      if (!st) continue;
+      got = true;
+      if (st->tag() == kTagResult) {
+        double late[2];
+        impl_->world.recv(r, kTagResult, late, 2);
+      } else {
+        int dummy = 0;
+        impl_->world.recv(r, st->tag(), dummy);
+        answered[static_cast<std::size_t>(r)] = true;
+      }
+    }
+    if (!got) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  impl_->unresponsive.assign(n, false);
+  for (std::size_t r = 0; r < n; ++r) {
+    impl_->unresponsive[r] = !answered[r];
+    lines.push_back("rank " + std::to_string(r) + ": " + std::to_string(impl_->evaluated[r]) + " evaluations" +
+                    (impl_->lost[r] ? " (lost)" : "") + (answered[r] ? "" : ", no answer to stop"));
   }
   return lines;
+}
+
+bool MpiSession::any_unresponsive() const {
+  return std::find(impl_->unresponsive.begin(), impl_->unresponsive.end(), true) != impl_->unresponsive.end();
+}
+
+void MpiSession::Abort(int code) {
+  impl_->world.abort(code);
+  std::_Exit(code);  // MPI_Abort does not return; this only satisfies [[noreturn]]
 }
 
 bool MpiSession::any_lost() const {

@@ -22,11 +22,22 @@ class MpiSession {
 
   // Rank 0: the evaluator to put into TunerOptions. `timeout_s`: how long one candidate may take.
   std::unique_ptr<GenerationEvaluator> MakeEvaluator(double timeout_s);
-  // Other ranks: evaluate candidates until rank 0 says stop.
-  void ServeAsWorker(const Fitness& fitness);
-  // Rank 0, at the end: stop every worker. Returns a line per rank (evaluations, lost or not).
-  std::vector<std::string> StopWorkers();
+  // Other ranks: evaluate candidates (on a thread of their own, so the rank answers rank 0 even while
+  // an evaluation hangs) until rank 0 says stop. False if an evaluation was still running then: its
+  // thread is left behind, and the caller should end the process with std::_Exit once the session is
+  // gone.
+  bool ServeAsWorker(const Fitness& fitness);
+  // Rank 0, at the end: tells every worker, lost ones too, to stop, and waits up to `answer_timeout_s`
+  // for each to answer. Returns a line per rank (evaluations, lost or not, answered or not).
+  std::vector<std::string> StopWorkers(double answer_timeout_s);
   bool any_lost() const;
+  // After StopWorkers: some rank did not answer (its process is stuck as a whole), so MPI_Finalize
+  // would wait for it for ever.
+  bool any_unresponsive() const;
+  // Rank 0, with its results written: ends every process of the job with `code` (MPI_Abort). Only for
+  // an unresponsive rank: Open MPI 4.1.4's mpirun (Debian 12) now and then crashes in PMIx_server_finalize
+  // or hangs while it tears down an aborted job.
+  [[noreturn]] void Abort(int code);
 
   struct Impl;  // Boost.MPI stays out of this header
 

@@ -143,7 +143,11 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "nomo-gait-tune (rank %d): %s\n", mpi->rank(), fitness.error().message.c_str());
         return 1;
       }
-      mpi->ServeAsWorker(*fitness);
+      if (!mpi->ServeAsWorker(*fitness)) {
+        mpi.reset();  // MPI_Finalize; the thread of the evaluation that hung must not see exit()'s destructors
+        std::fflush(nullptr);
+        std::_Exit(0);
+      }
       return 0;
     }
     mpi_evaluator = mpi->MakeEvaluator(mpi_timeout_s);
@@ -288,11 +292,15 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "\n");
 #ifdef NOMO_WITH_MPI
   if (mpi) {
-    for (const std::string& line : mpi->StopWorkers()) std::fprintf(stderr, "nomo-gait-tune: MPI %s\n", line.c_str());
-    if (mpi->any_lost()) {
-      std::fprintf(stderr, "nomo-gait-tune: a rank was lost; results are written, stopping the remaining ranks\n");
+    for (const std::string& line : mpi->StopWorkers(mpi_timeout_s)) std::fprintf(stderr, "nomo-gait-tune: MPI %s\n", line.c_str());
+    if (mpi->any_unresponsive()) {
+      std::fprintf(stderr, "nomo-gait-tune: a rank was lost; results are written; a rank did not answer the stop either, ending the job (MPI_Abort)\n");
       std::fflush(nullptr);
-      std::_Exit(3);  // a hung rank would block MPI_Finalize; mpirun reports the exit
+      mpi->Abort(3);
+    }
+    if (mpi->any_lost()) {
+      std::fprintf(stderr, "nomo-gait-tune: a rank was lost; results are written (exit code 3)\n");
+      return 3;
     }
   }
 #endif
