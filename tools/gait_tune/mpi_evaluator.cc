@@ -32,7 +32,8 @@ using Clock = std::chrono::steady_clock;
 }  // namespace
 
 struct MpiSession::Impl {
-  Impl(int& argc, char**& argv) : env(argc, argv) {}
+  // Funneled: a worker evaluates on a second thread, and only the main thread calls MPI.
+  Impl(int& argc, char**& argv) : env(argc, argv, mpi::threading::funneled) {}
   mpi::environment env;
   mpi::communicator world;
   std::vector<long> evaluated;  // per rank
