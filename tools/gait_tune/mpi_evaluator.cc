@@ -29,6 +29,7 @@ constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;
 constexpr int kTagStopped = 4;
 using Clock = std::chrono::steady_clock;
+constexpr auto kPollPause = std::chrono::microseconds(200);  // between polls for messages; an evaluation takes ~0.1 s
 }  // namespace
 
 struct MpiSession::Impl {
@@ -117,7 +118,7 @@ class MpiEvaluator final : public GenerationEvaluator {
           progressed = true;
         }
       }
-      if (!progressed) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (!progressed) std::this_thread::sleep_for(kPollPause);
     }
     return out;
   }
@@ -197,7 +198,7 @@ bool MpiSession::ServeAsWorker(const Fitness& fitness) {
     }
     const boost::optional<mpi::status> st = impl_->world.iprobe(0, mpi::any_tag);
     if (!st) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(kPollPause);
       continue;
     }
     if (st->tag() == kTagWork) {
@@ -262,7 +263,7 @@ std::vector<std::string> MpiSession::StopWorkers(double answer_timeout_s) {
         answered[static_cast<std::size_t>(r)] = true;
       }
     }
-    if (!got) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (!got) std::this_thread::sleep_for(kPollPause);
   }
   impl_->unresponsive.assign(n, false);
   for (std::size_t r = 0; r < n; ++r) {
