@@ -50,6 +50,7 @@ set -e
 pkill -f -- "--out $out/frozen" || true
 test "$code" -ne 0
 grep -q "rank 1: 0 evaluations (lost), no answer to stop" "$out/frozen.txt"
+grep -q "waiting up to 2 s (--mpi-timeout) for every rank to answer the stop" "$out/frozen.txt"
 grep -q "a rank did not answer the stop either, ending the job (MPI_Abort)" "$out/frozen.txt"
 diff "$out/one/generations.csv" "$out/frozen/generations.csv"
 echo "nomo-gait-tune MPI: ok"

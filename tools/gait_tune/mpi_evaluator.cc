@@ -29,6 +29,7 @@ constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;
 constexpr int kTagStopped = 4;
 using Clock = std::chrono::steady_clock;
+constexpr double kStopAnswerAnnounceS = 1.0;  // a rank that answers at all answers the stop within ms
 constexpr auto kPollPause = std::chrono::microseconds(200);  // between polls for messages; an evaluation takes ~0.1 s
 }  // namespace
 
@@ -247,7 +248,13 @@ std::vector<std::string> MpiSession::StopWorkers(double answer_timeout_s) {
   answered[0] = true;
   const Clock::time_point since = Clock::now();
   auto all_answered = [&] { return std::all_of(answered.begin(), answered.end(), [](bool a) { return a; }); };
+  bool announced = false;
   while (!all_answered() && std::chrono::duration<double>(Clock::now() - since).count() < answer_timeout_s) {
+    if (!announced && std::chrono::duration<double>(Clock::now() - since).count() > kStopAnswerAnnounceS) {
+      std::fprintf(stderr, "nomo-gait-tune: the run is over; waiting up to %.0f s (--mpi-timeout) for every rank to answer the stop\n",
+                   answer_timeout_s);
+      announced = true;
+    }
     bool got = false;
     for (int r = 1; r < size(); ++r) {
       if (answered[static_cast<std::size_t>(r)]) continue;
