@@ -53,4 +53,18 @@ grep -q "rank 1: 0 evaluations (lost), no answer to stop" "$out/frozen.txt"
 grep -q "waiting up to 2 s (--mpi-timeout) for every rank to answer the stop" "$out/frozen.txt"
 grep -q "a rank did not answer the stop either, ending the job (MPI_Abort)" "$out/frozen.txt"
 diff "$out/one/generations.csv" "$out/frozen/generations.csv"
+
+# A rank that delivered every result and then stops answering is not lost, and rank 0 does not say
+# it was.
+set +e
+NOMO_MPI_TEST_FREEZE_AT_STOP_RANK=1 timeout -k 5 60 "${mpi[@]}" -x NOMO_MPI_TEST_FREEZE_AT_STOP_RANK -np 3 "$bin" --mpi --mpi-timeout 2 "${args[@]}" \
+  --out "$out/mute" > "$out/mute.txt" 2>&1
+code=$?
+set -e
+pkill -f -- "--out $out/mute" || true
+test "$code" -ne 0
+grep -q "rank 1: [1-9][0-9]* evaluations, no answer to stop" "$out/mute.txt"
+grep -q "nomo-gait-tune: results are written; a rank did not answer the stop, ending the job (MPI_Abort)" "$out/mute.txt"
+if grep -q "a rank was lost" "$out/mute.txt"; then echo "rank 1 was never lost" >&2; exit 1; fi
+diff "$out/one/generations.csv" "$out/mute/generations.csv"
 echo "nomo-gait-tune MPI: ok"

@@ -180,9 +180,11 @@ void RunEvaluations(const std::shared_ptr<EvaluationSlot>& slot, bool hang_on_fi
 bool MpiSession::ServeAsWorker(const Fitness& fitness) {
   // Fault injection for the tests (tests/tools/gait_tune_mpi_test.sh): HANG_RANK's first evaluation
   // hangs, as a simulation stuck for good would; FREEZE_RANK stops as a whole on its first candidate,
-  // as a process on a dead machine would.
+  // as a process on a dead machine would; FREEZE_AT_STOP_RANK does so only when told to stop, after
+  // all its results are in (so it is never marked lost).
   const char* hang = std::getenv("NOMO_MPI_TEST_HANG_RANK");
   const char* freeze = std::getenv("NOMO_MPI_TEST_FREEZE_RANK");
+  const char* freeze_at_stop = std::getenv("NOMO_MPI_TEST_FREEZE_AT_STOP_RANK");
   auto slot = std::make_shared<EvaluationSlot>(fitness);
   std::thread evaluations(RunEvaluations, slot, hang && std::atoi(hang) == rank());
   bool busy = false;
@@ -217,6 +219,10 @@ bool MpiSession::ServeAsWorker(const Fitness& fitness) {
     } else {
       int dummy = 0;
       impl_->world.recv(0, st->tag(), dummy);
+      if (freeze_at_stop && std::atoi(freeze_at_stop) == rank()) {
+        std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
+        std::_Exit(1);
+      }
       impl_->world.send(0, kTagStopped, 0);
       break;
     }
