@@ -80,6 +80,7 @@ WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) 
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = fa[i] + u * (fb[i] - fa[i]);
   p.feedback = WalkFeedback::Decode(f);
   p.arms_out_rad = a.arms_out_rad + u * (b.arms_out_rad - a.arms_out_rad);
+  p.support_push_m = a.support_push_m + u * (b.support_push_m - a.support_push_m);
   p.ranges = u < 1.0 ? WalkRanges::kExtended : b.ranges;  // in between, a blend may leave either box
   return p;
 }
@@ -115,12 +116,12 @@ LocomotionLimits CpgWalk::Limits() const {
   return l;
 }
 
-Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, double H) {
+Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, double H, double push) {
   // The design's x axis points backward (x = alpha cos phi moves the swing foot from +alpha to -alpha),
   // so forward = -alpha cos phi: forward during swing, backward (pushing the body on) during support.
   const double s = std::sin(phase);
   const double forward = -alpha * std::cos(phase);
-  const double z = s >= 0.0 ? -H + h * s : -H;
+  const double z = s >= 0.0 ? -H + h * s : -H + push * s;
   return {0.0, forward, z};
 }
 
@@ -163,7 +164,7 @@ void CpgWalk::SetArms(PerJoint<double>& targets) const {
 void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, double yaw, double roll,
                          PerJoint<double>& targets) const {
   const double lift = params_.h_m * start_ramp_;
-  Eigen::Vector3d p = LegTrajectory(phase, alpha, lift, params_.H_m);
+  Eigen::Vector3d p = LegTrajectory(phase, alpha, lift, params_.H_m, params_.support_push_m);
   p.x() += lateral;
   // Turning: the leg's yaw about the vertical through the hip, ground frame.
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();

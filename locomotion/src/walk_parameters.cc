@@ -190,6 +190,7 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.p_gain = w.Double("p_gain", 0.0, 5.0);
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
   p.arms_out_rad = LoadAngle(w, "arms_out", kMaxArmsOutDeg, true);
+  p.support_push_m = w.OptionalDouble("support_push_m", 0.0, kMaxSupportPushM).value_or(0.0);
   // The bounds that depend on the leg lengths and on other parameters.
   if (auto s = WalkParameterRanges(model.Legs(), p.ranges).Validate(p); !s) w.Fail("H_m", s.error().message);
   if (root.Has("feedback")) {
@@ -231,6 +232,10 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
   }
   if (p.arms_out_rad != 0.0) {
     out << "# Not one of the twelve: shoulder roll outwards (arms clear of the thighs).\n" << AngleLines("arms_out", p.arms_out_rad);
+  }
+  if (p.support_push_m != 0.0) {
+    std::snprintf(buf, sizeof buf, "# Not one of the twelve: the support leg's extension mid-stance.\nsupport_push_m = %.17g\n", p.support_push_m);
+    out << buf;
   }
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,

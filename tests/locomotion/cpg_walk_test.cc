@@ -69,6 +69,61 @@ TEST(TrajectoryTest, StepLengthAndHeight) {
   EXPECT_GT(CpgWalk::LegTrajectory(3.3, alpha, h, H).y(), CpgWalk::LegTrajectory(6.1, alpha, h, H).y());
 }
 
+// With a support push the support half follows -H + push sin(phi) (deepest, -H - push, mid-stance at
+// 3 pi / 2) and meets the swing's ellipse at both ends; the step and the swing are the design's.
+TEST(TrajectoryTest, SupportPushExtendsTheLegMidStance) {
+  const double alpha = 0.04, h = 0.03, H = 0.2, push = 0.01;
+  for (int i = 0; i < 1000; ++i) {
+    const double phi = kTwoPi * i / 1000.0;
+    const Eigen::Vector3d flat = CpgWalk::LegTrajectory(phi, alpha, h, H);
+    const Eigen::Vector3d pushed = CpgWalk::LegTrajectory(phi, alpha, h, H, push);
+    EXPECT_DOUBLE_EQ(pushed.y(), flat.y());
+    if (std::sin(phi) >= 0) {
+      EXPECT_DOUBLE_EQ(pushed.z(), flat.z());
+    } else {
+      EXPECT_DOUBLE_EQ(pushed.z(), -H + push * std::sin(phi));
+      EXPECT_LT(pushed.z(), flat.z());
+    }
+  }
+  EXPECT_NEAR(CpgWalk::LegTrajectory(1.5 * kPi, alpha, h, H, push).z(), -H - push, 1e-12);
+  EXPECT_NEAR(CpgWalk::LegTrajectory(kPi + 1e-9, alpha, h, H, push).z(), -H, 1e-9);
+  EXPECT_NEAR(CpgWalk::LegTrajectory(kTwoPi - 1e-9, alpha, h, H, push).z(), -H, 1e-9);
+}
+
+// support_push_m: optional in a set (0 = the design), written back only when set, bounded; the robot
+// stands on the mid-stance pose, so with a push its knees are straighter.
+TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) {
+  const RobotModel m = Model(3);
+  WalkParameters p = *LoadWalkParameters(NOMO_CONFIG_DIR, 3, m);
+  ASSERT_EQ(p.support_push_m, 0.0);
+  const std::string file = ::testing::TempDir() + "/walk_push.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 3, "flat").ok());
+  {
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str().find("support_push_m"), std::string::npos);
+  }
+  WalkParameters pushed = p;
+  pushed.support_push_m = 0.0123456789012345;
+  ASSERT_TRUE(SaveWalkParameters(file, pushed, 3, "pushed").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->support_push_m, pushed.support_push_m);  // bit for bit
+  PerJoint<double> flat_stand, pushed_stand;
+  CpgWalk(m, p).StandPose(flat_stand);
+  CpgWalk(m, *q).StandPose(pushed_stand);
+  EXPECT_LT(std::abs(pushed_stand[JointId::kLKneePitch]), std::abs(flat_stand[JointId::kLKneePitch]) - 0.01);
+  {
+    std::ofstream out(file);
+    out << "robot_type = 3\n[walk]\nomega_rad_s = 9\nw12 = 0\nw23 = 0\nalpha_max_m = 0.05\nalpha0_m = 0\nstep_increment_m = 0.01\n"
+           "h_m = 0.02\nH_m = 0.22\nr_deg = 5\nroll_max_deg = 5\np_gain = 1\nd_gain = 0\nsupport_push_m = 0.05\n";
+  }
+  auto bad = LoadWalkParameters(file, m);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("support_push_m"), std::string::npos) << bad.error().message;
+}
+
 TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
   Rng rng(9);
   for (int type = 0; type < kRobotTypeCount; ++type) {

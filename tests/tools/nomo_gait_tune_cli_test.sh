@@ -45,6 +45,16 @@ if "$bin" --robot-type 1 --generations 1 --ranges wide --out "$out/wide" 2>/dev/
 grep -q '^arms_out_deg = 10$' "$out/arms/type1.toml"
 if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/arms/type1.toml" --out "$out/arms2" 2>"$out/arms2.err"; then echo "mismatched arms accepted" >&2; exit 1; fi
 grep -q "arms_out_deg is 10" "$out/arms2.err"
+# --support-push: every candidate's support-leg extension, written into the set, measured as written;
+# a start set with another push is refused.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --support-push 0.01 --out "$out/push" 2>/dev/null > "$out/push.txt"
+grep -q '^support_push_m = 0.01$' "$out/push/type1.toml"
+best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/push.txt")
+measured=$("$bin" evaluate --params "$out/push/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
+awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
+if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/push/type1.toml" --out "$out/push2" 2>"$out/push2.err"; then echo "mismatched push accepted" >&2; exit 1; fi
+grep -q "support_push_m is 0.01" "$out/push2.err"
+if "$bin" --robot-type 1 --generations 1 --support-push 0.5 --out "$out/push3" 2>/dev/null; then echo "--support-push 0.5 accepted" >&2; exit 1; fi
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

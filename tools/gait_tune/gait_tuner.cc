@@ -41,6 +41,7 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
   p.r_rad = DegToRad(RadToDeg(p.r_rad));
   p.roll_max_rad = DegToRad(RadToDeg(p.roll_max_rad));
   p.arms_out_rad = o.arms_out_rad;
+  p.support_push_m = o.support_push_m;
   if (o.feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
     std::array<double, loco::WalkFeedback::kCount> f{};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
@@ -107,6 +108,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     if (std::abs(RadToDeg(p->arms_out_rad) - RadToDeg(o.arms_out_rad)) > 1e-9) {
       return Error{start + ": its arms_out_deg is " + std::to_string(RadToDeg(p->arms_out_rad)) + ", the run's " +
                    std::to_string(RadToDeg(o.arms_out_rad)) + " (give --arms-out to match; the arms are not searched)"};
+    }
+    if (p->support_push_m != o.support_push_m) {
+      return Error{start + ": its support_push_m is " + std::to_string(p->support_push_m) + ", the run's " +
+                   std::to_string(o.support_push_m) + " (give --support-push to match; the push is not searched)"};
     }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];

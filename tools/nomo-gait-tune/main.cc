@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
   double arms_out_deg = 0.0;
   app.add_option("--arms-out", arms_out_deg, "shoulder roll outwards in degrees for every candidate, written into the set (not searched)")
       ->check(CLI::Range(0.0, nomo::loco::kMaxArmsOutDeg));
+  app.add_option("--support-push", o.support_push_m,
+                 "the support leg's extension mid-stance in metres for every candidate, written into the set (not searched; 0: the design)")
+      ->check(CLI::Range(0.0, nomo::loco::kMaxSupportPushM));
   bool no_self_collision_rule = false;
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
                "trials without the referee's self-collision rule (as every run before it was modelled here)");

@@ -114,8 +114,9 @@ class CpgWalk {
   const WalkParameters& target_params() const { return blending() ? blend_to_ : params_; }
 
   // Ankle target of one leg relative to its hip, ground-aligned frame (x right, y forward, z up), for a
-  // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line.
-  static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m);
+  // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line (or, with a
+  // push, the lower half-ellipse down to -H - push).
+  static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m, double push_m = 0.0);
 
  private:
   void SetArms(PerJoint<double>& targets) const;  // hanging, rolled out by the set's arms_out_rad

@@ -42,6 +42,7 @@ inline constexpr double kDesignMaxTiltDeg = 30.0;     // Table 1
 inline constexpr double kExtendedMaxOmega = 20.0;     // rad/s
 inline constexpr double kExtendedMaxTiltDeg = 50.0;
 inline constexpr double kMaxArmsOutDeg = 45.0;         // WalkParameters::arms_out_rad, in a set file
+inline constexpr double kMaxSupportPushM = 0.03;       // WalkParameters::support_push_m, in a set file
 // Lying and getting up, the arms are held at least this far out (shoulder roll): legs straight and arms
 // along the body, the lower arms overlap the thighs' boxes by 3.1-3.8 cm, and the joint angles a fall
 // leaves take that past the referee's 4 cm self-collision tolerance (1 s frozen).
@@ -66,6 +67,11 @@ struct WalkParameters {
   // overlap its thighs' boxes by 3.2 cm, and walking brings that past the referee's 4 cm self-collision
   // tolerance; for types 0-2 and 4 it is 1.7 cm.
   double arms_out_rad = 0.0;
+  // Not one of the twelve either: the support leg extends by up to this much mid-stance, z = -H + push
+  // sin(phi) while sin(phi) < 0 ([walk] support_push_m, default 0 = the design's flat support z = -H).
+  // Standing is the mid-stance pose, so the robot stands H + push tall. A push beyond the leg's reach
+  // is stretched straight by the IK, like any target out of reach.
+  double support_push_m = 0.0;
   WalkRanges ranges = WalkRanges::kDesign;  // the box the set was tuned in and is checked against
 
   static constexpr std::size_t kCount = 12;
