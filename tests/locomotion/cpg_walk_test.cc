@@ -17,6 +17,13 @@ RobotModel Model(int type) { return *LoadRobotModel(NOMO_CONFIG_DIR, type); }
 
 double PhaseDiff(double a, double b) { return std::abs(NormalizeAngle(a - b)); }
 
+std::string FileText(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 TEST(PhaseOscillatorsTest, LockWithLegsInAntiPhaseFromThePapersInitialConditions) {
   PhaseOscillators osc(6.0, 0.5, 0.5);  // phi = (0, pi, 0): already the locked pattern
   for (int i = 0; i < 500; ++i) osc.Step(0.02);
@@ -98,12 +105,7 @@ TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) 
   ASSERT_EQ(p.support_push_m, 0.0);
   const std::string file = ::testing::TempDir() + "/walk_push.toml";
   ASSERT_TRUE(SaveWalkParameters(file, p, 3, "flat").ok());
-  {
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    EXPECT_EQ(text.str().find("support_push_m"), std::string::npos);
-  }
+  EXPECT_EQ(FileText(file).find("support_push_m"), std::string::npos);
   WalkParameters pushed = p;
   pushed.support_push_m = 0.0123456789012345;
   ASSERT_TRUE(SaveWalkParameters(file, pushed, 3, "pushed").ok());
@@ -197,13 +199,11 @@ TEST(WalkParametersTest, AnglesLoadBackBitForBitAndTheirRadiansMustAgreeWithTheD
   EXPECT_EQ(q->roll_max_rad, roll);
   EXPECT_EQ(q->r_rad, tilt);
   EXPECT_EQ(q->arms_out_rad, p.arms_out_rad);
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_NE(text.str().find("roll_max_rad = "), std::string::npos);
-  EXPECT_EQ(text.str().find("arms_out_rad"), std::string::npos);  // 10 degrees converts back exactly
+  const std::string text = FileText(file);
+  EXPECT_NE(text.find("roll_max_rad = "), std::string::npos);
+  EXPECT_EQ(text.find("arms_out_rad"), std::string::npos);  // 10 degrees converts back exactly
   // A degree value edited by hand while the radians stayed: refused, naming both keys.
-  std::string edited = text.str();
+  std::string edited = text;
   const std::size_t at = edited.find("roll_max_deg = ");
   edited = edited.substr(0, at) + "roll_max_deg = 5.0" + edited.substr(edited.find('\n', at));
   const std::string edited_file = ::testing::TempDir() + "/walk_angles_edited.toml";
@@ -249,10 +249,7 @@ TEST(WalkParametersTest, ExtendedRangesWidenOnlyFrequencyAndTiltAndAreStatedInTh
   EXPECT_EQ(loaded->ranges, WalkRanges::kExtended);
   EXPECT_EQ(loaded->AsArray(), fast.AsArray());
   // The same numbers claimed as a design set: refused, naming omega.
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string body = text.str();
+  std::string body = FileText(file);
   body.replace(body.find("ranges = \"extended\""), std::string("ranges = \"extended\"").size(), "ranges = \"design\"");
   const std::string design_file = ::testing::TempDir() + "/walk_extended_as_design_type0.toml";
   std::ofstream(design_file) << body;
@@ -267,10 +264,7 @@ TEST(WalkParametersTest, ExtendedRangesWidenOnlyFrequencyAndTiltAndAreStatedInTh
   EXPECT_NE(unknown.error().message.find("\"wide\" is neither"), std::string::npos) << unknown.error().message;
   // A design set is written without the key, as before.
   ASSERT_TRUE(SaveWalkParameters(file, d, 0, "design").ok());
-  std::ifstream plain(file);
-  std::stringstream plain_text;
-  plain_text << plain.rdbuf();
-  EXPECT_EQ(plain_text.str().find("ranges"), std::string::npos);
+  EXPECT_EQ(FileText(file).find("ranges"), std::string::npos);
 }
 
 TEST(WalkParametersTest, FeedbackGainsMapAndRoundTrip) {
@@ -334,10 +328,7 @@ TEST(WalkParametersTest, ArmsOutRollsTheArmsOutwardsAndRoundTrips) {
   // Without the key: hanging straight down.
   ASSERT_TRUE(SaveWalkParameters(file, hanging, 3, "hanging").ok());
   EXPECT_EQ(LoadWalkParameters(file, m)->arms_out_rad, 0.0);
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str().find("arms_out_deg"), std::string::npos);
+  EXPECT_EQ(FileText(file).find("arms_out_deg"), std::string::npos);
   // Out of its range: named.
   {
     std::ofstream out(file);

@@ -51,6 +51,7 @@ grep -q "arms_out_deg is 10" "$out/arms2.err"
 grep -q '^support_push_m = 0.01$' "$out/push/type1.toml"
 best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/push.txt")
 measured=$("$bin" evaluate --params "$out/push/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
+# The run prints 3 decimals and evaluate 4: equal up to their two roundings (0.0005 + 0.00005).
 awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
 if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/push/type1.toml" --out "$out/push2" 2>"$out/push2.err"; then echo "mismatched push accepted" >&2; exit 1; fi
 grep -q "support_push_m is 0.01" "$out/push2.err"

@@ -175,6 +175,12 @@ void RunEvaluations(const std::shared_ptr<EvaluationSlot>& slot, bool hang_on_fi
   }
 }
 
+// Fault injection: the whole process stops answering, as on a dead machine.
+[[noreturn]] void FreezeForGood() {
+  std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
+  std::_Exit(1);
+}
+
 }  // namespace
 
 bool MpiSession::ServeAsWorker(const Fitness& fitness) {
@@ -208,10 +214,7 @@ bool MpiSession::ServeAsWorker(const Fitness& fitness) {
       std::vector<double> message(static_cast<std::size_t>(st->count<double>().value_or(0)));
       impl_->world.recv(0, kTagWork, message.data(), static_cast<int>(message.size()));
       if (message.size() < 2 || busy) break;  // not what rank 0 sends: leave (rank 0 reports the rank)
-      if (freeze && std::atoi(freeze) == rank()) {
-        std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
-        std::_Exit(1);
-      }
+      if (freeze && std::atoi(freeze) == rank()) FreezeForGood();
       std::lock_guard lock(slot->m);
       slot->job = std::move(message);
       busy = true;
@@ -219,10 +222,7 @@ bool MpiSession::ServeAsWorker(const Fitness& fitness) {
     } else {
       int dummy = 0;
       impl_->world.recv(0, st->tag(), dummy);
-      if (freeze_at_stop && std::atoi(freeze_at_stop) == rank()) {
-        std::this_thread::sleep_for(std::chrono::seconds(kInjectedHangS));
-        std::_Exit(1);
-      }
+      if (freeze_at_stop && std::atoi(freeze_at_stop) == rank()) FreezeForGood();
       impl_->world.send(0, kTagStopped, 0);
       break;
     }

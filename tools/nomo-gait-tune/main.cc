@@ -298,8 +298,9 @@ int main(int argc, char** argv) {
     for (const std::string& line : mpi->StopWorkers(mpi_timeout_s)) std::fprintf(stderr, "nomo-gait-tune: MPI %s\n", line.c_str());
     if (mpi->any_unresponsive()) {
       // A rank can stop answering after its last result without ever being marked lost.
+      const bool lost = mpi->any_lost();
       std::fprintf(stderr, "nomo-gait-tune: %sresults are written; a rank did not answer the stop%s, ending the job (MPI_Abort)\n",
-                   mpi->any_lost() ? "a rank was lost; " : "", mpi->any_lost() ? " either" : "");
+                   lost ? "a rank was lost; " : "", lost ? " either" : "");
       std::fflush(nullptr);
       mpi->Abort(3);
     }
