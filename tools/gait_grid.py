@@ -6,7 +6,7 @@ reached fitness >= 9 in the 10 s window, evaluations until it did, best fitness,
 Usage: gait_grid.py --bin nomo-gait-tune --out DIR [--robot-type 0] [--generations 100] [--max-evals N]
                     [--runs 3] [--feedback] [--ranges design|extended] [--resume] [--small]
                     [--restarts none|ipop|bipop|local] [--restart-stall N] [--restart-sigma S]
-                    [--target F] [--skip-reached]
+                    [--target F] [--skip-reached] [--max-lambda N] [--only MU,LAMBDA,RUN ...]
 --small is the budget mode CI runs: (2,4) x 1 run, 2 generations (unless --generations), 1 s window.
 --resume continues every run of an earlier grid in DIR from its checkpoint up to --generations (same
 seeds and settings); the wall times are then those of the continuation. The restart options are passed
@@ -15,6 +15,8 @@ to every run (with --resume they may differ from the part resumed from; the summ
 keep the generations they have (a run's best never falls, so one that reached it stays there), and the
 summary lists them as they stand, saying how many were not continued.
 --target is the fitness a run counts as reaching (default 9, the paper's 9 m in 10 s).
+--max-lambda (with --restarts ipop or bipop) stops the restarts' population doubling at N candidates.
+--only runs just the named runs of the grid (e.g. --only 5,40,0 10,40,1), with their own seeds.
 """
 import argparse
 import collections
@@ -62,6 +64,8 @@ def main():
                     help="nomo-gait-tune --restarts for every run")
     ap.add_argument("--restart-stall", type=int, default=0, help="nomo-gait-tune --restart-stall (generations)")
     ap.add_argument("--restart-sigma", type=float, default=None, help="nomo-gait-tune --restart-sigma (with --restarts local)")
+    ap.add_argument("--max-lambda", type=int, default=0, help="nomo-gait-tune --max-lambda (with --restarts ipop or bipop)")
+    ap.add_argument("--only", nargs="+", default=None, metavar="MU,LAMBDA,RUN", help="run only these runs of the grid")
     ap.add_argument("--target", type=float, default=9.0, help="the fitness a run counts as reaching (default 9)")
     ap.add_argument("--skip-reached", action="store_true",
                     help="with --resume: continue only the runs that have not reached --target yet")
@@ -75,6 +79,9 @@ def main():
     if args.restart_sigma is not None and args.restarts != "local":
         print("gait_grid: --restart-sigma needs --restarts local", file=sys.stderr)
         return 2
+    if args.max_lambda < 0 or (args.max_lambda > 0 and args.restarts not in ("ipop", "bipop")):
+        print("gait_grid: --max-lambda must be positive and needs --restarts ipop or bipop", file=sys.stderr)
+        return 2
     grid = [(5, 40), (5, 80), (10, 40), (10, 80)]
     if args.generations is not None and args.generations < 1:
         print("gait_grid: --generations must be at least 1", file=sys.stderr)
@@ -82,12 +89,27 @@ def main():
     runs, generations, window, target = args.runs, 100 if args.generations is None else args.generations, 10.0, args.target
     if args.small:
         grid, runs, generations, window = [(2, 4)], 1, 2 if args.generations is None else args.generations, 1.0
+    only = None
+    if args.only is not None:
+        only = set()
+        for item in args.only:
+            try:
+                mu, lam, run = (int(v) for v in item.split(","))
+            except ValueError:
+                print(f"gait_grid: --only {item}: expected MU,LAMBDA,RUN, e.g. 5,40,0", file=sys.stderr)
+                return 2
+            if (mu, lam) not in grid or not 0 <= run < runs:
+                print(f"gait_grid: --only {item}: not a run of the grid ({grid}, runs 0-{runs - 1})", file=sys.stderr)
+                return 2
+            only.add((mu, lam, run))
     os.makedirs(args.out, exist_ok=True)
     rows = []
     skipped = 0  # runs --skip-reached left as they were
     grid_start = time.monotonic()
     for mu, lam in grid:
         for run in range(runs):
+            if only is not None and (mu, lam, run) not in only:
+                continue
             out = os.path.join(args.out, f"mu{mu}_lambda{lam}_run{run}")
             cmd = [args.bin, "--robot-type", str(args.robot_type), "--mu", str(mu), "--lambda", str(lam), "--sigma0", "0.5",
                    "--generations", str(generations), "--window", str(window), "--workers", str(args.workers),
@@ -100,6 +122,8 @@ def main():
                 cmd += ["--restarts", args.restarts, "--restart-stall", str(args.restart_stall)]
                 if args.restart_sigma is not None:
                     cmd += ["--restart-sigma", str(args.restart_sigma)]
+                if args.max_lambda > 0:
+                    cmd += ["--max-lambda", str(args.max_lambda)]
             if args.max_evals > 0:
                 cmd += ["--max-evals", str(args.max_evals)]
             before = 0  # evaluations of the part resumed from
@@ -150,6 +174,7 @@ def main():
         restarts = ("" if args.restarts == "none" else
                     f", restarts {args.restarts} (stall {args.restart_stall}"
                     f"{'' if args.restart_sigma is None else f', sigma {args.restart_sigma:g}'}"
+                    f"{'' if args.max_lambda <= 0 else f', population at most {args.max_lambda}'}"
                     f"{', in the resumed part' if args.resume else ''})")
         fh.write(f"\n{hits} of {len(rows)} runs reached fitness >= {target:g}; {args.ranges} ranges{restarts}, {budget}"
                  f"{f' except {skipped} already at the target, not continued (they keep the generations they have)' if skipped else ''}; "

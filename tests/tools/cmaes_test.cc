@@ -254,6 +254,46 @@ void RastriginGeneration(Es& es) {
   es.Tell(f);
 }
 
+TEST(CmaEsTest, ACappedIpopDoublesThePopulationUpToTheCapAndThenKeepsIt) {
+  // --max-lambda: base 10, cap 40: IPOP's restarts run 20, 40, 40, 40 candidates (mu in proportion);
+  // uncapped they run 20, 40, 80, 160. BIPOP's large runs stop at the cap too, and its small ones
+  // stay below them.
+  for (RestartStrategy strategy : {RestartStrategy::kIpop, RestartStrategy::kBipop}) {
+    for (int cap : {0, 40}) {
+      CmaEsOptions o = RastriginOptions(17);
+      o.lambda = 10;
+      o.mu = 5;
+      RestartOptions r;
+      r.strategy = strategy;
+      r.stall_generations = 3;
+      r.max_lambda = cap;
+      RestartingCmaEs es(Eigen::VectorXd::Constant(6, 0.5), o, r);
+      std::vector<int> lambdas;  // each restarted run's population
+      const std::size_t wanted = strategy == RestartStrategy::kIpop ? 8 : 24;  // BIPOP: most of its runs are small
+      for (int g = 0; g < 20000 && lambdas.size() < wanted; ++g) {
+        const int restarts_before = es.restarts();
+        RastriginGeneration(es);
+        if (es.restarts() != restarts_before) {
+          lambdas.push_back(es.lambda());
+          EXPECT_EQ(es.current().mu(), es.lambda() * 5 / 10);
+        }
+      }
+      ASSERT_EQ(lambdas.size(), wanted) << static_cast<int>(strategy) << " cap " << cap;
+      const int most = *std::max_element(lambdas.begin(), lambdas.end());
+      if (strategy == RestartStrategy::kIpop) {
+        const std::vector<int> expected =
+            cap > 0 ? std::vector<int>{20, 40, 40, 40, 40, 40, 40, 40} : std::vector<int>{20, 40, 80, 160, 320, 640, 1280, 2560};
+        EXPECT_EQ(lambdas, expected) << "cap " << cap;
+      } else if (cap > 0) {
+        EXPECT_EQ(most, 40);
+        EXPECT_GE(std::count(lambdas.begin(), lambdas.end(), 40), 3) << ::testing::PrintToString(lambdas);
+      } else {
+        EXPECT_GT(most, 40) << ::testing::PrintToString(lambdas);
+      }
+    }
+  }
+}
+
 TEST(CmaEsTest, ARestartingRunsCheckpointResumesExactlyAfterItRestarted) {
   // IPOP, BIPOP and local restarts, saved after the run has restarted at least twice: the restored run
   // goes on exactly as the one that never stopped (the counts, the best so far, the population, the

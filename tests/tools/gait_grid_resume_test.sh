@@ -53,4 +53,20 @@ if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/skip" --small --skip-reache
   echo "--skip-reached without --resume accepted"; exit 1
 fi
 grep -q "needs --resume" "$out/err2.txt"
+# --only runs just the named runs (refusing one the grid has not), and --max-lambda reaches the tuner
+# and the summary.
+/usr/bin/python3 "$grid" --bin "$bin" --out "$out/only" --small --generations 3 --only 2,4,0 --restarts ipop --restart-stall 1 \
+  --max-lambda 4 > /dev/null
+test "$(tail -1 "$out/only/$run/generations.csv" | cut -d, -f5)" -eq 12
+grep -q "restarts ipop (stall 1, population at most 4)" "$out/only/summary.md"
+for bad in 2,4,1 5,40,0 2,4; do
+  if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/bad" --small --only "$bad" 2> "$out/err3.txt"; then
+    echo "--only $bad accepted"; exit 1
+  fi
+  grep -q -- "--only $bad" "$out/err3.txt"
+done
+if /usr/bin/python3 "$grid" --bin "$bin" --out "$out/bad" --small --max-lambda 8 2> "$out/err4.txt"; then
+  echo "--max-lambda without restarts accepted"; exit 1
+fi
+grep -q "needs --restarts ipop or bipop" "$out/err4.txt"
 echo "gait_grid --resume: ok"

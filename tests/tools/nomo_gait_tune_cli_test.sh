@@ -30,6 +30,20 @@ head -1 "$out/local/checkpoint.txt" | grep -q "^restarting 1$"
   --restart-sigma 0.02 --resume --out "$out/local" 2>/dev/null | grep -q "after 4 generations"
 if "$bin" --robot-type 1 --generations 1 --restart-sigma 0.1 --out "$out/sigma" 2>"$out/sigma.err"; then echo "--restart-sigma without local restarts accepted" >&2; exit 1; fi
 grep -q -- "--restart-sigma is the step size of local restarts" "$out/sigma.err"
+# --max-lambda: IPOP restarts that stall every generation keep the population at the cap (4 evaluations
+# a generation, never 8); refused without IPOP/BIPOP or below --lambda.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 5 --window 1 --restarts ipop --restart-stall 1 --max-lambda 4 \
+  --out "$out/capped" 2>/dev/null | grep -q "best fitness"
+test "$(tail -1 "$out/capped/generations.csv" | cut -d, -f5)" -eq 20
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 5 --window 1 --restarts ipop --restart-stall 1 \
+  --out "$out/uncapped" 2>/dev/null | grep -q "best fitness"
+test "$(tail -1 "$out/uncapped/generations.csv" | cut -d, -f5)" -gt 20
+if "$bin" --robot-type 1 --generations 1 --max-lambda 80 --out "$out/cap1" 2>"$out/cap1.err"; then echo "--max-lambda without IPOP accepted" >&2; exit 1; fi
+grep -q -- "--max-lambda caps the population of IPOP/BIPOP restarts" "$out/cap1.err"
+if "$bin" --robot-type 1 --lambda 40 --generations 1 --restarts ipop --max-lambda 20 --out "$out/cap2" 2>"$out/cap2.err"; then
+  echo "--max-lambda below --lambda accepted" >&2; exit 1
+fi
+grep -q -- "--max-lambda 20 is below --lambda 40" "$out/cap2.err"
 # --fresh-noise: new noise seeds per generation, so it needs --robust; the written set is the final mean.
 if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$out/fresh0.err"; then echo "--fresh-noise without --robust accepted" >&2; exit 1; fi
 grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"

@@ -235,6 +235,13 @@ void RestartingCmaEs::Tell(const std::vector<double>& fitness) {
   if (Stagnated()) Restart();
 }
 
+int RestartingCmaEs::LargeLambda(int large_restarts) const {
+  long lambda = base_.lambda;
+  for (int k = 0; k < large_restarts && (r_.max_lambda <= 0 || lambda < r_.max_lambda); ++k) lambda *= 2;
+  if (r_.max_lambda > 0) lambda = std::min<long>(lambda, std::max(r_.max_lambda, base_.lambda));
+  return static_cast<int>(lambda);
+}
+
 void RestartingCmaEs::Restart() {
   evaluations_before_ += es_->evaluations();
   generations_before_ += es_->generation();
@@ -253,14 +260,14 @@ void RestartingCmaEs::Restart() {
   if (small) {
     // BIPOP's small regime: a population between the default and half the last large one, a smaller step.
     const double u = rng_.Uniform01();
-    const double large_lambda = base_.lambda * std::pow(2.0, large_restarts_);
+    const double large_lambda = LargeLambda(large_restarts_);
     o.lambda = std::max(base_.lambda, static_cast<int>(std::floor(base_.lambda * std::pow(0.5 * large_lambda / base_.lambda, u * u))));
     o.mu = std::max(1, o.lambda * base_.mu / base_.lambda);
     o.sigma0 = base_.sigma0 * std::pow(10.0, -2.0 * rng_.Uniform01());
   } else {
     ++large_restarts_;
-    o.lambda = base_.lambda << large_restarts_;
-    o.mu = std::max(1, base_.mu << large_restarts_);
+    o.lambda = LargeLambda(large_restarts_);
+    o.mu = std::max(1, static_cast<int>(static_cast<long>(base_.mu) * o.lambda / base_.lambda));
   }
   current_is_small_ = small;
   Eigen::VectorXd mean = mean0_;

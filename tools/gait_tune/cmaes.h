@@ -95,6 +95,9 @@ struct RestartOptions {
   double tol_fun = 1e-12;
   int stall_generations = 0;  // > 0: also restart when the run's best has not improved for this many generations
   double local_sigma = 0.1;   // kLocal: the restarted run's step size
+  // > 0: IPOP/BIPOP's large restarts double the population up to this many candidates and then keep
+  // it (mu in proportion): once at the cap, each restart is a fresh run of that size from a random start.
+  int max_lambda = 0;
 };
 
 class RestartingCmaEs {
@@ -126,6 +129,8 @@ class RestartingCmaEs {
  private:
   bool Stagnated() const;
   void Restart();
+  // The population of the large run after `large_restarts` doublings, held to max_lambda.
+  int LargeLambda(int large_restarts) const;
 
   Eigen::VectorXd mean0_;
   CmaEsOptions base_;

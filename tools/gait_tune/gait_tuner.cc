@@ -91,6 +91,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   restart_options.strategy = o.restarts;
   restart_options.stall_generations = o.restart_stall_generations;
   restart_options.local_sigma = o.restart_local_sigma;
+  restart_options.max_lambda = o.restart_max_lambda;
   CmaEsOptions co;
   co.mu = o.mu;
   co.lambda = o.lambda;

@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--restart-stall", o.restart_stall_generations,
                  "with --restarts: also restart a run whose best has not improved for N generations (0: only when it converges)")
       ->check(CLI::Range(0, 100000));
+  auto* max_lambda = app.add_option("--max-lambda", o.restart_max_lambda,
+                                     "with --restarts ipop or bipop: the restarts double the population up to N candidates, then keep N")
+                         ->check(CLI::Range(1, 1000000));
   auto* restart_sigma = app.add_option("--restart-sigma", o.restart_local_sigma, "with --restarts local: the restarted run's step size")
       ->check(CLI::Range(1e-6, 10.0));
   auto* from_config = app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
@@ -133,6 +136,15 @@ int main(int argc, char** argv) {
   o.restarts = nomo::tune::ParseRestartStrategy(tuner_restarts).value_or(nomo::tune::RestartStrategy::kNone);  // checked by CLI11
   if (restart_sigma->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kLocal) {
     std::fprintf(stderr, "nomo-gait-tune: --restart-sigma is the step size of local restarts; it needs --restarts local\n");
+    return 2;
+  }
+  if (max_lambda->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kIpop && o.restarts != nomo::tune::RestartStrategy::kBipop) {
+    std::fprintf(stderr, "nomo-gait-tune: --max-lambda caps the population of IPOP/BIPOP restarts; it needs --restarts ipop or bipop\n");
+    return 2;
+  }
+  if (max_lambda->count() > 0 && o.restart_max_lambda < o.lambda) {
+    std::fprintf(stderr, "nomo-gait-tune: --max-lambda %d is below --lambda %d; the restarts never shrink the population\n", o.restart_max_lambda,
+                 o.lambda);
     return 2;
   }
 #ifdef NOMO_WITH_MPI
