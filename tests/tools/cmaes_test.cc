@@ -408,5 +408,44 @@ TEST(CmaEsTest, ALocalRestartStartsAgainAtTheBestSoFarWithItsOwnStepAndTheSamePo
   EXPECT_EQ(es.restarts(), 4);
 }
 
+TEST(CmaEsTest, RestartsAtTheStartBeginAtTheRunsOwnMeanWithANewSeedAndTheRandomOnesNear) {
+  // --restart-at start: every IPOP/BIPOP restart begins at mean0 itself (its samples differ, by the
+  // seed); random: within sigma0 of it per coordinate, and not at it.
+  for (bool at_start : {true, false}) {
+    CmaEsOptions o = RastriginOptions(23);
+    o.sigma0 = 0.3;
+    o.lambda = 10;
+    RestartOptions r;
+    r.strategy = RestartStrategy::kIpop;
+    r.stall_generations = 4;
+    r.max_lambda = 10;  // every run the same size, so their samples compare
+    r.at_start = at_start;
+    const Eigen::VectorXd mean0 = Eigen::VectorXd::LinSpaced(6, 0.2, 0.7);
+    RestartingCmaEs es(mean0, o, r);
+    Eigen::MatrixXd first_samples;
+    int checked = 0;
+    for (int g = 0; g < 2000 && checked < 3; ++g) {
+      const int before = es.restarts();
+      RastriginGeneration(es);
+      if (es.restarts() == before) continue;
+      ++checked;
+      const double offset = (es.current().mean() - mean0).cwiseAbs().maxCoeff();
+      if (at_start) {
+        EXPECT_EQ(offset, 0.0);
+      } else {
+        EXPECT_GT(offset, 0.0);
+        EXPECT_LE(offset, 0.3);
+      }
+      const Eigen::MatrixXd samples = es.Ask();
+      if (checked == 1) first_samples = samples;
+      else EXPECT_GT((samples - first_samples).norm(), 0.0);
+      std::vector<double> f;
+      for (Eigen::Index k = 0; k < samples.cols(); ++k) f.push_back(Rastrigin(samples.col(k)));
+      es.Tell(f);
+    }
+    EXPECT_EQ(checked, 3) << at_start;
+  }
+}
+
 }  // namespace
 }  // namespace nomo::tune

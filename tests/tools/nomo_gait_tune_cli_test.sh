@@ -3,7 +3,7 @@
 set -euo pipefail
 bin="$1"; root="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-"$bin" --help | grep -q "CMA-ES"
+"$bin" --help | grep "CMA-ES" > /dev/null  # not -q: grep leaving early would SIGPIPE the help under pipefail
 if "$bin" --robot-type 7 2>/dev/null; then echo "bad type accepted" >&2; exit 1; fi
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 2 --window 1 --workers 2 --from-config --out "$out/run" 2>/dev/null | grep -q "best fitness"
 test -f "$out/run/type1.toml" && test -f "$out/run/checkpoint.txt"
@@ -44,6 +44,10 @@ if "$bin" --robot-type 1 --lambda 40 --generations 1 --restarts ipop --max-lambd
   echo "--max-lambda below --lambda accepted" >&2; exit 1
 fi
 grep -q -- "--max-lambda 20 is below --lambda 40" "$out/cap2.err"
+if "$bin" --robot-type 1 --generations 1 --restarts local --restart-at start --out "$out/at" 2>"$out/at.err"; then
+  echo "--restart-at with local restarts accepted" >&2; exit 1
+fi
+grep -q -- "--restart-at says where IPOP/BIPOP restarts start" "$out/at.err"
 # --fresh-noise: new noise seeds per generation, so it needs --robust; the written set is the final mean.
 if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$out/fresh0.err"; then echo "--fresh-noise without --robust accepted" >&2; exit 1; fi
 grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"

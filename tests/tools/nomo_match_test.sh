@@ -7,7 +7,7 @@ bin_dir="$1"; src="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"; pkill -f "$out" 2>/dev/null || true' EXIT
 match="$bin_dir/nomo-match"
 
-"$match" --help | grep -q "nomo-match"
+"$match" --help | grep "nomo-match" > /dev/null  # not -q (SIGPIPE under pipefail)
 if "$match" --players 12 --out "$out/x" 2>/dev/null; then echo "12 players accepted" >&2; exit 1; fi
 if "$match" --left nobody --out "$out/x" 2>/dev/null; then echo "unknown team accepted" >&2; exit 1; fi
 

@@ -3,7 +3,7 @@
 set -euo pipefail
 bin="$1"; shared="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-"$bin" --help | grep -q "rcssserver3d protocol"
+"$bin" --help | grep "rcssserver3d protocol" > /dev/null  # not -q (SIGPIPE under pipefail)
 if "$bin" --agent-port 70000 2>/dev/null; then echo "bad port accepted" >&2; exit 1; fi
 if "$bin" replay /no/such.jsonl --out "$out/x.jsonl" 2>/dev/null; then echo "missing file accepted" >&2; exit 1; fi
 printf '{"cycle": 0, "t": 0.0}\nnot json\n' > "$out/bad.jsonl"

@@ -271,7 +271,8 @@ void RestartingCmaEs::Restart() {
   }
   current_is_small_ = small;
   Eigen::VectorXd mean = mean0_;
-  for (Eigen::Index i = 0; i < mean.size(); ++i) mean[i] += base_.sigma0 * rng_.Uniform(-1.0, 1.0);
+  if (!r_.at_start)
+    for (Eigen::Index i = 0; i < mean.size(); ++i) mean[i] += base_.sigma0 * rng_.Uniform(-1.0, 1.0);
   es_.emplace(mean, o);
   recent_bests_.clear();
   run_best_generation_ = 0;

@@ -98,6 +98,8 @@ struct RestartOptions {
   // > 0: IPOP/BIPOP's large restarts double the population up to this many candidates and then keep
   // it (mu in proportion): once at the cap, each restart is a fresh run of that size from a random start.
   int max_lambda = 0;
+  // IPOP/BIPOP: restart from the run's own start mean (with a new seed) instead of a random point near it.
+  bool at_start = false;
 };
 
 class RestartingCmaEs {

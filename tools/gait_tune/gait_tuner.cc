@@ -92,6 +92,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   restart_options.stall_generations = o.restart_stall_generations;
   restart_options.local_sigma = o.restart_local_sigma;
   restart_options.max_lambda = o.restart_max_lambda;
+  restart_options.at_start = o.restart_at_start;
   CmaEsOptions co;
   co.mu = o.mu;
   co.lambda = o.lambda;

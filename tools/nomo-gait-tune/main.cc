@@ -52,6 +52,11 @@ int main(int argc, char** argv) {
   auto* max_lambda = app.add_option("--max-lambda", o.restart_max_lambda,
                                      "with --restarts ipop or bipop: the restarts double the population up to N candidates, then keep N")
                          ->check(CLI::Range(1, 1000000));
+  std::string restart_at = "random";
+  auto* restart_at_option =
+      app.add_option("--restart-at", restart_at,
+                     "with --restarts ipop or bipop: start each restart at a random point near the run's start (random) or at it (start)")
+          ->check(CLI::IsMember({"random", "start"}));
   auto* restart_sigma = app.add_option("--restart-sigma", o.restart_local_sigma, "with --restarts local: the restarted run's step size")
       ->check(CLI::Range(1e-6, 10.0));
   auto* from_config = app.add_flag("--from-config", o.start_from_config, "start from config/walk/typeT.toml instead of the unit box centre");
@@ -142,6 +147,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nomo-gait-tune: --max-lambda caps the population of IPOP/BIPOP restarts; it needs --restarts ipop or bipop\n");
     return 2;
   }
+  if (restart_at_option->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kIpop && o.restarts != nomo::tune::RestartStrategy::kBipop) {
+    std::fprintf(stderr, "nomo-gait-tune: --restart-at says where IPOP/BIPOP restarts start; it needs --restarts ipop or bipop\n");
+    return 2;
+  }
+  o.restart_at_start = restart_at == "start";
   if (max_lambda->count() > 0 && o.restart_max_lambda < o.lambda) {
     std::fprintf(stderr, "nomo-gait-tune: --max-lambda %d is below --lambda %d; the restarts never shrink the population\n", o.restart_max_lambda,
                  o.lambda);
