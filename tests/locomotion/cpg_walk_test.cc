@@ -24,6 +24,20 @@ std::string FileText(const std::string& file) {
   return text.str();
 }
 
+// A type-3 set with every key of the twelve plus `extra_line`, which is out of its range: the load
+// must refuse it and name `key`.
+void ExpectLoadRefusesNaming(const std::string& file, const RobotModel& m, const std::string& extra_line, const std::string& key) {
+  {
+    std::ofstream out(file);
+    out << "robot_type = 3\n[walk]\nomega_rad_s = 9\nw12 = 0\nw23 = 0\nalpha_max_m = 0.05\nalpha0_m = 0\nstep_increment_m = 0.01\n"
+           "h_m = 0.02\nH_m = 0.22\nr_deg = 5\nroll_max_deg = 5\np_gain = 1\nd_gain = 0\n"
+        << extra_line << "\n";
+  }
+  auto bad = LoadWalkParameters(file, m);
+  ASSERT_FALSE(bad.ok()) << extra_line;
+  EXPECT_NE(bad.error().message.find(key), std::string::npos) << bad.error().message;
+}
+
 TEST(PhaseOscillatorsTest, LockWithLegsInAntiPhaseFromThePapersInitialConditions) {
   PhaseOscillators osc(6.0, 0.5, 0.5);  // phi = (0, pi, 0): already the locked pattern
   for (int i = 0; i < 500; ++i) osc.Step(0.02);
@@ -116,14 +130,7 @@ TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) 
   CpgWalk(m, p).StandPose(flat_stand);
   CpgWalk(m, *q).StandPose(pushed_stand);
   EXPECT_LT(std::abs(pushed_stand[JointId::kLKneePitch]), std::abs(flat_stand[JointId::kLKneePitch]) - 0.01);
-  {
-    std::ofstream out(file);
-    out << "robot_type = 3\n[walk]\nomega_rad_s = 9\nw12 = 0\nw23 = 0\nalpha_max_m = 0.05\nalpha0_m = 0\nstep_increment_m = 0.01\n"
-           "h_m = 0.02\nH_m = 0.22\nr_deg = 5\nroll_max_deg = 5\np_gain = 1\nd_gain = 0\nsupport_push_m = 0.05\n";
-  }
-  auto bad = LoadWalkParameters(file, m);
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("support_push_m"), std::string::npos) << bad.error().message;
+  ExpectLoadRefusesNaming(file, m, "support_push_m = 0.05", "support_push_m");
 }
 
 TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
@@ -330,14 +337,7 @@ TEST(WalkParametersTest, ArmsOutRollsTheArmsOutwardsAndRoundTrips) {
   EXPECT_EQ(LoadWalkParameters(file, m)->arms_out_rad, 0.0);
   EXPECT_EQ(FileText(file).find("arms_out_deg"), std::string::npos);
   // Out of its range: named.
-  {
-    std::ofstream out(file);
-    out << "robot_type = 3\n[walk]\nomega_rad_s = 9\nw12 = 0\nw23 = 0\nalpha_max_m = 0.05\nalpha0_m = 0\nstep_increment_m = 0.01\n"
-           "h_m = 0.02\nH_m = 0.22\nr_deg = 5\nroll_max_deg = 5\np_gain = 1\nd_gain = 0\narms_out_deg = 60\n";
-  }
-  auto bad = LoadWalkParameters(file, m);
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("arms_out_deg"), std::string::npos) << bad.error().message;
+  ExpectLoadRefusesNaming(file, m, "arms_out_deg = 60", "arms_out_deg");
 }
 
 // The feedback meets the torso's attitude as the gyro and accelerometer report it: a torso leaning

@@ -63,8 +63,8 @@ struct TunerOptions {
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP/local; `generations` counts all runs
   int restart_stall_generations = 0;  // with restarts: also restart a run whose best has not improved this long (0: off)
   double restart_local_sigma = RestartOptions{}.local_sigma;  // RestartStrategy::kLocal: the restarted run's step size
-  int restart_max_lambda = 0;
-  bool restart_at_start = false;  // IPOP/BIPOP: restart from the run's start point, not a random one near it  // IPOP/BIPOP: the large restarts' population stops doubling here (0: no cap)
+  int restart_max_lambda = 0;     // IPOP/BIPOP: the large restarts' population stops doubling here (0: no cap)
+  bool restart_at_start = false;  // IPOP/BIPOP: restart from the run's start point, not a random one near it
 };
 
 // The search space's dimension and the walk set a point of it (in CMA-ES coordinates) stands for.

@@ -143,11 +143,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nomo-gait-tune: --restart-sigma is the step size of local restarts; it needs --restarts local\n");
     return 2;
   }
-  if (max_lambda->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kIpop && o.restarts != nomo::tune::RestartStrategy::kBipop) {
+  const bool ipop_or_bipop = o.restarts == nomo::tune::RestartStrategy::kIpop || o.restarts == nomo::tune::RestartStrategy::kBipop;
+  if (max_lambda->count() > 0 && !ipop_or_bipop) {
     std::fprintf(stderr, "nomo-gait-tune: --max-lambda caps the population of IPOP/BIPOP restarts; it needs --restarts ipop or bipop\n");
     return 2;
   }
-  if (restart_at_option->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kIpop && o.restarts != nomo::tune::RestartStrategy::kBipop) {
+  if (restart_at_option->count() > 0 && !ipop_or_bipop) {
     std::fprintf(stderr, "nomo-gait-tune: --restart-at says where IPOP/BIPOP restarts start; it needs --restarts ipop or bipop\n");
     return 2;
   }
