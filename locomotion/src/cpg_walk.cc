@@ -81,6 +81,7 @@ WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) 
   p.feedback = WalkFeedback::Decode(f);
   p.arms_out_rad = a.arms_out_rad + u * (b.arms_out_rad - a.arms_out_rad);
   p.support_push_m = a.support_push_m + u * (b.support_push_m - a.support_push_m);
+  p.duty_factor = a.duty_factor + u * (b.duty_factor - a.duty_factor);
   p.ranges = u < 1.0 ? WalkRanges::kExtended : b.ranges;  // in between, a blend may leave either box
   return p;
 }
@@ -106,10 +107,11 @@ void CpgWalk::Apply(const WalkParameters& params) {
 }
 
 LocomotionLimits CpgWalk::Limits() const {
-  // The support foot sweeps 2 alpha per half period: v = 4 alpha f.
+  // The support foot sweeps 2 alpha in the support fraction of a period: v = 4 alpha f at the design's
+  // duty factor of one half, 2 alpha f / duty in general.
   const double f = params_.omega_rad_s / kTwoPi;
   LocomotionLimits l;
-  l.max_forward_m_s = 4.0 * params_.alpha_max_m * f;
+  l.max_forward_m_s = 4.0 * params_.alpha_max_m * f * (kDesignDutyFactor / params_.duty_factor);
   l.max_backward_m_s = 0.5 * l.max_forward_m_s;
   l.max_side_m_s = steering_.max_side_fraction * l.max_forward_m_s;
   l.max_turn_rad_s = 2.0 * steering_.max_turn_step_rad * f;
@@ -123,6 +125,15 @@ Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, dou
   const double forward = -alpha * std::cos(phase);
   const double z = s >= 0.0 ? -H + h * s : -H + push * s;
   return {0.0, forward, z};
+}
+
+double CpgWalk::DesignPhase(double phase, double duty) {
+  if (duty == kDesignDutyFactor) return phase;
+  // From the start of support (oscillator phase pi): support for 2 pi duty, then swing.
+  const double since_support = PhaseOscillators::Wrap(phase - kPi);
+  const double support = kTwoPi * duty;
+  if (since_support < support) return kPi + kPi * since_support / support;
+  return kPi * (since_support - support) / (kTwoPi - support);
 }
 
 void CpgWalk::Sense(const Perception& p) {
@@ -244,7 +255,8 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
 
   // Step amplitude for the forward request, ramped by at most St per stride (eq. 7).
   const double f = params_.omega_rad_s / kTwoPi;
-  const double wanted = f > 0 ? smoothed_.forward_m_s / (4.0 * f) : 0.0;
+  const double speed_per_alpha = 4.0 * f * (kDesignDutyFactor / params_.duty_factor);  // as in Limits()
+  const double wanted = f > 0 ? smoothed_.forward_m_s / speed_per_alpha : 0.0;
   const double per_cycle = params_.step_increment_m * f * dt;
   state_.alpha_m = Approach(state_.alpha_m, std::clamp(wanted, -params_.alpha_max_m, params_.alpha_max_m),
                             std::max(per_cycle, 1e-6));
@@ -260,7 +272,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   const double hip_half_width = std::abs(model_.Joint(JointId::kLHipRoll)->anchor_in_torso_m.x());
   const double roll = -params_.roll_max_rad * std::sin(state_.roll_phase) * start_ramp_;
   for (Side leg : {Side::kLeft, Side::kRight}) {
-    const double phase = leg == Side::kLeft ? state_.left_phase : state_.right_phase;
+    const double phase = DesignPhase(leg == Side::kLeft ? state_.left_phase : state_.right_phase, params_.duty_factor);
     const double sign = leg == Side::kLeft ? 1.0 : -1.0;  // the left leg is on the outside of a left turn
     // Outer leg steps longer in a turn: the arc length difference across the hips.
     const double alpha = state_.alpha_m - sign * turn_fraction * hip_half_width * steering_.max_turn_step_rad;

@@ -77,14 +77,15 @@ GaitKinematics AnalyseGaitKinematics(const RobotModel& model, const WalkParamete
       const Side leg = k == 0 ? Side::kLeft : Side::kRight;
       now[k] = torso_to_ground * AnkleInHip(model, leg, LegAngles(targets, leg));
       before[k] = torso_to_ground * AnkleInHip(model, leg, LegAngles(previous, leg));
-      const double phase = leg == Side::kLeft ? st.left_phase : st.right_phase;
+      const double phase = CpgWalk::DesignPhase(leg == Side::kLeft ? st.left_phase : st.right_phase, p.duty_factor);
       const Eigen::Vector3d design = CpgWalk::LegTrajectory(phase, st.alpha_m, p.h_m, p.H_m, p.support_push_m);
       // Sagittal plane only: the sway tilts the leg sideways on purpose.
       g.max_ankle_error_m = std::max(g.max_ankle_error_m, std::hypot(design.y() - now[k].y(), design.z() - now[k].z()));
     }
     // The support leg is the one in its support half (sin phi < 0); the lower one should the phases
     // have drifted off their pattern (both or neither in support).
-    const bool left_support = std::sin(st.left_phase) < 0.0, right_support = std::sin(st.right_phase) < 0.0;
+    const bool left_support = std::sin(CpgWalk::DesignPhase(st.left_phase, p.duty_factor)) < 0.0,
+               right_support = std::sin(CpgWalk::DesignPhase(st.right_phase, p.duty_factor)) < 0.0;
     const int support = left_support != right_support ? (left_support ? 0 : 1) : (now[0].z() < now[1].z() ? 0 : 1);
     advance_m -= now[support].y() - before[support].y();
     previous = targets;

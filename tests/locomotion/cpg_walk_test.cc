@@ -133,6 +133,68 @@ TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) 
   ExpectLoadRefusesNaming(file, m, "support_push_m = 0.05", "support_push_m");
 }
 
+// The duty factor warps the oscillator phase: the identity at the design's one half; otherwise the
+// support half takes that fraction of the cycle from phase pi on, continuously and monotonically, so
+// that with the legs in antiphase a duty below one half leaves both feet in swing (a flight phase)
+// and one above it both in support, never the other way round.
+TEST(TrajectoryTest, DutyFactorWarpsSupportToItsFractionOfTheCycle) {
+  constexpr int kSamples = 10000;
+  for (int i = 0; i < kSamples; ++i) {
+    const double phi = kTwoPi * i / kSamples;
+    EXPECT_EQ(CpgWalk::DesignPhase(phi, 0.5), phi);
+  }
+  EXPECT_DOUBLE_EQ(CpgWalk::DesignPhase(kPi, 0.4), kPi);  // support starts where the design's does
+  EXPECT_NEAR(CpgWalk::DesignPhase(kPi + 0.8 * kPi - 1e-12, 0.4), kTwoPi, 1e-9);  // and ends after 40 %
+  EXPECT_NEAR(CpgWalk::DesignPhase(kPi + 0.8 * kPi + 1e-12, 0.4), 0.0, 1e-9);     // swing from there on
+  for (double duty : {0.35, 0.4, 0.6, 0.7}) {
+    int support = 0, both_swing = 0, both_support = 0;
+    double previous = CpgWalk::DesignPhase(kPi, duty);
+    for (int i = 1; i <= kSamples; ++i) {
+      const double phi = kPi + kTwoPi * i / kSamples;
+      const double d = CpgWalk::DesignPhase(phi, duty);
+      ASSERT_GE(d, 0.0);
+      ASSERT_LT(d, kTwoPi);
+      // Forward, by at most the faster half's rate times the sample step (the wrap at 2 pi aside).
+      const double step = PhaseOscillators::Wrap(d - previous);
+      EXPECT_LE(step, kPi / std::min(duty, 1.0 - duty) / kSamples + 1e-9) << duty << " at " << phi;
+      previous = d;
+      const bool in_support = std::sin(d) < 0.0;
+      const bool other_in_support = std::sin(CpgWalk::DesignPhase(phi + kPi, duty)) < 0.0;
+      support += in_support;
+      both_swing += !in_support && !other_in_support;
+      both_support += in_support && other_in_support;
+    }
+    EXPECT_NEAR(static_cast<double>(support) / kSamples, duty, 2.0 / kSamples) << duty;
+    if (duty < 0.5) {
+      EXPECT_NEAR(static_cast<double>(both_swing) / kSamples, 1.0 - 2.0 * duty, 3.0 / kSamples) << duty;
+      EXPECT_EQ(both_support, 0) << duty;
+    } else {
+      EXPECT_NEAR(static_cast<double>(both_support) / kSamples, 2.0 * duty - 1.0, 3.0 / kSamples) << duty;
+      EXPECT_EQ(both_swing, 0) << duty;
+    }
+  }
+}
+
+// duty_factor: optional in a set (0.5 = the design), written back only when set, bounded; the request
+// mapping follows the faster sweep (2 alpha in duty of the period).
+TEST(WalkParametersTest, DutyFactorRoundTripsIsBoundedAndScalesTheSpeed) {
+  const RobotModel m = Model(3);
+  WalkParameters p = *LoadWalkParameters(NOMO_CONFIG_DIR, 3, m);
+  ASSERT_EQ(p.duty_factor, 0.5);
+  const std::string file = ::testing::TempDir() + "/walk_duty.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, p, 3, "design").ok());
+  EXPECT_EQ(FileText(file).find("duty_factor"), std::string::npos);
+  WalkParameters running = p;
+  running.duty_factor = 0.41234567890123;
+  ASSERT_TRUE(SaveWalkParameters(file, running, 3, "running").ok());
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->duty_factor, running.duty_factor);  // bit for bit
+  EXPECT_NEAR(CpgWalk(m, *q).Limits().max_forward_m_s, CpgWalk(m, p).Limits().max_forward_m_s * 0.5 / running.duty_factor, 1e-12);
+  ExpectLoadRefusesNaming(file, m, "duty_factor = 0.2", "duty_factor");
+  ExpectLoadRefusesNaming(file, m, "duty_factor = 0.8", "duty_factor");
+}
+
 TEST(WalkParametersTest, UnitMappingRoundTripsForEveryType) {
   Rng rng(9);
   for (int type = 0; type < kRobotTypeCount; ++type) {

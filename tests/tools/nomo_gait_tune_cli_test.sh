@@ -74,6 +74,16 @@ awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" 
 if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/push/type1.toml" --out "$out/push2" 2>"$out/push2.err"; then echo "mismatched push accepted" >&2; exit 1; fi
 grep -q "support_push_m is 0.01" "$out/push2.err"
 if "$bin" --robot-type 1 --generations 1 --support-push 0.5 --out "$out/push3" 2>/dev/null; then echo "--support-push 0.5 accepted" >&2; exit 1; fi
+# --duty-factor: every candidate's support fraction, written into the set, measured as written; a start
+# set with another one is refused, and so is one out of its range.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --duty-factor 0.45 --out "$out/duty" 2>/dev/null > "$out/duty.txt"
+grep -q '^duty_factor = 0.45$' "$out/duty/type1.toml"
+best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/duty.txt")
+measured=$("$bin" evaluate --params "$out/duty/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
+awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
+if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/duty/type1.toml" --out "$out/duty2" 2>"$out/duty2.err"; then echo "mismatched duty factor accepted" >&2; exit 1; fi
+grep -q "duty_factor is 0.45" "$out/duty2.err"
+if "$bin" --robot-type 1 --generations 1 --duty-factor 0.9 --out "$out/duty3" 2>/dev/null; then echo "--duty-factor 0.9 accepted" >&2; exit 1; fi
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"

@@ -42,6 +42,7 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
   p.roll_max_rad = DegToRad(RadToDeg(p.roll_max_rad));
   p.arms_out_rad = o.arms_out_rad;
   p.support_push_m = o.support_push_m;
+  p.duty_factor = o.duty_factor;
   if (o.feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
     std::array<double, loco::WalkFeedback::kCount> f{};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
@@ -114,6 +115,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     if (p->support_push_m != o.support_push_m) {
       return Error{start + ": its support_push_m is " + std::to_string(p->support_push_m) + ", the run's " +
                    std::to_string(o.support_push_m) + " (give --support-push to match; the push is not searched)"};
+    }
+    if (p->duty_factor != o.duty_factor) {
+      return Error{start + ": its duty_factor is " + std::to_string(p->duty_factor) + ", the run's " +
+                   std::to_string(o.duty_factor) + " (give --duty-factor to match; the duty factor is not searched)"};
     }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];

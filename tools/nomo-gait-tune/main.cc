@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
   app.add_option("--support-push", o.support_push_m,
                  "the support leg's extension mid-stance in metres for every candidate, written into the set (not searched; 0: the design)")
       ->check(CLI::Range(0.0, nomo::loco::kMaxSupportPushM));
+  app.add_option("--duty-factor", o.duty_factor,
+                 "the fraction of each leg's cycle in support for every candidate, written into the set (not searched; 0.5: the "
+                 "design; below it a flight phase)")
+      ->check(CLI::Range(nomo::loco::kMinDutyFactor, nomo::loco::kMaxDutyFactor));
   bool no_self_collision_rule = false;
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
                "trials without the referee's self-collision rule (as every run before it was modelled here)");

@@ -117,6 +117,10 @@ class CpgWalk {
   // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line (or, with a
   // push, the lower half-ellipse down to -H - push).
   static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m, double push_m = 0.0);
+  // The design's leg phase for an oscillator phase and a duty factor (WalkParameters::duty_factor): the
+  // support half [pi, 2 pi) takes `duty` of the cycle from the oscillator phase pi on, the swing half
+  // [0, pi) the rest, both at a constant rate. The identity at the design's 0.5 (bit for bit).
+  static double DesignPhase(double phase, double duty);
 
  private:
   void SetArms(PerJoint<double>& targets) const;  // hanging, rolled out by the set's arms_out_rad

@@ -29,9 +29,10 @@ class PhaseOscillators {
   double right() const { return Wrap(phi_[2]); }
   const std::array<double, 3>& unwrapped() const { return phi_; }
   std::array<double, 3> Derivative(const std::array<double, 3>& phi) const;
+  // An angle wrapped into [0, 2 pi).
+  static double Wrap(double a);
 
  private:
-  static double Wrap(double a);
   double omega_;
   double w12_, w23_;
   std::array<double, 3> phi_{0.0, 3.14159265358979323846, 0.0};

@@ -43,6 +43,9 @@ inline constexpr double kExtendedMaxOmega = 20.0;     // rad/s
 inline constexpr double kExtendedMaxTiltDeg = 50.0;
 inline constexpr double kMaxArmsOutDeg = 45.0;         // WalkParameters::arms_out_rad, in a set file
 inline constexpr double kMaxSupportPushM = 0.03;       // WalkParameters::support_push_m, in a set file
+inline constexpr double kDesignDutyFactor = 0.5;       // WalkParameters::duty_factor: the design's
+inline constexpr double kMinDutyFactor = 0.3;          // ... and its bounds in a set file
+inline constexpr double kMaxDutyFactor = 0.7;
 // Lying and getting up, the arms are held at least this far out (shoulder roll): legs straight and arms
 // along the body, the lower arms overlap the thighs' boxes by 3.1-3.8 cm, and the joint angles a fall
 // leaves take that past the referee's 4 cm self-collision tolerance (1 s frozen).
@@ -72,6 +75,12 @@ struct WalkParameters {
   // Standing is the mid-stance pose, so the robot stands H + push tall. A push beyond the leg's reach
   // is stretched straight by the IK, like any target out of reach.
   double support_push_m = 0.0;
+  // Not one of the twelve either: the fraction of each leg's cycle it spends in support ([walk]
+  // duty_factor, default 0.5 = the design's halves, sin(phi) < 0). The leg's phase is warped piecewise
+  // linearly (CpgWalk::DesignPhase) so that the design's support half takes this fraction of the
+  // oscillator's cycle and the swing half the rest. Below 0.5 both feet are off the ground between one
+  // support and the next (a flight phase: a run); above it, both are on the ground at each step.
+  double duty_factor = kDesignDutyFactor;
   WalkRanges ranges = WalkRanges::kDesign;  // the box the set was tuned in and is checked against
 
   static constexpr std::size_t kCount = 12;
