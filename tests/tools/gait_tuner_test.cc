@@ -251,6 +251,44 @@ TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
   EXPECT_NE(mismatched.error().message.find("16-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
 }
 
+// --search-duty adds one dimension, after the feedback gains: the duty factor, from --duty-factor (or
+// the start set's), within its bounds and written into the set; a start set's other duty factor is then
+// no mismatch, and a 13-D checkpoint does not resume as a 12-D run.
+TEST(GaitTunerTest, SearchedDutyFactorStartsWhereAskedIsWrittenAndRefusesAMismatchedResume) {
+  TunerOptions o = TinyRun("gait_tune_duty", 1, 1e-4);
+  o.search_duty = true;
+  o.duty_factor = 0.42;
+  EXPECT_EQ(SearchDimension(o), 13);
+  o.feedback = true;
+  EXPECT_EQ(SearchDimension(o), 17);
+  o.feedback = false;
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_NEAR(r->best.duty_factor, 0.42, 1e-3);  // sigma 1e-4 of the unit box around the start
+  EXPECT_NE(r->best.duty_factor, 0.42);          // but searched
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto loaded = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->duty_factor, r->best.duty_factor);
+  // From that set as the start, with another --duty-factor: the set's is where the search starts.
+  TunerOptions from = TinyRun("gait_tune_duty_from", 1, 1e-4);
+  from.search_duty = true;
+  from.start_file = r->params_file;
+  auto again = RunTuner(from, nullptr);
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_NEAR(again->best.duty_factor, 0.42, 2e-3);
+  from.search_duty = false;  // not searched: the start set's 0.42 is not the run's 0.5
+  auto refused = RunTuner(from, nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("duty_factor"), std::string::npos) << refused.error().message;
+  o.search_duty = false;
+  o.resume = true;
+  o.generations = 2;
+  auto mismatched = RunTuner(o, nullptr);
+  ASSERT_FALSE(mismatched.ok());
+  EXPECT_NE(mismatched.error().message.find("13-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
+}
+
 // --ranges extended: decoded into the wider box, the written set says so and loads; an extended set
 // cannot start a design-range run (it would be clamped into Table 1 without a word).
 TEST(GaitTunerTest, ExtendedRangesRunWritesAnExtendedSetThatADesignRunRefusesToStartFrom) {

@@ -31,7 +31,7 @@ std::uint64_t NoiseRound(const TunerOptions& o, int generation) {
 }
 
 int SearchDimension(const TunerOptions& o) {
-  return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0));
+  return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0) + (o.search_duty ? 1 : 0));
 }
 
 loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, const TunerOptions& o) {
@@ -48,6 +48,7 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
     p.feedback = loco::WalkFeedback::Decode(f);
   }
+  if (o.search_duty && u.size() == SearchDimension(o)) p.duty_factor = loco::DutyFactorFromUnit(u[u.size() - 1]);
   return p;
 }
 
@@ -116,7 +117,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       return Error{start + ": its support_push_m is " + std::to_string(p->support_push_m) + ", the run's " +
                    std::to_string(o.support_push_m) + " (give --support-push to match; the push is not searched)"};
     }
-    if (p->duty_factor != o.duty_factor) {
+    if (!o.search_duty && p->duty_factor != o.duty_factor) {
       return Error{start + ": its duty_factor is " + std::to_string(p->duty_factor) + ", the run's " +
                    std::to_string(o.duty_factor) + " (give --duty-factor to match; the duty factor is not searched)"};
     }
@@ -126,6 +127,9 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       const auto f = p->feedback.Encode();
       for (std::size_t i = 0; i < f.size(); ++i) mean[static_cast<Eigen::Index>(u.size() + i)] = f[i];
     }
+    if (o.search_duty) mean[mean.size() - 1] = loco::DutyFactorToUnit(p->duty_factor);
+  } else if (o.search_duty) {
+    mean[mean.size() - 1] = loco::DutyFactorToUnit(o.duty_factor);
   }
   if (o.resume) {
     std::ifstream in(checkpoint);
@@ -140,7 +144,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       auto current = at == std::string::npos ? std::nullopt : CmaEs::Restore(all.substr(at));
       if (current && current->mean().size() != mean.size()) {
         return Error{checkpoint + ": a " + std::to_string(current->mean().size()) + "-D run, resumed as " +
-                     std::to_string(mean.size()) + "-D (give --feedback exactly when the run had it)"};
+                     std::to_string(mean.size()) + "-D (give --feedback and --search-duty exactly when the run had them)"};
       }
       return Error{checkpoint + ": not a valid checkpoint"};
     }

@@ -57,7 +57,10 @@ struct TunerOptions {
   bool self_collision_rule = true;  // the referee's rule in every trial (see WalkTrialOptions)
   double arms_out_rad = 0.0;        // every candidate's (and the written set's) arms_out_rad (not searched)
   double support_push_m = 0.0;      // every candidate's (and the written set's) support_push_m (not searched)
-  double duty_factor = loco::kDesignDutyFactor;  // every candidate's (and the written set's) duty_factor (not searched)
+  // Every candidate's (and the written set's) duty_factor; with search_duty, only where the search starts
+  // without a start set.
+  double duty_factor = loco::kDesignDutyFactor;
+  bool search_duty = false;  // also search the duty factor: one more dimension, after the feedback gains
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads

@@ -77,6 +77,8 @@ int main(int argc, char** argv) {
                  "the fraction of each leg's cycle in support for every candidate, written into the set (not searched; 0.5: the "
                  "design; below it a flight phase)")
       ->check(CLI::Range(nomo::loco::kMinDutyFactor, nomo::loco::kMaxDutyFactor));
+  app.add_flag("--search-duty", o.search_duty,
+               "also search the duty factor (one more dimension), starting from the start set's or --duty-factor");
   bool no_self_collision_rule = false;
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
                "trials without the referee's self-collision rule (as every run before it was modelled here)");

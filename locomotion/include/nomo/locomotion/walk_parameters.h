@@ -46,6 +46,9 @@ inline constexpr double kMaxSupportPushM = 0.03;       // WalkParameters::suppor
 inline constexpr double kDesignDutyFactor = 0.5;       // WalkParameters::duty_factor: the design's
 inline constexpr double kMinDutyFactor = 0.3;          // ... and its bounds in a set file
 inline constexpr double kMaxDutyFactor = 0.7;
+// The duty factor as the tuner searches it (`nomo-gait-tune --search-duty`): [0,1] <-> its bounds.
+inline double DutyFactorFromUnit(double u) { return kMinDutyFactor + u * (kMaxDutyFactor - kMinDutyFactor); }
+inline double DutyFactorToUnit(double duty) { return (duty - kMinDutyFactor) / (kMaxDutyFactor - kMinDutyFactor); }
 // Lying and getting up, the arms are held at least this far out (shoulder roll): legs straight and arms
 // along the body, the lower arms overlap the thighs' boxes by 3.1-3.8 cm, and the joint angles a fall
 // leaves take that past the referee's 4 cm self-collision tolerance (1 s frozen).
