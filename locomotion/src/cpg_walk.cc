@@ -82,6 +82,7 @@ WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) 
   p.arms_out_rad = a.arms_out_rad + u * (b.arms_out_rad - a.arms_out_rad);
   p.support_push_m = a.support_push_m + u * (b.support_push_m - a.support_push_m);
   p.duty_factor = a.duty_factor + u * (b.duty_factor - a.duty_factor);
+  p.support_push_peak = a.support_push_peak + u * (b.support_push_peak - a.support_push_peak);
   p.ranges = u < 1.0 ? WalkRanges::kExtended : b.ranges;  // in between, a blend may leave either box
   return p;
 }
@@ -118,13 +119,16 @@ LocomotionLimits CpgWalk::Limits() const {
   return l;
 }
 
-Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, double H, double push) {
+Eigen::Vector3d CpgWalk::LegTrajectory(double phase, double alpha, double h, double H, double push, double push_peak) {
   // The design's x axis points backward (x = alpha cos phi moves the swing foot from +alpha to -alpha),
   // so forward = -alpha cos phi: forward during swing, backward (pushing the body on) during support.
   const double s = std::sin(phase);
   const double forward = -alpha * std::cos(phase);
-  const double z = s >= 0.0 ? -H + h * s : -H + push * s;
-  return {0.0, forward, z};
+  if (s >= 0.0 || push_peak == kMidStancePushPeak) return {0.0, forward, s >= 0.0 ? -H + h * s : -H + push * s};
+  // A push peaking elsewhere: the support fraction u in [0, 1) mapped so that push_peak goes to 1/2.
+  const double u = std::clamp((PhaseOscillators::Wrap(phase) - kPi) / kPi, 0.0, 1.0);
+  const double w = u < push_peak ? 0.5 * u / push_peak : 0.5 + 0.5 * (u - push_peak) / (1.0 - push_peak);
+  return {0.0, forward, -H - push * std::sin(kPi * w)};
 }
 
 double CpgWalk::DesignPhase(double phase, double duty) {
@@ -175,7 +179,7 @@ void CpgWalk::SetArms(PerJoint<double>& targets) const {
 void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, double yaw, double roll,
                          PerJoint<double>& targets) const {
   const double lift = params_.h_m * start_ramp_;
-  Eigen::Vector3d p = LegTrajectory(phase, alpha, lift, params_.H_m, params_.support_push_m);
+  Eigen::Vector3d p = LegTrajectory(phase, alpha, lift, params_.H_m, params_.support_push_m, params_.support_push_peak);
   p.x() += lateral;
   // Turning: the leg's yaw about the vertical through the hip, ground frame.
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -78,7 +78,7 @@ GaitKinematics AnalyseGaitKinematics(const RobotModel& model, const WalkParamete
       now[k] = torso_to_ground * AnkleInHip(model, leg, LegAngles(targets, leg));
       before[k] = torso_to_ground * AnkleInHip(model, leg, LegAngles(previous, leg));
       const double phase = CpgWalk::DesignPhase(leg == Side::kLeft ? st.left_phase : st.right_phase, p.duty_factor);
-      const Eigen::Vector3d design = CpgWalk::LegTrajectory(phase, st.alpha_m, p.h_m, p.H_m, p.support_push_m);
+      const Eigen::Vector3d design = CpgWalk::LegTrajectory(phase, st.alpha_m, p.h_m, p.H_m, p.support_push_m, p.support_push_peak);
       // Sagittal plane only: the sway tilts the leg sideways on purpose.
       g.max_ankle_error_m = std::max(g.max_ankle_error_m, std::hypot(design.y() - now[k].y(), design.z() - now[k].z()));
     }

@@ -192,6 +192,7 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
   p.d_gain = w.Double("d_gain", -5.0, 5.0);
   p.arms_out_rad = LoadAngle(w, "arms_out", kMaxArmsOutDeg, true);
   p.support_push_m = w.OptionalDouble("support_push_m", 0.0, kMaxSupportPushM).value_or(0.0);
+  p.support_push_peak = w.OptionalDouble("support_push_peak", kMinPushPeak, kMaxPushPeak).value_or(kMidStancePushPeak);
   p.duty_factor = w.OptionalDouble("duty_factor", kMinDutyFactor, kMaxDutyFactor).value_or(kDesignDutyFactor);
   // The bounds that depend on the leg lengths and on other parameters.
   if (auto s = WalkParameterRanges(model.Legs(), p.ranges).Validate(p); !s) w.Fail("H_m", s.error().message);
@@ -239,10 +240,14 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
     std::snprintf(buf, sizeof buf, "# Not one of the twelve: the support leg's extension mid-stance.\nsupport_push_m = %.17g\n", p.support_push_m);
     out << buf;
   }
+  // The shortest digits that load back bit for bit (0.45, not 0.45000000000000001).
+  const auto shortest = [&buf](double v) { return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr); };
+  if (p.support_push_peak != kMidStancePushPeak) {
+    out << "# Not one of the twelve: where in support the push peaks (0.5: mid-stance).\nsupport_push_peak = "
+        << shortest(p.support_push_peak) << "\n";
+  }
   if (p.duty_factor != kDesignDutyFactor) {
-    // The shortest digits that load back bit for bit (0.45, not 0.45000000000000001).
-    const auto end = std::to_chars(buf, buf + sizeof buf, p.duty_factor).ptr;
-    out << "# Not one of the twelve: the fraction of each leg's cycle in support.\nduty_factor = " << std::string(buf, end) << "\n";
+    out << "# Not one of the twelve: the fraction of each leg's cycle in support.\nduty_factor = " << shortest(p.duty_factor) << "\n";
   }
   if (p.feedback.Any()) {
     std::snprintf(buf, sizeof buf,

@@ -111,6 +111,39 @@ TEST(TrajectoryTest, SupportPushExtendsTheLegMidStance) {
   EXPECT_NEAR(CpgWalk::LegTrajectory(kTwoPi - 1e-9, alpha, h, H, push).z(), -H, 1e-9);
 }
 
+// With a later push peak the support leg extends through most of the support, deepest (-H - push) at
+// that fraction of it, and folds back to -H by lift-off: a push-off. Swing and sweep are unchanged, and
+// the default peak is the mid-stance push bit for bit.
+TEST(TrajectoryTest, LatePushPeakExtendsTheLegLateInSupport) {
+  const double alpha = 0.04, h = 0.03, H = 0.2, push = 0.01, peak = 0.8;
+  double deepest_z = 0.0, deepest_at = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    const double phi = kTwoPi * i / 1000.0;
+    const Eigen::Vector3d mid = CpgWalk::LegTrajectory(phi, alpha, h, H, push);
+    EXPECT_EQ(CpgWalk::LegTrajectory(phi, alpha, h, H, push, 0.5), mid);
+    const Eigen::Vector3d late = CpgWalk::LegTrajectory(phi, alpha, h, H, push, peak);
+    EXPECT_DOUBLE_EQ(late.y(), mid.y());
+    if (std::sin(phi) >= 0) {
+      EXPECT_DOUBLE_EQ(late.z(), mid.z());
+    } else {
+      EXPECT_LE(late.z(), -H);
+      EXPECT_GE(late.z(), -H - push - 1e-12);
+      if (late.z() < deepest_z) {
+        deepest_z = late.z();
+        deepest_at = (phi - kPi) / kPi;
+      }
+    }
+  }
+  EXPECT_NEAR(deepest_z, -H - push, 1e-6);
+  EXPECT_NEAR(deepest_at, peak, 0.002);
+  // Three quarters into the support it is still extending, where the mid-stance push is folding back.
+  const double at = kPi + 0.75 * kPi;
+  EXPECT_LT(CpgWalk::LegTrajectory(at + 0.01, alpha, h, H, push, peak).z(), CpgWalk::LegTrajectory(at, alpha, h, H, push, peak).z());
+  EXPECT_GT(CpgWalk::LegTrajectory(at + 0.01, alpha, h, H, push).z(), CpgWalk::LegTrajectory(at, alpha, h, H, push).z());
+  EXPECT_NEAR(CpgWalk::LegTrajectory(kTwoPi - 1e-9, alpha, h, H, push, peak).z(), -H, 1e-7);
+  EXPECT_NEAR(CpgWalk::LegTrajectory(kPi + 1e-9, alpha, h, H, push, peak).z(), -H, 1e-7);
+}
+
 // support_push_m: optional in a set (0 = the design), written back only when set, bounded; the robot
 // stands on the mid-stance pose, so with a push its knees are straighter.
 TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) {
@@ -131,6 +164,15 @@ TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) 
   CpgWalk(m, *q).StandPose(pushed_stand);
   EXPECT_LT(std::abs(pushed_stand[JointId::kLKneePitch]), std::abs(flat_stand[JointId::kLKneePitch]) - 0.01);
   ExpectLoadRefusesNaming(file, m, "support_push_m = 0.05", "support_push_m");
+  // Its peak: written only when not mid-stance, in its shortest digits, and bounded.
+  EXPECT_EQ(FileText(file).find("support_push_peak"), std::string::npos);
+  pushed.support_push_peak = 0.75;
+  ASSERT_TRUE(SaveWalkParameters(file, pushed, 3, "push-off").ok());
+  EXPECT_NE(FileText(file).find("\nsupport_push_peak = 0.75\n"), std::string::npos) << FileText(file);
+  auto off = LoadWalkParameters(file, m);
+  ASSERT_TRUE(off.ok()) << off.error().message;
+  EXPECT_EQ(off->support_push_peak, 0.75);
+  ExpectLoadRefusesNaming(file, m, "support_push_peak = 1", "support_push_peak");
 }
 
 // The duty factor warps the oscillator phase: the identity at the design's one half; otherwise the

@@ -74,6 +74,12 @@ awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" 
 if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/push/type1.toml" --out "$out/push2" 2>"$out/push2.err"; then echo "mismatched push accepted" >&2; exit 1; fi
 grep -q "support_push_m is 0.01" "$out/push2.err"
 if "$bin" --robot-type 1 --generations 1 --support-push 0.5 --out "$out/push3" 2>/dev/null; then echo "--support-push 0.5 accepted" >&2; exit 1; fi
+# --push-peak: written into the set; a start set with another is refused, and so is one out of range.
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --support-push 0.01 --push-peak 0.75 --out "$out/peak" 2>/dev/null | grep "best fitness" > /dev/null
+grep -q '^support_push_peak = 0.75$' "$out/peak/type1.toml"
+if "$bin" --robot-type 1 --generations 1 --window 1 --support-push 0.01 --start "$out/peak/type1.toml" --out "$out/peak2" 2>"$out/peak2.err"; then echo "mismatched push peak accepted" >&2; exit 1; fi
+grep -q "support_push_peak is 0.75" "$out/peak2.err"
+if "$bin" --robot-type 1 --generations 1 --push-peak 1.5 --out "$out/peak3" 2>/dev/null; then echo "--push-peak 1.5 accepted" >&2; exit 1; fi
 # --duty-factor: every candidate's support fraction, written into the set, measured as written; a start
 # set with another one is refused, and so is one out of its range.
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --duty-factor 0.45 --out "$out/duty" 2>/dev/null > "$out/duty.txt"

@@ -42,6 +42,7 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
   p.roll_max_rad = DegToRad(RadToDeg(p.roll_max_rad));
   p.arms_out_rad = o.arms_out_rad;
   p.support_push_m = o.support_push_m;
+  p.support_push_peak = o.support_push_peak;
   p.duty_factor = o.duty_factor;
   if (o.feedback && u.size() >= static_cast<Eigen::Index>(loco::WalkParameters::kCount + loco::WalkFeedback::kCount)) {
     std::array<double, loco::WalkFeedback::kCount> f{};
@@ -116,6 +117,10 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     if (p->support_push_m != o.support_push_m) {
       return Error{start + ": its support_push_m is " + std::to_string(p->support_push_m) + ", the run's " +
                    std::to_string(o.support_push_m) + " (give --support-push to match; the push is not searched)"};
+    }
+    if (p->support_push_peak != o.support_push_peak) {
+      return Error{start + ": its support_push_peak is " + std::to_string(p->support_push_peak) + ", the run's " +
+                   std::to_string(o.support_push_peak) + " (give --push-peak to match; it is not searched)"};
     }
     if (!o.search_duty && p->duty_factor != o.duty_factor) {
       return Error{start + ": its duty_factor is " + std::to_string(p->duty_factor) + ", the run's " +

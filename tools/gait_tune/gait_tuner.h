@@ -57,6 +57,7 @@ struct TunerOptions {
   bool self_collision_rule = true;  // the referee's rule in every trial (see WalkTrialOptions)
   double arms_out_rad = 0.0;        // every candidate's (and the written set's) arms_out_rad (not searched)
   double support_push_m = 0.0;      // every candidate's (and the written set's) support_push_m (not searched)
+  double support_push_peak = loco::kMidStancePushPeak;  // every candidate's (and the written set's) support_push_peak (not searched)
   // Every candidate's (and the written set's) duty_factor; with search_duty, only where the search starts
   // without a start set.
   double duty_factor = loco::kDesignDutyFactor;

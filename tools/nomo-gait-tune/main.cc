@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
   app.add_option("--support-push", o.support_push_m,
                  "the support leg's extension mid-stance in metres for every candidate, written into the set (not searched; 0: the design)")
       ->check(CLI::Range(0.0, nomo::loco::kMaxSupportPushM));
+  app.add_option("--push-peak", o.support_push_peak,
+                 "where in support the push peaks, a fraction of the support from touch-down, written into the set (not "
+                 "searched; 0.5: mid-stance, later: a push-off)")
+      ->check(CLI::Range(nomo::loco::kMinPushPeak, nomo::loco::kMaxPushPeak));
   app.add_option("--duty-factor", o.duty_factor,
                  "the fraction of each leg's cycle in support for every candidate, written into the set (not searched; 0.5: the "
                  "design; below it a flight phase)")

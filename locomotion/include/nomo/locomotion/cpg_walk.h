@@ -115,8 +115,9 @@ class CpgWalk {
 
   // Ankle target of one leg relative to its hip, ground-aligned frame (x right, y forward, z up), for a
   // leg phase and amplitude: swing (sin phi >= 0) follows the ellipse, support the line (or, with a
-  // push, the lower half-ellipse down to -H - push).
-  static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m, double push_m = 0.0);
+  // push, the lower half-ellipse down to -H - push, or with a later push_peak its skewed version).
+  static Eigen::Vector3d LegTrajectory(double phase, double alpha_m, double h_m, double H_m, double push_m = 0.0,
+                                       double push_peak = kMidStancePushPeak);
   // The design's leg phase for an oscillator phase and a duty factor (WalkParameters::duty_factor): the
   // support half [pi, 2 pi) takes `duty` of the cycle from the oscillator phase pi on, the swing half
   // [0, pi) the rest, both at a constant rate. The identity at the design's 0.5 (bit for bit).

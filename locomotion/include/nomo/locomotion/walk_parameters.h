@@ -43,6 +43,9 @@ inline constexpr double kExtendedMaxOmega = 20.0;     // rad/s
 inline constexpr double kExtendedMaxTiltDeg = 50.0;
 inline constexpr double kMaxArmsOutDeg = 45.0;         // WalkParameters::arms_out_rad, in a set file
 inline constexpr double kMaxSupportPushM = 0.03;       // WalkParameters::support_push_m, in a set file
+inline constexpr double kMidStancePushPeak = 0.5;      // WalkParameters::support_push_peak: mid-stance
+inline constexpr double kMinPushPeak = 0.05;          // ... and its bounds in a set file
+inline constexpr double kMaxPushPeak = 0.95;
 inline constexpr double kDesignDutyFactor = 0.5;       // WalkParameters::duty_factor: the design's
 inline constexpr double kMinDutyFactor = 0.3;          // ... and its bounds in a set file
 inline constexpr double kMaxDutyFactor = 0.7;
@@ -78,6 +81,11 @@ struct WalkParameters {
   // Standing is the mid-stance pose, so the robot stands H + push tall. A push beyond the leg's reach
   // is stretched straight by the IK, like any target out of reach.
   double support_push_m = 0.0;
+  // Where in support the push peaks, as a fraction of the support from touch-down ([walk]
+  // support_push_peak, default 0.5 = mid-stance, z = -H + push sin(phi)). Later, the leg extends through
+  // most of the support and folds back just before it lifts: a push-off. The extension is
+  // sin(pi w) with w the support fraction mapped piecewise linearly so that the peak falls here.
+  double support_push_peak = kMidStancePushPeak;
   // Not one of the twelve either: the fraction of each leg's cycle it spends in support ([walk]
   // duty_factor, default 0.5 = the design's halves, sin(phi) < 0). The leg's phase is warped piecewise
   // linearly (CpgWalk::DesignPhase) so that the design's support half takes this fraction of the
