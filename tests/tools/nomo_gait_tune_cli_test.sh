@@ -63,33 +63,29 @@ if "$bin" --robot-type 1 --generations 1 --ranges wide --out "$out/wide" 2>/dev/
 grep -q '^arms_out_deg = 10$' "$out/arms/type1.toml"
 if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/arms/type1.toml" --out "$out/arms2" 2>"$out/arms2.err"; then echo "mismatched arms accepted" >&2; exit 1; fi
 grep -q "arms_out_deg is 10" "$out/arms2.err"
-# --support-push: every candidate's support-leg extension, written into the set, measured as written;
-# a start set with another push is refused.
-"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --support-push 0.01 --out "$out/push" 2>/dev/null > "$out/push.txt"
-grep -q '^support_push_m = 0.01$' "$out/push/type1.toml"
-best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/push.txt")
-measured=$("$bin" evaluate --params "$out/push/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
-# The run prints 3 decimals and evaluate 4: equal up to their two roundings (0.0005 + 0.00005).
-awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
-if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/push/type1.toml" --out "$out/push2" 2>"$out/push2.err"; then echo "mismatched push accepted" >&2; exit 1; fi
-grep -q "support_push_m is 0.01" "$out/push2.err"
-if "$bin" --robot-type 1 --generations 1 --support-push 0.5 --out "$out/push3" 2>/dev/null; then echo "--support-push 0.5 accepted" >&2; exit 1; fi
-# --push-peak: written into the set; a start set with another is refused, and so is one out of range.
-"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --support-push 0.01 --push-peak 0.75 --out "$out/peak" 2>/dev/null | grep "best fitness" > /dev/null
-grep -q '^support_push_peak = 0.75$' "$out/peak/type1.toml"
-if "$bin" --robot-type 1 --generations 1 --window 1 --support-push 0.01 --start "$out/peak/type1.toml" --out "$out/peak2" 2>"$out/peak2.err"; then echo "mismatched push peak accepted" >&2; exit 1; fi
-grep -q "support_push_peak is 0.75" "$out/peak2.err"
-if "$bin" --robot-type 1 --generations 1 --push-peak 1.5 --out "$out/peak3" 2>/dev/null; then echo "--push-peak 1.5 accepted" >&2; exit 1; fi
-# --duty-factor: every candidate's support fraction, written into the set, measured as written; a start
-# set with another one is refused, and so is one out of its range.
-"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --duty-factor 0.45 --out "$out/duty" 2>/dev/null > "$out/duty.txt"
-grep -q '^duty_factor = 0.45$' "$out/duty/type1.toml"
-best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/duty.txt")
-measured=$("$bin" evaluate --params "$out/duty/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
-awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
-if "$bin" --robot-type 1 --generations 1 --window 1 --start "$out/duty/type1.toml" --out "$out/duty2" 2>"$out/duty2.err"; then echo "mismatched duty factor accepted" >&2; exit 1; fi
-grep -q "duty_factor is 0.45" "$out/duty2.err"
-if "$bin" --robot-type 1 --generations 1 --duty-factor 0.9 --out "$out/duty3" 2>/dev/null; then echo "--duty-factor 0.9 accepted" >&2; exit 1; fi
+# A walk key that an option gives every candidate, not searched: written into the set, measured as
+# written; a start set with another value is refused, naming the key, and so is a value out of range.
+# fixed_key NAME KEY VALUE BAD_VALUE OPTION... (the options, with the one under test last but one)
+fixed_key() {
+  local name="$1" key="$2" value="$3" bad="$4"; shift 4
+  "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 "$@" --out "$out/$name" 2>/dev/null > "$out/$name.txt"
+  grep -q "^$key = $value\$" "$out/$name/type1.toml"
+  local best measured
+  best=$(sed -n 's/.*best fitness \([-0-9.]*\) after.*/\1/p' "$out/$name.txt")
+  measured=$("$bin" evaluate --params "$out/$name/type1.toml" --robot-type 1 --window 1 | sed -n 's/^{"fitness": \([-0-9.]*\),.*/\1/p')
+  # The run prints 3 decimals and evaluate 4: equal up to their two roundings (0.0005 + 0.00005).
+  awk -v a="$best" -v b="$measured" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.0006 && d > -0.0006) }'
+  # The same options without the one under test (the last two words).
+  local others=("${@:1:$#-2}") option="${@: -2:1}"
+  if "$bin" --robot-type 1 --generations 1 --window 1 "${others[@]}" --start "$out/$name/type1.toml" --out "$out/${name}2" 2>"$out/${name}2.err"; then
+    echo "$name: a start set with another $key accepted" >&2; exit 1
+  fi
+  grep -q "$key is $value" "$out/${name}2.err"
+  if "$bin" --robot-type 1 --generations 1 "$option" "$bad" --out "$out/${name}3" 2>/dev/null; then echo "$option $bad accepted" >&2; exit 1; fi
+}
+fixed_key push support_push_m 0.01 0.5 --support-push 0.01
+fixed_key peak support_push_peak 0.75 1.5 --support-push 0.01 --push-peak 0.75
+fixed_key duty duty_factor 0.45 0.9 --duty-factor 0.45
 # --trace: a header, a line every 0.1 s (1 s standing + 2 s walking, or fewer after a fall), then the JSON.
 "$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --window 2 --trace > "$out/trace.txt"
 head -1 "$out/trace.txt" | grep -q "^t_s torso_x torso_y torso_z pitch_deg"
