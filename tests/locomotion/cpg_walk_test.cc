@@ -38,6 +38,19 @@ void ExpectLoadRefusesNaming(const std::string& file, const RobotModel& m, const
   EXPECT_NE(bad.error().message.find(key), std::string::npos) << bad.error().message;
 }
 
+// An optional [walk] key: not written for `base` (its default), written for `changed` and loaded back
+// into `loaded`, whose field the caller compares with `changed`'s (bit for bit).
+void ExpectOptionalKeyRoundTrips(const RobotModel& m, const std::string& file, const WalkParameters& base,
+                                 const WalkParameters& changed, const std::string& key, WalkParameters* loaded) {
+  ASSERT_TRUE(SaveWalkParameters(file, base, 3, "default").ok());
+  EXPECT_EQ(FileText(file).find(key), std::string::npos);
+  ASSERT_TRUE(SaveWalkParameters(file, changed, 3, "changed").ok());
+  EXPECT_NE(FileText(file).find("\n" + key + " = "), std::string::npos) << FileText(file);
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  *loaded = *q;
+}
+
 TEST(PhaseOscillatorsTest, LockWithLegsInAntiPhaseFromThePapersInitialConditions) {
   PhaseOscillators osc(6.0, 0.5, 0.5);  // phi = (0, pi, 0): already the locked pattern
   for (int i = 0; i < 500; ++i) osc.Step(0.02);
@@ -151,27 +164,21 @@ TEST(WalkParametersTest, SupportPushRoundTripsIsBoundedAndStraightensTheStance) 
   WalkParameters p = *LoadWalkParameters(NOMO_CONFIG_DIR, 3, m);
   ASSERT_EQ(p.support_push_m, 0.0);
   const std::string file = ::testing::TempDir() + "/walk_push.toml";
-  ASSERT_TRUE(SaveWalkParameters(file, p, 3, "flat").ok());
-  EXPECT_EQ(FileText(file).find("support_push_m"), std::string::npos);
-  WalkParameters pushed = p;
+  WalkParameters pushed = p, q;
   pushed.support_push_m = 0.0123456789012345;
-  ASSERT_TRUE(SaveWalkParameters(file, pushed, 3, "pushed").ok());
-  auto q = LoadWalkParameters(file, m);
-  ASSERT_TRUE(q.ok()) << q.error().message;
-  EXPECT_EQ(q->support_push_m, pushed.support_push_m);  // bit for bit
+  ExpectOptionalKeyRoundTrips(m, file, p, pushed, "support_push_m", &q);
+  EXPECT_EQ(q.support_push_m, pushed.support_push_m);
   PerJoint<double> flat_stand, pushed_stand;
   CpgWalk(m, p).StandPose(flat_stand);
-  CpgWalk(m, *q).StandPose(pushed_stand);
+  CpgWalk(m, q).StandPose(pushed_stand);
   EXPECT_LT(std::abs(pushed_stand[JointId::kLKneePitch]), std::abs(flat_stand[JointId::kLKneePitch]) - 0.01);
   ExpectLoadRefusesNaming(file, m, "support_push_m = 0.05", "support_push_m");
   // Its peak: written only when not mid-stance, in its shortest digits, and bounded.
-  EXPECT_EQ(FileText(file).find("support_push_peak"), std::string::npos);
-  pushed.support_push_peak = 0.75;
-  ASSERT_TRUE(SaveWalkParameters(file, pushed, 3, "push-off").ok());
+  WalkParameters push_off = pushed, off;
+  push_off.support_push_peak = 0.75;
+  ExpectOptionalKeyRoundTrips(m, file, pushed, push_off, "support_push_peak", &off);
   EXPECT_NE(FileText(file).find("\nsupport_push_peak = 0.75\n"), std::string::npos) << FileText(file);
-  auto off = LoadWalkParameters(file, m);
-  ASSERT_TRUE(off.ok()) << off.error().message;
-  EXPECT_EQ(off->support_push_peak, 0.75);
+  EXPECT_EQ(off.support_push_peak, 0.75);
   ExpectLoadRefusesNaming(file, m, "support_push_peak = 1", "support_push_peak");
 }
 
@@ -224,15 +231,11 @@ TEST(WalkParametersTest, DutyFactorRoundTripsIsBoundedAndScalesTheSpeed) {
   WalkParameters p = *LoadWalkParameters(NOMO_CONFIG_DIR, 3, m);
   ASSERT_EQ(p.duty_factor, 0.5);
   const std::string file = ::testing::TempDir() + "/walk_duty.toml";
-  ASSERT_TRUE(SaveWalkParameters(file, p, 3, "design").ok());
-  EXPECT_EQ(FileText(file).find("duty_factor"), std::string::npos);
-  WalkParameters running = p;
+  WalkParameters running = p, q;
   running.duty_factor = 0.41234567890123;
-  ASSERT_TRUE(SaveWalkParameters(file, running, 3, "running").ok());
-  auto q = LoadWalkParameters(file, m);
-  ASSERT_TRUE(q.ok()) << q.error().message;
-  EXPECT_EQ(q->duty_factor, running.duty_factor);  // bit for bit
-  EXPECT_NEAR(CpgWalk(m, *q).Limits().max_forward_m_s, CpgWalk(m, p).Limits().max_forward_m_s * 0.5 / running.duty_factor, 1e-12);
+  ExpectOptionalKeyRoundTrips(m, file, p, running, "duty_factor", &q);
+  EXPECT_EQ(q.duty_factor, running.duty_factor);
+  EXPECT_NEAR(CpgWalk(m, q).Limits().max_forward_m_s, CpgWalk(m, p).Limits().max_forward_m_s * 0.5 / running.duty_factor, 1e-12);
   ExpectLoadRefusesNaming(file, m, "duty_factor = 0.2", "duty_factor");
   ExpectLoadRefusesNaming(file, m, "duty_factor = 0.8", "duty_factor");
 }

@@ -143,6 +143,15 @@ TunerOptions TinyRun(const std::string& name, int generations, double sigma0) {
   return o;
 }
 
+// Resuming the run in o.out_dir with options of another dimension is refused with `message`.
+void ExpectResumeRefused(TunerOptions o, const std::string& message) {
+  o.resume = true;
+  o.generations = 2;
+  auto mismatched = RunTuner(o, nullptr);
+  ASSERT_FALSE(mismatched.ok());
+  EXPECT_NE(mismatched.error().message.find(message), std::string::npos) << mismatched.error().message;
+}
+
 TEST(GaitTunerTest, RunsWritesResumesAndProducesALoadableParameterFile) {
   TunerOptions o = TinyRun("gait_tune_run", 2, 0.05);
   const std::string out = o.out_dir;
@@ -244,11 +253,7 @@ TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_NEAR(loaded->feedback.hip_pitch_per_rad, r->best.feedback.hip_pitch_per_rad, 1e-5);
   o.feedback = false;
-  o.resume = true;
-  o.generations = 2;
-  auto mismatched = RunTuner(o, nullptr);
-  ASSERT_FALSE(mismatched.ok());
-  EXPECT_NE(mismatched.error().message.find("16-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
+  ExpectResumeRefused(o, "16-D run, resumed as 12-D");
 }
 
 // --search-duty adds one dimension, after the feedback gains: the duty factor, from --duty-factor (or
@@ -282,11 +287,7 @@ TEST(GaitTunerTest, SearchedDutyFactorStartsWhereAskedIsWrittenAndRefusesAMismat
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("duty_factor"), std::string::npos) << refused.error().message;
   o.search_duty = false;
-  o.resume = true;
-  o.generations = 2;
-  auto mismatched = RunTuner(o, nullptr);
-  ASSERT_FALSE(mismatched.ok());
-  EXPECT_NE(mismatched.error().message.find("13-D run, resumed as 12-D"), std::string::npos) << mismatched.error().message;
+  ExpectResumeRefused(o, "13-D run, resumed as 12-D");
 }
 
 // --ranges extended: decoded into the wider box, the written set says so and loads; an extended set
