@@ -10,7 +10,7 @@ test -f "$out/run/type1.toml" && test -f "$out/run/checkpoint.txt"
 test "$(wc -l < "$out/run/generations.csv")" -eq 3
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 3 --window 1 --resume --out "$out/run" 2>/dev/null | grep -q "after 3 generations"
 json="$("$bin" evaluate --params "$out/run/type1.toml" --robot-type 1 --trials 2 --window 2)"
-echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d and d["self_collision_fouls"] >= d["trials_with_self_collisions"] >= 0, d'
+echo "$json" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["trials"]==2 and "fitness" in d and "forward_speed_m_s" in d and "falls" in d and len(d["fall_times_s"]) == d["falls"] and d["self_collision_fouls"] >= d["trials_with_self_collisions"] >= 0, d'
 # The kinematics fields, of a set that walks (the tiny run's best may fall at once).
 walks="$("$bin" evaluate --params "$root/config/walk/type1.toml" --robot-type 1 --trials 1 --window 2)"
 echo "$walks" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert 0 < d["trackable_speed_m_s"] <= d["sweep_speed_m_s"] and d["peak_joint"].startswith(("l", "r")) and d["stride_hz"] > 0, d'
@@ -107,6 +107,8 @@ before="$("$bin" --fall-penalty 3 --no-self-collision-rule evaluate --params "$o
 import json, sys
 a, b, c = (json.loads(s) for s in sys.argv[1:])
 assert a["falls"] == 1 and b["falls"] == 1, (a, b)
+# When it fell: one time per fall, inside the 4 s window.
+assert len(a["fall_times_s"]) == 1 and 0.0 < a["fall_times_s"][0] <= 4.0, a
 assert abs(b["fitness"] - (a["fitness"] - 3.0)) < 1e-3, (a, b)
 assert c["fitness"] == b["fitness"], (b, c)
 PY

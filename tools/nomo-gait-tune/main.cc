@@ -278,6 +278,7 @@ int main(int argc, char** argv) {
     }
     double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0, stride_hz = 0;
     int falls = 0, self_collisions = 0, collided = 0;
+    std::string fall_times;  // JSON array items: when each fall happened, seconds since the walk started
     for (int k = 0; k < trials; ++k) {
       nomo::tune::WalkTrialOptions t;
       t.window_s = window;
@@ -298,7 +299,12 @@ int main(int argc, char** argv) {
       laps += r.laps;
       radial += r.radial_error_m;
       stride_hz += r.stride_hz;
-      falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
+      if (r.fell || r.fell_stopping || r.fell_turning) {
+        ++falls;
+        char item[32];
+        std::snprintf(item, sizeof item, "%s%.2f", fall_times.empty() ? "" : ", ", r.fall_time_s);
+        fall_times += item;
+      }
       self_collisions += r.self_collision_fouls;
       collided += r.self_collision_fouls > 0 ? 1 : 0;
     }
@@ -309,9 +315,9 @@ int main(int argc, char** argv) {
     } else {
       // What the set's full-speed stride asks of the joints (kinematics, see `stride`).
       const nomo::loco::GaitKinematics g = nomo::loco::AnalyseGaitKinematics(*model, *params);
-      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"self_collision_fouls\": %d, "
+      std::printf("{\"fitness\": %.4f, \"forward_speed_m_s\": %.4f, \"lateral_drift_m\": %.4f, \"falls\": %d, \"fall_times_s\": [%s], \"self_collision_fouls\": %d, "
                   "\"trials_with_self_collisions\": %d, \"trials\": %d, \"stride_hz\": %.4f, \"sweep_speed_m_s\": %.4f, \"trackable_speed_m_s\": %.4f, \"peak_joint\": \"%s\", \"peak_joint_rate_rad_s\": %.3f}\n",
-                  fitness / trials, mean_speed / trials, lateral / trials, falls, self_collisions, collided, trials, stride_hz / trials, g.sweep_speed_m_s, g.trackable_speed_m_s,
+                  fitness / trials, mean_speed / trials, lateral / trials, falls, fall_times.c_str(), self_collisions, collided, trials, stride_hz / trials, g.sweep_speed_m_s, g.trackable_speed_m_s,
                   std::string(nomo::EffectorName(g.peak_joint)).c_str(), g.peak_joint_rate_rad_s);
     }
     return 0;
