@@ -290,6 +290,54 @@ TEST(GaitTunerTest, SearchedDutyFactorStartsWhereAskedIsWrittenAndRefusesAMismat
   ExpectResumeRefused(o, "13-D run, resumed as 12-D");
 }
 
+// --search-push adds two dimensions, after the duty factor: the support push and its peak, from
+// --support-push and --push-peak (or the start set's), written into the set; a start set's other push is
+// then no mismatch, and a 14-D checkpoint does not resume as a 12-D run.
+TEST(GaitTunerTest, SearchedPushAndPeakStartWhereAskedAreWrittenAndRefuseAMismatchedResume) {
+  TunerOptions o = TinyRun("gait_tune_push", 1, 1e-4);
+  o.search_push = true;
+  EXPECT_EQ(SearchDimension(o), 14);
+  o.search_duty = true;
+  o.feedback = true;
+  EXPECT_EQ(SearchDimension(o), 19);
+  o.feedback = false;
+  // With the duty factor searched too, each extra keeps its own coordinate.
+  o.duty_factor = 0.46;
+  o.support_push_m = 0.01;
+  o.support_push_peak = 0.7;
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_NEAR(r->best.duty_factor, 0.46, 2e-3);
+  EXPECT_NEAR(r->best.support_push_m, 0.01, 1e-4);  // sigma 1e-4 of the unit box around the start
+  EXPECT_NEAR(r->best.support_push_peak, 0.7, 2e-3);
+  EXPECT_NE(r->best.support_push_m, 0.01);  // but searched
+  EXPECT_NE(r->best.support_push_peak, 0.7);
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto loaded = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->support_push_m, r->best.support_push_m);
+  EXPECT_EQ(loaded->support_push_peak, r->best.support_push_peak);
+  // From that set as the start, the run's own push and peak left at the design's: the set's are where
+  // the search starts.
+  TunerOptions from = TinyRun("gait_tune_push_from", 1, 1e-4);
+  from.search_push = true;
+  from.search_duty = true;
+  from.start_file = r->params_file;
+  auto again = RunTuner(from, nullptr);
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_NEAR(again->best.support_push_m, 0.01, 2e-4);
+  EXPECT_NEAR(again->best.support_push_peak, 0.7, 4e-3);
+  from.search_push = false;  // not searched: the start set's push is not the run's 0
+  auto refused = RunTuner(from, nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("support_push_m"), std::string::npos) << refused.error().message;
+  TunerOptions p = TinyRun("gait_tune_push_resume", 1, 1e-4);
+  p.search_push = true;
+  ASSERT_TRUE(RunTuner(p, nullptr).ok());
+  p.search_push = false;
+  ExpectResumeRefused(p, "14-D run, resumed as 12-D");
+}
+
 // --ranges extended: decoded into the wider box, the written set says so and loads; an extended set
 // cannot start a design-range run (it would be clamped into Table 1 without a word).
 TEST(GaitTunerTest, ExtendedRangesRunWritesAnExtendedSetThatADesignRunRefusesToStartFrom) {

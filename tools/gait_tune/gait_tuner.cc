@@ -31,8 +31,32 @@ std::uint64_t NoiseRound(const TunerOptions& o, int generation) {
 }
 
 int SearchDimension(const TunerOptions& o) {
-  return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0) + (o.search_duty ? 1 : 0));
+  return static_cast<int>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0) + (o.search_duty ? 1 : 0) +
+                          (o.search_push ? 2 : 0));
 }
+
+namespace {
+
+// Where the searched extras sit in a point of the search space: after the twelve and the feedback gains,
+// the duty factor, then the push and its peak (each index only meaningful when that extra is searched).
+struct ExtraIndices {
+  Eigen::Index duty = 0;
+  Eigen::Index push = 0;
+  Eigen::Index peak = 0;
+};
+
+ExtraIndices Extras(const TunerOptions& o) {
+  ExtraIndices e;
+  Eigen::Index next = static_cast<Eigen::Index>(loco::WalkParameters::kCount + (o.feedback ? loco::WalkFeedback::kCount : 0));
+  if (o.search_duty) e.duty = next++;
+  if (o.search_push) {
+    e.push = next++;
+    e.peak = next++;
+  }
+  return e;
+}
+
+}  // namespace
 
 loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, const Eigen::VectorXd& x, const TunerOptions& o) {
   const Eigen::VectorXd u = CmaEs::ToUnitBox(x);
@@ -49,7 +73,14 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
     p.feedback = loco::WalkFeedback::Decode(f);
   }
-  if (o.search_duty && u.size() == SearchDimension(o)) p.duty_factor = loco::DutyFactorFromUnit(u[u.size() - 1]);
+  if (u.size() == SearchDimension(o)) {
+    const ExtraIndices e = Extras(o);
+    if (o.search_duty) p.duty_factor = loco::DutyFactorFromUnit(u[e.duty]);
+    if (o.search_push) {
+      p.support_push_m = loco::SupportPushFromUnit(u[e.push]);
+      p.support_push_peak = loco::PushPeakFromUnit(u[e.peak]);
+    }
+  }
   return p;
 }
 
@@ -114,13 +145,13 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       return Error{start + ": its arms_out_deg is " + std::to_string(RadToDeg(p->arms_out_rad)) + ", the run's " +
                    std::to_string(RadToDeg(o.arms_out_rad)) + " (give --arms-out to match; the arms are not searched)"};
     }
-    if (p->support_push_m != o.support_push_m) {
+    if (!o.search_push && p->support_push_m != o.support_push_m) {
       return Error{start + ": its support_push_m is " + std::to_string(p->support_push_m) + ", the run's " +
-                   std::to_string(o.support_push_m) + " (give --support-push to match; the push is not searched)"};
+                   std::to_string(o.support_push_m) + " (give --support-push to match, or --search-push)"};
     }
-    if (p->support_push_peak != o.support_push_peak) {
+    if (!o.search_push && p->support_push_peak != o.support_push_peak) {
       return Error{start + ": its support_push_peak is " + std::to_string(p->support_push_peak) + ", the run's " +
-                   std::to_string(o.support_push_peak) + " (give --push-peak to match; it is not searched)"};
+                   std::to_string(o.support_push_peak) + " (give --push-peak to match, or --search-push)"};
     }
     if (!o.search_duty && p->duty_factor != o.duty_factor) {
       return Error{start + ": its duty_factor is " + std::to_string(p->duty_factor) + ", the run's " +
@@ -132,9 +163,17 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       const auto f = p->feedback.Encode();
       for (std::size_t i = 0; i < f.size(); ++i) mean[static_cast<Eigen::Index>(u.size() + i)] = f[i];
     }
-    if (o.search_duty) mean[mean.size() - 1] = loco::DutyFactorToUnit(p->duty_factor);
-  } else if (o.search_duty) {
-    mean[mean.size() - 1] = loco::DutyFactorToUnit(o.duty_factor);
+    if (o.search_duty) mean[Extras(o).duty] = loco::DutyFactorToUnit(p->duty_factor);
+    if (o.search_push) {
+      mean[Extras(o).push] = loco::SupportPushToUnit(p->support_push_m);
+      mean[Extras(o).peak] = loco::PushPeakToUnit(p->support_push_peak);
+    }
+  } else {
+    if (o.search_duty) mean[Extras(o).duty] = loco::DutyFactorToUnit(o.duty_factor);
+    if (o.search_push) {
+      mean[Extras(o).push] = loco::SupportPushToUnit(o.support_push_m);
+      mean[Extras(o).peak] = loco::PushPeakToUnit(o.support_push_peak);
+    }
   }
   if (o.resume) {
     std::ifstream in(checkpoint);
@@ -149,7 +188,7 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       auto current = at == std::string::npos ? std::nullopt : CmaEs::Restore(all.substr(at));
       if (current && current->mean().size() != mean.size()) {
         return Error{checkpoint + ": a " + std::to_string(current->mean().size()) + "-D run, resumed as " +
-                     std::to_string(mean.size()) + "-D (give --feedback and --search-duty exactly when the run had them)"};
+                     std::to_string(mean.size()) + "-D (give --feedback, --search-duty and --search-push exactly when the run had them)"};
       }
       return Error{checkpoint + ": not a valid checkpoint"};
     }

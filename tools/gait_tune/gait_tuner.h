@@ -62,6 +62,9 @@ struct TunerOptions {
   // without a start set.
   double duty_factor = loco::kDesignDutyFactor;
   bool search_duty = false;  // also search the duty factor: one more dimension, after the feedback gains
+  // Also search the support push and its peak: two more dimensions, after the duty factor, starting from
+  // the start set's or support_push_m and support_push_peak.
+  bool search_push = false;
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads

@@ -71,11 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--arms-out", arms_out_deg, "shoulder roll outwards in degrees for every candidate, written into the set (not searched)")
       ->check(CLI::Range(0.0, nomo::loco::kMaxArmsOutDeg));
   app.add_option("--support-push", o.support_push_m,
-                 "the support leg's extension mid-stance in metres for every candidate, written into the set (not searched; 0: the design)")
+                 "the support leg's extension mid-stance in metres for every candidate, written into the set (not searched unless --search-push; 0: the design)")
       ->check(CLI::Range(0.0, nomo::loco::kMaxSupportPushM));
   app.add_option("--push-peak", o.support_push_peak,
                  "where in support the push peaks, a fraction of the support from touch-down, written into the set (not "
-                 "searched; 0.5: mid-stance, later: a push-off)")
+                 "searched unless --search-push; 0.5: mid-stance, later: a push-off)")
       ->check(CLI::Range(nomo::loco::kMinPushPeak, nomo::loco::kMaxPushPeak));
   app.add_option("--duty-factor", o.duty_factor,
                  "the fraction of each leg's cycle in support for every candidate, written into the set (not searched; 0.5: the "
@@ -83,6 +83,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(nomo::loco::kMinDutyFactor, nomo::loco::kMaxDutyFactor));
   app.add_flag("--search-duty", o.search_duty,
                "also search the duty factor (one more dimension), starting from the start set's or --duty-factor");
+  app.add_flag("--search-push", o.search_push,
+               "also search the support push and its peak (two more dimensions), starting from the start set's or "
+               "--support-push and --push-peak");
   bool no_self_collision_rule = false;
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
                "trials without the referee's self-collision rule (as every run before it was modelled here)");

@@ -3,6 +3,7 @@
 // ranges computed from each robot type's leg lengths, mapped to and from [0,1] for the optimiser,
 // and stored per robot type in config/walk/typeT.toml.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string_view>
@@ -52,6 +53,12 @@ inline constexpr double kMaxDutyFactor = 0.7;
 // The duty factor as the tuner searches it (`nomo-gait-tune --search-duty`): [0,1] <-> its bounds.
 inline double DutyFactorFromUnit(double u) { return kMinDutyFactor + u * (kMaxDutyFactor - kMinDutyFactor); }
 inline double DutyFactorToUnit(double duty) { return (duty - kMinDutyFactor) / (kMaxDutyFactor - kMinDutyFactor); }
+// The support push and its peak as the tuner searches them (`--search-push`): [0,1] <-> their bounds.
+// (Clamped: a sum's last bit must not carry them past the bounds a set file is loaded with.)
+inline double SupportPushFromUnit(double u) { return std::clamp(u * kMaxSupportPushM, 0.0, kMaxSupportPushM); }
+inline double SupportPushToUnit(double push_m) { return push_m / kMaxSupportPushM; }
+inline double PushPeakFromUnit(double u) { return std::clamp(kMinPushPeak + u * (kMaxPushPeak - kMinPushPeak), kMinPushPeak, kMaxPushPeak); }
+inline double PushPeakToUnit(double peak) { return (peak - kMinPushPeak) / (kMaxPushPeak - kMinPushPeak); }
 // Lying and getting up, the arms are held at least this far out (shoulder roll): legs straight and arms
 // along the body, the lower arms overlap the thighs' boxes by 3.1-3.8 cm, and the joint angles a fall
 // leaves take that past the referee's 4 cm self-collision tolerance (1 s frozen).
