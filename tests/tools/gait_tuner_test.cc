@@ -27,6 +27,36 @@ TEST(WalkFitnessTest, DeterministicAndMeasuresTheConfiguredWalk) {
   EXPECT_GT(a.speed_m_s, 0.3);
 }
 
+// Every set committed under docs/tuning/sets loads for the robot type it names, and the fastest one
+// walks the 13.63 m docs/tuning/README.md reports for it (deterministic: the same build, the same metres).
+TEST(WalkFitnessTest, TheCommittedSetsLoadAndTheFastestWalksWhatTheDocsSay) {
+  int sets = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(NOMO_SOURCE_DIR "/docs/tuning/sets")) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string name = entry.path().filename().string();
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::size_t at = text.str().find("\nrobot_type = ");
+    ASSERT_NE(at, std::string::npos) << name;
+    const int type = text.str()[at + 14] - '0';
+    ASSERT_TRUE(type >= 0 && type <= 4) << name;
+    const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, type);
+    const auto p = loco::LoadWalkParameters(entry.path().string(), model);
+    EXPECT_TRUE(p.ok()) << name << ": " << p.error().message;
+    ++sets;
+  }
+  EXPECT_GE(sets, 40);
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 3);
+  const auto fastest = loco::LoadWalkParameters(NOMO_SOURCE_DIR "/docs/tuning/sets/searchpush_type3.toml", model);
+  ASSERT_TRUE(fastest.ok()) << fastest.error().message;
+  WalkTrialOptions o;
+  o.steering = *loco::LoadWalkSteering(NOMO_CONFIG_DIR "/locomotion.toml");
+  const WalkTrial t = EvaluateWalk(model, *fastest, o);
+  EXPECT_FALSE(t.fell);
+  EXPECT_NEAR(t.fitness, 13.631, 0.01);
+}
+
 TEST(WalkFitnessTest, StridesAtTheOscillatorsFrequencyWhileTheyHoldTheirPattern) {
   const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
   const auto params = *loco::LoadWalkParameters(NOMO_CONFIG_DIR, 0, model);
