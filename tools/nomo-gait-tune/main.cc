@@ -302,8 +302,8 @@ int main(int argc, char** argv) {
       laps += r.laps;
       radial += r.radial_error_m;
       stride_hz += r.stride_hz;
-      if (r.fell || r.fell_stopping || r.fell_turning) {
-        ++falls;
+      falls += (r.fell || r.fell_stopping || r.fell_turning) ? 1 : 0;
+      if (r.fell) {  // within the window (a combined trial's falls stopping or turning have no time)
         char item[32];
         std::snprintf(item, sizeof item, "%s%.2f", fall_times.empty() ? "" : ", ", r.fall_time_s);
         fall_times += item;
@@ -313,8 +313,9 @@ int main(int argc, char** argv) {
     }
     if (circle) {
       std::printf("{\"fitness\": %.4f, \"speed_along_circle_m_s\": %.4f, \"laps\": %.3f, \"radial_error_m\": %.4f, \"falls\": %d, "
-                  "\"self_collision_fouls\": %d, \"trials_with_self_collisions\": %d, \"trials\": %d}\n", fitness / trials,
-                  mean_speed / trials, laps / trials, radial / trials, falls, self_collisions, collided, trials);
+                  "\"fall_times_s\": [%s], \"self_collision_fouls\": %d, \"trials_with_self_collisions\": %d, \"trials\": %d}\n",
+                  fitness / trials, mean_speed / trials, laps / trials, radial / trials, falls, fall_times.c_str(), self_collisions,
+                  collided, trials);
     } else {
       // What the set's full-speed stride asks of the joints (kinematics, see `stride`).
       const nomo::loco::GaitKinematics g = nomo::loco::AnalyseGaitKinematics(*model, *params);
