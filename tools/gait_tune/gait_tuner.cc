@@ -133,6 +133,8 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
   co.sigma0 = o.sigma0;
   co.seed = o.seed;
   Eigen::VectorXd mean = Eigen::VectorXd::Constant(SearchDimension(o), 0.5);
+  // Where the searched extras start: the start set's values if there is one, else the options'.
+  double start_duty = o.duty_factor, start_push = o.support_push_m, start_peak = o.support_push_peak;
   if (o.start_from_config || !o.start_file.empty()) {
     auto p = o.start_from_config ? loco::LoadWalkParameters(o.config_dir, o.robot_type, *model)
                                  : loco::LoadWalkParameters(o.start_file, *model);
@@ -163,17 +165,15 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
       const auto f = p->feedback.Encode();
       for (std::size_t i = 0; i < f.size(); ++i) mean[static_cast<Eigen::Index>(u.size() + i)] = f[i];
     }
-    if (o.search_duty) mean[Extras(o).duty] = loco::DutyFactorToUnit(p->duty_factor);
-    if (o.search_push) {
-      mean[Extras(o).push] = loco::SupportPushToUnit(p->support_push_m);
-      mean[Extras(o).peak] = loco::PushPeakToUnit(p->support_push_peak);
-    }
-  } else {
-    if (o.search_duty) mean[Extras(o).duty] = loco::DutyFactorToUnit(o.duty_factor);
-    if (o.search_push) {
-      mean[Extras(o).push] = loco::SupportPushToUnit(o.support_push_m);
-      mean[Extras(o).peak] = loco::PushPeakToUnit(o.support_push_peak);
-    }
+    start_duty = p->duty_factor;
+    start_push = p->support_push_m;
+    start_peak = p->support_push_peak;
+  }
+  const ExtraIndices extras = Extras(o);
+  if (o.search_duty) mean[extras.duty] = loco::DutyFactorToUnit(start_duty);
+  if (o.search_push) {
+    mean[extras.push] = loco::SupportPushToUnit(start_push);
+    mean[extras.peak] = loco::PushPeakToUnit(start_peak);
   }
   if (o.resume) {
     std::ifstream in(checkpoint);
