@@ -611,7 +611,7 @@ struct AgentServer::Impl {
         return Ok{};
       }
       if (name == "repos") {
-        robot->Place(referee.OffFieldPose(*side, *unum, sim.ball().Position()));
+        robot->Place(referee.OffFieldPose(*side, *unum, sim, *c->robot_id));
         return Ok{};
       }
       if (move) {

@@ -67,6 +67,7 @@ double SignOf(Side s) { return s == Side::kLeft ? -1.0 : 1.0; }
 constexpr double kOffFieldXStepM = 0.6;
 constexpr int kOffFieldXBase = 7;
 constexpr double kOffFieldBeyondTouchLineM = 0.5;
+constexpr int kOffFieldMaxRows = 12;  // an occupied spot moves out at most this many rows (OffFieldPose)
 // A robot leaving a touching group is moved this many agent radii from the group's centre.
 constexpr double kTouchGroupLeaveRadii = 3.0;
 
@@ -113,9 +114,22 @@ Status Referee::CheckComposition(const std::vector<int>& types, int type) const 
   return Ok{};
 }
 
-Pose3 Referee::OffFieldPose(Side side, int unum, const Eigen::Vector3d& ball) const {
+Pose3 Referee::OffFieldPose(Side side, int unum, const Simulation& sim, int robot_id) const {
   const double x = SignOf(side) * kOffFieldXStepM * (kOffFieldXBase - unum);
-  const double y = (ball.y() > 0 ? -1.0 : 1.0) * (field_.HalfWidth() + kOffFieldBeyondTouchLineM);
+  const double away = sim.ball().Position().y() > 0 ? -1.0 : 1.0;
+  double y = away * (field_.HalfWidth() + kOffFieldBeyondTouchLineM);
+  const auto occupied = [&](double at_y) {
+    for (const auto& [id, robot] : sim.robots()) {
+      if (id == robot_id) continue;
+      for (std::size_t b = 0; b < robot->model().bodies.size(); ++b) {
+        const Eigen::Vector3d p = robot->BodyPose(static_cast<int>(b)).translation();
+        if (std::hypot(p.x() - x, p.y() - at_y) < rules_.agent_radius_m) return true;
+      }
+    }
+    return false;
+  };
+  // At most kOffFieldMaxRows rows (9.6 m) past the first spot: well inside the outer walls (25 m).
+  for (int row = 0; row < kOffFieldMaxRows && occupied(y); ++row) y += away * 2.0 * rules_.agent_radius_m;
   return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(side == Side::kLeft ? -kPi / 2 : kPi / 2, Eigen::Vector3d::UnitZ())),
                Eigen::Vector3d(x, y, rules_.agent_radius_m));
 }
@@ -333,7 +347,6 @@ void Referee::SelfCollisions(Simulation& sim, const std::vector<Player>& players
 
 void Referee::Fouls(Simulation& sim, const std::vector<Player>& players) {
   const double dt = kCycleSeconds;
-  const Eigen::Vector3d ball = sim.ball().Position();
   // Incapable: lying (or sitting) too long.
   for (const Player& p : players) {
     SimRobot* r = sim.Robot(p.robot_id);
@@ -352,7 +365,7 @@ void Referee::Fouls(Simulation& sim, const std::vector<Player>& players) {
     const bool too_long_down = ps.not_standing_s > (goalie ? rules_.not_standing_max_time_goalie_s : rules_.not_standing_max_time_s);
     const bool too_long_ground = ps.on_ground_s > (goalie ? rules_.ground_max_time_goalie_s : rules_.ground_max_time_s);
     if (too_long_down || too_long_ground) {
-      r->Place(OffFieldPose(p.side, p.unum, ball));
+      r->Place(OffFieldPose(p.side, p.unum, sim, p.robot_id));
       ps.not_standing_s = ps.on_ground_s = ps.standing_s = 0.0;
       RecordFoul(FoulType::kIncapable, p);
     }

@@ -225,6 +225,37 @@ TEST_F(RefereeTest, IncapableRobotIsTakenOffTheField) {
   EXPECT_EQ(referee_.fouls().back().type, static_cast<int>(FoulType::kIncapable));
 }
 
+// The reference's off-field spot, x = +-0.6 (7 - unum), is the same spot for a left and a right player
+// whose numbers add up to 14 (left 7 and right 7 both at x = 0). Taken off together, they must not be
+// put into each other: ODE would push two interpenetrating robots apart with a blow that drives their
+// bodies deep into the ground (the soak saw a shank 0.59 m under the plane).
+TEST_F(RefereeTest, TwoIncapableRobotsSentToTheSameOffFieldSpotAreNotPutIntoEachOther) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  for (auto [side, x] : {std::pair{Side::kLeft, -3.0}, std::pair{Side::kRight, 3.0}}) {
+    SimRobot& r = sim_.AddRobot(model_);
+    r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX())), Eigen::Vector3d(x, 2, 0.1)));
+    players_.push_back(Player{r.id(), side, 7, 0});
+  }
+  PlaceBall(0, 3);
+  double deepest = 0.0;
+  int fouls = 0;
+  for (int i = 0; i < static_cast<int>(18.0 / 0.02); ++i) {
+    sim_.Step();
+    referee_.Update(sim_, players_);
+    for (const auto& [id, robot] : sim_.robots()) {
+      for (std::size_t b = 0; b < robot->model().bodies.size(); ++b) deepest = std::min(deepest, robot->BodyPose(static_cast<int>(b)).translation().z());
+    }
+  }
+  for (const auto& f : referee_.fouls()) fouls += f.type == static_cast<int>(FoulType::kIncapable) ? 1 : 0;
+  EXPECT_EQ(fouls, 2);
+  const Eigen::Vector2d a = Where(players_[0]), b = Where(players_[1]);
+  std::printf("off-field: left 7 at (%.2f, %.2f), right 7 at (%.2f, %.2f), deepest body %.3f m\n", a.x(), a.y(), b.x(), b.y(), deepest);
+  EXPECT_GT(std::abs(a.y()), 10.0);
+  EXPECT_GT(std::abs(b.y()), 10.0);
+  EXPECT_GT((a - b).norm(), 2.0 * rules_.agent_radius_m - 0.05);  // a row apart (they settle a little)
+  EXPECT_GT(deepest, -0.05);
+}
+
 // Crossing legs (hip rolls driven towards each other): a self-collision foul, and the leg's joints take
 // no commands for 1 s (the arm's do).
 TEST_F(RefereeTest, SelfCollisionIsAFoulAndFreezesTheCollidingLimbs) {

@@ -242,6 +242,7 @@ int main(int argc, char** argv) {
     o.config_dir = config_dir;
     o.game_seconds = soak_seconds;
     o.physics_threads = server.physics_threads;
+    o.seed = server.seed;  // the random agents' too
     const auto r = nomo::sim::RunSoak(o);
     if (!r.error.empty()) {
       std::fprintf(stderr, "nomo-sim soak: %s\n", r.error.c_str());
@@ -253,6 +254,8 @@ int main(int argc, char** argv) {
                 r.finite ? "yes" : "NO", r.inside_walls ? "yes" : "NO", static_cast<long long>(r.recoveries),
                 static_cast<long long>(r.sync_stalls), r.robots_at_end, r.rss_start_kb,
                 r.rss_warm_kb, r.rss_end_kb);
+    std::printf("nomo-sim soak: deepest body %s\n", r.deepest.empty() ? "none below the ground plane" : r.deepest.c_str());
+    if (!r.inside_walls) std::printf("nomo-sim soak: first escape %s\n", r.first_escape.c_str());
     return r.finite && r.inside_walls && r.sync_stalls == 0 && r.robots_at_end == r.robots_connected ? 0 : 1;
   }
   return RunServer(server, cycles);

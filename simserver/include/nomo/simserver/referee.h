@@ -44,9 +44,12 @@ class Referee {
   // Team composition (naosoccersim.rb): may a robot of `type` join a team whose robots have `types`?
   Status CheckComposition(const std::vector<int>& types, int type) const;
 
-  // Where a robot taken off the field goes (incapable foul, trainer (repos ...)): beside the field on
-  // the side away from the ball, x = +-0.6 (7 - unum) (SoccerRuleAspect), upright, facing the field.
-  Pose3 OffFieldPose(Side side, int unum, const Eigen::Vector3d& ball_in_world_m) const;
+  // Where robot `robot_id` goes when taken off the field (incapable foul, trainer (repos ...)): beside
+  // the field on the side away from the ball, x = +-0.6 (7 - unum) (SoccerRuleAspect), upright, facing
+  // the field. That spot is the same for a left and a right player whose numbers add up to 14, and the
+  // real server puts the second into the first. Here (a deviation), while any body of another robot is
+  // within the agent radius of the spot, the spot moves a row further out, two agent radii per row.
+  Pose3 OffFieldPose(Side side, int unum, const Simulation& sim, int robot_id) const;
 
   // Trainer commands.
   void SetPlayMode(PlayMode mode, Simulation& sim);

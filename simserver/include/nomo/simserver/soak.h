@@ -25,6 +25,8 @@ struct SoakResult {
   bool finite = true;          // no NaN/inf anywhere
   bool inside_walls = true;    // every body stayed within the outer walls
   std::string first_escape;    // when not: which robot's body, where, in which cycle
+  double deepest_z_m = 0.0;    // the lowest any body's centre went (below 0: into the ground plane)
+  std::string deepest;         // which robot's body, where, in which cycle
   double max_cycle_ms = 0.0;   // slowest cycle (wall time)
   double mean_cycle_ms = 0.0;
   double cycles_per_s = 0.0;
