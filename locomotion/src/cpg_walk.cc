@@ -67,6 +67,8 @@ void CpgWalk::Reset() {
   smoothed_ = WalkRequest{};
   start_ramp_ = 0.0;
   previous_left_phase_ = oscillators_.left();
+  stride_visits_ = {};
+  feedback_error_ = {};
 }
 
 namespace {
@@ -79,6 +81,7 @@ WalkParameters Lerp(const WalkParameters& a, const WalkParameters& b, double u) 
   std::array<double, WalkFeedback::kCount> f{};
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = fa[i] + u * (fb[i] - fa[i]);
   p.feedback = WalkFeedback::Decode(f);
+  p.feedback.reference = b.feedback.reference;  // not blended: the target's from the first cycle
   p.arms_out_rad = a.arms_out_rad + u * (b.arms_out_rad - a.arms_out_rad);
   p.support_push_m = a.support_push_m + u * (b.support_push_m - a.support_push_m);
   p.duty_factor = a.duty_factor + u * (b.duty_factor - a.duty_factor);
@@ -195,14 +198,32 @@ void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, d
   targets.Set(ids[1], targets[ids[1]] + roll);
   targets.Set(ids[5], targets[ids[5]] - roll);
   if (params_.feedback.Any() && attitude_valid_) {
-    // Feedback, faded in with the gait: the torso leaning forward of its tilt r, or rolling, is met at
-    // the hips and ankles (signs and sizes are the tuner's).
+    // Feedback, faded in with the gait: the torso's pitch and roll off their reference (UpdateFeedbackErrors)
+    // are met at the hips and ankles (signs and sizes are the tuner's).
     const WalkFeedback& f = params_.feedback;
-    const double pitch_error = pitch_rad_ + params_.r_rad;
-    targets.Set(ids[2], targets[ids[2]] + start_ramp_ * f.hip_pitch_per_rad * pitch_error);
-    targets.Set(ids[4], targets[ids[4]] + start_ramp_ * f.ankle_pitch_per_rad_s * pitch_rate_);
-    targets.Set(ids[1], targets[ids[1]] + start_ramp_ * f.hip_roll_per_rad * roll_rad_);
-    targets.Set(ids[5], targets[ids[5]] + start_ramp_ * f.ankle_roll_per_rad_s * roll_rate_);
+    targets.Set(ids[2], targets[ids[2]] + start_ramp_ * f.hip_pitch_per_rad * feedback_error_[0]);
+    targets.Set(ids[4], targets[ids[4]] + start_ramp_ * f.ankle_pitch_per_rad_s * feedback_error_[1]);
+    targets.Set(ids[1], targets[ids[1]] + start_ramp_ * f.hip_roll_per_rad * feedback_error_[2]);
+    targets.Set(ids[5], targets[ids[5]] + start_ramp_ * f.ankle_roll_per_rad_s * feedback_error_[3]);
+  }
+}
+
+void CpgWalk::UpdateFeedbackErrors() {
+  if (!params_.feedback.Any() || !attitude_valid_) return;
+  if (params_.feedback.reference == FeedbackReference::kTilt) {
+    feedback_error_ = {pitch_rad_ + params_.r_rad, pitch_rate_, roll_rad_, roll_rate_};
+    return;
+  }
+  // Against the stride: the stretch of the left leg's phase this cycle is in. Its first visit only
+  // records the attitude (no error yet); later ones answer the departure from the average, then learn.
+  const double phase = PhaseOscillators::Wrap(state_.left_phase);
+  const auto bin = std::min(kStrideBins - 1, static_cast<std::size_t>(phase / kTwoPi * static_cast<double>(kStrideBins)));
+  const std::array<double, 4> now = {pitch_rad_, pitch_rate_, roll_rad_, roll_rate_};
+  auto& usual = stride_attitude_[bin];
+  if (stride_visits_[bin]++ == 0) usual = now;
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    feedback_error_[i] = now[i] - usual[i];
+    usual[i] += kStrideLearnRate * (now[i] - usual[i]);
   }
 }
 
@@ -234,6 +255,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
       previous_left_phase_ = oscillators_.left();
       state_.walking = true;
       heading_error_rad_ = 0.0;
+      stride_visits_ = {};  // a new walk learns its stride afresh
     }
     start_ramp_ = std::min(1.0, start_ramp_ + dt / steering_.start_ramp_s);
   } else if (state_.walking) {
@@ -275,6 +297,7 @@ void CpgWalk::Step(const WalkRequest& request, double dt, PerJoint<double>& targ
   const double side_amp = f > 0 ? smoothed_.side_m_s / (4.0 * f) : 0.0;
   const double hip_half_width = std::abs(model_.Joint(JointId::kLHipRoll)->anchor_in_torso_m.x());
   const double roll = -params_.roll_max_rad * std::sin(state_.roll_phase) * start_ramp_;
+  UpdateFeedbackErrors();
   for (Side leg : {Side::kLeft, Side::kRight}) {
     const double phase = DesignPhase(leg == Side::kLeft ? state_.left_phase : state_.right_phase, params_.duty_factor);
     const double sign = leg == Side::kLeft ? 1.0 : -1.0;  // the left leg is on the outside of a left turn

@@ -203,6 +203,11 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
     p.feedback.ankle_pitch_per_rad_s = f.Double("ankle_pitch_per_rad_s", -r, r);
     p.feedback.hip_roll_per_rad = f.Double("hip_roll_per_rad", -a, a);
     p.feedback.ankle_roll_per_rad_s = f.Double("ankle_roll_per_rad_s", -r, r);
+    p.feedback.reference = FeedbackReference::kTilt;
+    if (auto ref = f.OptionalString("reference")) {
+      if (*ref == "stride") p.feedback.reference = FeedbackReference::kStride;
+      else if (*ref != "tilt") f.Fail("reference", "reference is \"" + *ref + "\"; it is \"tilt\" or \"stride\"");
+    }
   }
   if (auto s = (*doc)->Finish(); !s) return s.error();
   return p;
@@ -257,6 +262,7 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
                   p.feedback.hip_pitch_per_rad, p.feedback.ankle_pitch_per_rad_s, p.feedback.hip_roll_per_rad,
                   p.feedback.ankle_roll_per_rad_s);
     out << buf;
+    if (p.feedback.reference == FeedbackReference::kStride) out << "reference = \"stride\"\n";
   }
   if (!out) return Error{file + ": write failed"};
   return Ok{};

@@ -480,6 +480,62 @@ TEST(CpgWalkTest, FeedbackMeetsALeaningTorso) {
   for (const auto& j : m.joints) EXPECT_EQ(open_level[j.id], open_leaning[j.id]) << PerceptorName(j.id);
 }
 
+// Against the stride (FeedbackReference::kStride): a lean the torso always has is the stride's usual
+// attitude and is not answered; a lean that appears mid-walk is, at first by gain x change, and then
+// less and less as the walk learns it as usual.
+TEST(CpgWalkTest, StrideReferencedFeedbackAnswersAChangeOfLeanAndLearnsItAway) {
+  const RobotModel m = Model(0);
+  const auto accel = [](double lean_rad) { return Eigen::Vector3d(0.0, 9.81 * std::sin(-lean_rad), 9.81 * std::cos(lean_rad)); };
+  WalkParameters open;
+  open.r_rad = 0.0;
+  WalkParameters stride = open;
+  stride.feedback.hip_pitch_per_rad = 0.5;
+  stride.feedback.reference = FeedbackReference::kStride;
+  // hip pitch (left) minus the open-loop walk's, cycle by cycle: the lean is `lean_rad` from cycle `from` on.
+  const auto hip_offsets = [&](double lean_before, double lean_after, int from, int cycles) {
+    CpgWalk closed_walk(m, stride), open_walk(m, open);
+    Perception p;
+    p.gyro_in_torso_rad_s = Eigen::Vector3d::Zero();
+    std::vector<double> offsets;
+    PerJoint<double> tc, to;
+    for (int i = 0; i < cycles; ++i) {
+      p.accel_in_torso_m_s2 = accel(i < from ? lean_before : lean_after);
+      closed_walk.Sense(p);
+      open_walk.Sense(p);
+      closed_walk.Step({0.2, 0, 0}, 0.02, tc);
+      open_walk.Step({0.2, 0, 0}, 0.02, to);
+      offsets.push_back(tc[JointId::kLHipPitch] - to[JointId::kLHipPitch]);
+    }
+    return offsets;
+  };
+  // Always leaning 0.1 rad: nothing to answer (the tilt reference would answer 0.05 rad, as above).
+  for (double o : hip_offsets(0.1, 0.1, 0, 200)) EXPECT_NEAR(o, 0.0, 1e-9);
+  // Upright for 4 s, then leaning 0.1 rad forward: once the attitude filter has caught up (a few
+  // cycles), the hips move by up to gain x lean, and three seconds on by well under half of that.
+  const auto o = hip_offsets(0.0, 0.1, 200, 400);
+  const double first = *std::min_element(o.begin() + 200, o.begin() + 250);
+  EXPECT_LT(first, -0.5 * 0.5 * 0.1);
+  EXPECT_GT(first, -0.5 * 0.1 - 1e-3);
+  for (int i = 0; i < 200; ++i) EXPECT_NEAR(o[static_cast<std::size_t>(i)], 0.0, 1e-9) << "cycle " << i;
+  for (std::size_t i = 350; i < 400; ++i) EXPECT_GT(o[i], 0.4 * first) << "cycle " << i;
+  // The reference is written and read back; anything but tilt or stride is named.
+  const std::string file = ::testing::TempDir() + "/walk_stride_feedback.toml";
+  ASSERT_TRUE(SaveWalkParameters(file, stride, 0, "stride").ok());
+  EXPECT_NE(FileText(file).find("reference = \"stride\""), std::string::npos);
+  auto q = LoadWalkParameters(file, m);
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->feedback.reference, FeedbackReference::kStride);
+  WalkParameters tilt = stride;
+  tilt.feedback.reference = FeedbackReference::kTilt;
+  ASSERT_TRUE(SaveWalkParameters(file, tilt, 0, "tilt").ok());
+  EXPECT_EQ(FileText(file).find("reference"), std::string::npos);
+  EXPECT_EQ(LoadWalkParameters(file, m)->feedback.reference, FeedbackReference::kTilt);
+  ExpectLoadRefusesNaming(file, Model(3),
+                          "[feedback]\nhip_pitch_per_rad = 0.5\nankle_pitch_per_rad_s = 0\nhip_roll_per_rad = 0\n"
+                          "ankle_roll_per_rad_s = 0\nreference = \"phase\"",
+                          "reference");
+}
+
 TEST(CpgWalkTest, TargetsStayFiniteAndInsideTheLimitsWhileSteering) {
   for (int type = 0; type < kRobotTypeCount; ++type) {
     const RobotModel m = Model(type);

@@ -30,6 +30,7 @@ TEST(SoakTest, TwentyTwoRobotsFlailingForAMinuteStayFiniteAndInside) {
   std::printf("soak: %lld cycles, %.1f cycles/s, mean %.2f ms, max %.1f ms, %lld sync stalls, RSS %ld -> %ld -> %ld kB\n",
               static_cast<long long>(r.cycles), r.cycles_per_s, r.mean_cycle_ms, r.max_cycle_ms, static_cast<long long>(r.sync_stalls), r.rss_start_kb,
               r.rss_warm_kb, r.rss_end_kb);
+  std::printf("soak: deepest body %s\n", r.deepest.empty() ? "none below the ground plane" : r.deepest.c_str());
 }
 
 }  // namespace

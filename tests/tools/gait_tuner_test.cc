@@ -282,8 +282,33 @@ TEST(GaitTunerTest, FeedbackTuningWritesTheGainsAndRefusesAMismatchedResume) {
   auto loaded = loco::LoadWalkParameters(r->params_file, model);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_NEAR(loaded->feedback.hip_pitch_per_rad, r->best.feedback.hip_pitch_per_rad, 1e-5);
+  EXPECT_EQ(loaded->feedback.reference, loco::FeedbackReference::kTilt);
   o.feedback = false;
   ExpectResumeRefused(o, "16-D run, resumed as 12-D");
+}
+
+// --feedback-reference stride: every candidate's and the written set's feedback answers the stride's
+// departures (FeedbackReference::kStride); a start set whose feedback has the other reference is refused.
+TEST(GaitTunerTest, StrideReferencedFeedbackIsWrittenAndAStartSetWithTheOtherReferenceIsRefused) {
+  TunerOptions o = TinyRun("gait_tune_feedback_stride", 1, 0.3);
+  o.feedback = true;
+  o.feedback_reference = loco::FeedbackReference::kStride;
+  auto r = RunTuner(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto loaded = loco::LoadWalkParameters(r->params_file, model);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_TRUE(loaded->feedback.Any());
+  EXPECT_EQ(loaded->feedback.reference, loco::FeedbackReference::kStride);
+  EXPECT_EQ(DecodeCandidate(loco::WalkParameterRanges(model.Legs()), Eigen::VectorXd::Constant(16, 0.1), o).feedback.reference,
+            loco::FeedbackReference::kStride);
+  // That set as the start of a tilt-referenced run: refused, naming the flag.
+  TunerOptions t = TinyRun("gait_tune_feedback_tilt", 1, 0.3);
+  t.feedback = true;
+  t.start_file = r->params_file;
+  auto refused = RunTuner(t, nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("--feedback-reference"), std::string::npos) << refused.error().message;
 }
 
 // --search-duty adds one dimension, after the feedback gains: the duty factor, from --duty-factor (or

@@ -53,6 +53,11 @@ if "$bin" --robot-type 1 --generations 1 --fresh-noise --out "$out/fresh0" 2>"$o
 grep -q -- "--fresh-noise needs --robust" "$out/fresh0.err"
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --robust 1 --fresh-noise --from-config --out "$out/fresh" 2>/dev/null | grep -q "final mean's fitness on unused seeds"
 test -f "$out/fresh/type1.toml"
+# --feedback-reference: what the tuned feedback answers, so it needs --feedback; stride is written into the set.
+if "$bin" --robot-type 1 --generations 1 --feedback-reference stride --out "$out/ref0" 2>"$out/ref0.err"; then echo "--feedback-reference without --feedback accepted" >&2; exit 1; fi
+grep -q -- "--feedback-reference says what the tuned feedback answers; it needs --feedback" "$out/ref0.err"
+"$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --feedback --feedback-reference stride --out "$out/ref" >/dev/null 2>&1
+grep -q '^reference = "stride"' "$out/ref/type1.toml"
 # --ranges extended: the wider box, stated in the written set; an unknown box is refused.
 "$bin" --robot-type 1 --mu 2 --lambda 4 --generations 1 --window 1 --ranges extended --out "$out/extended" 2>/dev/null | grep -q "best fitness"
 grep -q '^ranges = "extended"' "$out/extended/type1.toml"

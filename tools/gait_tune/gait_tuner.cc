@@ -72,6 +72,7 @@ loco::WalkParameters DecodeCandidate(const loco::WalkParameterRanges& ranges, co
     std::array<double, loco::WalkFeedback::kCount> f{};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = u[static_cast<Eigen::Index>(loco::WalkParameters::kCount + i)];
     p.feedback = loco::WalkFeedback::Decode(f);
+    p.feedback.reference = o.feedback_reference;
   }
   if (u.size() == SearchDimension(o)) {
     const ExtraIndices e = Extras(o);
@@ -158,6 +159,12 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
     if (!o.search_duty && p->duty_factor != o.duty_factor) {
       return Error{start + ": its duty_factor is " + std::to_string(p->duty_factor) + ", the run's " +
                    std::to_string(o.duty_factor) + " (give --duty-factor to match; the duty factor is not searched)"};
+    }
+    if (o.feedback && p->feedback.Any() && p->feedback.reference != o.feedback_reference) {
+      return Error{start + ": its feedback is measured against the " +
+                   (p->feedback.reference == loco::FeedbackReference::kStride ? "stride" : "tilt") +
+                   ", the run's against the " + (o.feedback_reference == loco::FeedbackReference::kStride ? "stride" : "tilt") +
+                   " (give --feedback-reference to match)"};
     }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];

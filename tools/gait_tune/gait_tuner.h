@@ -66,6 +66,8 @@ struct TunerOptions {
   // the start set's or support_push_m and support_push_peak.
   bool search_push = false;
   bool feedback = false;          // also tune the four feedback gains (16-D; the design's twelve otherwise)
+  // With feedback: what its errors are measured against, for every candidate and the written set (not searched).
+  loco::FeedbackReference feedback_reference = loco::FeedbackReference::kTilt;
   loco::WalkRanges ranges = loco::WalkRanges::kDesign;  // the box decoded into (Table 1, or extended)
   GenerationEvaluator* evaluator = nullptr;  // not owned; nullptr = `workers` local threads
   RestartStrategy restarts = RestartStrategy::kNone;  // IPOP/BIPOP/local; `generations` counts all runs

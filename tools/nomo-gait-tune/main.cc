@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
                "trials without the referee's self-collision rule (as every run before it was modelled here)");
   app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
+  std::string feedback_reference = "tilt";
+  auto* feedback_reference_option =
+      app.add_option("--feedback-reference", feedback_reference,
+                     "with --feedback: the errors against the standing tilt (tilt) or against the stride's own usual attitude at "
+                     "each point of its phase (stride)")
+          ->check(CLI::IsMember({"tilt", "stride"}));
   app.add_option("--out", o.out_dir, "output folder: generations.csv, checkpoint.txt, typeT.toml");
 
   auto* evaluate = app.add_subcommand("evaluate", "evaluate a parameter file; prints one JSON object");
@@ -151,6 +157,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.ranges = nomo::loco::ParseWalkRanges(ranges_name).value_or(nomo::loco::WalkRanges::kDesign);
+  if (feedback_reference_option->count() > 0 && !o.feedback) {
+    std::fprintf(stderr, "nomo-gait-tune: --feedback-reference says what the tuned feedback answers; it needs --feedback\n");
+    return 2;
+  }
+  o.feedback_reference = feedback_reference == "stride" ? nomo::loco::FeedbackReference::kStride : nomo::loco::FeedbackReference::kTilt;
   o.restarts = nomo::tune::ParseRestartStrategy(tuner_restarts).value_or(nomo::tune::RestartStrategy::kNone);  // checked by CLI11
   if (restart_sigma->count() > 0 && o.restarts != nomo::tune::RestartStrategy::kLocal) {
     std::fprintf(stderr, "nomo-gait-tune: --restart-sigma is the step size of local restarts; it needs --restarts local\n");

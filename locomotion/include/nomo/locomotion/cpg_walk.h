@@ -129,6 +129,8 @@ class CpgWalk {
                   PerJoint<double>& targets) const;
   // The set, the oscillators' frequency and couplings, and the step amplitude within its alpha_max.
   void Apply(const WalkParameters& params);
+  // The feedback's four errors for this cycle (against the set's FeedbackReference), before the legs.
+  void UpdateFeedbackErrors();
 
   RobotModel model_;
   WalkParameters params_;
@@ -144,6 +146,14 @@ class CpgWalk {
   // Torso attitude for the feedback: complementary filter of gyro and accelerometer (rad, rad/s).
   double pitch_rad_ = 0.0, roll_rad_ = 0.0, pitch_rate_ = 0.0, roll_rate_ = 0.0;
   bool attitude_valid_ = false;
+  // FeedbackReference::kStride: the attitude (pitch, pitch rate, roll, roll rate) the stride usually has
+  // at each of kStrideBins stretches of the left leg's phase, learnt while walking (an exponential
+  // average per stretch, kStrideLearnRate per visit), and this cycle's errors against it.
+  static constexpr std::size_t kStrideBins = 20;
+  static constexpr double kStrideLearnRate = 0.25;
+  std::array<std::array<double, 4>, kStrideBins> stride_attitude_{};
+  std::array<int, kStrideBins> stride_visits_{};
+  std::array<double, 4> feedback_error_{};  // pitch, pitch rate, roll, roll rate
   double heading_error_rad_ = 0.0;  // measured minus requested heading change while walking
 };
 

@@ -18,11 +18,19 @@ namespace nomo::loco {
 // torso's pitch and roll, estimated from gyro and accelerometer, offset the leg targets. Angle gains in
 // rad per rad of error (pitch against the forward tilt r, roll against upright), rate gains in rad per
 // rad/s. Tuned together with the twelve by `nomo-gait-tune --feedback`; [feedback] of typeT.toml.
+// What the errors are measured against ([feedback] reference): kTilt, the design's standing attitude
+// (pitch against -r, roll and both rates against zero), so that the stride's own periodic swing of a
+// few degrees is answered as if it were a stumble; or kStride, the walk's own attitude at this point of
+// the stride (a per-phase average the walk learns as it goes), so that only a departure from the
+// stride's usual swing is answered.
+enum class FeedbackReference { kTilt, kStride };
 struct WalkFeedback {
   double hip_pitch_per_rad = 0.0;
   double ankle_pitch_per_rad_s = 0.0;
   double hip_roll_per_rad = 0.0;
   double ankle_roll_per_rad_s = 0.0;
+
+  FeedbackReference reference = FeedbackReference::kTilt;  // not searched; Decode leaves the default
 
   static constexpr std::size_t kCount = 4;
   static constexpr double kMaxAngleGain = 1.0;  // |gain| bounds, also the tuner's search range
