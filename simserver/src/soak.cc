@@ -110,16 +110,17 @@ SoakResult RunSoak(const SoakOptions& options) {
       for (std::size_t b = 0; b < robot->model().bodies.size(); ++b) {
         const Eigen::Vector3d p = robot->BodyPose(static_cast<int>(b)).translation();
         if (!p.allFinite()) result.finite = false;
+        const auto where = [&] {
+          return "robot " + std::to_string(id) + " " + robot->model().bodies[b].name + " at (" + std::to_string(p.x()) + ", " +
+                 std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") m in cycle " + std::to_string(result.cycles);
+        };
         if (p.z() < result.deepest_z_m) {
           result.deepest_z_m = p.z();
-          result.deepest = "robot " + std::to_string(id) + " " + robot->model().bodies[b].name + " at (" + std::to_string(p.x()) + ", " +
-                           std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") m in cycle " + std::to_string(result.cycles);
+          result.deepest = where();
         }
         if (std::abs(p.x()) > 25.5 || std::abs(p.y()) > 25.5 || p.z() < -0.5 || p.z() > 20.0) {
           if (result.inside_walls) {
-            result.first_escape = "robot " + std::to_string(id) + " " + robot->model().bodies[b].name + " at (" + std::to_string(p.x()) + ", " +
-                                  std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") m in cycle " + std::to_string(result.cycles) +
-                                  ", " + std::to_string((*server)->simulation().recoveries()) + " recoveries so far";
+            result.first_escape = where() + ", " + std::to_string((*server)->simulation().recoveries()) + " recoveries so far";
           }
           result.inside_walls = false;
         }

@@ -161,10 +161,8 @@ Result<TunerResult> RunTuner(const TunerOptions& o, const std::function<void(con
                    std::to_string(o.duty_factor) + " (give --duty-factor to match; the duty factor is not searched)"};
     }
     if (o.feedback && p->feedback.Any() && p->feedback.reference != o.feedback_reference) {
-      return Error{start + ": its feedback is measured against the " +
-                   (p->feedback.reference == loco::FeedbackReference::kStride ? "stride" : "tilt") +
-                   ", the run's against the " + (o.feedback_reference == loco::FeedbackReference::kStride ? "stride" : "tilt") +
-                   " (give --feedback-reference to match)"};
+      return Error{start + ": its feedback is measured against the " + loco::FeedbackReferenceName(p->feedback.reference) +
+                   ", the run's against the " + loco::FeedbackReferenceName(o.feedback_reference) + " (give --feedback-reference to match)"};
     }
     const auto u = ranges.Encode(*p);
     for (std::size_t i = 0; i < u.size(); ++i) mean[static_cast<Eigen::Index>(i)] = u[i];

@@ -24,6 +24,8 @@ namespace nomo::loco {
 // the stride (a per-phase average the walk learns as it goes), so that only a departure from the
 // stride's usual swing is answered.
 enum class FeedbackReference { kTilt, kStride };
+// As [feedback] reference and --feedback-reference spell it.
+inline const char* FeedbackReferenceName(FeedbackReference r) { return r == FeedbackReference::kStride ? "stride" : "tilt"; }
 struct WalkFeedback {
   double hip_pitch_per_rad = 0.0;
   double ankle_pitch_per_rad_s = 0.0;
