@@ -205,8 +205,8 @@ Result<WalkParameters> LoadWalkParameters(const std::string& file, const RobotMo
     p.feedback.ankle_roll_per_rad_s = f.Double("ankle_roll_per_rad_s", -r, r);
     p.feedback.reference = FeedbackReference::kTilt;
     if (auto ref = f.OptionalString("reference")) {
-      if (*ref == "stride") p.feedback.reference = FeedbackReference::kStride;
-      else if (*ref != "tilt") f.Fail("reference", "reference is \"" + *ref + "\"; it is \"tilt\" or \"stride\"");
+      if (*ref == FeedbackReferenceName(FeedbackReference::kStride)) p.feedback.reference = FeedbackReference::kStride;
+      else if (*ref != FeedbackReferenceName(FeedbackReference::kTilt)) f.Fail("reference", "reference is \"" + *ref + "\"; it is \"tilt\" or \"stride\"");
     }
   }
   if (auto s = (*doc)->Finish(); !s) return s.error();
@@ -262,7 +262,7 @@ Status SaveWalkParameters(const std::string& file, const WalkParameters& p, int 
                   p.feedback.hip_pitch_per_rad, p.feedback.ankle_pitch_per_rad_s, p.feedback.hip_roll_per_rad,
                   p.feedback.ankle_roll_per_rad_s);
     out << buf;
-    if (p.feedback.reference == FeedbackReference::kStride) out << "reference = \"stride\"\n";
+    if (p.feedback.reference != FeedbackReference::kTilt) out << "reference = \"" << FeedbackReferenceName(p.feedback.reference) << "\"\n";
   }
   if (!out) return Error{file + ": write failed"};
   return Ok{};

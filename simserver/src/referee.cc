@@ -128,7 +128,8 @@ Pose3 Referee::OffFieldPose(Side side, int unum, const Simulation& sim, int robo
     }
     return false;
   };
-  // At most kOffFieldMaxRows rows (9.6 m) past the first spot: well inside the outer walls (25 m).
+  // At most kOffFieldMaxRows rows of two agent radii past the first spot (9.6 m at the rules' 0.4 m):
+  // well inside the outer walls at 25 m.
   for (int row = 0; row < kOffFieldMaxRows && occupied(y); ++row) y += away * 2.0 * rules_.agent_radius_m;
   return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(side == Side::kLeft ? -kPi / 2 : kPi / 2, Eigen::Vector3d::UnitZ())),
                Eigen::Vector3d(x, y, rules_.agent_radius_m));
