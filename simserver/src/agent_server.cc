@@ -55,6 +55,9 @@ struct Connection {
   int unum = 0;
   int robot_type = 0;
   bool announce_uniform = false;
+  // Commands the real server drops without a word; each kind is logged once per connection.
+  enum class Refusal : unsigned { kBeamWithoutTeam, kBeamInPlay, kSayWithoutTeam, kPassRefused };
+  unsigned refusals_logged = 0;
   std::unique_ptr<VisionSensor> vision;
   int perceptions_built = 0;
   int hear_capacity_team = 2;  // agentstate.cpp: max 2, +1 per cycle, -2 per message heard
@@ -210,9 +213,24 @@ struct AgentServer::Impl {
         c.pending_scene = a.scene;
       }
     }
-    if (a.init) c.pending_init = a.init;
+    if (a.init) {
+      if (c.robot_id) {
+        c.pending_init = a.init;
+      } else {
+        // rcssserver3d has no init effector before the robot is built in the next physics update, so
+        // an init before the scene, or in the scene's own message, is dropped (traces/init_order.txt).
+        Log(LogLevel::kWarning, c.peer.name + ": (init ...) before the robot exists ignored, as on rcssserver3d: send "
+                                              "(scene ...) alone and (init ...) in the reply to the first perception");
+      }
+    }
     if (a.beam) c.pending_beam = a.beam;
-    if (a.say && c.side) c.said = a.say;
+    if (a.say) {
+      if (c.side) {
+        c.said = a.say;
+      } else {
+        WarnOnce(c, Connection::Refusal::kSayWithoutTeam, "(say ...) from a robot without a team ignored");
+      }
+    }
     if (SimRobot* robot = c.robot_id ? sim.Robot(*c.robot_id) : nullptr) {
       for (std::size_t i = 0; i < kJointCount; ++i) {
         if (!a.joint_velocity_rad_s.present[i]) continue;
@@ -368,8 +386,26 @@ struct AgentServer::Impl {
     Log(LogLevel::kInfo, c.peer.name + ": is " + init.team_name + " (" + std::string(ToWireString(side)) + ") number " + std::to_string(unum));
   }
 
+  // Logs `what` once per connection and kind: the real server drops these silently, every time.
+  void WarnOnce(Connection& c, Connection::Refusal kind, const std::string& what) {
+    const auto bit = 1u << static_cast<unsigned>(kind);
+    if (c.refusals_logged & bit) return;
+    c.refusals_logged |= bit;
+    Log(LogLevel::kWarning, c.peer.name + ": " + what + " (said once per connection)");
+  }
+
   void ExecuteBeam(Connection& c, SimRobot& robot, const BeamRequest& beam) {
-    if (!c.side || !referee.BeamAllowed()) return;  // ignored, as on the real server
+    // Ignored, as on the real server: a robot without a team has no side to beam in, and beaming is
+    // only allowed before kick-off and during goal pauses.
+    if (!c.side) {
+      WarnOnce(c, Connection::Refusal::kBeamWithoutTeam, "(beam ...) before (init ...) took effect ignored");
+      return;
+    }
+    if (!referee.BeamAllowed()) {
+      WarnOnce(c, Connection::Refusal::kBeamInPlay,
+               std::string("(beam ...) in ") + std::string(ToWireString(referee.state().play_mode)) + " ignored");
+      return;
+    }
     const double n = rules.beam_noise_xy_m;
     const double x = std::clamp(beam.x_m + rng.Uniform(-n, n), -field.HalfLength(), 0.0);
     const double y = std::clamp(beam.y_m + rng.Uniform(-n, n), -field.HalfWidth(), field.HalfWidth());
@@ -399,10 +435,8 @@ struct AgentServer::Impl {
       }
       SimRobot* robot = c.robot_id ? sim.Robot(*c.robot_id) : nullptr;
       if (!robot) {
-        if (c.pending_init && !c.pending_scene) {
-          Log(LogLevel::kWarning, c.peer.name + ": (init ...) before (scene ...) ignored");
-          c.pending_init.reset();
-        }
+        c.pending_init.reset();
+        c.pending_beam.reset();
         continue;
       }
       if (c.pending_init) {

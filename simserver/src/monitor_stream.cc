@@ -102,7 +102,9 @@ MonitorStream::MonitorStream(const FieldGeometry& field, const Rules& rules, con
 bool MonitorStream::SceneChanged(const std::vector<MonitorRobot>& robots) const {
   if (robots.size() != scene_robots_.size()) return true;
   for (std::size_t i = 0; i < robots.size(); ++i) {
-    if (robots[i].robot_id != scene_robots_[i]) return true;
+    const MonitorRobot& a = robots[i];
+    const MonitorRobot& b = scene_robots_[i];
+    if (a.robot_id != b.robot_id || a.side != b.side || a.unum != b.unum) return true;
   }
   return false;
 }
@@ -203,8 +205,7 @@ std::string MonitorStream::Full(const Simulation& sim, const std::vector<Monitor
   out += static_full_;
   Dynamic(sim, robots, true, out);
   out += ')';
-  scene_robots_.clear();
-  for (const auto& r : robots) scene_robots_.push_back(r.robot_id);
+  scene_robots_ = robots;
   return out;
 }
 

@@ -43,7 +43,7 @@ void RandomAgent(int port, int index, const std::string& config_dir, std::uint64
   auto model = LoadRobotModel(config_dir, kTypes[index % 11]);
   if (!conn || !model) return;
   wire::AgentLink link(std::move(conn).value(), *model, wire::ServerMode::kSync);
-  if (!link.CreateRobot(index % 11 + 1, index < 11 ? "SoakLeft" : "SoakRight").ok()) return;
+  if (!link.CreateRobot(index % 11 + 1, index < 11 ? "SoakLeft" : "SoakRight", 5000ms).ok()) return;
   Rng rng(seed * 1000 + static_cast<std::uint64_t>(index));
   bool counted = false;
   for (int n = 0; !stop.load(std::memory_order_relaxed); ++n) {

@@ -7,14 +7,20 @@ AgentLink::AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, 
   out_.reserve(1024);
 }
 
-Status AgentLink::CreateRobot(int unum, const std::string& team_name) {
-  Actions a;
-  a.scene = SceneRequest{model_.scene, model_.type};
-  a.init = InitRequest{unum, team_name};
+Status AgentLink::CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout) {
+  Actions scene;
+  scene.scene = SceneRequest{model_.scene, model_.type};
   // No (syn) here: the server ignores a syn sent before the robot exists.
   out_.clear();
-  if (auto s = EncodeActions(a, model_, out_); !s) return s;
-  return channel_->Send(out_);
+  if (auto s = EncodeActions(scene, model_, out_); !s) return s;
+  if (auto s = channel_->Send(out_); !s) return s;
+  // Nothing is sent before the robot exists, so the first perception says it does.
+  if (auto p = ReceivePerception(timeout); !p) {
+    return Error{"no first perception after (scene ...): " + p.error().message};
+  }
+  Actions init;
+  init.init = InitRequest{unum, team_name};
+  return SendActions(init);
 }
 
 Result<const Perception*> AgentLink::ReceivePerception(std::chrono::milliseconds timeout) {

@@ -71,7 +71,7 @@ void BM_AgentThinkTimeInAMatch(benchmark::State& state) {
         auto c = nomo::wire::TcpConnection::Connect(co);
         if (!c) return;
         nomo::wire::AgentLink link(std::move(c).value(), agent->model(), nomo::wire::ServerMode::kSync);
-        if (!link.CreateRobot(ao.unum, ao.team_name)) return;
+        if (!link.CreateRobot(ao.unum, ao.team_name, std::chrono::seconds(10))) return;
         for (int n = 0; n < cycles; ++n) {
           auto p = link.ReceivePerception(std::chrono::seconds(10));
           if (!p) break;

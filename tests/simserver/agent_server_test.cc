@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -40,10 +42,16 @@ TEST(AgentServerTest, LifeCycleSceneInitPerceptionsDisconnect) {
   ServerThread st(SyncOptions());
   {
     wire::AgentLink link(Connect(st.port()), Model(4), wire::ServerMode::kSync);
-    ASSERT_TRUE(link.CreateRobot(0, "NomoFC").ok());
+    // Scene alone, init in the reply to the first perception (consumed by CreateRobot).
+    ASSERT_TRUE(link.CreateRobot(0, "NomoFC", 2000ms).ok());
+    // The perception built before the init was read: no uniform yet.
+    auto p1 = link.ReceivePerception(2000ms);
+    ASSERT_TRUE(p1.ok()) << p1.error().message;
+    EXPECT_FALSE((*p1)->game.unum.has_value());
+    ASSERT_TRUE(link.SendActions({}).ok());
     auto p = link.ReceivePerception(2000ms);
     ASSERT_TRUE(p.ok()) << p.error().message;
-    EXPECT_EQ((*p)->game.unum, 1);  // the first GS after init carries unum and team
+    EXPECT_EQ((*p)->game.unum, 1);  // the first GS after init carries unum and team (perception 2)
     EXPECT_EQ((*p)->game.side, Side::kLeft);
     EXPECT_EQ((*p)->joint_angle_rad.Count(), 24u);  // type 4 has toes
     EXPECT_EQ((*p)->game.play_mode, PlayMode::kBeforeKickOff);
@@ -79,7 +87,7 @@ TEST(AgentServerTest, InitPositionsAndTeams) {
   RunAgents(2, [&](int i) {
     if (i == 1) std::this_thread::sleep_for(100ms);  // Alpha is the first team seen: Left
     wire::AgentLink link(Connect(st.port()), Model(i), wire::ServerMode::kSync);
-    ASSERT_TRUE(link.CreateRobot(i == 0 ? 3 : 0, i == 0 ? "Alpha" : "Beta").ok());
+    ASSERT_TRUE(link.CreateRobot(i == 0 ? 3 : 0, i == 0 ? "Alpha" : "Beta", 2000ms).ok());
     for (int n = 0; n < 15; ++n) {
       auto p = link.ReceivePerception(2000ms);
       ASSERT_TRUE(p.ok()) << p.error().message;
@@ -100,7 +108,7 @@ TEST(AgentServerTest, InitPositionsAndTeams) {
 TEST(AgentServerTest, InitMovesToTheTeamsPosition) {
   ServerThread st(SyncOptions());
   wire::AgentLink a(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-  ASSERT_TRUE(a.CreateRobot(3, "Alpha").ok());
+  ASSERT_TRUE(a.CreateRobot(3, "Alpha", 2000ms).ok());
   for (int n = 0; n < 3; ++n) {
     ASSERT_TRUE(a.ReceivePerception(2000ms).ok());
     ASSERT_TRUE(a.SendActions({}).ok());
@@ -115,7 +123,7 @@ TEST(AgentServerTest, InitMovesToTheTeamsPosition) {
 TEST(AgentServerTest, CommandsActWithTheRealServersLatency) {
   ServerThread st(SyncOptions());
   wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-  ASSERT_TRUE(link.CreateRobot(1, "NomoFC").ok());
+  ASSERT_TRUE(link.CreateRobot(1, "NomoFC", 2000ms).ok());
   std::vector<double> head_deg;
   for (int n = 0; n < 8; ++n) {
     auto p = link.ReceivePerception(2000ms);
@@ -140,7 +148,7 @@ std::vector<std::string> RecordRun(std::uint64_t seed, int physics_threads = 1) 
   wire::TcpConnection* raw = conn.get();
   wire::AgentLink link(std::move(conn), Model(0), wire::ServerMode::kSync);
   (void)raw;
-  EXPECT_TRUE(link.CreateRobot(1, "NomoFC").ok());
+  EXPECT_TRUE(link.CreateRobot(1, "NomoFC", 2000ms).ok());
   std::vector<std::string> messages;
   wire::PerceptionDecoder unused;
   for (int n = 0; n < 120; ++n) {
@@ -165,7 +173,8 @@ TEST(AgentServerTest, SameSeedSameInputsSamePerceptionBytes) {
   int differ = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
   EXPECT_EQ(differ, 0);
-  EXPECT_NE(a[0].find("(time (now 0.02))"), std::string::npos) << a[0].substr(0, 40);  // no free-running
+  // No free-running: the robot is built in the first cycle; CreateRobot consumed perception 0.02.
+  EXPECT_NE(a[0].find("(time (now 0.04))"), std::string::npos) << a[0].substr(0, 40);
   const auto c = RecordRun(8);  // another beam noise draw
   ASSERT_EQ(c.size(), 120u);
   differ = 0;
@@ -176,11 +185,11 @@ TEST(AgentServerTest, SameSeedSameInputsSamePerceptionBytes) {
 TEST(AgentServerTest, BeamWithNoiseOnlyBeforeKickOff) {
   ServerThread st(SyncOptions());
   wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-  ASSERT_TRUE(link.CreateRobot(2, "NomoFC").ok());
+  ASSERT_TRUE(link.CreateRobot(2, "NomoFC", 2000ms).ok());
   for (int n = 0; n < 5; ++n) {
     ASSERT_TRUE(link.ReceivePerception(2000ms).ok());
     Actions a;
-    if (n == 0) a.beam = BeamRequest{-5.0, 1.0, DegToRad(30.0)};
+    if (n == 1) a.beam = BeamRequest{-5.0, 1.0, DegToRad(30.0)};  // after perception 2, which names the side
     ASSERT_TRUE(link.SendActions(a).ok());
   }
   st.Stop();
@@ -197,7 +206,7 @@ TEST(AgentServerTest, SilentAgentIsWarnedThenDroppedOthersGoOn) {
   int got = 0;
   RunAgents(2, [&](int i) {
     wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-    ASSERT_TRUE(link.CreateRobot(i + 1, "NomoFC").ok());
+    ASSERT_TRUE(link.CreateRobot(i + 1, "NomoFC", 2000ms).ok());
     if (i == 1) {
       ASSERT_TRUE(link.ReceivePerception(2000ms).ok());  // then never answers
       std::this_thread::sleep_for(1500ms);
@@ -229,7 +238,7 @@ TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {
   const std::string raw = "(scene rsg/agent/nao/nao.rsg)";
   ASSERT_EQ(::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL), static_cast<ssize_t>(raw.size()));
   wire::AgentLink good(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-  ASSERT_TRUE(good.CreateRobot(1, "NomoFC").ok());
+  ASSERT_TRUE(good.CreateRobot(1, "NomoFC", 2000ms).ok());
   for (int n = 0; n < 20; ++n) {
     ASSERT_TRUE(good.ReceivePerception(2000ms).ok());
     ASSERT_TRUE(good.SendActions({}).ok());
@@ -243,7 +252,7 @@ TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {
 TEST(AgentServerTest, NonNumericJointArgumentIsRejectedNotZero) {
   ServerThread st(SyncOptions());
   auto conn = Connect(st.port());
-  ASSERT_TRUE(conn->Send("(scene rsg/agent/nao/nao_hetero.rsg 0)(init (unum 1)(teamname NomoFC))").ok());
+  ASSERT_TRUE(conn->Send("(scene rsg/agent/nao/nao_hetero.rsg 0)").ok());
   double last = 0.0;
   for (int n = 0; n < 10; ++n) {
     const wire::Received r = conn->Receive(2000ms);
@@ -252,11 +261,98 @@ TEST(AgentServerTest, NonNumericJointArgumentIsRejectedNotZero) {
     Perception p;
     ASSERT_TRUE(d.Decode(r.payload, p).ok());
     last = p.joint_angle_rad[JointId::kHeadYaw];
-    ASSERT_TRUE(conn->Send(n == 0 ? "(he1 2.0)(syn)" : "(he1 abc)(syn)").ok());
+    ASSERT_TRUE(conn->Send(n == 0 ? "(init (unum 1)(teamname NomoFC))(he1 2.0)(syn)" : "(he1 abc)(syn)").ok());
   }
   // (he1 2.0) keeps acting: the bad commands did not reset it to 0 as atof would.
   EXPECT_GT(RadToDeg(last), 10.0);
   EXPECT_TRUE(st.LogContains("he1: velocity must be one number"));
+}
+
+// The two openings recorded on rcssserver3d in traces/init_order.txt: what the agent sent, and the
+// index of the first perception whose GS names the uniform (-1: none of the eight did).
+struct RecordedOpening {
+  std::string first_message;
+  std::string init_reply;  // sent after perception 0; empty when init came with the scene
+  int uniform_at = -1;
+};
+
+std::vector<RecordedOpening> ReadInitOrderTrace() {
+  std::ifstream in(std::string(NOMO_SHARED_DIR) + "/traces/init_order.txt");
+  std::vector<RecordedOpening> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("== sent: \"", 0) == 0) {
+      RecordedOpening o;
+      const std::size_t q = line.find('"', 10);
+      o.first_message = line.substr(10, q - 10);
+      const std::string reply_tag = "after perception 0: \"";
+      const std::size_t after = line.find(reply_tag);
+      if (after != std::string::npos) {
+        const std::size_t b = after + reply_tag.size();
+        o.init_reply = line.substr(b, line.find('"', b) - b);
+      }
+      out.push_back(o);
+    } else if (!out.empty() && !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]))) {
+      std::istringstream ls(line);
+      int index = -1;
+      ls >> index;
+      if (line.find("(unum ") != std::string::npos && out.back().uniform_at < 0) out.back().uniform_at = index;
+    }
+  }
+  return out;
+}
+
+TEST(AgentServerTest, InitOrderAsRecordedOnTheRealServer) {
+  const auto openings = ReadInitOrderTrace();
+  ASSERT_EQ(openings.size(), 2u);
+  EXPECT_EQ(openings[0].uniform_at, -1);  // scene and init in one message: never registered
+  EXPECT_EQ(openings[1].uniform_at, 2);   // init in the reply to perception 0: named in perception 2
+  for (const RecordedOpening& o : openings) {
+    SCOPED_TRACE(o.first_message);
+    ServerThread st(SyncOptions());
+    auto conn = Connect(st.port());
+    ASSERT_TRUE(conn->Send(o.first_message).ok());
+    int uniform_at = -1;
+    for (int n = 0; n < 8; ++n) {
+      const wire::Received r = conn->Receive(2000ms);
+      ASSERT_EQ(r.status, wire::ReceiveStatus::kMessage) << r.error;
+      wire::PerceptionDecoder d;
+      Perception p;
+      ASSERT_TRUE(d.Decode(r.payload, p).ok());
+      if (p.game.unum && uniform_at < 0) uniform_at = n;
+      const std::string reply = n == 0 && !o.init_reply.empty() ? o.init_reply : "(syn)";
+      // A beam as well: refused while the robot has no team.
+      ASSERT_TRUE(conn->Send(n == 4 ? "(beam -3 2 0)" + reply : reply).ok());
+    }
+    EXPECT_EQ(uniform_at, o.uniform_at);
+    st.Stop();
+    const Eigen::Vector3d torso = st.server().simulation().robots().begin()->second->TorsoPose().translation();
+    if (o.uniform_at < 0) {
+      EXPECT_TRUE(st.LogContains("(init ...) before the robot exists ignored, as on rcssserver3d"));
+      EXPECT_TRUE(st.LogContains("(beam ...) before (init ...) took effect ignored"));
+      EXPECT_GT(std::abs(torso.x() + 3.0), 1.0);  // not beamed
+      EXPECT_FALSE(st.LogContains("number 9"));
+    } else {
+      EXPECT_FALSE(st.LogContains("before the robot exists"));
+      EXPECT_TRUE(st.LogContains("is NomoFC (left) number 9"));
+      EXPECT_NEAR(torso.x(), -3.0, 0.06);
+    }
+  }
+}
+
+TEST(AgentServerTest, InitBeforeSceneIsIgnored) {
+  ServerThread st(SyncOptions());
+  auto conn = Connect(st.port());
+  ASSERT_TRUE(conn->Send("(init (unum 2)(teamname NomoFC))").ok());
+  ASSERT_TRUE(conn->Send("(scene rsg/agent/nao/nao_hetero.rsg 1)").ok());
+  for (int n = 0; n < 5; ++n) {
+    const wire::Received r = conn->Receive(2000ms);
+    ASSERT_EQ(r.status, wire::ReceiveStatus::kMessage) << r.error;
+    EXPECT_EQ(r.payload.find("(unum "), std::string::npos);
+    ASSERT_TRUE(conn->Send("(syn)").ok());
+  }
+  st.Stop();
+  EXPECT_TRUE(st.LogContains("(init ...) before the robot exists ignored"));
 }
 
 TEST(AgentServerTest, SimultaneousConnectsDoNotHangTheWorld) {

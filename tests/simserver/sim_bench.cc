@@ -26,7 +26,7 @@ void Agent(int port, int index, std::atomic<bool>& stop, std::atomic<int>& ready
   if (!conn) return;
   auto model = LoadRobotModel(NOMO_CONFIG_DIR, index % 3);  // a legal mix of types
   wire::AgentLink link(std::move(conn).value(), *model, wire::ServerMode::kSync);
-  if (!link.CreateRobot(index % 11 + 1, index < 11 ? "Left" : "Right").ok()) return;
+  if (!link.CreateRobot(index % 11 + 1, index < 11 ? "Left" : "Right", 2000ms).ok()) return;
   bool counted = false;
   for (int n = 0; !stop.load(std::memory_order_relaxed); ++n) {
     auto p = link.ReceivePerception(2000ms);

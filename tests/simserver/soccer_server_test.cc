@@ -47,7 +47,7 @@ class Agent {
   Agent(int port, int unum, const std::string& team, int type, int cycles, Step step) {
     thread_ = std::thread([=, this] {
       wire::AgentLink link(Connect(port), *LoadRobotModel(NOMO_CONFIG_DIR, type), wire::ServerMode::kSync);
-      if (!link.CreateRobot(unum, team).ok()) return;
+      if (!link.CreateRobot(unum, team, 3000ms).ok()) return;
       for (int n = 0; n < cycles; ++n) {
         auto p = link.ReceivePerception(3000ms);
         if (!p.ok()) {
@@ -136,6 +136,33 @@ TEST(SoccerServerTest, MonitorGroundTruthMatchesTheSimulation) {
   // whole-stream parse worked.
   ASSERT_TRUE(monitor.scene().Truth().ball_in_world_m.has_value());
   EXPECT_LT((*monitor.scene().Truth().ball_in_world_m - server.get().simulation().ball().Position()).norm(), 1e-3);
+}
+
+TEST(SoccerServerTest, MonitorConnectedFirstSeesTheTeamAndNumberGivenAtInit) {
+  // nomo-match's order: the monitor first, then the agents. The robot is built without team
+  // materials; the init that gives it matLeft and matNum changes the scene, and the real server then
+  // sends a full state (reference 4f), so the monitor learns who the robot is without asking.
+  Server server;
+  wire::MonitorClient monitor(Connect(server.get().monitor_port()));
+  ASSERT_TRUE(monitor.Poll(2000ms).ok());
+  std::atomic<bool> stop{false};
+  Agent a(server.get().port(), 5, "Alpha", 2, 100000, [&](int n, const Perception&, Actions& act) {
+    if (n == 1) act.beam = BeamRequest{-7.0, 3.0, 0.0};
+    while (stop.load()) std::this_thread::sleep_for(10ms);
+  });
+  wire::GroundTruth truth;
+  const wire::RobotTruth* r = nullptr;
+  for (int i = 0; i < 100 && !r; ++i) {
+    if (!monitor.Poll(500ms).ok()) break;
+    truth = monitor.scene().Truth();
+    r = truth.Find(Side::kLeft, 5);
+  }
+  ASSERT_NE(r, nullptr) << "the monitor never saw left 5";
+  EXPECT_EQ(r->robot_type, 2);
+  stop = true;
+  server.Stop();
+  stop = false;
+  a.Join();
 }
 
 TEST(SoccerServerTest, MonitorTruthOfALiveRobot) {

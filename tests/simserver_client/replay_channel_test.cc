@@ -32,6 +32,43 @@ TEST(ReplayChannelTest, AgentRunsOfflineOnTheRecordedTrace) {
   for (const auto& s : raw->sent()) EXPECT_EQ(s.substr(s.size() - 5), "(syn)");
 }
 
+TEST(ReplayChannelTest, CreateRobotSendsSceneAloneThenInitInTheReplyToTheFirstPerception) {
+  // The real server's bytes: its first perception, then one without a uniform, then the GS that
+  // carries (unum 1) (team left) once the init sent in the reply to the first perception took effect.
+  auto channel = ReplayChannel::FromFile(std::string(NOMO_SHARED_DIR) + "/traces/agent_trace.txt");
+  ASSERT_TRUE(channel.ok()) << channel.error().message;
+  ReplayChannel* raw = channel.value().get();
+  auto model = LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  ASSERT_TRUE(model.ok());
+  AgentLink link(std::move(channel).value(), *model, ServerMode::kSync);
+  ASSERT_TRUE(link.CreateRobot(1, "NomoFC", std::chrono::milliseconds(0)).ok());
+  ASSERT_EQ(raw->sent().size(), 2u);
+  // An init in the scene's own message is ignored by rcssserver3d (traces/init_order.txt).
+  EXPECT_EQ(raw->sent()[0], "(scene rsg/agent/nao/nao_hetero.rsg 0)");
+  EXPECT_EQ(raw->sent()[1], "(init (unum 1)(teamname NomoFC))(syn)");
+  auto p1 = link.ReceivePerception(std::chrono::milliseconds(0));
+  ASSERT_TRUE(p1.ok()) << p1.error().message;
+  EXPECT_FALSE((*p1)->game.unum.has_value());
+  ASSERT_TRUE(link.SendActions({}).ok());
+  auto p2 = link.ReceivePerception(std::chrono::milliseconds(0));
+  ASSERT_TRUE(p2.ok()) << p2.error().message;
+  EXPECT_EQ((*p2)->game.unum, 1);
+  EXPECT_EQ((*p2)->game.side, Side::kLeft);
+  EXPECT_EQ(raw->sent()[2], "(syn)");
+}
+
+TEST(ReplayChannelTest, CreateRobotWithoutAFirstPerceptionIsAnError) {
+  auto model = LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  ASSERT_TRUE(model.ok());
+  auto channel = std::make_unique<ReplayChannel>(std::vector<std::string>{});
+  ReplayChannel* raw = channel.get();
+  AgentLink link(std::move(channel), *model, ServerMode::kSync);
+  const Status s = link.CreateRobot(1, "NomoFC", std::chrono::milliseconds(0));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("no first perception after (scene ...)"), std::string::npos) << s.error().message;
+  ASSERT_EQ(raw->sent().size(), 1u);  // the scene, and no init into the void
+}
+
 TEST(ReplayChannelTest, MissingFileIsAnError) {
   auto channel = ReplayChannel::FromFile("/no/such/trace.txt");
   ASSERT_FALSE(channel.ok());

@@ -99,7 +99,7 @@ TEST(TcpConnectionTest, SyncModeLockStep) {
   constexpr int kCycles = 50;
   std::vector<std::string> replies;
   TestServer server([&replies](int fd) {
-    replies.push_back(TestServer::ReadFrame(fd));  // scene + init
+    replies.push_back(TestServer::ReadFrame(fd));  // scene alone
     for (int k = 0; k < kCycles; ++k) {
       std::string frame;
       char msg[128];
@@ -115,8 +115,8 @@ TEST(TcpConnectionTest, SyncModeLockStep) {
   auto model = LoadRobotModel(NOMO_CONFIG_DIR, 0);
   ASSERT_TRUE(model.ok());
   AgentLink link(ConnectTo(server.port()), *model, ServerMode::kSync);
-  ASSERT_TRUE(link.CreateRobot(0, "NomoFC").ok());
-  for (int k = 0; k < kCycles; ++k) {
+  ASSERT_TRUE(link.CreateRobot(0, "NomoFC", 2000ms).ok());  // consumes perception 0, replies with init
+  for (int k = 1; k < kCycles; ++k) {
     auto p = link.ReceivePerception(2000ms);
     ASSERT_TRUE(p.ok()) << p.error().message;
     EXPECT_NEAR((*p)->joint_angle_rad[JointId::kHeadYaw], k * 3.14159265358979 / 180.0, 1e-9);
@@ -126,8 +126,9 @@ TEST(TcpConnectionTest, SyncModeLockStep) {
   }
   EXPECT_FALSE(link.ReceivePerception(500ms).ok());  // the server is done and closed
   ASSERT_EQ(replies.size(), kCycles + 1u);
-  EXPECT_EQ(replies[0], "(scene rsg/agent/nao/nao_hetero.rsg 0)(init (unum 0)(teamname NomoFC))");
-  for (int k = 1; k <= kCycles; ++k) EXPECT_EQ(replies[k], "(he1 0.50000)(syn)");
+  EXPECT_EQ(replies[0], "(scene rsg/agent/nao/nao_hetero.rsg 0)");
+  EXPECT_EQ(replies[1], "(init (unum 0)(teamname NomoFC))(syn)");
+  for (int k = 2; k <= kCycles; ++k) EXPECT_EQ(replies[k], "(he1 0.50000)(syn)");
 }
 
 }  // namespace

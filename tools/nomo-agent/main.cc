@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   }
   nomo::wire::AgentLink link(std::move(connection).value(), (*agent)->model(),
                              sync ? nomo::wire::ServerMode::kSync : nomo::wire::ServerMode::kRealTime);
-  if (auto st = link.CreateRobot(options.unum, options.team_name); !st) {
+  if (auto st = link.CreateRobot(options.unum, options.team_name, std::chrono::seconds(30)); !st) {
     std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), st.error().message.c_str());
     return 1;
   }

@@ -78,7 +78,7 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
       return;
     }
     nomo::wire::AgentLink link(std::move(conn).value(), *model, nomo::wire::ServerMode::kSync);
-    if (!link.CreateRobot(1, "NomoFC").ok()) agent_failed = true;
+    if (!link.CreateRobot(1, "NomoFC", std::chrono::seconds(5)).ok()) agent_failed = true;
     auto steering = nomo::loco::LoadWalkSteering(options.config_dir + "/locomotion.toml");
     if (!steering) {
       std::fprintf(stderr, "nomo-sim demo: %s\n", steering.error().message.c_str());

@@ -38,8 +38,8 @@ class Agent {
  public:
   static Result<std::unique_ptr<Agent>> Create(const AgentOptions& options);
 
-  // One cycle. The first call after the connection also carries nothing special: scene and init are
-  // sent by the caller (AgentLink::CreateRobot) before the first perception.
+  // One cycle. Scene and init are the caller's (AgentLink::CreateRobot, which consumes the first
+  // perception); the agent beams only once the server has told it its side.
   const Actions& Step(const Perception& perception);
 
   const WorldState& world() const { return world_model_->state(); }

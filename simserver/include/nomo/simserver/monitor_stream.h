@@ -56,7 +56,9 @@ class MonitorStream {
   PhysicsConstants physics_;
   std::string static_full_;     // lights, field, goals, walls
   std::string static_partial_;  // the same nodes, all unchanged
-  std::vector<int> scene_robots_;
+  // The robots of the last full state with their team materials: a robot that arrives, leaves or gets
+  // its team and number at init changes the scene graph, and the real server then sends a full state.
+  std::vector<MonitorRobot> scene_robots_;
   std::map<int, Transform> sent_;  // last transform sent per node key
   // Last header values sent (only changes are resent in partial updates).
   std::optional<PlayMode> sent_mode_;

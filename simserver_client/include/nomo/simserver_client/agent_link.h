@@ -22,9 +22,13 @@ class AgentLink {
  public:
   AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, ServerMode mode);
 
-  // Sends (scene ...) then (init ...) in one message, as the server needs them before anything else
-  // (a late scene freezes a sync-mode server).
-  Status CreateRobot(int unum, const std::string& team_name);
+  // The server's connection life cycle (reference 4a): sends (scene ...) alone at once (a late scene
+  // freezes a sync-mode server), waits up to `timeout` for the first perception, and sends
+  // (init ...) in the reply to it ((syn) appended in sync mode). rcssserver3d ignores an init that
+  // arrives before the robot exists, and that includes an init in the scene's own message: the robot
+  // and its init effector are only built in the next physics update. The first perception is
+  // consumed here; the agent's cycles start with the next one.
+  Status CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout);
 
   // Receives and decodes the next perception. On success the perception is valid until the next call.
   Result<const Perception*> ReceivePerception(std::chrono::milliseconds timeout);
