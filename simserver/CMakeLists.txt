@@ -8,6 +8,7 @@ find_package(Threads REQUIRED)
 nomo_add_library(simserver
   SOURCES
     src/agent_server.cc
+    src/charging_rule.cc
     src/experiment.cc
     src/lockstep_world.cc
     src/monitor_stream.cc

@@ -6,6 +6,7 @@ nomo_add_library(simserver_client
   SOURCES
     src/action_codec.cc
     src/agent_link.cc
+    src/foul_incidents.cc
     src/framing.cc
     src/monitor_client.cc
     src/monitor_scene.cc

@@ -49,6 +49,7 @@ struct Connection {
   std::optional<SceneRequest> pending_scene;
   std::optional<InitRequest> pending_init;
   std::optional<BeamRequest> pending_beam;
+  bool pending_pass = false;
   std::optional<std::string> said;  // this cycle's (say ...)
   std::optional<Side> side;
   std::string team;
@@ -80,7 +81,7 @@ struct MonitorPeer {
 
 struct AgentServer::Impl {
   Impl(const AgentServerOptions& o, const FieldGeometry& f, const Rules& r)
-      : options(o), field(f), rules(r), sim(PhysicsConstants{}, o.physics_threads), referee(f, r),
+      : options(o), field(f), rules(r), sim(PhysicsConstants{}, o.physics_threads), referee(f, r, o.seed),
         monitor_stream(f, r, PhysicsConstants{}) {
     sim.AddFieldObjects(field);
   }
@@ -224,6 +225,7 @@ struct AgentServer::Impl {
       }
     }
     if (a.beam) c.pending_beam = a.beam;
+    if (a.pass) c.pending_pass = true;
     if (a.say) {
       if (c.side) {
         c.said = a.say;
@@ -437,6 +439,7 @@ struct AgentServer::Impl {
       if (!robot) {
         c.pending_init.reset();
         c.pending_beam.reset();
+        c.pending_pass = false;
         continue;
       }
       if (c.pending_init) {
@@ -451,6 +454,24 @@ struct AgentServer::Impl {
         ExecuteBeam(c, *robot, *c.pending_beam);
         c.pending_beam.reset();
       }
+      if (c.pending_pass) {
+        c.pending_pass = false;
+        RequestPass(c);
+      }
+    }
+  }
+
+  void RequestPass(Connection& c) {
+    if (!c.side) {
+      WarnOnce(c, Connection::Refusal::kPassRefused, "(pass) from a robot without a team ignored");
+      return;
+    }
+    const PassModeAnswer a = referee.RequestPassMode(Player{*c.robot_id, *c.side, c.unum, c.robot_type}, sim, Players());
+    if (a == PassModeAnswer::kStarted) {
+      Log(LogLevel::kInfo, c.peer.name + ": " + c.team + " " + std::to_string(c.unum) + " started pass mode");
+    } else {
+      // The real server refuses without a word; the reason is logged once per connection.
+      WarnOnce(c, Connection::Refusal::kPassRefused, std::string("(pass) refused: ") + std::string(ToString(a)));
     }
   }
 
@@ -545,7 +566,8 @@ struct AgentServer::Impl {
   }
 
   MonitorGame Game() const {
-    return MonitorGame{referee.state(), referee.half(), team_names[0], team_names[1], &referee.fouls()};
+    return MonitorGame{referee.state(), referee.half(), team_names[0], team_names[1], &referee.fouls(),
+                       {referee.PassModeScoreWait(Side::kLeft), referee.PassModeScoreWait(Side::kRight)}};
   }
 
   void SendMonitors(bool step) {

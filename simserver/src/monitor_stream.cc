@@ -137,6 +137,13 @@ void MonitorStream::Header(const MonitorGame& g, bool full, std::string& out) {
   if (full || sent_score_left_ != g.state.score_left) out += "(score_left " + std::to_string(g.state.score_left) + ")";
   if (full || sent_score_right_ != g.state.score_right) out += "(score_right " + std::to_string(g.state.score_right) + ")";
   if (full || sent_mode_ != g.state.play_mode) out += "(play_mode " + std::to_string(static_cast<int>(g.state.play_mode)) + ")";
+  // Sent in every message while a team waits (GameStateItem).
+  for (int i = 0; i < 2; ++i) {
+    if (g.pass_mode_score_wait_s[static_cast<std::size_t>(i)] <= 0.0) continue;
+    out += i == 0 ? "(pass_mode_score_wait_left " : "(pass_mode_score_wait_right ";
+    AppendG(out, g.pass_mode_score_wait_s[static_cast<std::size_t>(i)]);
+    out += ')';
+  }
   if (g.fouls) {
     for (std::size_t i = sent_fouls_; i < g.fouls->size(); ++i) {
       const auto& f = (*g.fouls)[i];

@@ -133,11 +133,16 @@ void PhysicsWorld::Collide(dGeomID a, dGeomID b) {
   const ContactSurface s = Combine(ia->surface, ib->surface);
   const bool ball_robot = (ia->kind == GeomInfo::Kind::kBall && ib->kind == GeomInfo::Kind::kRobotPart) ||
                           (ib->kind == GeomInfo::Kind::kBall && ia->kind == GeomInfo::Kind::kRobotPart);
-  if (ia->kind == GeomInfo::Kind::kRobotPart && ib->kind == GeomInfo::Kind::kRobotPart) {
-    const std::pair<int, int> pair(std::min(ia->robot, ib->robot), std::max(ia->robot, ib->robot));
-    if (std::find(robot_contacts_.begin(), robot_contacts_.end(), pair) == robot_contacts_.end()) {
-      robot_contacts_.push_back(pair);
+  if (ia->kind == GeomInfo::Kind::kRobotPart && ib->kind == GeomInfo::Kind::kRobotPart && (ia->sensor < 0 || ib->sensor < 0)) {
+    const int lo = std::min(ia->robot, ib->robot);
+    const int hi = std::max(ia->robot, ib->robot);
+    auto it = std::find_if(robot_contacts_.begin(), robot_contacts_.end(),
+                           [&](const RobotContact& c) { return c.robot_a == lo && c.robot_b == hi; });
+    if (it == robot_contacts_.end()) it = robot_contacts_.insert(robot_contacts_.end(), RobotContact{lo, hi, {}, 0});
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) it->point_sum_m[static_cast<std::size_t>(k)] += contact[static_cast<std::size_t>(i)].geom.pos[k];
     }
+    it->points += n;
   }
   if (ball_robot) {
     const GeomInfo* robot_geom = ia->kind == GeomInfo::Kind::kRobotPart ? ia : ib;

@@ -117,6 +117,7 @@ const RobotTruth* GroundTruth::Find(Side side, int unum) const {
 }
 
 Status MonitorScene::ApplyHeader(const Sexp& header) {
+  header_.pass_mode_score_wait_s = {0.0, 0.0};
   for (Sexp c = header.first(); c.valid(); c = c.next()) {
     if (!c.is_list()) return Bad(c, "header expects (key value) lists");
     const std::string_view key = c.head();
@@ -158,6 +159,8 @@ Status MonitorScene::ApplyHeader(const Sexp& header) {
       for (Sexp m = v; m.valid(); m = m.next()) {
         if (m.is_atom()) header_.play_modes.emplace_back(m.atom());
       }
+    } else if (key == "pass_mode_score_wait_left" || key == "pass_mode_score_wait_right") {
+      s = number(header_.pass_mode_score_wait_s[key == "pass_mode_score_wait_left" ? 0 : 1]);
     } else if (key == "foul") {
       // (foul IDX TYPE TEAM UNUM); TEAM is the team index (1 left, 2 right).
       std::array<long, 4> f{};

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "nomo/core/angles.h"
 
 namespace nomo::sim {
@@ -52,6 +54,35 @@ class RefereeTest : public ::testing::Test {
     sim_.ball().SetVelocity(Eigen::Vector3d::Zero());
   }
   Eigen::Vector3d Ball() { return sim_.ball().Position(); }
+  // Drives every body of robot `p` at (vx, vy) for one cycle: a robot carried into a collision.
+  void Push(const Player& p, double vx, double vy) {
+    SimRobot* r = sim_.Robot(p.robot_id);
+    for (std::size_t b = 0; b < r->model().bodies.size(); ++b) {
+      const dReal* v = dBodyGetLinearVel(r->body(static_cast<int>(b)));
+      dBodyEnable(r->body(static_cast<int>(b)));
+      dBodySetLinearVel(r->body(static_cast<int>(b)), vx, vy, v[2]);
+    }
+  }
+  int Records(FoulType type, Side side, int unum) const {
+    int n = 0;
+    for (const auto& f : referee_.fouls()) n += f.type == static_cast<int>(type) && f.side == side && f.unum == unum;
+    return n;
+  }
+  // Cycles until a robot contact between `a` and `b` is seen, pushing `mover` at (vx, vy); -1 if none.
+  int PushUntilContact(const Player& mover, double vx, double vy, const Player& other, int max_cycles = 150) {
+    for (int i = 0; i < max_cycles; ++i) {
+      Push(mover, vx, vy);
+      sim_.Step();
+      bool touching = false;
+      for (const RobotContact& c : sim_.physics().robot_contacts()) {
+        touching |= (c.robot_a == mover.robot_id && c.robot_b == other.robot_id) ||
+                    (c.robot_b == mover.robot_id && c.robot_a == other.robot_id);
+      }
+      referee_.Update(sim_, players_);
+      if (touching) return i;
+    }
+    return -1;
+  }
   Eigen::Vector2d Where(const Player& p) { return sim_.Robot(p.robot_id)->TorsoPose().translation().head<2>(); }
 
   FieldGeometry field_;
@@ -213,16 +244,68 @@ TEST_F(RefereeTest, IllegalDefenceMovesTheLastEntrant) {
   EXPECT_EQ(referee_.fouls().back().unum, 4);
 }
 
-TEST_F(RefereeTest, IncapableRobotIsTakenOffTheField) {
+TEST_F(RefereeTest, IncapableRobotIsLiftedThenTakenOffTheFieldWithARecordEveryCycle) {
   referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
   SimRobot& r = sim_.AddRobot(model_);
   r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX())), Eigen::Vector3d(-3, 2, 0.1)));
   players_.push_back(Player{r.id(), Side::kLeft, 4, 0});
-  Run(static_cast<int>(15.5 / 0.02));  // on the ground (torso below 0.15 m) for more than 15 s
+  // On the ground (torso below 0.15 m): the foul is called on count 751, the 751st cycle.
+  Run(750);
+  EXPECT_TRUE(referee_.fouls().empty());
+  EXPECT_EQ(referee_.Counters(r.id())->ground, 750);
+  Run(1);
+  ASSERT_EQ(referee_.fouls().size(), 1u);
+  // 25 cycles held in the air at 1.0 + 0.01 k, still beside its spot, then the move outside.
+  for (int k = 2; k <= 26; ++k) {
+    const Eigen::Vector3d held = r.TorsoPose().translation();
+    EXPECT_NEAR(held.z(), 1.0 + 0.01 * k, 0.02) << k;  // placed, then one physics step of falling
+    EXPECT_NEAR(held.x(), -3.0, 0.2);
+    Run(1);
+  }
   const Eigen::Vector3d p = r.TorsoPose().translation();
   EXPECT_GT(std::abs(p.y()), 10.0);
-  ASSERT_FALSE(referee_.fouls().empty());
-  EXPECT_EQ(referee_.fouls().back().type, static_cast<int>(FoulType::kIncapable));
+  EXPECT_NEAR(p.x(), -0.6 * (7 - 4), 0.01);
+  // One incident, 26 identical records, numbered from 1 as the server's.
+  ASSERT_EQ(referee_.fouls().size(), 26u);
+  for (std::size_t i = 0; i < 26; ++i) {
+    EXPECT_EQ(referee_.fouls()[i].index, static_cast<int>(i) + 1);
+    EXPECT_EQ(referee_.fouls()[i].type, static_cast<int>(FoulType::kIncapable));
+    EXPECT_EQ(referee_.fouls()[i].unum, 4);
+  }
+  Run(50);
+  EXPECT_EQ(referee_.fouls().size(), 26u);  // the counters were reset: no second call
+}
+
+// The 0.25 m rule counts cycles in the field below it cumulatively: short stands do not clear it,
+// only more than 25 cycles in a row at or above 0.25 m do (reference 4h.4).
+TEST_F(RefereeTest, NotStandingCountsCumulativelyUntilAStandOfMoreThanHalfASecond) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  SimRobot& r = sim_.AddRobot(model_);
+  players_.push_back(Player{r.id(), Side::kLeft, 5, 0});
+  const auto sit = [&] {  // torso at 0.2 m: not standing, not on the ground
+    r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX())), Eigen::Vector3d(-3, 2, 0.2)));
+  };
+  const auto stand = [&] { r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(-3, 2, 0.4))); };
+  const auto step = [&](const std::function<void()>& pose, int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      pose();
+      sim_.Step();
+      pose();  // the referee sees the posture held
+      referee_.Update(sim_, players_);
+    }
+  };
+  step(sit, 100);
+  EXPECT_EQ(referee_.Counters(r.id())->not_standing, 100);
+  EXPECT_EQ(referee_.Counters(r.id())->ground, 0);
+  step(stand, 25);  // 25 cycles up: not more than 25, the count stays
+  EXPECT_EQ(referee_.Counters(r.id())->not_standing, 100);
+  step(sit, 50);
+  EXPECT_EQ(referee_.Counters(r.id())->not_standing, 150);
+  step(stand, 26);  // the 26th cycle up clears it
+  EXPECT_EQ(referee_.Counters(r.id())->not_standing, 0);
+  // Beside the field (|y| >= 10.1) sitting neither counts nor resets.
+  step([&] { r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX())), Eigen::Vector3d(-3, 10.3, 0.2))); }, 30);
+  EXPECT_EQ(referee_.Counters(r.id())->not_standing, 0);
 }
 
 // The reference's off-field spot, x = +-0.6 (7 - unum), is the same spot for a left and a right player
@@ -247,7 +330,7 @@ TEST_F(RefereeTest, TwoIncapableRobotsSentToTheSameOffFieldSpotAreNotPutIntoEach
     }
   }
   for (const auto& f : referee_.fouls()) fouls += f.type == static_cast<int>(FoulType::kIncapable) ? 1 : 0;
-  EXPECT_EQ(fouls, 2);
+  EXPECT_EQ(fouls, 2 * 26);  // two removals, 26 records each
   const Eigen::Vector2d a = Where(players_[0]), b = Where(players_[1]);
   std::printf("off-field: left 7 at (%.2f, %.2f), right 7 at (%.2f, %.2f), deepest body %.3f m\n", a.x(), a.y(), b.x(), b.y(), deepest);
   EXPECT_GT(std::abs(a.y()), 10.0);
@@ -278,6 +361,174 @@ TEST_F(RefereeTest, SelfCollisionIsAFoulAndFreezesTheCollidingLimbs) {
   EXPECT_FALSE(referee_.JointFrozen(p.robot_id, JointId::kLShoulderPitch));
   Run(static_cast<int>(1.1 / 0.02));
   EXPECT_FALSE(referee_.JointFrozen(p.robot_id, JointId::kLHipRoll));
+}
+
+// A charging foul from a collision in the simulator (reference 4h): a robot carried at 0.7 m/s
+// into a standing opponent, far from the ball. The charger is called on the contact, held in the
+// air for 25 cycles and moved off the field: 26 identical records; the victim is not called.
+TEST_F(RefereeTest, RunningIntoAStandingOpponentIsChargingAndRemovesTheCharger) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  PlaceBall(8, 6);
+  const Player victim = Add(Side::kLeft, 6, 0.0, 0.0, 0.0);
+  const Player charger = Add(Side::kRight, 9, 0.5, 0.0, kPi);
+  Run(60);  // both settle; the placement by hand is not a referee move
+  ASSERT_GE(PushUntilContact(charger, -0.7, 0.0, victim), 0);
+  ASSERT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 1);
+  const Referee::FoulCounters called = *referee_.Counters(charger.robot_id);
+  EXPECT_EQ(called.foul, FoulType::kCharging);
+  Run(1);
+  EXPECT_GT(sim_.Robot(charger.robot_id)->TorsoPose().translation().z(), 1.0);  // lifted
+  Run(30);
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 26);
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kLeft, 6), 0);
+  EXPECT_GT(std::abs(Where(charger).y()), 10.0);
+  EXPECT_NEAR(Where(charger).x(), 0.6 * (7 - 9), 0.01);  // the right team's spot: x = +0.6 (7 - unum)
+}
+
+// Both carried into each other: both charge, which cancels: nobody is called.
+TEST_F(RefereeTest, BothRunningIntoEachOtherIsNoFoul) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  PlaceBall(8, 6);
+  const Player a = Add(Side::kLeft, 6, 0.0, 0.0, 0.0);
+  const Player b = Add(Side::kRight, 9, 0.6, 0.0, kPi);
+  Run(60);
+  for (int i = 0; i < 40; ++i) {
+    Push(a, 0.7, 0.0);
+    Push(b, -0.7, 0.0);
+    sim_.Step();
+    referee_.Update(sim_, players_);
+  }
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kLeft, 6), 0);
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 0);
+}
+
+// A slow walk into the same robot (0.3 m/s, below ChargingMinSpeed) is no charge, and within the
+// immunity after a ball touch a fast one is not either.
+TEST_F(RefereeTest, SlowContactOrBallTouchImmunityIsNoCharging) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  PlaceBall(8, 6);
+  const Player victim = Add(Side::kLeft, 6, 0.0, 0.0, 0.0);
+  const Player walker = Add(Side::kRight, 9, 0.5, 0.0, kPi);
+  Run(60);
+  ASSERT_GE(PushUntilContact(walker, -0.3, 0.0, victim, 300), 0);
+  for (int i = 0; i < 10; ++i) {
+    Push(walker, -0.3, 0.0);
+    sim_.Step();
+    referee_.Update(sim_, players_);
+  }
+  EXPECT_TRUE(referee_.fouls().empty());
+}
+
+// Charging is judged before touch groups: a robot that charges into a pair of touching robots is
+// removed for charging and no longer counts for the group, so nobody is called for touching.
+TEST_F(RefereeTest, ChargingIsJudgedBeforeTouching) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  PlaceBall(8, 6);
+  const Player l1 = Add(Side::kLeft, 5, 0.0, -0.14, 0.0);
+  Add(Side::kLeft, 6, 0.0, 0.14, 0.0);
+  const Player r9 = Add(Side::kRight, 9, 0.5, -0.14, kPi);
+  Run(60);
+  ASSERT_GE(PushUntilContact(r9, -0.7, 0.0, l1), 0);
+  Run(40);
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 26);
+  for (const auto& f : referee_.fouls()) EXPECT_NE(f.type, static_cast<int>(FoulType::kTouching));
+}
+
+// The same newcomer arriving slowly makes a group of three: the touching foul, one record, and a
+// push of one agent radius away from the group, without a lift.
+TEST_F(RefereeTest, ANewcomerMakingAGroupOfThreeIsOneTouchingRecordAndAPush) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  PlaceBall(8, 6);
+  const Player l1 = Add(Side::kLeft, 5, 0.0, -0.14, 0.0);
+  Add(Side::kLeft, 6, 0.0, 0.14, 0.0);
+  const Player r9 = Add(Side::kRight, 9, 0.5, -0.14, kPi);
+  Run(60);
+  ASSERT_GE(PushUntilContact(r9, -0.25, 0.0, l1, 400), 0);
+  for (int i = 0; i < 60 && referee_.fouls().empty(); ++i) {
+    Push(r9, -0.25, 0.0);
+    sim_.Step();
+    referee_.Update(sim_, players_);
+  }
+  ASSERT_EQ(referee_.fouls().size(), 1u);
+  EXPECT_EQ(referee_.fouls()[0].type, static_cast<int>(FoulType::kTouching));
+  Run(30);
+  EXPECT_EQ(referee_.fouls().size(), 1u);  // one record for the incident
+}
+
+// (pass), reference 4e: each condition refuses on its own; granted, pass_left lasts 4 s (or until
+// a touch), keeps opponents 1 m from the ball, and the team may ask again only 3 s after.
+TEST_F(RefereeTest, PassModeConditionsDurationAndRepel) {
+  const Player me = Add(Side::kLeft, 8, 3.0, 2.0, 0.0);
+  const Player mate = Add(Side::kLeft, 9, 6.0, -3.0, 0.0);
+  const Player opp = Add(Side::kRight, 4, 6.0, 2.0, kPi);
+  (void)mate;
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kNotPlayOn);  // BeforeKickOff
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  Run(2);
+  PlaceBall(3.6, 2.0);  // 0.6 m from the torso: too far
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kTooFar);
+  PlaceBall(3.3, 2.0);
+  sim_.ball().SetVelocity(Eigen::Vector3d(0.2, 0.0, 0.0));
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kBallMoving);
+  PlaceBall(3.3, 2.0);
+  sim_.Robot(opp.robot_id)->Place(Pose3(sim_.Robot(opp.robot_id)->TorsoPose().rotation(), Eigen::Vector3d(4.0, 2.0, 0.4)));
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kOpponentNear);  // 0.7 m from the ball
+  sim_.Robot(opp.robot_id)->Place(Pose3(sim_.Robot(opp.robot_id)->TorsoPose().rotation(), Eigen::Vector3d(4.5, 2.0, 0.4)));
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kStarted);
+  EXPECT_EQ(referee_.state().play_mode, PlayMode::kPassLeft);
+  // The opponent walks in: it is kept just past 1 m.
+  sim_.Robot(opp.robot_id)->Place(Pose3(sim_.Robot(opp.robot_id)->TorsoPose().rotation(), Eigen::Vector3d(3.9, 2.0, 0.4)));
+  Run(1);
+  EXPECT_NEAR((Where(opp) - Ball().head<2>()).norm(), 1.1, 0.02);
+  EXPECT_EQ(referee_.state().play_mode, PlayMode::kPassLeft);
+  Run(static_cast<int>(4.0 / 0.02));
+  EXPECT_EQ(referee_.state().play_mode, PlayMode::kPlayOn);
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kTooSoon);
+  EXPECT_GT(referee_.PassModeScoreWait(Side::kLeft), 9.0);  // 10 s to wait, from the end of the mode
+  EXPECT_EQ(referee_.PassModeScoreWait(Side::kRight), 0.0);
+  Run(static_cast<int>(3.0 / 0.02) + 1);
+  EXPECT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kStarted);
+}
+
+TEST_F(RefereeTest, PassModeEndsAtTheFirstTouch) {
+  const Player me = Add(Side::kLeft, 8, 3.0, 2.0, 0.0);
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  Run(2);
+  PlaceBall(3.3, 2.0);
+  ASSERT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kStarted);
+  Run(10);
+  ASSERT_EQ(referee_.state().play_mode, PlayMode::kPassLeft);
+  TouchBall(me);
+  EXPECT_EQ(referee_.state().play_mode, PlayMode::kPlayOn);
+}
+
+// After its pass mode a team cannot score for 10 s unless two different teammates touched the
+// ball, one after it left the 1 m circle: otherwise the goal is a goal kick.
+TEST_F(RefereeTest, AGoalStraightOutOfPassModeIsAGoalKick) {
+  const Player me = Add(Side::kLeft, 8, 3.0, 2.0, 0.0);
+  const Player mate = Add(Side::kLeft, 9, 10.0, -3.0, 0.0);
+  for (const bool passed : {false, true}) {
+    SCOPED_TRACE(passed);
+    referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+    referee_.SetScore(0, 0);
+    Run(200);  // past the retry wait of the previous round
+    PlaceBall(3.3, 2.0);
+    ASSERT_EQ(referee_.RequestPassMode(me, sim_, players_), PassModeAnswer::kStarted);
+    TouchBall(me);  // ends pass mode: the first teammate's touch
+    ASSERT_EQ(referee_.state().play_mode, PlayMode::kPlayOn);
+    if (passed) TouchBall(mate);  // far outside the circle: a second teammate, cleared to score
+    EXPECT_EQ(referee_.PassModeScoreWait(Side::kLeft) > 0.0, !passed);
+    PlaceBall(14.9, 0.0);
+    sim_.ball().SetVelocity(Eigen::Vector3d(2.0, 0.0, 0.0));
+    for (int i = 0; i < 20 && referee_.state().play_mode == PlayMode::kPlayOn; ++i) Run(1);
+    if (passed) {
+      EXPECT_EQ(referee_.state().play_mode, PlayMode::kGoalLeft);
+      EXPECT_EQ(referee_.state().score_left, 1);
+    } else {
+      EXPECT_EQ(referee_.state().play_mode, PlayMode::kGoalKickRight);
+      EXPECT_EQ(referee_.state().score_left, 0);
+    }
+  }
 }
 
 TEST_F(RefereeTest, TeamCompositionRules) {

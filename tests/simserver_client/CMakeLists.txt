@@ -2,6 +2,7 @@ if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_simserver_client_test
   SOURCES
     action_codec_test.cc
+    foul_incidents_test.cc
     framing_test.cc
     monitor_scene_test.cc
     perception_codec_test.cc

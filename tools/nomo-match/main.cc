@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "nomo/core/play_mode.h"
+#include "nomo/simserver_client/foul_incidents.h"
 #include "nomo/simserver_client/monitor_scene.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -295,6 +296,7 @@ int main(int argc, char** argv) {
   nomo::PlayMode mode = nomo::PlayMode::kUnknown;
   int half_seen = 0, score_l = 0, score_r = 0;
   std::size_t fouls_seen = 0;
+  nomo::wire::FoulIncidents foul_incidents;
   bool kicked_off_half[3] = {false, false, false};
   std::int64_t messages_in_bko = 0;
   bool game_over = false;
@@ -350,12 +352,8 @@ int main(int argc, char** argv) {
       score_l = h.score_left;
       score_r = h.score_right;
     }
-    for (; fouls_seen < h.fouls.size(); ++fouls_seen) {
-      const nomo::wire::Foul& f = h.fouls[fouls_seen];
-      static const char* kTypes[] = {"crowding", "touching", "illegal_defence", "illegal_attack", "incapable", "kick_off", "charging", "self_collision"};
-      fouls.push_back({{"time", h.game_time_s}, {"type", f.type >= 0 && f.type < 8 ? kTypes[f.type] : "unknown"},
-                       {"side", f.side ? (*f.side == nomo::Side::kLeft ? "left" : "right") : ""}, {"unum", f.unum}});
-    }
+    // One foul per incident: a removal is recorded in every cycle it lasts (26 records).
+    for (; fouls_seen < h.fouls.size(); ++fouls_seen) foul_incidents.Add(h.fouls[fouls_seen], h.game_time_s);
     if (mode == nomo::PlayMode::kGameOver || (!embedded && h.game_time_s >= duration_s)) game_over = true;
     const auto now = Clock::now();
     if (now - last_progress > std::chrono::seconds(2) || game_over) {
@@ -415,7 +413,25 @@ int main(int argc, char** argv) {
   record["players_per_team"] = players;
   record["score"] = {{"left", score_l}, {"right", score_r}};
   record["goals"] = goals;
+  for (const nomo::wire::FoulIncident& f : foul_incidents.incidents()) {
+    fouls.push_back({{"time", f.game_time_s}, {"type", std::string(nomo::wire::FoulTypeName(f.type))},
+                     {"side", f.side ? (*f.side == nomo::Side::kLeft ? "left" : "right") : ""}, {"unum", f.unum},
+                     {"records", f.records}});
+  }
   record["fouls"] = fouls;
+  const auto foul_counts = foul_incidents.Counts();
+  std::string foul_summary;
+  for (int side = 0; side < 2; ++side) {
+    nlohmann::json by_type = nlohmann::json::object();
+    std::string line;
+    for (int t = 0; t < nomo::wire::kFoulTypeCount; ++t) {
+      const int n = foul_counts[static_cast<std::size_t>(side)][static_cast<std::size_t>(t)];
+      by_type[std::string(nomo::wire::FoulTypeName(t))] = n;
+      if (n > 0) line += (line.empty() ? "" : ", ") + std::string(nomo::wire::FoulTypeName(t)) + " " + std::to_string(n);
+    }
+    record["foul_counts"][side == 0 ? "left" : "right"] = by_type;
+    foul_summary += (side == 0 ? "" : "; ") + teams[static_cast<std::size_t>(side)].name + ": " + (line.empty() ? "none" : line);
+  }
   record["play_modes"] = modes;
   record["agents"] = agents;
   record["problems"] = problems;
@@ -431,6 +447,7 @@ int main(int argc, char** argv) {
   std::printf("nomo-match: final score %s %d:%d %s (%s, %.0f s game time in %.0f s wall, %.0f cycles/s, %d problem%s); record %s/match.json\n",
               teams[0].name.c_str(), score_l, score_r, teams[1].name.c_str(), game_over ? "complete" : "INCOMPLETE", game_time, wall_s,
               cps_samples ? cps_sum / cps_samples : 0.0, problems, problems == 1 ? "" : "s", out.c_str());
+  std::printf("nomo-match: fouls (incidents) %s\n", foul_summary.c_str());
   if (g_interrupted) return 130;
   return game_over && problems == 0 && !failed_start ? 0 : 1;
 }

@@ -4,6 +4,7 @@
 // the same shape in which unchanged nodes are empty and a transform is resent only when one of its
 // elements moved by more than 0.005. Existing monitors (RoboViz) and our MonitorScene can follow it.
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +30,8 @@ struct MonitorGame {
   std::string team_left;
   std::string team_right;
   const std::vector<wire::Foul>* fouls = nullptr;
+  // Seconds each team (left, right) must still wait to score after its pass mode; 0: not waiting.
+  std::array<double, 2> pass_mode_score_wait_s{};
 };
 
 class MonitorStream {

@@ -4,6 +4,7 @@
 // contact group is emptied. Each world has its own ODE threading implementation, so several worlds
 // can be stepped in parallel threads (Debian's ODE is built without thread-local storage).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -32,6 +33,17 @@ struct SensorContact {
   dVector3 position{};
   dJointFeedback* feedback = nullptr;  // valid until the next step
   bool foot_is_body1 = true;
+};
+
+// Two robots in contact in the last step through at least one collider that is not a foot or toe:
+// rcssserver3d's AgentCollisionHandler sits on every collider but those, so foot-to-foot contact
+// counts neither for touch groups nor for charging (reference 4h). `point_sum_m / points` is the mean
+// of the contact points, as the handler keeps it.
+struct RobotContact {
+  int robot_a = -1;  // robot_a < robot_b
+  int robot_b = -1;
+  std::array<double, 3> point_sum_m{};
+  int points = 0;
 };
 
 // A ball-robot contact in the last step (for the referee's touch tracking).
@@ -64,8 +76,8 @@ class PhysicsWorld {
 
   const std::vector<SensorContact>& sensor_contacts() const { return sensor_contacts_; }
   const std::vector<BallTouch>& ball_touches() const { return ball_touches_; }
-  // Pairs of different robots in contact during the last step (robot ids, a < b, no duplicates).
-  const std::vector<std::pair<int, int>>& robot_contacts() const { return robot_contacts_; }
+  // Pairs of different robots in contact during the last step, one entry per pair.
+  const std::vector<RobotContact>& robot_contacts() const { return robot_contacts_; }
 
  private:
   static void NearCallback(void* data, dGeomID a, dGeomID b);
@@ -81,7 +93,7 @@ class PhysicsWorld {
   dThreadingThreadPoolID pool_ = nullptr;
   std::vector<SensorContact> sensor_contacts_;
   std::vector<BallTouch> ball_touches_;
-  std::vector<std::pair<int, int>> robot_contacts_;
+  std::vector<RobotContact> robot_contacts_;
   std::vector<std::unique_ptr<dJointFeedback>> feedback_pool_;
   std::size_t feedback_used_ = 0;
 };

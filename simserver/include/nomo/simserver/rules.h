@@ -47,6 +47,26 @@ struct Rules {
   double self_collision_tolerance_m = 0.04;
   double self_collision_freeze_s = 1.0;
   double self_collision_thaw_s = 2.0;
+  double foul_hold_time_s = 0.5;       // a removed player is held lifted this long, then moved outside
+  double recently_moved_time_s = 1.0;  // a player moved by the referee is not judged for charging
+
+  bool charging = true;  // UseCharging
+  double charging_min_speed_m_s = 0.4;
+  double charging_min_ball_speed_angle_deg = 30.0;
+  double charging_min_delta_dist_m = 0.05;
+  double charging_min_delta_angle_deg = 15.0;
+  double charging_immunity_time_s = 1.0;
+  double charging_collision_min_time_s = 0.2;
+  double charging_max_ball_rules_dist_m = 1.0;
+  double charging_min_coll_ball_dist_m = 0.1;
+  double charging_min_collision_speed_m_s = 0.2;
+
+  double pass_mode_max_ball_speed_m_s = 0.05;
+  double pass_mode_max_ball_dist_m = 0.5;
+  double pass_mode_min_opp_ball_dist_m = 1.0;
+  double pass_mode_duration_s = 4.0;
+  double pass_mode_score_wait_time_s = 10.0;
+  double pass_mode_retry_wait_time_s = 3.0;
 
   int max_robots_of_one_type = 7;
   int max_robots_in_two_types = 9;

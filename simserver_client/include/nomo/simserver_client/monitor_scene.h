@@ -35,6 +35,9 @@ struct MonitorHeader {
   std::string team_right;
   int half = 1;
   std::vector<Foul> fouls;                   // all fouls seen so far, in order
+  // Seconds each team (left, right) must still wait to score after its pass mode; 0 when not
+  // waiting (the server sends it in every message while a team waits).
+  std::array<double, 2> pass_mode_score_wait_s{};
   std::map<std::string, double> constants;   // FieldLength, BallRadius, ... from full states
   std::vector<std::string> play_modes;       // the server's play-mode list, from full states
 };
