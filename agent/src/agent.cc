@@ -80,6 +80,7 @@ const Actions& Agent::Step(const Perception& p) {
   switch (options_.behavior) {
     case Behavior::kPlay:
       intent_ = strategy::Decide(w, context);
+      actions_.pass = intent_.request_pass_mode;
       break;
     case Behavior::kStand:
       intent_ = Intent{};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 #include "nomo/core/angles.h"
 
@@ -179,8 +180,16 @@ void ActionDecoder::Decode(std::string_view message, DecodedActions& out) {
       out.actions.say = std::string(arg.atom());
     } else if (const auto joint = JointFromEffectorName(name)) {
       const auto v = arg.is_atom() && !arg.next().valid() ? ParseDouble(arg.atom()) : std::nullopt;
+      if (!v && !arg.is_atom()) {
+        warn(p, std::string(name) + ": motor velocity expected; command ignored, as rcssserver3d does");
+        continue;
+      }
       if (!v) {
-        warn(p, std::string(name) + ": velocity must be one number; command ignored");
+        // rcssserver3d reads the first argument with atof: its numeric prefix, or 0 rad/s.
+        const double read = std::strtod(std::string(arg.atom()).c_str(), nullptr);
+        const double as_atof = std::isfinite(read) ? read : 0.0;
+        warn(p, std::string(name) + ": velocity must be one number; read as " + std::to_string(as_atof) + ", as rcssserver3d's atof does");
+        out.actions.joint_velocity_rad_s.Set(*joint, as_atof);
         continue;
       }
       out.actions.joint_velocity_rad_s.Set(*joint, *v);

@@ -57,6 +57,28 @@ bool FirstToBall(const WorldState& w, const DecisionContext& c, bool include_goa
   return true;
 }
 
+// Pass mode pays for a kick from our own end with an opponent closing in: it is kept off the ball
+// while we kick, and the 10 s without scoring that follows costs nothing so far from their goal.
+bool WantsPassMode(const WorldState& w, const DecisionContext& c) {
+  if (!c.team.pass_mode || w.game.play_mode != PlayMode::kPlayOn || !w.ball.known) return false;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  if (ball.x() > c.team.pass_mode_max_ball_x_m || w.ball.velocity_in_team_m_s.norm() > c.team.pass_mode_ball_speed_m_s) return false;
+  if ((ball - w.self.pose_in_team.translation()).norm() > c.team.pass_mode_ball_reach_m) return false;
+  bool pressed = false;
+  for (const PlayerState& o : w.opponents) {
+    if (o.age_s > c.team.teammate_max_age_s) continue;
+    const double d = (o.position_in_team_m - ball).norm();
+    if (d < c.team.pass_mode_min_opponent_m) return false;  // too late: the referee refuses
+    pressed |= d < c.team.pass_mode_pressure_m;
+  }
+  return pressed;
+}
+
+Intent WithPassMode(Intent i, const WorldState& w, const DecisionContext& c) {
+  i.request_pass_mode = i.kind == Intent::Kind::kKick && WantsPassMode(w, c);
+  return i;
+}
+
 Intent AttackBall(const WorldState& w, const DecisionContext& c) {
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   const Eigen::Vector2d goal(c.field.HalfLength(), 0.0);
@@ -75,7 +97,7 @@ Intent Goalie(const WorldState& w, const DecisionContext& c) {
   const double dist = (ball - w.self.pose_in_team.translation()).norm();
   if (w.ball.known && in_area && dist < c.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
     // Clear: away from the goal, towards the touch line on the ball's side.
-    return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? c.team.goalie_clear_y_m : -c.team.goalie_clear_y_m));
+    return WithPassMode(WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? c.team.goalie_clear_y_m : -c.team.goalie_clear_y_m)), w, c);
   }
   const double y_max = c.field.goal_width_m * c.team.goalie_max_fraction;
   const double y = std::clamp(ball.y() * c.team.goalie_follow_fraction, -y_max, y_max);
@@ -97,7 +119,8 @@ bool IsOurSetPiece(PlayMode mode, Side side) {
 
 bool IsTheirSetPiece(PlayMode mode, Side side) {
   const Side them = Opponent(side);
-  return IsOurSetPiece(mode, them) || IsOurKickOff(mode, them);
+  // Their pass mode too: the referee keeps us 1 m off the ball while it lasts.
+  return IsOurSetPiece(mode, them) || IsOurKickOff(mode, them) || Mine(PlayMode::kPassLeft, PlayMode::kPassRight, mode, them);
 }
 
 bool BeamAllowed(PlayMode mode) {

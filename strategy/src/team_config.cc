@@ -34,6 +34,13 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.goalie_follow_fraction = s.Double("goalie_follow_fraction", 0.0, 1.0, c.goalie_follow_fraction);
   c.goalie_max_fraction = s.Double("goalie_max_fraction", 0.0, 0.5, c.goalie_max_fraction);
   c.goalie_clear_y_m = s.Double("goalie_clear_y_m", 0.0, 10.0, c.goalie_clear_y_m);
+  ConfigTable pm = root.Table("pass_mode");
+  c.pass_mode = pm.Bool("enabled", c.pass_mode);
+  c.pass_mode_max_ball_x_m = pm.Double("max_ball_x_m", -15.0, 15.0, c.pass_mode_max_ball_x_m);
+  c.pass_mode_pressure_m = pm.Double("pressure_m", 0.0, 20.0, c.pass_mode_pressure_m);
+  c.pass_mode_ball_reach_m = pm.Double("ball_reach_m", 0.0, 2.0, c.pass_mode_ball_reach_m);
+  c.pass_mode_ball_speed_m_s = pm.Double("ball_speed_m_s", 0.0, 5.0, c.pass_mode_ball_speed_m_s);
+  c.pass_mode_min_opponent_m = pm.Double("min_opponent_m", 0.0, 5.0, c.pass_mode_min_opponent_m);
   std::array<bool, kMaxUniformNumber + 1> seen{};
   for (ConfigTable p : root.TableArray("player")) {
     const int unum = static_cast<int>(p.Int("unum", 1, kMaxUniformNumber, 1));

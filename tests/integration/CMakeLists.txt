@@ -6,9 +6,14 @@ nomo_add_test(nomo_integration_test
     localizer_test.cc
     motion_acceptance_test.cc
     sprint_test.cc
+    team_start_test.cc
     walk_acceptance_test.cc
     world_model_sim_test.cc
   DEPS nomo::agent nomo::locomotion nomo::simserver nomo::simserver_client)
+# The team start test runs tools/start.sh with the real agent binary.
+target_compile_definitions(nomo_integration_test PRIVATE NOMO_AGENT_BIN="$<TARGET_FILE:nomo-agent>"
+                                                         NOMO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(nomo_integration_test nomo-agent)
 endif()
 
 if(NOMO_BUILD_BENCHMARKS)

@@ -249,23 +249,29 @@ TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {
   EXPECT_TRUE(st.LogContains("frame header announces 678650725 bytes"));
 }
 
-TEST(AgentServerTest, NonNumericJointArgumentIsRejectedNotZero) {
+TEST(AgentServerTest, NonNumericJointArgumentIsReadAsAtofDoesWithAWarning) {
+  // rcssserver3d reads joint arguments with atof: (he1 abc) is (he1 0), (he1 1.5x) is (he1 1.5).
   ServerThread st(SyncOptions());
   auto conn = Connect(st.port());
   ASSERT_TRUE(conn->Send("(scene rsg/agent/nao/nao_hetero.rsg 0)").ok());
-  double last = 0.0;
-  for (int n = 0; n < 10; ++n) {
+  std::vector<double> head_deg;
+  for (int n = 0; n < 16; ++n) {
     const wire::Received r = conn->Receive(2000ms);
     ASSERT_EQ(r.status, wire::ReceiveStatus::kMessage);
     wire::PerceptionDecoder d;
     Perception p;
     ASSERT_TRUE(d.Decode(r.payload, p).ok());
-    last = p.joint_angle_rad[JointId::kHeadYaw];
-    ASSERT_TRUE(conn->Send(n == 0 ? "(init (unum 1)(teamname NomoFC))(he1 2.0)(syn)" : "(he1 abc)(syn)").ok());
+    head_deg.push_back(RadToDeg(p.joint_angle_rad[JointId::kHeadYaw]));
+    const char* reply = n == 0 ? "(init (unum 1)(teamname NomoFC))(he1 2.0)(syn)" : n == 5 ? "(he1 abc)(syn)" : n == 10 ? "(he1 -1.0x)(syn)" : "(syn)";
+    ASSERT_TRUE(conn->Send(reply).ok());
   }
-  // (he1 2.0) keeps acting: the bad commands did not reset it to 0 as atof would.
-  EXPECT_GT(RadToDeg(last), 10.0);
-  EXPECT_TRUE(st.LogContains("he1: velocity must be one number"));
+  // Moving at 2 rad/s until the "abc" (sent after perception 5) stops it: still from perception 7 on.
+  EXPECT_GT(head_deg[6] - head_deg[5], 1.0);
+  EXPECT_NEAR(head_deg[9], head_deg[7], 0.05);
+  // "-1.0x" is -1 rad/s.
+  EXPECT_LT(head_deg[14] - head_deg[13], -0.5);
+  EXPECT_TRUE(st.LogContains("he1: velocity must be one number; read as 0.000000"));
+  EXPECT_TRUE(st.LogContains("read as -1.000000"));
 }
 
 // The two openings recorded on rcssserver3d in traces/init_order.txt: what the agent sent, and the

@@ -115,14 +115,18 @@ TEST(ActionDecodeTest, RandomActionsRoundTrip) {
 TEST(ActionDecodeTest, ToleratesBadInputWithWarnings) {
   ActionDecoder decoder;
   DecodedActions got;
-  decoder.Decode("garbage (he1 abc)(he2 1.5)(bogus 1)(beam 1 2)(he2 -0.5)(say two words)(lae3 2 3)(say toolong_message_over_20)(syn)", got);
+  decoder.Decode("garbage (he1 abc)(he2 1.5)(bogus 1)(beam 1 2)(he2 -0.5)(say two words)(lae3 2 3)(say toolong_message_over_20)(rae3)(syn)", got);
   EXPECT_TRUE(got.actions.syn);
-  EXPECT_FALSE(got.actions.joint_velocity_rad_s.Has(JointId::kHeadYaw));  // non-numeric: rejected, not 0
+  // Joint arguments as the server's atof reads them: non-numeric is 0, the first of two counts, a
+  // missing one drops the command.
+  ASSERT_TRUE(got.actions.joint_velocity_rad_s.Has(JointId::kHeadYaw));
+  EXPECT_DOUBLE_EQ(got.actions.joint_velocity_rad_s[JointId::kHeadYaw], 0.0);
+  EXPECT_DOUBLE_EQ(got.actions.joint_velocity_rad_s[JointId::kLElbowYaw], 2.0);
+  EXPECT_FALSE(got.actions.joint_velocity_rad_s.Has(JointId::kRElbowYaw));
   EXPECT_DOUBLE_EQ(got.actions.joint_velocity_rad_s[JointId::kHeadPitch], -0.5);  // the later command wins
   EXPECT_FALSE(got.actions.beam.has_value());
   EXPECT_FALSE(got.actions.say.has_value());
-  EXPECT_FALSE(got.actions.joint_velocity_rad_s.Has(JointId::kLElbowYaw));
-  EXPECT_GE(got.warnings.size(), 5u);
+  EXPECT_GE(got.warnings.size(), 6u);
   EXPECT_NE(got.warnings[0].find("he1"), std::string::npos);
   // An unbalanced '(' loses the rest, as on the real server, but what came before is kept.
   decoder.Decode("(he1 1.0)(say (x)(syn)", got);

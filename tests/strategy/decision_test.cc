@@ -118,6 +118,39 @@ TEST_F(DecisionTest, TheGoalieGuardsAndClears) {
   EXPECT_GT(clear.ball_target_in_team_m.x(), -5.0);  // away from the goal
 }
 
+TEST_F(DecisionTest, TheGoalieAsksForPassModeToClearUnderPressureOnly) {
+  // A still ball at the goalie's feet in its area, an opponent 1.8 m from the ball: pass mode.
+  WorldState w = World(1, Pose2(Eigen::Vector2d(-13.8, 0.5), 0.0), Eigen::Vector2d(-13.5, 0.6));
+  PlayerState opp;
+  opp.position_in_team_m = Eigen::Vector2d(-11.8, 1.2);
+  opp.age_s = 0.1;
+  w.opponents.push_back(opp);
+  Intent i = Decide(w, Context());
+  EXPECT_EQ(i.kind, Intent::Kind::kKick);
+  EXPECT_TRUE(i.request_pass_mode);
+  // Nobody near: just the clearance.
+  w.opponents[0].position_in_team_m = Eigen::Vector2d(-8.0, 1.2);
+  EXPECT_FALSE(Decide(w, Context()).request_pass_mode);
+  // Already within the rule's 1 m: the referee would refuse, so it is not asked.
+  w.opponents[0].position_in_team_m = Eigen::Vector2d(-13.0, 1.0);
+  EXPECT_FALSE(Decide(w, Context()).request_pass_mode);
+  // A rolling ball, or switched off in the team file: no.
+  w.opponents[0].position_in_team_m = Eigen::Vector2d(-11.8, 1.2);
+  w.ball.velocity_in_team_m_s = Eigen::Vector2d(0.3, 0.0);
+  EXPECT_FALSE(Decide(w, Context()).request_pass_mode);
+  w.ball.velocity_in_team_m_s = Eigen::Vector2d::Zero();
+  team_.pass_mode = false;
+  EXPECT_FALSE(Decide(w, Context()).request_pass_mode);
+}
+
+TEST_F(DecisionTest, TheirPassModeIsKeptClearOfLikeASetPiece) {
+  const Eigen::Vector2d ball(3.0, 1.0);
+  const WorldState w = World(9, Pose2(Eigen::Vector2d(2.5, 1.0), 0.0), ball, PlayMode::kPassRight);
+  const Intent i = Decide(w, Context());
+  ASSERT_EQ(i.kind, Intent::Kind::kGoTo);
+  EXPECT_GE((i.target_in_team.translation() - ball).norm(), team_.set_piece_distance_m - 1e-9);
+}
+
 TEST_F(DecisionTest, TheGoaliesSpotAndClearanceComeFromTheTeamFile) {
   // The shipped numbers, then changed ones: the decision follows [strategy] of team.toml.
   const Intent guard = Decide(World(1, Pose2(-14.2, 0.0, 0.0), {0.0, 2.0}), Context());

@@ -297,6 +297,13 @@ int main(int argc, char** argv) {
   int half_seen = 0, score_l = 0, score_r = 0;
   std::size_t fouls_seen = 0;
   nomo::wire::FoulIncidents foul_incidents;
+  struct RobotTrack {
+    int type = 0;
+    Eigen::Vector2d first_m, last_m;
+    double first_s = 0.0, last_s = 0.0;
+    double path_m = 0.0;
+  };
+  std::map<std::pair<nomo::Side, int>, RobotTrack> tracks;
   bool kicked_off_half[3] = {false, false, false};
   std::int64_t messages_in_bko = 0;
   bool game_over = false;
@@ -326,6 +333,20 @@ int main(int argc, char** argv) {
       }
     }
     const nomo::wire::GroundTruth truth = scene.Truth();
+    // Each robot's ground truth from the first kick-off on: where it was, where it is, how far it went.
+    if (mode != nomo::PlayMode::kBeforeKickOff) {
+      for (const nomo::wire::RobotTruth& r : truth.robots) {
+        auto torso = r.parts.find("torso");
+        if (!r.side || torso == r.parts.end()) continue;
+        const Eigen::Vector2d xy = torso->second.translation().head<2>();
+        auto [it, fresh] = tracks.try_emplace({*r.side, r.unum}, RobotTrack{r.robot_type, xy, xy, h.game_time_s, h.game_time_s, 0.0});
+        if (!fresh) {
+          it->second.path_m += (xy - it->second.last_m).norm();
+          it->second.last_m = xy;
+          it->second.last_s = h.game_time_s;
+        }
+      }
+    }
     if (truth.ball_in_world_m) {
       if (last_ball && mode == nomo::PlayMode::kPlayOn) ball_travel_m += (*truth.ball_in_world_m - *last_ball).head<2>().norm();
       last_ball = truth.ball_in_world_m;
@@ -419,6 +440,16 @@ int main(int argc, char** argv) {
                      {"records", f.records}});
   }
   record["fouls"] = fouls;
+  nlohmann::json robots = nlohmann::json::array();
+  for (const auto& [key, t] : tracks) {
+    // Forward is towards the opponents' goal: +x for the left team, -x for the right.
+    const double forward = (t.last_m.x() - t.first_m.x()) * (key.first == nomo::Side::kLeft ? 1.0 : -1.0);
+    const double dt = t.last_s - t.first_s;
+    robots.push_back({{"side", key.first == nomo::Side::kLeft ? "left" : "right"}, {"unum", key.second}, {"type", t.type},
+                      {"from", {t.first_m.x(), t.first_m.y()}}, {"to", {t.last_m.x(), t.last_m.y()}}, {"game_s", dt},
+                      {"path_m", t.path_m}, {"forward_m", forward}, {"forward_m_s", dt > 0 ? forward / dt : 0.0}});
+  }
+  record["robots"] = robots;
   const auto foul_counts = foul_incidents.Counts();
   std::string foul_summary;
   for (int side = 0; side < 2; ++side) {

@@ -24,6 +24,9 @@ struct Intent {
   double speed_fraction = 1.0;  // of the walk's maximum
   // Where to keep an eye: on the ball when it is near and known, else scan for landmarks.
   bool watch_ball = true;
+  // Ask the referee for pass mode ((pass), rcssserver3d's rule): opponents are kept 1 m off a still
+  // ball for up to 4 s, and the team cannot score for 10 s after it without a real pass.
+  bool request_pass_mode = false;
 };
 
 }  // namespace nomo

@@ -4,10 +4,12 @@
 // every cycle, actions with the real server's latency, robot removed on disconnect), in sync mode
 // (the world waits for every agent's (syn)) or real-time mode (50 Hz).
 //
-// Better than the real server at the edges: simultaneous connects do not hang the world (robots are
-// created one per cycle, at distinct spots), an agent that does not sync within the timeout is warned
-// about and then dropped, a bogus length prefix closes that connection with a log line, and
-// non-numeric joint arguments are rejected with a warning instead of read as 0.
+// Better than the real server at the edges, where the real one hangs: simultaneous connects do not
+// hang the world (robots are created one per cycle, at distinct spots), an agent that does not sync
+// within the timeout is warned about and then dropped, and a bogus length prefix closes that
+// connection with a log line. Everywhere else it refuses what the real server refuses, the same way
+// (an init before the robot exists, a beam without a team or in play, joint arguments read as atof
+// reads them), and says so in its log. docs/simulator.md lists every difference that remains.
 
 #include <chrono>
 #include <cstdint>

@@ -51,6 +51,16 @@ struct TeamConfig {
   double goalie_follow_fraction = 0.25;
   double goalie_max_fraction = 0.4;
   double goalie_clear_y_m = 6.0;
+  // Pass mode: the player about to kick a still ball (at most pass_mode_ball_speed_m_s, within
+  // pass_mode_ball_reach_m of its torso) asks for it when an opponent closes in (within
+  // pass_mode_pressure_m of the ball, none yet within the rule's 1 m), and only with the ball behind
+  // x = pass_mode_max_ball_x_m in the team frame, where giving up 10 s of scoring costs nothing.
+  bool pass_mode = true;
+  double pass_mode_max_ball_x_m = -4.0;
+  double pass_mode_pressure_m = 2.5;
+  double pass_mode_ball_reach_m = 0.45;
+  double pass_mode_ball_speed_m_s = 0.04;
+  double pass_mode_min_opponent_m = 1.05;
 };
 
 // Every uniform number 1-11 must appear exactly once.
