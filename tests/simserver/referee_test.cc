@@ -68,6 +68,25 @@ class RefereeTest : public ::testing::Test {
     for (const auto& f : referee_.fouls()) n += f.type == static_cast<int>(type) && f.side == side && f.unum == unum;
     return n;
   }
+  // Pushes `p` at (vx, vy) for `cycles` cycles, or until the first foul record with `until_foul`.
+  void PushFor(const Player& p, double vx, double vy, int cycles, bool until_foul = false) {
+    for (int i = 0; i < cycles && !(until_foul && !referee_.fouls().empty()); ++i) {
+      Push(p, vx, vy);
+      sim_.Step();
+      referee_.Update(sim_, players_);
+    }
+  }
+  // Two left players side by side, arms touching, facing the halfway line, and right 9 facing them
+  // 0.5 m away in front of left 5; all settled. Returns left 5 and right 9.
+  std::pair<Player, Player> PairAndNewcomer() {
+    referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+    PlaceBall(8, 6);
+    const Player l5 = Add(Side::kLeft, 5, 0.0, -0.14, 0.0);
+    Add(Side::kLeft, 6, 0.0, 0.14, 0.0);
+    const Player r9 = Add(Side::kRight, 9, 0.5, -0.14, kPi);
+    Run(60);
+    return {l5, r9};
+  }
   // Cycles until a robot contact between `a` and `b` is seen, pushing `mover` at (vx, vy); -1 if none.
   int PushUntilContact(const Player& mover, double vx, double vy, const Player& other, int max_cycles = 150) {
     for (int i = 0; i < max_cycles; ++i) {
@@ -402,55 +421,56 @@ TEST_F(RefereeTest, BothRunningIntoEachOtherIsNoFoul) {
   EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 0);
 }
 
-// A slow walk into the same robot (0.3 m/s, below ChargingMinSpeed) is no charge, and within the
-// immunity after a ball touch a fast one is not either.
-TEST_F(RefereeTest, SlowContactOrBallTouchImmunityIsNoCharging) {
+// Within the immunity after a ball touch a fast contact is no charge, and a slow walk into the same
+// robot (0.3 m/s, below ChargingMinSpeed) is not either.
+TEST_F(RefereeTest, ABallTouchGivesASecondOfImmunityFromCharging) {
+  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
+  const Player charger = Add(Side::kRight, 9, 0.9, 0.0, kPi);
+  Run(60);
+  TouchBall(charger);  // from 0.4 m in front of it
+  ASSERT_EQ(referee_.Counters(charger.robot_id)->since_ball_touch, 0);
+  const Player victim = Add(Side::kLeft, 6, 0.4, 0.0, 0.0);  // then a victim 0.5 m ahead
+  PlaceBall(8, 6);  // out of the way: the contact is not at the ball
+  const int cycles = PushUntilContact(charger, -0.7, 0.0, victim);
+  ASSERT_GE(cycles, 0);
+  ASSERT_LT(cycles, 45);  // within the 50 cycles of immunity
+  PushFor(charger, -0.7, 0.0, 3);
+  EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 0);
+}
+
+TEST_F(RefereeTest, SlowContactIsNoCharging) {
   referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
   PlaceBall(8, 6);
   const Player victim = Add(Side::kLeft, 6, 0.0, 0.0, 0.0);
   const Player walker = Add(Side::kRight, 9, 0.5, 0.0, kPi);
   Run(60);
   ASSERT_GE(PushUntilContact(walker, -0.3, 0.0, victim, 300), 0);
-  for (int i = 0; i < 10; ++i) {
-    Push(walker, -0.3, 0.0);
-    sim_.Step();
-    referee_.Update(sim_, players_);
-  }
+  PushFor(walker, -0.3, 0.0, 10);
   EXPECT_TRUE(referee_.fouls().empty());
 }
 
 // Charging is judged before touch groups: a robot that charges into a pair of touching robots is
 // removed for charging and no longer counts for the group, so nobody is called for touching.
 TEST_F(RefereeTest, ChargingIsJudgedBeforeTouching) {
-  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
-  PlaceBall(8, 6);
-  const Player l1 = Add(Side::kLeft, 5, 0.0, -0.14, 0.0);
-  Add(Side::kLeft, 6, 0.0, 0.14, 0.0);
-  const Player r9 = Add(Side::kRight, 9, 0.5, -0.14, kPi);
-  Run(60);
-  ASSERT_GE(PushUntilContact(r9, -0.7, 0.0, l1), 0);
+  const auto [l5, r9] = PairAndNewcomer();
+  ASSERT_GE(PushUntilContact(r9, -0.7, 0.0, l5), 0);
   Run(40);
   EXPECT_EQ(Records(FoulType::kCharging, Side::kRight, 9), 26);
   for (const auto& f : referee_.fouls()) EXPECT_NE(f.type, static_cast<int>(FoulType::kTouching));
 }
 
-// The same newcomer arriving slowly makes a group of three: the touching foul, one record, and a
-// push of one agent radius away from the group, without a lift.
+// The same newcomer arriving slowly makes a group of three: one touching record and a push of one
+// agent radius away from the group, without a lift. The newcomer's team is the minority in the
+// group, so a player of the other team is the one moved.
 TEST_F(RefereeTest, ANewcomerMakingAGroupOfThreeIsOneTouchingRecordAndAPush) {
-  referee_.SetPlayMode(PlayMode::kPlayOn, sim_);
-  PlaceBall(8, 6);
-  const Player l1 = Add(Side::kLeft, 5, 0.0, -0.14, 0.0);
-  Add(Side::kLeft, 6, 0.0, 0.14, 0.0);
-  const Player r9 = Add(Side::kRight, 9, 0.5, -0.14, kPi);
-  Run(60);
-  ASSERT_GE(PushUntilContact(r9, -0.25, 0.0, l1, 400), 0);
-  for (int i = 0; i < 60 && referee_.fouls().empty(); ++i) {
-    Push(r9, -0.25, 0.0);
-    sim_.Step();
-    referee_.Update(sim_, players_);
-  }
+  const auto [l5, r9] = PairAndNewcomer();
+  ASSERT_GE(PushUntilContact(r9, -0.25, 0.0, l5, 400), 0);
+  PushFor(r9, -0.25, 0.0, 60, true);
   ASSERT_EQ(referee_.fouls().size(), 1u);
   EXPECT_EQ(referee_.fouls()[0].type, static_cast<int>(FoulType::kTouching));
+  EXPECT_EQ(referee_.fouls()[0].side, Side::kLeft);
+  const Player& moved = referee_.fouls()[0].unum == 5 ? players_[0] : players_[1];
+  EXPECT_LT(sim_.Robot(moved.robot_id)->TorsoPose().translation().z(), 0.6);  // pushed, not lifted
   Run(30);
   EXPECT_EQ(referee_.fouls().size(), 1u);  // one record for the incident
 }

@@ -152,7 +152,8 @@ TEST(SoccerServerTest, MonitorConnectedFirstSeesTheTeamAndNumberGivenAtInit) {
   });
   wire::GroundTruth truth;
   const wire::RobotTruth* r = nullptr;
-  for (int i = 0; i < 100 && !r; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (!r && std::chrono::steady_clock::now() < deadline) {
     if (!monitor.Poll(500ms).ok()) break;
     truth = monitor.scene().Truth();
     r = truth.Find(Side::kLeft, 5);

@@ -34,6 +34,35 @@ print("3v3: score %d:%d, %d touches, ball %.1f m, %.0f cycles/s, %.0f s wall"
       % (r["score"]["left"], r["score"]["right"], r["ball"]["touches"], r["ball"]["travelled_in_play_m"], r["cycles_per_s"], r["wall_time_s"]))
 PY
 test "$(wc -l < "$out/m3/monitor.log")" -gt 1000
+# The record's fouls are the monitor log's records grouped into incidents: a removal (incapable,
+# charging) is one record per cycle for 26 cycles, the others one record each.
+/usr/bin/python3 - "$out/m3/match.json" "$out/m3/monitor.log" <<'PY'
+import json, re, sys
+r = json.load(open(sys.argv[1]))
+names = ["crowding", "touching", "illegal_defence", "illegal_attack", "incapable", "kick_off", "charging", "self_collision"]
+counts = {"left": {n: 0 for n in names}, "right": {n: 0 for n in names}}
+open_removals = {}  # (type, team, unum) -> time of its last record
+records = 0
+t = 0.0
+for line in open(sys.argv[2]):
+    m = re.search(r"\(time ([-0-9.e+]+)\)", line[:200])
+    if m:
+        t = float(m.group(1))
+    for idx, typ, team, unum in re.findall(r"\(foul (\d+) (\d+) (\d+) (\d+)\)", line):
+        records += 1
+        typ, team, unum = int(typ), int(team), int(unum)
+        key = (typ, team, unum)
+        if typ in (4, 6) and key in open_removals and 0 <= t - open_removals[key] <= 0.1:
+            open_removals[key] = t
+            continue
+        if typ in (4, 6):
+            open_removals[key] = t
+        if team in (1, 2):
+            counts["left" if team == 1 else "right"][names[typ]] += 1
+assert r["foul_counts"] == counts, (r["foul_counts"], counts)
+assert sum(f["records"] for f in r["fouls"]) == records, (sum(f["records"] for f in r["fouls"]), records)
+print("fouls: %d records, %d incidents, as the monitor log has them" % (records, len(r["fouls"])))
+PY
 head -c 2 "$out/m3/monitor.log" | grep -q "(("
 
 # Ctrl-C: exit 130, a record that says so, and no process left behind.

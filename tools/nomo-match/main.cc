@@ -156,9 +156,10 @@ int main(int argc, char** argv) {
   std::vector<Child> children;
   auto cleanup = [&] {
     for (Child& c : children) {
-      if (c.running) kill(-c.pid, SIGTERM);
+      // rcssserver3d ignores SIGTERM and leaves its run loop on SIGINT.
+      if (c.running) kill(-c.pid, c.name == "server" ? SIGINT : SIGTERM);
     }
-    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    const auto deadline = Clock::now() + std::chrono::seconds(5);
     for (Child& c : children) {
       while (c.running && Clock::now() < deadline) {
         int st = 0;
@@ -333,8 +334,9 @@ int main(int argc, char** argv) {
       }
     }
     const nomo::wire::GroundTruth truth = scene.Truth();
-    // Each robot's ground truth from the first kick-off on: where it was, where it is, how far it went.
-    if (mode != nomo::PlayMode::kBeforeKickOff) {
+    // Each robot's ground truth in the first half from its kick-off on: where it was, where it went
+    // and how far (the walk challenge reads its speed from this).
+    if (mode != nomo::PlayMode::kBeforeKickOff && h.half == 1) {
       for (const nomo::wire::RobotTruth& r : truth.robots) {
         auto torso = r.parts.find("torso");
         if (!r.side || torso == r.parts.end()) continue;
