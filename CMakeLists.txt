@@ -37,6 +37,7 @@ endif()
 
 # Layers, bottom up (../shared/docs/architecture.md). A folder joins when its first code arrives.
 add_subdirectory(core)
+add_subdirectory(optim)
 add_subdirectory(simserver_client)
 add_subdirectory(simserver)
 add_subdirectory(locomotion)

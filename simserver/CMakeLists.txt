@@ -19,7 +19,6 @@ nomo_add_library(simserver
     src/self_collision_rule.cc
     src/sim_robot.cc
     src/simulation.cc
-    src/soak.cc
     src/vision.cc
   PUBLIC_DEPS nomo::core nomo::simserver_client PkgConfig::ODE
   PRIVATE_DEPS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)

@@ -15,6 +15,7 @@ nomo_add_library(simserver_client
     src/perception_formatter.cc
     src/replay_channel.cc
     src/sexp.cc
+    src/trainer_command.cc
     src/tcp_connection.cc
   PUBLIC_DEPS nomo::core
   PRIVATE_DEPS Boost::headers Threads::Threads)

@@ -4,6 +4,7 @@ if(NOMO_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(optim)
 add_subdirectory(simserver_client)
 add_subdirectory(simserver)
 add_subdirectory(locomotion)
@@ -25,7 +26,8 @@ if(NOMO_BUILD_TESTS)
 endif()
 
 if(NOMO_BUILD_TESTS)
-  nomo_add_test(nomo_tools_test SOURCES tools/cmaes_test.cc tools/gait_tuner_test.cc DEPS nomo::gait_tune)
+  nomo_add_test(nomo_tools_test SOURCES tools/gait_tuner_test.cc DEPS nomo::gait_tune)
+  nomo_add_test(nomo_soak_test SOURCES tools/soak_test.cc DEPS nomo::soak)
 endif()
 
 if(NOMO_BUILD_BENCHMARKS)

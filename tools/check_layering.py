@@ -11,6 +11,7 @@ import sys
 # folder -> project folders it may include (besides itself). Layer in the comment.
 ALLOWED = {
     "core": set(),                                                         # L0
+    "optim": {"core"},                                                     # L1 (optimisers: CMA-ES)
     "simserver_client": {"core"},                                          # L1
     "simserver": {"core", "simserver_client"},                             # L1
     "locomotion": {"core"},                                                # L1
@@ -19,6 +20,17 @@ ALLOWED = {
     "strategy": {"core", "field2d"},                                       # L2
     "agent": {"core", "locomotion", "strategy", "field2d", "bus"},         # L3
     "coach": {"core", "strategy", "bus"},                                  # L3
+}
+# Headers a folder may not include although their folder is allowed: the simulator uses the client's
+# codec only, never its connections (an agent over TCP belongs in tools or tests).
+FORBIDDEN = {
+    "simserver": {
+        "nomo/simserver_client/agent_link.h",
+        "nomo/simserver_client/tcp_connection.h",
+        "nomo/simserver_client/monitor_client.h",
+        "nomo/simserver_client/replay_channel.h",
+        "nomo/simserver_client/channel.h",
+    },
 }
 TOP = {"tools", "tests"}  # L4: executables and tests may use everything below
 SOURCE_EXT = (".h", ".hh", ".hpp", ".cc", ".cpp", ".cxx", ".inc")
@@ -78,6 +90,9 @@ def check(root):
                     if not im or allowed is None:
                         continue
                     target = im.group(1)
+                    if inc in FORBIDDEN.get(owner, ()):
+                        violations.append(f"{rel}:{lineno}: {owner} may use {target}'s codec only, not '{inc}'")
+                        continue
                     if target not in ALLOWED:
                         violations.append(f"{rel}:{lineno}: include of unknown project folder '{target}'")
                     elif target not in allowed:

@@ -4,7 +4,8 @@
 # RUNS runs per type. Each run's match.json has every robot's ground-truth travel ("robots");
 # tools/match_table.py walk OUT_DIR makes the table.
 #   walk_challenge.sh OUT_DIR [RUNS]
-# Environment: NOMO_MATCH (default build/release/bin/nomo-match), WALK_SECONDS (12), NOMO_MATCH_ARGS
+# Environment: NOMO_MATCH (default build/release/bin/nomo-match; may carry a prefix such as
+# "ip netns exec NS"), WALK_SECONDS (12), NOMO_MATCH_ARGS
 # (extra nomo-match arguments; with --server it plays on that server), NOMO_SERVER_UP and
 # NOMO_SERVER_DOWN (commands run before and after each run, to start an external server afresh).
 set -euo pipefail
@@ -15,7 +16,8 @@ fi
 out=$1
 runs=${2:-2}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-match=${NOMO_MATCH:-$(dirname "$here")/build/release/bin/nomo-match}
+# NOMO_MATCH may be a command with arguments (e.g. "ip netns exec NS .../nomo-match").
+read -r -a match <<< "${NOMO_MATCH:-$(dirname "$here")/build/release/bin/nomo-match}"
 seconds=${WALK_SECONDS:-12}
 # shellcheck disable=SC2206
 extra=(${NOMO_MATCH_ARGS:-})
@@ -34,7 +36,7 @@ for type in 0 1 2 3 4; do
     [[ -n "${NOMO_SERVER_UP:-}" ]] && bash -c "$NOMO_SERVER_UP"
     dir="$out/type${type}_run${run}"
     status=0
-    "$match" --players 1 --duration "$duration" --seed "$run" --out "$dir" --agent-arg=--behavior --agent-arg=walk-forward \
+    "${match[@]}" --players 1 --duration "$duration" --seed "$run" --out "$dir" --agent-arg=--behavior --agent-arg=walk-forward \
       --agent-arg=--type --agent-arg="$type" "${extra[@]}" > "$dir.txt" 2>&1 || status=$?
     [[ -n "${NOMO_SERVER_DOWN:-}" ]] && bash -c "$NOMO_SERVER_DOWN"
     echo "walk_challenge.sh: type $type run $run: exit $status ($dir)"

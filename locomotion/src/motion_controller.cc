@@ -163,7 +163,21 @@ void MotionController::StartMotion(const KeyframeMotion* motion, const Perceptio
   walk_.Reset();
 }
 
-void MotionController::Step(const LocomotionRequest& request, const Perception& p, double dt, PerJoint<double>& velocities) {
+MotionStatus MotionController::Status() const {
+  MotionStatus s;
+  const WalkRequest odo = Odometry();
+  s.forward_m_s = odo.forward_m_s;
+  s.side_m_s = odo.side_m_s;
+  s.kicking = kicking();
+  s.getting_up = getting_up();
+  s.sprinting = sprinting_;
+  s.kicks_started = kicks_;
+  s.getups_started = getups_;
+  s.sprints_started = sprints_;
+  return s;
+}
+
+MotionStatus MotionController::Step(const LocomotionRequest& request, const Perception& p, double dt, PerJoint<double>& velocities) {
   if (p.accel_in_torso_m_s2 && p.gyro_in_torso_rad_s) fall_.Update(*p.accel_in_torso_m_s2, *p.gyro_in_torso_rad_s, dt);
   walk_.Sense(p);
 
@@ -187,7 +201,7 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
   if (player_.active()) {
     if (player_.Step(dt, targets_)) {
       motion_pd_.Command(targets_, p.joint_angle_rad, dt, velocities);
-      return;
+      return Status();
     }
     current_ = nullptr;
     walk_pd_.Reset();
@@ -213,6 +227,7 @@ void MotionController::Step(const LocomotionRequest& request, const Perception& 
     targets_.Set(JointId::kHeadPitch, std::clamp(head_pitch_, j->min_rad, j->max_rad));
   }
   walk_pd_.Command(targets_, p.joint_angle_rad, dt, velocities);
+  return Status();
 }
 
 }  // namespace nomo::loco

@@ -6,6 +6,7 @@
 #include <array>
 #include <list>
 #include <thread>
+#include <variant>
 
 #include <boost/asio.hpp>
 
@@ -18,7 +19,7 @@
 #include "nomo/simserver_client/action_codec.h"
 #include "nomo/simserver_client/framing.h"
 #include "nomo/simserver_client/perception_codec.h"
-#include "nomo/simserver_client/sexp.h"
+#include "nomo/simserver_client/trainer_command.h"
 
 namespace nomo::sim {
 
@@ -102,7 +103,6 @@ struct AgentServer::Impl {
   Rng rng{1};
   wire::ActionDecoder decoder;
   wire::DecodedActions decoded;
-  wire::SexpParser trainer_parser;
   std::array<char, 64 * 1024> buffer{};
   std::int64_t cycles = 0;
   std::int64_t sync_stalls = 0;  // agents silent past sync_timeout (each warned once per cycle)
@@ -592,158 +592,81 @@ struct AgentServer::Impl {
     }
   }
 
+  // Applies a monitor-port message's trainer commands (decoded by simserver_client); the errors of
+  // the bad ones, if any, come back joined.
   Status HandleTrainer(std::string_view command, MonitorPeer* from) {
-    if (auto err = trainer_parser.Parse(command)) return Error{"trainer command: " + err->ToString()};
-    for (std::size_t i = 0; i < trainer_parser.top_level_count(); ++i) {
-      if (auto s = TrainerPredicate(trainer_parser.top_level(i), from); !s) return s;
+    const wire::DecodedTrainerCommands trainer = wire::DecodeTrainerCommands(command);
+    std::vector<std::string> errors = trainer.errors;
+    for (const wire::TrainerCommand& c : trainer.commands) {
+      if (auto s = std::visit([&](const auto& cmd) { return Apply(cmd, from); }, c); !s) errors.push_back(s.error().message);
+    }
+    if (errors.empty()) return Ok{};
+    std::string joined;
+    for (const auto& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+    return Error{joined};
+  }
+
+  Status Apply(const wire::TrainerAgent& a, MonitorPeer*) {
+    using Action = wire::TrainerAgent::Action;
+    const char* name = a.action == Action::kKill ? "kill" : a.action == Action::kRepos ? "repos" : a.action == Action::kSelect ? "select" : "agent";
+    if (a.action == Action::kSelect) return Ok{};  // selection only matters to a GUI
+    Connection* c = Find(*a.side, *a.unum);
+    if (!c) {
+      return Error{"(" + std::string(name) + " ...): no player " + std::to_string(*a.unum) + " of team " + std::string(ToTrainerString(*a.side))};
+    }
+    SimRobot* robot = sim.Robot(*c->robot_id);
+    if (a.action == Action::kKill) {
+      sim.RemoveRobot(*c->robot_id);
+      c->robot_id.reset();
+      c->killed = true;
+      return Ok{};
+    }
+    if (a.action == Action::kRepos) {
+      robot->Place(referee.OffFieldPose(*a.side, *a.unum, sim, *c->robot_id));
+      return Ok{};
+    }
+    if (a.move) {
+      const auto& m = *a.move;
+      robot->Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(m[3]), Eigen::Vector3d::UnitZ())), Eigen::Vector3d(m[0], m[1], m[2])));
+    } else if (a.pos_m) {
+      robot->Place(Pose3(robot->TorsoPose().rotation(), *a.pos_m));
     }
     return Ok{};
   }
-
-  static std::optional<Eigen::Vector3d> Vec3(const wire::Sexp& list) {
-    std::array<double, 3> v{};
-    wire::Sexp c = list.first().next();
-    for (auto& x : v) {
-      const auto d = c.is_atom() ? wire::ParseDouble(c.atom()) : std::nullopt;
-      if (!d) return std::nullopt;
-      x = *d;
-      c = c.next();
-    }
-    return Eigen::Vector3d(v[0], v[1], v[2]);
+  Status Apply(const wire::TrainerBall& b, MonitorPeer*) {
+    if (b.pos_m) sim.ball().SetPosition(*b.pos_m);
+    if (b.vel_m_s) sim.ball().SetVelocity(*b.vel_m_s);
+    return Ok{};
   }
-
-  static std::optional<Side> TeamOf(std::string_view t) {
-    if (t == "Left" || t == "left") return Side::kLeft;
-    if (t == "Right" || t == "right") return Side::kRight;
-    return std::nullopt;
+  Status Apply(const wire::TrainerPlayMode& m, MonitorPeer*) {
+    referee.SetPlayMode(m.mode, sim);
+    return Ok{};
   }
-
-  Status TrainerPredicate(const wire::Sexp& p, MonitorPeer* from) {
-    const std::string_view name = p.head();
-    auto bad = [&](const std::string& what) { return Error{"(" + std::string(name) + " ...): " + what}; };
-    if (name == "agent" || name == "kill" || name == "repos" || name == "select") {
-      std::optional<int> unum;
-      std::optional<Side> side;
-      std::optional<Eigen::Vector3d> pos;
-      std::optional<std::array<double, 4>> move;
-      for (wire::Sexp c = p.first().next(); c.valid(); c = c.next()) {
-        const std::string_view key = c.head();
-        const wire::Sexp v = c.first().next();
-        if (key == "unum") {
-          const auto n = v.is_atom() ? wire::ParseInt(v.atom()) : std::nullopt;
-          if (!n) return bad("unum must be an integer");
-          unum = static_cast<int>(*n);
-        } else if (key == "team") {
-          side = v.is_atom() ? TeamOf(v.atom()) : std::nullopt;
-          if (!side) return bad("team must be Left or Right");
-        } else if (key == "pos") {
-          pos = Vec3(c);
-          if (!pos) return bad("pos needs three numbers");
-        } else if (key == "move") {
-          std::array<double, 4> m{};
-          wire::Sexp a = v;
-          for (auto& x : m) {
-            const auto d = a.is_atom() ? wire::ParseDouble(a.atom()) : std::nullopt;
-            if (!d) return bad("move needs X Y Z ANG");
-            x = *d;
-            a = a.next();
-          }
-          move = m;
-        } else if (key == "battery" || key == "temperature") {
-          // AgentState values: not modelled by the embedded simulator (no battery); accepted.
-        } else {
-          return bad("unknown element (" + std::string(key) + " ...)");
-        }
-      }
-      if (name == "select") return Ok{};
-      if (!unum || !side) return bad("needs (unum N) and (team Left|Right)");
-      Connection* c = Find(*side, *unum);
-      if (!c) return bad("no player " + std::to_string(*unum) + " of team " + std::string(ToTrainerString(*side)));
-      SimRobot* robot = sim.Robot(*c->robot_id);
-      if (name == "kill") {
-        sim.RemoveRobot(*c->robot_id);
-        c->robot_id.reset();
-        c->killed = true;
-        return Ok{};
-      }
-      if (name == "repos") {
-        robot->Place(referee.OffFieldPose(*side, *unum, sim, *c->robot_id));
-        return Ok{};
-      }
-      if (move) {
-        const auto& m = *move;
-        robot->Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(m[3]), Eigen::Vector3d::UnitZ())),
-                           Eigen::Vector3d(m[0], m[1], m[2])));
-      } else if (pos) {
-        robot->Place(Pose3(robot->TorsoPose().rotation(), *pos));
-      }
-      return Ok{};
-    }
-    if (name == "ball") {
-      for (wire::Sexp c = p.first().next(); c.valid(); c = c.next()) {
-        const auto v = Vec3(c);
-        if (!v) return bad("expected (pos X Y Z) and optionally (vel X Y Z)");
-        if (c.head() == "pos") {
-          sim.ball().SetPosition(*v);
-        } else if (c.head() == "vel") {
-          sim.ball().SetVelocity(*v);
-        } else {
-          return bad("unknown element (" + std::string(c.head()) + " ...)");
-        }
-      }
-      return Ok{};
-    }
-    const wire::Sexp arg = p.first().next();
-    if (name == "playMode") {
-      const auto mode = arg.is_atom() ? ParsePlayMode(arg.atom()) : std::nullopt;
-      if (!mode || *mode == PlayMode::kUnknown) return bad("unknown play mode");
-      referee.SetPlayMode(*mode, sim);
-      return Ok{};
-    }
-    if (name == "kickOff") {
-      if (!arg.is_atom()) return bad("expected Left, Right or None");
-      if (arg.atom() == "None") {
-        referee.KickOff(std::nullopt, sim);
-        return Ok{};
-      }
-      const auto side = TeamOf(arg.atom());
-      if (!side) return bad("expected Left, Right or None");
-      referee.KickOff(*side, sim);
-      return Ok{};
-    }
-    if (name == "dropBall") {
-      referee.DropBall(sim, Players(), true);
-      return Ok{};
-    }
-    if (name == "time") {
-      const auto t = arg.is_atom() ? wire::ParseDouble(arg.atom()) : std::nullopt;
-      if (!t || *t < 0) return bad("expected a non-negative time");
-      referee.SetGameTime(*t);
-      return Ok{};
-    }
-    if (name == "score") {
-      std::optional<int> l, r;
-      for (wire::Sexp c = arg; c.valid(); c = c.next()) {
-        const wire::Sexp v = c.first().next();
-        const auto n = v.is_atom() ? wire::ParseInt(v.atom()) : std::nullopt;
-        if (!n || *n < 0) return bad("scores must be non-negative integers");
-        if (c.head() == "left") l = static_cast<int>(*n);
-        if (c.head() == "right") r = static_cast<int>(*n);
-      }
-      referee.SetScore(l.value_or(referee.state().score_left), r.value_or(referee.state().score_right));
-      return Ok{};
-    }
-    if (name == "reqfullstate") {
-      if (from) from->needs_full = true;
-      return Ok{};
-    }
-    if (name == "killsim") {
-      kill_requested = true;
-      return Ok{};
-    }
-    if (name == "getAck") return Ok{};  // the real server has no reply path for it either
-    return bad("unknown trainer command");
+  Status Apply(const wire::TrainerKickOff& k, MonitorPeer*) {
+    referee.KickOff(k.side, sim);
+    return Ok{};
   }
+  Status Apply(const wire::TrainerDropBall&, MonitorPeer*) {
+    referee.DropBall(sim, Players(), true);
+    return Ok{};
+  }
+  Status Apply(const wire::TrainerTime& t, MonitorPeer*) {
+    referee.SetGameTime(t.game_time_s);
+    return Ok{};
+  }
+  Status Apply(const wire::TrainerScore& s, MonitorPeer*) {
+    referee.SetScore(s.left.value_or(referee.state().score_left), s.right.value_or(referee.state().score_right));
+    return Ok{};
+  }
+  Status Apply(const wire::TrainerRequestFullState&, MonitorPeer* from) {
+    if (from) from->needs_full = true;
+    return Ok{};
+  }
+  Status Apply(const wire::TrainerKillSim&, MonitorPeer*) {
+    kill_requested = true;
+    return Ok{};
+  }
+  Status Apply(const wire::TrainerGetAck&, MonitorPeer*) { return Ok{}; }  // the real server has no reply path for it either
 
   // ---- the cycle ----
   bool AnyRobotOrScene() const {

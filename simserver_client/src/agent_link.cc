@@ -23,11 +23,26 @@ Status AgentLink::CreateRobot(int unum, const std::string& team_name, std::chron
   return SendActions(init);
 }
 
+AgentLink::Received AgentLink::Receive(std::chrono::milliseconds timeout) {
+  const wire::Received r = channel_->Receive(timeout);
+  switch (r.status) {
+    case ReceiveStatus::kMessage:
+      break;
+    case ReceiveStatus::kTimeout:
+      return {Event::kTimeout, nullptr, r.error};
+    case ReceiveStatus::kClosed:
+      return {Event::kClosed, nullptr, r.error};
+    case ReceiveStatus::kError:
+      return {Event::kError, nullptr, r.error};
+  }
+  if (auto s = decoder_.Decode(r.payload, perception_); !s) return {Event::kBadMessage, nullptr, "perception: " + s.error().message};
+  return {Event::kPerception, &perception_, {}};
+}
+
 Result<const Perception*> AgentLink::ReceivePerception(std::chrono::milliseconds timeout) {
-  const Received r = channel_->Receive(timeout);
-  if (r.status != ReceiveStatus::kMessage) return Error{r.error};
-  if (auto s = decoder_.Decode(r.payload, perception_); !s) return Error{"perception: " + s.error().message};
-  return &perception_;
+  Received r = Receive(timeout);
+  if (r.event != Event::kPerception) return Error{std::move(r.error)};
+  return r.perception;
 }
 
 Status AgentLink::SendActions(const Actions& actions) {

@@ -3,16 +3,16 @@
 namespace nomo::wire {
 namespace {
 
-constexpr std::array<std::string_view, kFoulTypeCount> kNames = {
-    "crowding", "touching", "illegal_defence", "illegal_attack", "incapable", "kick_off", "charging", "self_collision"};
-
-// The fouls whose penalty is a removal, recorded in every cycle of it.
-bool RecordedEveryCycle(int type) { return type == 4 || type == 6; }
+bool RecordedEveryCycle(int type) {
+  const auto t = FoulTypeFromIndex(type);
+  return t && nomo::RecordedEveryCycle(*t);
+}
 
 }  // namespace
 
 std::string_view FoulTypeName(int type) {
-  return type >= 0 && type < kFoulTypeCount ? kNames[static_cast<std::size_t>(type)] : std::string_view("unknown");
+  const auto t = FoulTypeFromIndex(type);
+  return t ? ToString(*t) : std::string_view("unknown");
 }
 
 bool FoulIncidents::Add(const Foul& foul, double game_time_s) {
@@ -34,8 +34,8 @@ bool FoulIncidents::Add(const Foul& foul, double game_time_s) {
   return true;
 }
 
-std::array<std::array<int, kFoulTypeCount>, 2> FoulIncidents::Counts() const {
-  std::array<std::array<int, kFoulTypeCount>, 2> n{};
+std::array<std::array<int, nomo::kFoulTypeCount>, 2> FoulIncidents::Counts() const {
+  std::array<std::array<int, nomo::kFoulTypeCount>, 2> n{};
   for (const FoulIncident& i : incidents_) {
     if (!i.side || i.type < 0 || i.type >= kFoulTypeCount) continue;
     ++n[*i.side == Side::kLeft ? 0 : 1][static_cast<std::size_t>(i.type)];

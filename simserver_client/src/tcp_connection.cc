@@ -112,6 +112,12 @@ Received TcpConnection::Receive(std::chrono::milliseconds timeout) {
                                     done = true;
                                   });
     if (!RunWithTimeout(impl_->io, impl_->socket, done, left)) continue;  // loop reports the timeout
+    if (read_ec == asio::error::connection_reset) {
+      Close();
+      r.status = ReceiveStatus::kClosed;
+      r.error = peer_ + ": connection reset by the server";
+      return r;
+    }
     if (read_ec == asio::error::eof) {
       Close();
       r.status = ReceiveStatus::kClosed;

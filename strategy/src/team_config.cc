@@ -23,6 +23,7 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.taker_behind_ball_m = s.Double("taker_behind_ball_m", 0.1, 2.0, c.taker_behind_ball_m);
   c.taker_hands_off_s = s.Double("taker_hands_off_s", 0.0, 300.0, c.taker_hands_off_s);
   c.hands_off_release_m = s.Double("hands_off_release_m", 0.0, 5.0, c.hands_off_release_m);
+  c.hands_off_seen_max_age_s = s.Double("hands_off_seen_max_age_s", 0.0, 10.0, c.hands_off_seen_max_age_s);
   c.rebeam_interval_s = s.Double("rebeam_interval_s", 0.1, 60.0, c.rebeam_interval_s);
   c.chase_fallen_penalty_s = s.Double("chase_fallen_penalty_s", 0.0, 60.0, c.chase_fallen_penalty_s);
   c.teammate_max_age_s = s.Double("teammate_max_age_s", 0.0, 60.0, c.teammate_max_age_s);

@@ -1,5 +1,5 @@
 // Localisation on synthetic perceptions made from ground truth with the real noise model and the
-// wire's two-decimal rounding (issue 8's accuracy targets), and the hard views.
+// wire's two-decimal rounding (the accuracy targets of docs/results/localisation.md), and the hard views.
 #include "nomo/agent/localizer.h"
 #include "nomo/agent/world_model.h"
 

@@ -159,8 +159,8 @@ GetUpResult GetUp(int type, bool front, int k) {
 struct GetUpCase {
   int type;
   bool front;
-  // What it must reach in the 10 acceptance falls (the bar is 10 and 10; the simulator is
-  // deterministic, so a weaker motion's floor is what it measured, and it cannot silently get worse).
+  // What it must reach in the 10 acceptance falls: the bar is 10 up within 8 s and 10 within 5 s. A
+  // motion that does not meet it asserts what it meets (docs/results/getups.md names it a shortfall).
   int min_up_within_8_s = 10;
   int min_up_within_5_s = 10;
   int min_walked_on = 9;
@@ -194,21 +194,17 @@ TEST_P(GetUpTest, StandsUpAndWalksOn) {
 }
 
 // Every get-up in config/motions/ (getup_<side>_type<T>.toml), with the referee's self-collision rule
-// (since session 8; LockstepWorld applies it as nomo-sim and the real server do). Without it, all ten had
-// met their floors (nine the bar); with it, seven fell below, freezing 1 s at a time: crossed shanks
-// (type 2 from the front, 5-7 cm deep), lower arms pressed into the thighs (type 0 from the back, 4.7 cm)
-// and, in the lying pose a fall leaves, arms along the body (3.1-3.8 cm, past 4 cm with the fall's joint
-// angles; the controller now rolls a lying robot's arms out). Type 0 from the back, type 2 from the front
-// and type 4 from the back were searched again; the others keep their motions with the arms rolled out in
-// the last frame.
+// (LockstepWorld applies it as nomo-sim and the real server do: a limb pressed into another freezes
+// for 1 s). These meet the bar.
 INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
                          ::testing::Values(GetUpCase{0, true, 10, 10, 10}, GetUpCase{1, false, 10, 10, 10}, GetUpCase{2, false, 10, 10, 10},
                                            GetUpCase{3, false, 10, 10, 9}, GetUpCase{4, true, 10, 10, 10}),
                          CaseName);
-// Shipped because standing up sometimes beats lying until the referee moves the robot, but below the bar.
-// The searched ones are slower (type 0 from the back 5.04 s, type 4 5.48 s at the slowest) and their
-// floors say so. Types 1 and 3 from the front still foul (type 1 once in every get-up, and stands up frozen).
-INSTANTIATE_TEST_SUITE_P(BelowTheBar, GetUpTest,
+// Known shortfalls, shipped because standing up sometimes beats lying until the referee moves the robot:
+// type 0 from the back and type 4 from the back are slower than 5 s (5.04 s and 5.48 s at the slowest),
+// and types 1 and 3 from the front foul (type 1 once in every get-up, and stands up frozen). Each asserts
+// the floor it meets.
+INSTANTIATE_TEST_SUITE_P(KnownShortfalls, GetUpTest,
                          ::testing::Values(GetUpCase{0, false, 9, 0, 9}, GetUpCase{2, true, 9, 9, 9}, GetUpCase{4, false, 10, 0, 10},
                                            GetUpCase{1, true, 10, 10, 10, 10}, GetUpCase{3, true, 7, 0, 6, 10}),
                          CaseName);

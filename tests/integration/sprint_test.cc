@@ -119,7 +119,7 @@ TEST_P(SprintGearTest, ShiftsUpOnAStraightRunGoesFartherAndShiftsBackOnTheTurn) 
               with_m / kVariants, falls_with, without_m / kVariants, falls_without);
   // Measured over 30 variants (10 s straight; falls straight, then in the 4 s turn), with the gear and
   // without: type 0 6.71 m (0, 0) against 2.95 m (0, 0); type 1 6.72 m (1, 2) against 3.42 m (1, 4);
-  // type 4 7.01 m (0, 0) against 2.92 m (0, 0); type 2 (session 8) 5.52 m (0, 0) against 2.68 m (1, 2).
+  // type 4 7.01 m (0, 0) against 2.92 m (0, 0); type 2 5.52 m (0, 0) against 2.68 m (1, 2).
   EXPECT_LE(falls_with, 1);
   EXPECT_LE(turn_falls, 1);
   EXPECT_GT(with_m, 1.6 * without_m);

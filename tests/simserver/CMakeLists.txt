@@ -8,7 +8,6 @@ nomo_add_test(nomo_simserver_test
     vision_test.cc
     referee_test.cc
     soccer_server_test.cc
-    soak_test.cc
   DEPS nomo::simserver)
 endif()
 

@@ -9,6 +9,7 @@ nomo_add_test(nomo_simserver_client_test
     replay_channel_test.cc
     sexp_test.cc
     tcp_connection_test.cc
+    trainer_command_test.cc
   DEPS nomo::simserver_client)
 endif()
 

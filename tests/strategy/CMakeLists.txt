@@ -2,5 +2,6 @@ if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_strategy_test
   SOURCES
     decision_test.cc
+    player_test.cc
   DEPS nomo::strategy)
 endif()

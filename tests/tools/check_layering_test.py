@@ -47,6 +47,15 @@ class LayeringTest(unittest.TestCase):
             plant(d, "tests/strategy/roles_test.cc", '#include "nomo/field2d/world.h"\n')
             self.assertEqual(run(d).returncode, 0)
 
+    def test_simulator_using_the_clients_connections_is_caught(self):
+        with tempfile.TemporaryDirectory() as d:
+            plant(d, "simserver/src/s.cc", '#include "nomo/simserver_client/action_codec.h"\n')
+            self.assertEqual(run(d).returncode, 0, run(d).stderr)
+            plant(d, "simserver/src/s.cc", '#include "nomo/simserver_client/agent_link.h"\n')
+            r = run(d)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("codec only", r.stderr)
+
     def test_relative_escape_is_caught(self):
         with tempfile.TemporaryDirectory() as d:
             plant(d, "bus/src/x.cc", '#include "../../agent/src/y.h"\n')

@@ -1,5 +1,5 @@
 // nomo-bench-gait-tune: what one gait-tuning evaluation costs, on one core and spread over worker
-// threads (issue 7's "evaluations per second per core").
+// threads: evaluations per second per core.
 //   WalkEvaluation/<type>/<robust>: one eq. 8 trial (1 s standing, a 10 s window) of the type's sprint
 //     set, which walks the whole window without falling: the cost of a working candidate. robust = 1
 //     adds the start-pose and sensor noise of a robust trial.

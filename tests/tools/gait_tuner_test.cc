@@ -28,7 +28,7 @@ TEST(WalkFitnessTest, DeterministicAndMeasuresTheConfiguredWalk) {
 }
 
 // Every set committed under docs/tuning/sets loads for the robot type it names, and the fastest one
-// walks the 13.63 m docs/tuning/README.md reports for it (deterministic: the same build, the same metres).
+// walks the 13.63 m docs/results/gait_tuning.md reports for it (deterministic: the same build, the same metres).
 TEST(WalkFitnessTest, TheCommittedSetsLoadAndTheFastestWalksWhatTheDocsSay) {
   int sets = 0;
   for (const auto& entry : std::filesystem::directory_iterator(NOMO_SOURCE_DIR "/docs/tuning/sets")) {

@@ -3,7 +3,7 @@
 // ranges, from kinematics alone (loco::AnalyseGaitKinematics): the largest speed the support foot's
 // sweep gives the body with every leg joint inside its speed limit. Not a bound on the walk itself:
 // tuned walks beat it by up to 1.29x, their joints swinging wider than their targets
-// (docs/tuning/README.md has the figures).
+// (docs/results/gait_tuning.md has the figures).
 //
 // Only five of the twelve parameters shape the full-speed stride. omega is taken at its upper bound:
 // the trackable speed min(s1 omega, s1 limit / p1) never falls with omega (s1, p1 the sweep speed and

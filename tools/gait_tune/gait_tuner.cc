@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cmaes.h"
+#include "nomo/optim/cmaes.h"
 #include "nomo/core/angles.h"
 
 namespace nomo::tune {

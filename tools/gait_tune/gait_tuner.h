@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 
 #include "nomo/core/error.h"
-#include "cmaes.h"
+#include "nomo/optim/cmaes.h"
 #include "walk_fitness.h"
 
 namespace nomo::tune {

@@ -19,7 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 
-#include "gait_tune/cmaes.h"
+#include "nomo/optim/cmaes.h"
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
 #include "nomo/core/sim_clock.h"

@@ -96,34 +96,34 @@ int main(int argc, char** argv) {
   std::string reason = "stopped by signal";
   bool was_lost = false;
   while (!g_stop) {
-    auto p = link.ReceivePerception(std::chrono::seconds(30));
-    if (!p && p.error().message.rfind("perception:", 0) == 0) {
+    const nomo::wire::AgentLink::Received got = link.Receive(std::chrono::seconds(30));
+    using Event = nomo::wire::AgentLink::Event;
+    if (got.event == Event::kBadMessage) {
       // A malformed message: say so, keep the robot's last commands, and answer so a sync server steps.
-      std::fprintf(stderr, "nomo-agent %s: skipping a bad message: %s\n", who.c_str(), p.error().message.c_str());
+      std::fprintf(stderr, "nomo-agent %s: skipping a bad message: %s\n", who.c_str(), got.error.c_str());
       if (auto st = link.SendActions(nomo::Actions{}); !st) break;
       continue;
     }
-    if (!p) {
-      const std::string& m = p.error().message;
-      const bool closed = m.find("closed") != std::string::npos || m.find("end of file") != std::string::npos ||
-                          m.find("EOF") != std::string::npos || m.find("reset by peer") != std::string::npos;
-      reason = (closed ? "server closed the connection: " : "receive failed: ") + m;
+    if (got.event != Event::kPerception) {
+      const bool closed = got.event == Event::kClosed;
+      reason = (closed ? "server closed the connection: " : got.event == Event::kTimeout ? "no perception: " : "receive failed: ") + got.error;
       exit_code = closed ? 0 : 1;
       break;
     }
+    const nomo::Perception* p = got.perception;
     const auto t0 = std::chrono::steady_clock::now();
-    const nomo::Actions& actions = (*agent)->Step(**p);
+    const nomo::Actions& actions = (*agent)->Step(*p);
     think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const bool lost = (*agent)->world().self.lost;
     if (lost != was_lost && (*agent)->cycles() > 50) {
-      std::fprintf(stderr, "nomo-agent %s: t=%.2f %s\n", who.c_str(), (**p).game.game_time_s, lost ? "lost: relocalising" : "localised again");
+      std::fprintf(stderr, "nomo-agent %s: t=%.2f %s\n", who.c_str(), p->game.game_time_s, lost ? "lost: relocalising" : "localised again");
     }
     was_lost = lost;
     if (trace_every > 0 && (*agent)->cycles() % trace_every == 0) {
       const nomo::WorldState& w = (*agent)->world();
       const nomo::LocomotionRequest& r = (*agent)->request();
       std::fprintf(stderr, "t=%.2f %s self (%.2f %.2f %.0f deg)%s%s ball %s(%.2f %.2f) age %.1f intent %d -> motion %d v (%.2f %.2f %.2f)\n",
-                   (**p).game.game_time_s, std::string(nomo::ToWireString(w.game.play_mode)).c_str(), w.self.pose_in_team.x(),
+                   p->game.game_time_s, std::string(nomo::ToWireString(w.game.play_mode)).c_str(), w.self.pose_in_team.x(),
                    w.self.pose_in_team.y(), w.self.pose_in_team.heading() * 57.29578, w.self.lost ? " LOST" : "",
                    w.self.fallen ? " FALLEN" : "", w.ball.known ? "" : "unknown ", w.ball.position_in_team_m.x(),
                    w.ball.position_in_team_m.y(), w.ball.age_s, static_cast<int>((*agent)->intent().kind), static_cast<int>(r.motion),

@@ -15,7 +15,7 @@
 #include <functional>
 #include <string>
 
-#include "gait_tune/cmaes.h"
+#include "nomo/optim/cmaes.h"
 #include "gait_tune/flat_foot_stride.h"
 #include "gait_tune/gait_tuner.h"
 #include "gait_tune/walk_fitness.h"
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                "--support-push and --push-peak");
   bool no_self_collision_rule = false;
   app.add_flag("--no-self-collision-rule", no_self_collision_rule,
-               "trials without the referee's self-collision rule (as every run before it was modelled here)");
+               "trials without the referee's self-collision rule (for comparisons with sets tuned without it)");
   app.add_flag("--feedback", o.feedback, "also tune the walk's four feedback gains (torso pitch and roll; 16-D)");
   std::string feedback_reference = "tilt";
   auto* feedback_reference_option =

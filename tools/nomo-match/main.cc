@@ -457,7 +457,7 @@ int main(int argc, char** argv) {
   for (int side = 0; side < 2; ++side) {
     nlohmann::json by_type = nlohmann::json::object();
     std::string line;
-    for (int t = 0; t < nomo::wire::kFoulTypeCount; ++t) {
+    for (int t = 0; t < nomo::kFoulTypeCount; ++t) {
       const int n = foul_counts[static_cast<std::size_t>(side)][static_cast<std::size_t>(t)];
       by_type[std::string(nomo::wire::FoulTypeName(t))] = n;
       if (n > 0) line += (line.empty() ? "" : ", ") + std::string(nomo::wire::FoulTypeName(t)) + " " + std::to_string(n);

@@ -17,7 +17,7 @@
 #include "nomo/core/robot_model.h"
 #include "nomo/simserver/agent_server.h"
 #include "nomo/simserver/experiment.h"
-#include "nomo/simserver/soak.h"
+#include "soak/soak.h"
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/tcp_connection.h"

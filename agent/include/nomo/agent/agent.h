@@ -15,15 +15,14 @@
 #include "nomo/core/world_state.h"
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/strategy/decision.h"
+#include "nomo/strategy/player.h"
 #include "nomo/strategy/team_config.h"
 
 namespace nomo::agent {
 
-// Challenge behaviours select a single skill, as the league's challenges measure them.
-enum class Behavior : std::uint8_t { kPlay, kStand, kWalkForward, kKick };
-
-Result<Behavior> ParseBehavior(const std::string& name);                 // play|stand|walk-forward|kick
-Result<strategy::StrategyKind> ParseStrategy(const std::string& name);   // play|chase
+using strategy::Behavior;
+using strategy::ParseBehavior;
+using strategy::ParseStrategy;
 
 struct AgentOptions {
   std::string config_dir = "config";
@@ -38,8 +37,10 @@ class Agent {
  public:
   static Result<std::unique_ptr<Agent>> Create(const AgentOptions& options);
 
-  // One cycle. Scene and init are the caller's (AgentLink::CreateRobot, which consumes the first
-  // perception); the agent beams only once the server has told it its side.
+  // One cycle, glue only: perception -> world model -> strategy (PlayerIntent) -> skills ->
+  // locomotion -> actions, each stage plain data in and out; the world model reads last cycle's
+  // odometry from locomotion's status, strategy its motion state. Scene and init are the caller's
+  // (AgentLink::CreateRobot, which consumes the first perception).
   const Actions& Step(const Perception& perception);
 
   const WorldState& world() const { return world_model_->state(); }
@@ -49,11 +50,11 @@ class Agent {
   int robot_type() const { return model_.type; }
   const loco::MotionController& motion() const { return *motion_; }
   std::int64_t cycles() const { return cycles_; }
-  std::int64_t beams() const { return beams_; }
+  std::int64_t beams() const { return memory_.beams; }
+  const MotionStatus& motion_status() const { return motion_status_; }
 
  private:
   Agent() = default;
-  void MaybeBeam(const Perception& p);
 
   AgentOptions options_;
   RobotModel model_;
@@ -65,13 +66,10 @@ class Agent {
   Intent intent_;
   LocomotionRequest request_;
   Actions actions_;
-  PlayMode last_mode_ = PlayMode::kUnknown;
-  double last_beam_s_ = -1e9;
-  double hands_off_until_s_ = -1e9;
+  strategy::PlayerMemory memory_;
+  MotionStatus motion_status_;
   double last_time_s_ = -1.0;
   std::int64_t cycles_ = 0;
-  std::int64_t beams_ = 0;
-  bool lost_reported_ = false;
 };
 
 }  // namespace nomo::agent

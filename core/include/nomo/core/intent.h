@@ -3,6 +3,7 @@
 // team frame (own goal at negative x).
 
 #include <cstdint>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -27,6 +28,8 @@ struct Intent {
   // Ask the referee for pass mode ((pass), rcssserver3d's rule): opponents are kept 1 m off a still
   // ball for up to 4 s, and the team cannot score for 10 s after it without a real pass.
   bool request_pass_mode = false;
+  // Beam to this pose this cycle (before kick-off and in goal pauses only).
+  std::optional<Pose2> beam_in_team;
 };
 
 }  // namespace nomo

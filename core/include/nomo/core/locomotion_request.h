@@ -37,4 +37,18 @@ struct LocomotionLimits {
   double sprint_stop_m = 0.0;
 };
 
+// What locomotion did in a cycle, returned from its step as data: the next cycle's world model reads
+// the odometry, strategy the motion state.
+struct MotionStatus {
+  // How the body moved according to the gait (robot ground frame); zero during keyframe motions.
+  double forward_m_s = 0.0;
+  double side_m_s = 0.0;
+  bool kicking = false;     // a kick is running (it ignores new requests until it ends)
+  bool getting_up = false;
+  bool sprinting = false;   // in the sprint set, or blending into it
+  int kicks_started = 0;    // since the start
+  int getups_started = 0;
+  int sprints_started = 0;
+};
+
 }  // namespace nomo

@@ -6,7 +6,7 @@
 // k times slower divides the body speed and every joint rate by k, so a path whose fastest joint needs
 // `peak` rad/s can be walked at most at sweep * min(1, limit / peak). All of it is about the targets:
 // on the robot the PD-tracked joints swing wider than their targets, and tuned walks go up to 1.29x
-// their sweep (docs/tuning/README.md).
+// their sweep (docs/results/gait_tuning.md).
 
 #include "nomo/core/joint_id.h"
 #include "nomo/core/robot_model.h"

@@ -23,8 +23,10 @@ class MotionController {
   // sprint set walk/sprint_typeT.toml when present.
   static Result<std::unique_ptr<MotionController>> Create(const RobotModel& model, const std::string& config_dir);
 
-  // One cycle: the request and the latest perception in, joint velocities out.
-  void Step(const LocomotionRequest& request, const Perception& perception, double dt_s, PerJoint<double>& velocities);
+  // One cycle: the request and the latest perception in, joint velocities and what it did out.
+  MotionStatus Step(const LocomotionRequest& request, const Perception& perception, double dt_s, PerJoint<double>& velocities);
+  // The same status as the last Step returned.
+  MotionStatus Status() const;
 
   LocomotionLimits Limits() const { return limits_; }
   // A keyframe motion (kick, get-up) is running and ignores new requests until it ends.

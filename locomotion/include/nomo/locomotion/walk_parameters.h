@@ -46,7 +46,7 @@ struct WalkFeedback {
 // The box the twelve live in. kDesign is Table 1. kExtended, an extension for speed, lets the
 // oscillator frequency go up to kExtendedMaxOmega and the forward tilt up to kExtendedMaxTiltDeg, the rest
 // as Table 1: every fast set found in Table 1 sits at its omega = 10 rad/s and r = 30 deg bounds, and in
-// the extended box the tuner's bests lie inside both (docs/tuning/README.md).
+// the extended box the tuner's bests lie inside both (docs/results/gait_tuning.md).
 enum class WalkRanges { kDesign, kExtended };
 inline constexpr double kDesignMaxOmega = 10.0;       // rad/s, Table 1
 inline constexpr double kDesignMaxTiltDeg = 30.0;     // Table 1

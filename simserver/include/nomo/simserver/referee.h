@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nomo/core/field.h"
+#include "nomo/core/foul_type.h"
 #include "nomo/core/game_state.h"
 #include "nomo/core/rng.h"
 #include "nomo/simserver/charging_rule.h"
@@ -27,8 +28,6 @@ struct Player {
   int robot_type = 0;
 };
 
-enum class FoulType { kCrowding = 0, kTouching = 1, kIllegalDefence = 2, kIllegalAttack = 3, kIncapable = 4,
-                      kKickOff = 5, kCharging = 6, kSelfCollision = 7 };
 
 // What the referee did with a (pass) request.
 enum class PassModeAnswer { kStarted, kNotPlayOn, kTooSoon, kTeammateTouching, kBallMoving, kTooFar, kOpponentNear };

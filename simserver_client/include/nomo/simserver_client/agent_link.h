@@ -30,7 +30,15 @@ class AgentLink {
   // consumed here; the agent's cycles start with the next one.
   Status CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout);
 
-  // Receives and decodes the next perception. On success the perception is valid until the next call.
+  // What the next receive brought, as a value a caller can switch on.
+  enum class Event { kPerception, kBadMessage, kTimeout, kClosed, kError };
+  struct Received {
+    Event event = Event::kError;
+    const Perception* perception = nullptr;  // kPerception: valid until the next receive
+    std::string error;                       // what happened otherwise
+  };
+  Received Receive(std::chrono::milliseconds timeout);
+  // Receive for callers that only want a perception: any other event is an error.
   Result<const Perception*> ReceivePerception(std::chrono::milliseconds timeout);
 
   // Encodes and sends this cycle's actions; in sync mode (syn) is appended last, always.

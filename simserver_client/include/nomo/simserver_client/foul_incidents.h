@@ -9,14 +9,13 @@
 #include <string_view>
 #include <vector>
 
+#include "nomo/core/foul_type.h"
 #include "nomo/core/game_state.h"
 #include "nomo/simserver_client/monitor_scene.h"
 
 namespace nomo::wire {
 
-inline constexpr int kFoulTypeCount = 8;
-// The record's TYPE as a name: crowding, touching, illegal_defence, illegal_attack, incapable,
-// kick_off, charging, self_collision; "unknown" outside 0..7.
+// The record's TYPE as a name (nomo::kFoulTypeNames); "unknown" outside 0..7.
 std::string_view FoulTypeName(int type);
 
 struct FoulIncident {
@@ -37,7 +36,7 @@ class FoulIncidents {
   bool Add(const Foul& foul, double game_time_s);
   const std::vector<FoulIncident>& incidents() const { return incidents_; }
   // Incidents per side (0 left, 1 right) and type.
-  std::array<std::array<int, kFoulTypeCount>, 2> Counts() const;
+  std::array<std::array<int, nomo::kFoulTypeCount>, 2> Counts() const;
 
  private:
   struct Open {

@@ -1,7 +1,6 @@
 #pragma once
 // Decisions for one robot as a pure function of its world state (2D, team frame): who goes to the
-// ball, where the others stand, what the goalie does, and how each play mode is respected. A later
-// issue deepens this (roles, passes, OMPL paths, field2d rollouts); the interface stays: WorldState
+// ball, where the others stand, what the goalie does, and how each play mode is respected: WorldState
 // in, Intent out.
 
 #include <cstdint>

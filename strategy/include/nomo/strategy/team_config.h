@@ -33,6 +33,7 @@ struct TeamConfig {
   // another player's) for this long, or until another player has been within hands_off_release_m of it.
   double taker_hands_off_s = 20.0;
   double hands_off_release_m = 0.4;
+  double hands_off_seen_max_age_s = 0.5;  // only players seen this recently count for that
   double rebeam_interval_s = 2.0;  // while beaming is allowed, beam again this often (a knocked-over robot keeps its spot)
   // Who goes to the ball: the team-mate with the least time to reach it (TimeToReach, s). A fallen
   // robot counts chase_fallen_penalty_s more; a team-mate's position older than teammate_max_age_s

@@ -1,0 +1,88 @@
+#include "nomo/strategy/player.h"
+
+namespace nomo::strategy {
+namespace {
+
+Intent ChallengeIntent(const WorldState& w, const PlayerContext& c) {
+  Intent i;
+  const PlayMode mode = w.game.play_mode;
+  const bool playing = !BeamAllowed(mode) && mode != PlayMode::kGameOver;
+  switch (c.behavior) {
+    case Behavior::kPlay:
+      return Decide(w, c.decision);
+    case Behavior::kStand:
+      break;
+    case Behavior::kWalkForward:
+      if (playing) i.kind = Intent::Kind::kWalkForward;
+      break;
+    case Behavior::kKick:
+      // One kick at the opponent goal, then stand.
+      if (playing && w.ball.known && (c.motion.kicks_started == 0 || c.motion.kicking)) {
+        i.kind = Intent::Kind::kKick;
+        i.ball_target_in_team_m = Eigen::Vector2d(c.decision.field.HalfLength(), 0.0);
+      }
+      break;
+  }
+  return i;
+}
+
+// After its kick-off kick the taker keeps off the ball for taker_hands_off_s, or until someone else
+// has been at the ball (as far as it can see).
+bool HandsOff(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
+  const TeamConfig& team = c.decision.team;
+  if (c.motion.kicking && IsOurKickOff(w.game.play_mode, w.side)) m.hands_off_until_s = w.server_time_s + team.taker_hands_off_s;
+  if (w.server_time_s >= m.hands_off_until_s) return false;
+  for (const auto* players : {&w.teammates, &w.opponents}) {
+    for (const PlayerState& o : *players) {
+      if (o.age_s < team.hands_off_seen_max_age_s && (o.position_in_team_m - w.ball.position_in_team_m).norm() < team.hands_off_release_m) {
+        m.hands_off_until_s = w.server_time_s;
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Beams on entering a mode that allows it, and again every rebeam_interval_s while it lasts (a robot
+// knocked over keeps its spot). The kick-off taker (and the kick challenge) stand lined up behind the
+// ball for the right-foot kick, taker_behind_ball_m back: in BeforeKickOff a robot within AgentRadius
+// (0.4 m) of the halfway line is pushed back to 2.5 m, and beams carry 5 cm of noise.
+std::optional<Pose2> Beam(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
+  const PlayMode mode = w.game.play_mode;
+  if (!BeamAllowed(mode) || w.unum == 0) return std::nullopt;  // the server has not named our side yet
+  if (mode == m.last_mode && w.server_time_s - m.last_beam_s < c.decision.team.rebeam_interval_s) return std::nullopt;
+  const TeamConfig& team = c.decision.team;
+  Pose2 target = KickOffPose(team, w.unum);
+  const bool taker = c.behavior == Behavior::kKick || (c.behavior == Behavior::kPlay && w.unum == team.kickoff_taker);
+  if (taker) target = Pose2(-team.taker_behind_ball_m, -c.decision.limits.kick_spot_left_m, 0.0);
+  m.last_beam_s = w.server_time_s;
+  ++m.beams;
+  return target;
+}
+
+}  // namespace
+
+Result<Behavior> ParseBehavior(const std::string& name) {
+  if (name == "play") return Behavior::kPlay;
+  if (name == "stand") return Behavior::kStand;
+  if (name == "walk-forward") return Behavior::kWalkForward;
+  if (name == "kick") return Behavior::kKick;
+  return Error{"unknown behavior \"" + name + "\" (play, stand, walk-forward, kick)"};
+}
+
+Result<StrategyKind> ParseStrategy(const std::string& name) {
+  if (name == "play") return StrategyKind::kPlay;
+  if (name == "chase") return StrategyKind::kChase;
+  return Error{"unknown strategy \"" + name + "\" (play, chase)"};
+}
+
+Intent PlayerIntent(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
+  const std::optional<Pose2> beam = Beam(w, c, m);
+  m.last_mode = w.game.play_mode;
+  Intent i = ChallengeIntent(w, c);
+  if (HandsOff(w, c, m) && (i.kind == Intent::Kind::kKick || i.kind == Intent::Kind::kDribble)) i = Intent{};
+  i.beam_in_team = beam;
+  return i;
+}
+
+}  // namespace nomo::strategy
