@@ -28,6 +28,7 @@ endif()
 if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_tools_test SOURCES tools/gait_tuner_test.cc DEPS nomo::gait_tune)
   nomo_add_test(nomo_soak_test SOURCES tools/soak_test.cc DEPS nomo::soak)
+  nomo_add_test(nomo_match_recorder_test SOURCES tools/match_recorder_test.cc DEPS nomo::match_recorder)
 endif()
 
 if(NOMO_BUILD_BENCHMARKS)

@@ -51,7 +51,14 @@ target_compile_definitions(nomo-agent PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CO
 set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(nlohmann_json 3 REQUIRED)
-nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::simserver_client CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The match recorder: monitor stream -> the game's events (nomo-match live and from a monitor log).
+add_library(nomo_match_recorder STATIC match/match_recorder.cc)
+add_library(nomo::match_recorder ALIAS nomo_match_recorder)
+target_include_directories(nomo_match_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_match_recorder PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json)
+nomo_target_options(nomo_match_recorder)
+
+nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::match_recorder nomo::simserver_client CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(nomo-match PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-match nomo-sim nomo-agent)

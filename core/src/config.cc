@@ -202,6 +202,29 @@ std::string ConfigTable::String(std::string_view key, std::string fallback) {
   return OptionalString(key).value_or(std::move(fallback));
 }
 
+std::vector<std::string> ConfigTable::StringArray(std::string_view key, std::vector<std::string> fallback) {
+  const toml::node* node = Get(key);
+  if (!node) {
+    MissingKey(key);
+    return fallback;
+  }
+  const auto* arr = node->as_array();
+  if (!arr || arr->empty()) {
+    doc_->AddError(Where(node) + ": " + KeyPath(key) + " must be a non-empty array of strings");
+    return fallback;
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto* v = arr->get(i)->as_string();
+    if (!v) {
+      doc_->AddError(Where(arr->get(i)) + ": " + KeyPath(key) + "[" + std::to_string(i) + "] must be a string");
+      return fallback;
+    }
+    out.push_back(v->get());
+  }
+  return out;
+}
+
 bool ConfigTable::Numbers(std::string_view key, double min, double max, std::size_t n, double* out) {
   const toml::node* node = Get(key);
   if (!node) {

@@ -165,6 +165,7 @@ struct GetUpCase {
   int min_up_within_5_s = 10;
   int min_walked_on = 9;
   int max_self_collisions = 0;  // fouls in all 10, from the get-up request until 3 s of walking after it
+  double max_slowest_s = 5.0;   // the slowest of the get-ups that stood up
 };
 
 class GetUpTest : public ::testing::TestWithParam<GetUpCase> {};
@@ -191,6 +192,7 @@ TEST_P(GetUpTest, StandsUpAndWalksOn) {
   EXPECT_GE(within_5_s, c.min_up_within_5_s);
   EXPECT_GE(walked, c.min_walked_on);
   EXPECT_LE(fouls, c.max_self_collisions);
+  EXPECT_LE(slowest, c.max_slowest_s);
 }
 
 // Every get-up in config/motions/ (getup_<side>_type<T>.toml), with the referee's self-collision rule
@@ -203,10 +205,10 @@ INSTANTIATE_TEST_SUITE_P(TenOfTenWithinFiveSeconds, GetUpTest,
 // Known shortfalls, shipped because standing up sometimes beats lying until the referee moves the robot:
 // type 0 from the back and type 4 from the back are slower than 5 s (5.04 s and 5.48 s at the slowest),
 // and types 1 and 3 from the front foul (type 1 once in every get-up, and stands up frozen). Each asserts
-// the floor it meets.
+// the floor it meets, and those slower than 5 s their slowest time instead of a count within 5 s.
 INSTANTIATE_TEST_SUITE_P(KnownShortfalls, GetUpTest,
-                         ::testing::Values(GetUpCase{0, false, 9, 0, 9}, GetUpCase{2, true, 9, 9, 9}, GetUpCase{4, false, 10, 0, 10},
-                                           GetUpCase{1, true, 10, 10, 10, 10}, GetUpCase{3, true, 7, 0, 6, 10}),
+                         ::testing::Values(GetUpCase{0, false, 9, 0, 9, 0, 5.1}, GetUpCase{2, true, 9, 9, 9}, GetUpCase{4, false, 10, 0, 10, 0, 5.5},
+                                           GetUpCase{1, true, 10, 10, 10, 10}, GetUpCase{3, true, 7, 0, 6, 10, 5.8}),
                          CaseName);
 
 }  // namespace

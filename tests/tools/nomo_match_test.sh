@@ -29,7 +29,6 @@ for m in ("BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "GameOver"
 assert r["ball"]["touches"] > 0 and r["ball"]["travelled_in_play_m"] > 1.0, r["ball"]
 assert sum(a["stats"]["kicks"] for a in r["agents"]) >= 1, "nobody kicked"
 assert r["game_time_s"] >= 60.0 - 0.05
-assert r["score"]["left"] >= 0 and r["score"]["right"] >= 0
 print("3v3: score %d:%d, %d touches, ball %.1f m, %.0f cycles/s, %.0f s wall"
       % (r["score"]["left"], r["score"]["right"], r["ball"]["touches"], r["ball"]["travelled_in_play_m"], r["cycles_per_s"], r["wall_time_s"]))
 PY
@@ -64,6 +63,20 @@ assert sum(f["records"] for f in r["fouls"]) == records, (sum(f["records"] for f
 print("fouls: %d records, %d incidents, as the monitor log has them" % (records, len(r["fouls"])))
 PY
 head -c 2 "$out/m3/monitor.log" | grep -q "(("
+
+# The same record offline from the monitor log: every event as recorded live.
+"$match" --from-log "$out/m3/monitor.log" --out "$out/re" > "$out/re.txt"
+/usr/bin/python3 - "$out/m3/match.json" "$out/re/match.json" <<'PY'
+import json, sys
+live, offline = (json.load(open(f)) for f in sys.argv[1:3])
+for key in ("score", "goals", "fouls", "foul_counts", "play_modes", "ball", "robots", "teams"):
+    assert live[key] == offline[key], (key, live[key], offline[key])
+print("the record from the monitor log matches the live one")
+PY
+if "$match" --from-log "$out/nothing.log" --out "$out/x" 2>/dev/null; then echo "a missing log was accepted" >&2; exit 1; fi
+printf '((time 0)(play_mode 0))\n(((garbage\n' > "$out/bad.log"
+if "$match" --from-log "$out/bad.log" --out "$out/bad" > /dev/null 2> "$out/bad.txt"; then echo "a bad log was accepted" >&2; exit 1; fi
+grep -q "bad.log:2:" "$out/bad.txt"
 
 # Ctrl-C: exit 130, a record that says so, and no process left behind.
 "$match" --players 2 --duration 600 --out "$out/int" > "$out/int.txt" 2>&1 &

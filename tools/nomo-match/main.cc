@@ -29,7 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "nomo/core/play_mode.h"
-#include "nomo/simserver_client/foul_incidents.h"
+#include "match/match_recorder.h"
 #include "nomo/simserver_client/monitor_scene.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -88,6 +88,44 @@ int FreePort() {
 
 std::string Name(nomo::PlayMode m) { return std::string(nomo::ToWireString(m)); }
 
+// The kick-off is given this many monitor messages (2 cycles each) into BeforeKickOff: the players
+// have beamed and stand.
+constexpr int kKickOffAfterMessages = 50;
+
+// --from-log: the match record again, offline, from a monitor log (one message a line).
+int RecordFromLog(const std::string& log, const std::string& out, const nomo::match::RecorderSettings& settings) {
+  std::ifstream in(log);
+  if (!in) {
+    std::fprintf(stderr, "nomo-match: %s: cannot open the monitor log\n", log.c_str());
+    return 1;
+  }
+  nomo::wire::MonitorScene scene;
+  nomo::match::MatchRecorder recorder(settings);
+  std::string line;
+  std::int64_t n = 0, bad = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    if (auto st = scene.Apply(line); !st) {
+      if (++bad <= 5) std::fprintf(stderr, "nomo-match: %s:%lld: %s\n", log.c_str(), static_cast<long long>(n), st.error().message.c_str());
+      continue;
+    }
+    recorder.Observe(scene);
+  }
+  const nomo::wire::MonitorHeader& h = scene.header();
+  const std::array<std::string, 2> names{h.team_left.empty() ? "Left" : h.team_left, h.team_right.empty() ? "Right" : h.team_right};
+  nlohmann::json record = recorder.Events(names);
+  record["monitor_log"] = log;
+  record["monitor_messages"] = n;
+  record["bad_messages"] = bad;
+  std::filesystem::create_directories(out);
+  std::ofstream(out + "/match.json") << record.dump(2) << '\n';
+  std::printf("nomo-match: %s: %lld messages (%lld bad), %s %d:%d %s at %.1f s; fouls (incidents) %s; record %s/match.json\n", log.c_str(),
+              static_cast<long long>(n), static_cast<long long>(bad), names[0].c_str(), recorder.score_left(), recorder.score_right(),
+              names[1].c_str(), recorder.game_time_s(), recorder.FoulSummary(names).c_str(), out.c_str());
+  return bad == 0 ? 0 : 1;
+}
+
 struct TeamSpec {
   std::string kind = "nomo";  // nomo | chase | cmd
   std::string name;
@@ -132,11 +170,20 @@ int main(int argc, char** argv) {
   app.add_flag("--real-time", real_time, "run nomo-sim at 50 Hz instead of sync mode (as fast as the agents allow)");
   app.add_option("--agent-arg", agent_args, "an extra argument for every nomo-agent (repeatable)")->allow_extra_args(false);
   app.add_option("--connect-timeout", connect_timeout_s, "seconds to wait for each agent to appear")->check(CLI::Range(1.0, 600.0));
+  std::string from_log;
+  app.add_option("--from-log", from_log, "no game: write the match record of a recorded monitor log (nomo-sim's or rcssserver3d's) to --out")
+      ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  auto recorder_settings = nomo::match::LoadRecorderSettings(config_dir + "/match.toml");
+  if (!recorder_settings) {
+    std::fprintf(stderr, "nomo-match: %s\n", recorder_settings.error().message.c_str());
+    return 2;
+  }
+  if (!from_log.empty()) return RecordFromLog(from_log, out, *recorder_settings);
   if (bin_dir.empty()) bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
   std::filesystem::create_directories(out + "/logs");
   TeamSpec teams[2];
@@ -289,22 +336,9 @@ int main(int argc, char** argv) {
 
   // The game.
   nlohmann::json record;
-  nlohmann::json goals = nlohmann::json::array(), modes = nlohmann::json::array(), fouls = nlohmann::json::array();
-  std::optional<std::pair<nomo::Side, int>> last_toucher;
-  int touches = 0;
-  double ball_travel_m = 0.0;
-  std::optional<Eigen::Vector3d> last_ball;
+  nomo::match::MatchRecorder recorder(*recorder_settings);
   nomo::PlayMode mode = nomo::PlayMode::kUnknown;
-  int half_seen = 0, score_l = 0, score_r = 0;
-  std::size_t fouls_seen = 0;
-  nomo::wire::FoulIncidents foul_incidents;
-  struct RobotTrack {
-    int type = 0;
-    Eigen::Vector2d first_m, last_m;
-    double first_s = 0.0, last_s = 0.0;
-    double path_m = 0.0;
-  };
-  std::map<std::pair<nomo::Side, int>, RobotTrack> tracks;
+  int half_seen = 0;
   bool kicked_off_half[3] = {false, false, false};
   std::int64_t messages_in_bko = 0;
   bool game_over = false;
@@ -320,63 +354,19 @@ int main(int argc, char** argv) {
     }
     const nomo::wire::MonitorHeader& h = scene.header();
     reap(h.game_time_s);
+    recorder.Observe(scene);
     if (h.play_mode != mode) {
-      modes.push_back({{"time", h.game_time_s}, {"mode", Name(h.play_mode)}});
       mode = h.play_mode;
       messages_in_bko = 0;
     }
     if (h.half != half_seen) half_seen = h.half;
     // Kick-offs: the left team in the first half, the right in the second, once the players stood a moment.
     if (mode == nomo::PlayMode::kBeforeKickOff && half_seen >= 1 && half_seen <= 2 && !kicked_off_half[half_seen]) {
-      if (++messages_in_bko > 50) {
+      if (++messages_in_bko > kKickOffAfterMessages) {
         (void)(*monitor)->Send(nomo::wire::trainer::KickOff(half_seen == 1 ? nomo::Side::kLeft : nomo::Side::kRight));
         kicked_off_half[half_seen] = true;
       }
     }
-    const nomo::wire::GroundTruth truth = scene.Truth();
-    // Each robot's ground truth in the first half from its kick-off on: where it was, where it went
-    // and how far (the walk challenge reads its speed from this).
-    if (mode != nomo::PlayMode::kBeforeKickOff && h.half == 1) {
-      for (const nomo::wire::RobotTruth& r : truth.robots) {
-        auto torso = r.parts.find("torso");
-        if (!r.side || torso == r.parts.end()) continue;
-        const Eigen::Vector2d xy = torso->second.translation().head<2>();
-        auto [it, fresh] = tracks.try_emplace({*r.side, r.unum}, RobotTrack{r.robot_type, xy, xy, h.game_time_s, h.game_time_s, 0.0});
-        if (!fresh) {
-          it->second.path_m += (xy - it->second.last_m).norm();
-          it->second.last_m = xy;
-          it->second.last_s = h.game_time_s;
-        }
-      }
-    }
-    if (truth.ball_in_world_m) {
-      if (last_ball && mode == nomo::PlayMode::kPlayOn) ball_travel_m += (*truth.ball_in_world_m - *last_ball).head<2>().norm();
-      last_ball = truth.ball_in_world_m;
-      for (const nomo::wire::RobotTruth& r : truth.robots) {
-        if (!r.side) continue;
-        for (const char* part : {"lfoot", "rfoot", "torso", "lshank", "rshank"}) {
-          auto it = r.parts.find(part);
-          if (it != r.parts.end() && (it->second.translation() - *truth.ball_in_world_m).norm() < 0.16) {
-            if (!last_toucher || *last_toucher != std::pair{*r.side, r.unum}) ++touches;
-            last_toucher = std::pair{*r.side, r.unum};
-          }
-        }
-      }
-    }
-    if (h.score_left != score_l || h.score_right != score_r) {
-      const nomo::Side scorer_side = h.score_left != score_l ? nomo::Side::kLeft : nomo::Side::kRight;
-      nlohmann::json g = {{"time", h.game_time_s}, {"team", teams[scorer_side == nomo::Side::kLeft ? 0 : 1].name},
-                      {"side", scorer_side == nomo::Side::kLeft ? "left" : "right"}};
-      if (last_toucher) {
-        g["last_touch"] = {{"side", last_toucher->first == nomo::Side::kLeft ? "left" : "right"}, {"unum", last_toucher->second}};
-        g["own_goal"] = last_toucher->first != scorer_side;
-      }
-      goals.push_back(g);
-      score_l = h.score_left;
-      score_r = h.score_right;
-    }
-    // One foul per incident: a removal is recorded in every cycle it lasts (26 records).
-    for (; fouls_seen < h.fouls.size(); ++fouls_seen) foul_incidents.Add(h.fouls[fouls_seen], h.game_time_s);
     if (mode == nomo::PlayMode::kGameOver || (!embedded && h.game_time_s >= duration_s)) game_over = true;
     const auto now = Clock::now();
     if (now - last_progress > std::chrono::seconds(2) || game_over) {
@@ -432,55 +422,22 @@ int main(int argc, char** argv) {
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  record["teams"] = {{"left", teams[0].name}, {"right", teams[1].name}};
+  const std::array<std::string, 2> names{teams[0].name, teams[1].name};
+  record.update(recorder.Events(names));
   record["players_per_team"] = players;
-  record["score"] = {{"left", score_l}, {"right", score_r}};
-  record["goals"] = goals;
-  for (const nomo::wire::FoulIncident& f : foul_incidents.incidents()) {
-    fouls.push_back({{"time", f.game_time_s}, {"type", std::string(nomo::wire::FoulTypeName(f.type))},
-                     {"side", f.side ? (*f.side == nomo::Side::kLeft ? "left" : "right") : ""}, {"unum", f.unum},
-                     {"records", f.records}});
-  }
-  record["fouls"] = fouls;
-  nlohmann::json robots = nlohmann::json::array();
-  for (const auto& [key, t] : tracks) {
-    // Forward is towards the opponents' goal: +x for the left team, -x for the right.
-    const double forward = (t.last_m.x() - t.first_m.x()) * (key.first == nomo::Side::kLeft ? 1.0 : -1.0);
-    const double dt = t.last_s - t.first_s;
-    robots.push_back({{"side", key.first == nomo::Side::kLeft ? "left" : "right"}, {"unum", key.second}, {"type", t.type},
-                      {"from", {t.first_m.x(), t.first_m.y()}}, {"to", {t.last_m.x(), t.last_m.y()}}, {"game_s", dt},
-                      {"path_m", t.path_m}, {"forward_m", forward}, {"forward_m_s", dt > 0 ? forward / dt : 0.0}});
-  }
-  record["robots"] = robots;
-  const auto foul_counts = foul_incidents.Counts();
-  std::string foul_summary;
-  for (int side = 0; side < 2; ++side) {
-    nlohmann::json by_type = nlohmann::json::object();
-    std::string line;
-    for (int t = 0; t < nomo::kFoulTypeCount; ++t) {
-      const int n = foul_counts[static_cast<std::size_t>(side)][static_cast<std::size_t>(t)];
-      by_type[std::string(nomo::wire::FoulTypeName(t))] = n;
-      if (n > 0) line += (line.empty() ? "" : ", ") + std::string(nomo::wire::FoulTypeName(t)) + " " + std::to_string(n);
-    }
-    record["foul_counts"][side == 0 ? "left" : "right"] = by_type;
-    foul_summary += (side == 0 ? "" : "; ") + teams[static_cast<std::size_t>(side)].name + ": " + (line.empty() ? "none" : line);
-  }
-  record["play_modes"] = modes;
   record["agents"] = agents;
   record["problems"] = problems;
   record["complete"] = game_over;
   record["interrupted"] = g_interrupted.load();
-  record["game_time_s"] = game_time;
   record["wall_time_s"] = wall_s;
   record["cycles_per_s"] = cps_samples ? cps_sum / cps_samples : 0.0;
-  record["ball"] = {{"touches", touches}, {"travelled_in_play_m", ball_travel_m}};
   record["monitor_log"] = out + "/monitor.log";
   record["monitor_messages"] = monitor_messages;
   std::ofstream(out + "/match.json") << record.dump(2) << '\n';
   std::printf("nomo-match: final score %s %d:%d %s (%s, %.0f s game time in %.0f s wall, %.0f cycles/s, %d problem%s); record %s/match.json\n",
-              teams[0].name.c_str(), score_l, score_r, teams[1].name.c_str(), game_over ? "complete" : "INCOMPLETE", game_time, wall_s,
+              teams[0].name.c_str(), recorder.score_left(), recorder.score_right(), teams[1].name.c_str(), game_over ? "complete" : "INCOMPLETE", game_time, wall_s,
               cps_samples ? cps_sum / cps_samples : 0.0, problems, problems == 1 ? "" : "s", out.c_str());
-  std::printf("nomo-match: fouls (incidents) %s\n", foul_summary.c_str());
+  std::printf("nomo-match: fouls (incidents) %s\n", recorder.FoulSummary(names).c_str());
   if (g_interrupted) return 130;
   return game_over && problems == 0 && !failed_start ? 0 : 1;
 }

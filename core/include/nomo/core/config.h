@@ -35,6 +35,7 @@ class ConfigTable {
   std::int64_t Int(std::string_view key, std::int64_t min, std::int64_t max, std::int64_t fallback = 0);
   bool Bool(std::string_view key, bool fallback = false);
   std::string String(std::string_view key, std::string fallback = {});
+  std::vector<std::string> StringArray(std::string_view key, std::vector<std::string> fallback = {});  // non-empty
   Eigen::Vector3d Vector3(std::string_view key, double min = -1e9, double max = 1e9);
   Eigen::Vector2d Vector2(std::string_view key, double min = -1e9, double max = 1e9);
 

@@ -1,0 +1,131 @@
+#include "match/match_recorder.h"
+
+#include "nomo/core/config.h"
+
+namespace nomo::match {
+namespace {
+
+const char* SideName(Side s) { return s == Side::kLeft ? "left" : "right"; }
+
+}  // namespace
+
+Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  RecorderSettings s;
+  ConfigTable r = (*doc)->Root().Table("recorder");
+  s.touch_radius_m = r.Double("touch_radius_m", 0.01, 2.0, s.touch_radius_m);
+  s.touch_parts = r.StringArray("touch_parts", s.touch_parts);
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return s;
+}
+
+MatchRecorder::MatchRecorder(RecorderSettings settings) : settings_(std::move(settings)) {}
+
+void MatchRecorder::Observe(const wire::MonitorScene& scene) {
+  const wire::MonitorHeader& h = scene.header();
+  game_time_s_ = h.game_time_s;
+  if (h.play_mode != mode_) {
+    modes_.emplace_back(h.game_time_s, h.play_mode);
+    mode_ = h.play_mode;
+  }
+  half_ = h.half;
+  const wire::GroundTruth truth = scene.Truth();
+  // Each robot's ground truth in the first half from its kick-off on: where it was, where it went and
+  // how far (the walk challenge reads its speed from this).
+  if (mode_ != PlayMode::kBeforeKickOff && h.half == 1) {
+    for (const wire::RobotTruth& r : truth.robots) {
+      auto torso = r.parts.find("torso");
+      if (!r.side || torso == r.parts.end()) continue;
+      const Eigen::Vector2d xy = torso->second.translation().head<2>();
+      auto [it, fresh] = tracks_.try_emplace({*r.side, r.unum}, RobotTrack{r.robot_type, xy, xy, h.game_time_s, h.game_time_s, 0.0});
+      if (!fresh) {
+        it->second.path_m += (xy - it->second.last_m).norm();
+        it->second.last_m = xy;
+        it->second.last_s = h.game_time_s;
+      }
+    }
+  }
+  if (truth.ball_in_world_m) {
+    if (last_ball_ && mode_ == PlayMode::kPlayOn) ball_travel_m_ += (*truth.ball_in_world_m - *last_ball_).head<2>().norm();
+    last_ball_ = truth.ball_in_world_m;
+    for (const wire::RobotTruth& r : truth.robots) {
+      if (!r.side) continue;
+      for (const std::string& part : settings_.touch_parts) {
+        auto it = r.parts.find(part);
+        if (it != r.parts.end() && (it->second.translation() - *truth.ball_in_world_m).norm() < settings_.touch_radius_m) {
+          if (!last_toucher_ || *last_toucher_ != std::pair{*r.side, r.unum}) ++touches_;
+          last_toucher_ = std::pair{*r.side, r.unum};
+        }
+      }
+    }
+  }
+  if (h.score_left != score_[0] || h.score_right != score_[1]) {
+    goals_.push_back(Goal{h.game_time_s, h.score_left != score_[0] ? Side::kLeft : Side::kRight, last_toucher_});
+    score_ = {h.score_left, h.score_right};
+  }
+  // One foul per incident: a removal is recorded in every cycle it lasts (26 records).
+  for (; fouls_seen_ < h.fouls.size(); ++fouls_seen_) fouls_.Add(h.fouls[fouls_seen_], h.game_time_s);
+}
+
+nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_names) const {
+  nlohmann::json e;
+  e["teams"] = {{"left", team_names[0]}, {"right", team_names[1]}};
+  e["score"] = {{"left", score_[0]}, {"right", score_[1]}};
+  nlohmann::json goals = nlohmann::json::array();
+  for (const Goal& g : goals_) {
+    nlohmann::json j = {{"time", g.game_time_s}, {"team", team_names[g.side == Side::kLeft ? 0 : 1]}, {"side", SideName(g.side)}};
+    if (g.last_touch) {
+      j["last_touch"] = {{"side", SideName(g.last_touch->first)}, {"unum", g.last_touch->second}};
+      j["own_goal"] = g.last_touch->first != g.side;
+    }
+    goals.push_back(j);
+  }
+  e["goals"] = goals;
+  nlohmann::json fouls = nlohmann::json::array();
+  for (const wire::FoulIncident& f : fouls_.incidents()) {
+    fouls.push_back({{"time", f.game_time_s}, {"type", std::string(wire::FoulTypeName(f.type))},
+                     {"side", f.side ? SideName(*f.side) : ""}, {"unum", f.unum}, {"records", f.records}});
+  }
+  e["fouls"] = fouls;
+  const auto counts = fouls_.Counts();
+  for (int side = 0; side < 2; ++side) {
+    nlohmann::json by_type = nlohmann::json::object();
+    for (int t = 0; t < kFoulTypeCount; ++t) {
+      by_type[std::string(wire::FoulTypeName(t))] = counts[static_cast<std::size_t>(side)][static_cast<std::size_t>(t)];
+    }
+    e["foul_counts"][side == 0 ? "left" : "right"] = by_type;
+  }
+  nlohmann::json modes = nlohmann::json::array();
+  for (const auto& [t, m] : modes_) modes.push_back({{"time", t}, {"mode", std::string(ToWireString(m))}});
+  e["play_modes"] = modes;
+  e["ball"] = {{"touches", touches_}, {"travelled_in_play_m", ball_travel_m_}};
+  nlohmann::json robots = nlohmann::json::array();
+  for (const auto& [key, t] : tracks_) {
+    // Forward is towards the opponents' goal: +x for the left team, -x for the right.
+    const double forward = (t.last_m.x() - t.first_m.x()) * (key.first == Side::kLeft ? 1.0 : -1.0);
+    const double dt = t.last_s - t.first_s;
+    robots.push_back({{"side", SideName(key.first)}, {"unum", key.second}, {"type", t.type}, {"from", {t.first_m.x(), t.first_m.y()}},
+                      {"to", {t.last_m.x(), t.last_m.y()}}, {"game_s", dt}, {"path_m", t.path_m}, {"forward_m", forward},
+                      {"forward_m_s", dt > 0 ? forward / dt : 0.0}});
+  }
+  e["robots"] = robots;
+  e["game_time_s"] = game_time_s_;
+  return e;
+}
+
+std::string MatchRecorder::FoulSummary(const std::array<std::string, 2>& team_names) const {
+  const auto counts = fouls_.Counts();
+  std::string out;
+  for (int side = 0; side < 2; ++side) {
+    std::string line;
+    for (int t = 0; t < kFoulTypeCount; ++t) {
+      const int n = counts[static_cast<std::size_t>(side)][static_cast<std::size_t>(t)];
+      if (n > 0) line += (line.empty() ? "" : ", ") + std::string(wire::FoulTypeName(t)) + " " + std::to_string(n);
+    }
+    out += (side == 0 ? "" : "; ") + team_names[static_cast<std::size_t>(side)] + ": " + (line.empty() ? "none" : line);
+  }
+  return out;
+}
+
+}  // namespace nomo::match

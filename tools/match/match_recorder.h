@@ -1,0 +1,83 @@
+#pragma once
+// A match recorder: the monitor stream in (a live one or a recorded monitor log), the game's events
+// out, as the JSON of a match record. It knows nothing of processes or sockets, so the same code
+// records a game live in nomo-match and again, offline, from its monitor log.
+//
+// Events: play-mode changes, goals with the last toucher, ball touches and the ball's travel in
+// play, fouls counted per incident (wire::FoulIncidents), and each robot's ground-truth travel in
+// the first half from its kick-off on.
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "nomo/core/error.h"
+#include "nomo/core/game_state.h"
+#include "nomo/core/play_mode.h"
+#include "nomo/simserver_client/foul_incidents.h"
+#include "nomo/simserver_client/monitor_scene.h"
+
+namespace nomo::match {
+
+// config/match.toml [recorder].
+struct RecorderSettings {
+  double touch_radius_m = 0.16;  // a body part's centre this close to the ball's is a touch
+  std::vector<std::string> touch_parts = {"lfoot", "rfoot", "torso", "lshank", "rshank"};
+};
+Result<RecorderSettings> LoadRecorderSettings(const std::string& file);
+
+class MatchRecorder {
+ public:
+  explicit MatchRecorder(RecorderSettings settings = {});
+
+  // After each monitor message has been applied to `scene`.
+  void Observe(const wire::MonitorScene& scene);
+
+  PlayMode play_mode() const { return mode_; }
+  int half() const { return half_; }
+  double game_time_s() const { return game_time_s_; }
+  int score_left() const { return score_[0]; }
+  int score_right() const { return score_[1]; }
+  const wire::FoulIncidents& fouls() const { return fouls_; }
+
+  // teams, score, goals, fouls, foul_counts, play_modes, ball, robots; team names as given.
+  nlohmann::json Events(const std::array<std::string, 2>& team_names) const;
+  // "NAME: charging 2, touching 1; NAME: none"
+  std::string FoulSummary(const std::array<std::string, 2>& team_names) const;
+
+ private:
+  struct Goal {
+    double game_time_s = 0.0;
+    Side side = Side::kLeft;
+    std::optional<std::pair<Side, int>> last_touch;
+  };
+  struct RobotTrack {
+    int type = 0;
+    Eigen::Vector2d first_m = Eigen::Vector2d::Zero(), last_m = Eigen::Vector2d::Zero();
+    double first_s = 0.0, last_s = 0.0;
+    double path_m = 0.0;
+  };
+
+  RecorderSettings settings_;
+  PlayMode mode_ = PlayMode::kUnknown;
+  int half_ = 0;
+  double game_time_s_ = 0.0;
+  std::array<int, 2> score_{0, 0};
+  std::vector<std::pair<double, PlayMode>> modes_;
+  std::vector<Goal> goals_;
+  std::optional<std::pair<Side, int>> last_toucher_;
+  int touches_ = 0;
+  double ball_travel_m_ = 0.0;
+  std::optional<Eigen::Vector3d> last_ball_;
+  std::size_t fouls_seen_ = 0;
+  wire::FoulIncidents fouls_;
+  std::map<std::pair<Side, int>, RobotTrack> tracks_;
+};
+
+}  // namespace nomo::match
