@@ -10,6 +10,7 @@ nomo_add_library(simserver
     src/agent_server.cc
     src/charging_rule.cc
     src/experiment.cc
+    src/hearing.cc
     src/lockstep_world.cc
     src/monitor_stream.cc
     src/physics_world.cc

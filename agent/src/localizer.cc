@@ -41,13 +41,6 @@ Result<LocalizerConfig> LoadLocalizerConfig(const std::string& file) {
   return c;
 }
 
-Eigen::Vector3d PolarToHead(const PolarMeasurement& m) {
-  // Inverse of the server's polar form: horizontal 0 along +y, positive towards -x (left).
-  const double c = std::cos(m.vertical_rad);
-  return {-m.distance_m * c * std::sin(m.horizontal_rad), m.distance_m * c * std::cos(m.horizontal_rad),
-          m.distance_m * std::sin(m.vertical_rad)};
-}
-
 double HeadingOfForwardY(const Eigen::Matrix3d& R) {
   const Eigen::Vector3d f = R.col(1);
   return std::atan2(f.y(), f.x());
@@ -95,11 +88,9 @@ struct LandmarkCost {
   template <typename T>
   bool operator()(const T* delta, const T* t, T* r) const {
     const Vec3<T> p = WorldToHead(*frames, delta, t, landmark_in_world);
-    using std::atan2, std::sqrt, std::sin, std::cos;
-    const T planar = sqrt(p.x() * p.x() + p.y() * p.y() + T(1e-12));
-    const T d = sqrt(planar * planar + p.z() * p.z());
-    const T h = atan2(-p.x(), p.y());
-    const T v = atan2(p.z(), planar);
+    using std::atan2, std::sin, std::cos;
+    T d, h, v;
+    HeadToPolar(p.x(), p.y(), p.z(), d, h, v, 1e-12);
     const T dh = h - T(measured.horizontal_rad);
     r[0] = (d - T(measured.distance_m)) / T(sigma_d);
     r[1] = atan2(sin(dh), cos(dh)) / T(sigma_h);
@@ -271,7 +262,7 @@ class Solver {
   // An end point near the edge of the view pyramid was (probably) produced by the frustum clip.
   bool Clipped(const PolarMeasurement& m) const {
     const Eigen::Vector3d p = PolarToHead(m);
-    const double limit = std::tan(DegToRad(60.0 - c_.clip_margin_deg));
+    const double limit = std::tan(DegToRad(kViewHalfConeDeg - c_.clip_margin_deg));
     if (p.y() <= 1e-6) return true;
     return std::abs(p.x()) / p.y() > limit || std::abs(p.z()) / p.y() > limit;
   }

@@ -10,6 +10,9 @@ namespace nomo::agent {
 
 namespace {
 
+// The head's pitch for a ball closer than this is that for a ball this far (no look straight down).
+constexpr double kMinBallRangeM = 0.1;
+
 // A point in the robot's ground frame: x forward, y to the left.
 Eigen::Vector2d InRobot(const Pose2& me, const Eigen::Vector2d& p) { return me.Inverse() * p; }
 
@@ -42,6 +45,12 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.head_pitch_offset_rad = DegToRad(t.Double("head_pitch_offset_deg", -45.0, 45.0, RadToDeg(c.head_pitch_offset_rad)));
   c.head_scan_amplitude_rad = DegToRad(t.Double("head_scan_amplitude_deg", 0.0, 120.0, RadToDeg(c.head_scan_amplitude_rad)));
   c.head_scan_period_s = t.Double("head_scan_period_s", 0.5, 60.0, c.head_scan_period_s);
+  c.head_track_max_yaw_rad = DegToRad(t.Double("head_track_max_yaw_deg", 0.0, 120.0, RadToDeg(c.head_track_max_yaw_rad)));
+  c.head_track_min_pitch_rad = DegToRad(t.Double("head_track_min_pitch_deg", -90.0, 0.0, RadToDeg(c.head_track_min_pitch_rad)));
+  c.head_track_max_pitch_rad = DegToRad(t.Double("head_track_max_pitch_deg", -45.0, 45.0, RadToDeg(c.head_track_max_pitch_rad)));
+  c.head_track_min_torso_m = t.Double("head_track_min_torso_m", 0.0, 1.0, c.head_track_min_torso_m);
+  c.head_above_torso_m = t.Double("head_above_torso_m", 0.0, 0.5, c.head_above_torso_m);
+  c.head_scan_pitch_rad = DegToRad(t.Double("head_scan_pitch_deg", -45.0, 45.0, RadToDeg(c.head_scan_pitch_rad)));
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return c;
 }
@@ -147,12 +156,14 @@ void Skills::Head(const Intent& intent, const WorldState& w, double t, Locomotio
   const bool ball_near = w.ball.known && w.ball.age_s < 1.0 && w.ball.distance_m < config_.watch_ball_within_m;
   if (intent.watch_ball && ball_near) {
     const Eigen::Vector2d b = InRobot(w.self.pose_in_team, w.ball.position_in_team_m);
-    r.head_yaw_rad = std::clamp(std::atan2(b.y(), b.x()), -1.5, 1.5);
-    r.head_pitch_rad = std::clamp(-std::atan2(std::max(w.self.torso_height_m, 0.3) + 0.1, std::max(b.norm(), 0.1)) + config_.head_pitch_offset_rad, -0.6, 0.2);
+    r.head_yaw_rad = std::clamp(std::atan2(b.y(), b.x()), -config_.head_track_max_yaw_rad, config_.head_track_max_yaw_rad);
+    const double eye_m = std::max(w.self.torso_height_m, config_.head_track_min_torso_m) + config_.head_above_torso_m;
+    r.head_pitch_rad = std::clamp(-std::atan2(eye_m, std::max(b.norm(), kMinBallRangeM)) + config_.head_pitch_offset_rad,
+                                  config_.head_track_min_pitch_rad, config_.head_track_max_pitch_rad);
     return;
   }
   r.head_yaw_rad = config_.head_scan_amplitude_rad * std::sin(kTwoPi * t / config_.head_scan_period_s);
-  r.head_pitch_rad = -0.25;
+  r.head_pitch_rad = config_.head_scan_pitch_rad;
 }
 
 LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, double t) {

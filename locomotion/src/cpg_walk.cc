@@ -1,5 +1,7 @@
 #include "nomo/locomotion/cpg_walk.h"
 
+#include "nomo/locomotion/keyframe_motion.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,7 +20,7 @@ double Approach(double current, double target, double max_delta) {
 
 }  // namespace
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope, WalkSprint* sprint) {
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope, WalkSprint* sprint, FallDetectorConfig* fall) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();
   ConfigTable s = (*doc)->Root().Table("steering");
@@ -51,6 +53,14 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* env
   gear.max_side_fraction = sp.Double("max_side_fraction", 0.0, 1.0, gear.max_side_fraction);
   gear.slowed_margin_m_s = sp.Double("slowed_margin_m_s", 0.0, 1.0, gear.slowed_margin_m_s);
   if (sprint) *sprint = gear;
+  ConfigTable f = (*doc)->Root().Table("fall");
+  FallDetectorConfig fd;
+  fd.up_filter_s = f.Double("up_filter_s", 0.0, 2.0, fd.up_filter_s);
+  fd.upright_max_tilt_rad = DegToRad(f.Double("upright_max_tilt_deg", 5.0, 85.0, RadToDeg(fd.upright_max_tilt_rad)));
+  fd.lying_min_tilt_rad = DegToRad(f.Double("lying_min_tilt_deg", 5.0, 90.0, RadToDeg(fd.lying_min_tilt_rad)));
+  fd.spinning_rate_rad_s = f.Double("spinning_rate_rad_s", 0.1, 50.0, fd.spinning_rate_rad_s);
+  if (fd.lying_min_tilt_rad < fd.upright_max_tilt_rad) f.Fail("lying_min_tilt_deg", "must not be below upright_max_tilt_deg");
+  if (fall) *fall = fd;
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return w;
 }

@@ -18,10 +18,12 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   if (!params) return params.error();
   WalkEnvelope envelope;
   WalkSprint sprint;
-  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope, &sprint);
+  FallDetectorConfig fall;
+  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope, &sprint, &fall);
   if (!steering) return steering.error();
   std::unique_ptr<MotionController> c(new MotionController(model, *params, *steering, envelope));
   c->sprint_ = sprint;
+  c->fall_ = FallDetector(fall);
   const std::string sprint_file = config_dir + "/walk/sprint_type" + std::to_string(model.type) + ".toml";
   if (std::filesystem::exists(sprint_file)) {
     auto sprint_params = LoadWalkParameters(sprint_file, model);

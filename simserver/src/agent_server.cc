@@ -13,6 +13,7 @@
 #include "nomo/core/angles.h"
 #include "nomo/core/field.h"
 #include "nomo/core/rng.h"
+#include "nomo/simserver/hearing.h"
 #include "nomo/simserver/monitor_stream.h"
 #include "nomo/simserver/referee.h"
 #include "nomo/simserver/vision.h"
@@ -62,8 +63,7 @@ struct Connection {
   unsigned refusals_logged = 0;
   std::unique_ptr<VisionSensor> vision;
   int perceptions_built = 0;
-  int hear_capacity_team = 2;  // agentstate.cpp: max 2, +1 per cycle, -2 per message heard
-  int hear_capacity_opponents = 2;
+  HearingCapacity hearing;
 
   int perceptions_sent = 0;
   bool synced = false;
@@ -493,39 +493,20 @@ struct AgentServer::Impl {
     return out;
   }
 
-  // say/hear: at most one message per team per listener every 2 cycles, the first in a cycle wins;
-  // the speaker hears itself ("self"), unlimited.
-  void Hear(Connection& listener, Perception& p, const SimRobot& robot) {
-    if (++listener.hear_capacity_team > 2) listener.hear_capacity_team = 2;
-    if (++listener.hear_capacity_opponents > 2) listener.hear_capacity_opponents = 2;
-    const Eigen::Vector2d me = robot.TorsoPose().translation().head<2>();
-    for (auto& speaker : connections) {
-      if (speaker.peer.closed || !speaker.said || !speaker.robot_id || !speaker.side) continue;
-      const SimRobot* sr = sim.Robot(*speaker.robot_id);
-      if (!sr) continue;
-      HeardMessage h;
-      h.team = speaker.team;
-      h.game_time_s = referee.state().game_time_s;
-      h.message = *speaker.said;
-      if (&speaker == &listener) {
-        h.self = true;
-        p.heard.push_back(std::move(h));
-        continue;
-      }
-      const Eigen::Vector2d d = sr->TorsoPose().translation().head<2>() - me;
-      if (d.norm() > rules.audio_cut_distance_m) continue;
-      int& capacity = speaker.side == listener.side ? listener.hear_capacity_team : listener.hear_capacity_opponents;
-      if (capacity < 2) continue;
-      capacity -= 2;
-      // Direction in the listener's team frame (the right team's is rotated by 180 deg), not its head.
-      const Eigen::Vector2d d_team = WorldToTeam(*listener.side, d);
-      h.direction_rad = std::atan2(d_team.y(), d_team.x());
-      p.heard.push_back(std::move(h));
+  // This cycle's speakers, in connection order (the first in a cycle is heard first).
+  std::vector<Speaker> Speakers() const {
+    std::vector<Speaker> out;
+    for (const auto& c : connections) {
+      if (c.peer.closed || !c.said || !c.robot_id || !c.side) continue;
+      const SimRobot* r = sim.Robot(*c.robot_id);
+      if (r) out.push_back(Speaker{*c.robot_id, *c.side, c.team, r->TorsoPose().translation().head<2>(), *c.said});
     }
+    return out;
   }
 
   void BuildPerceptions() {
     const std::vector<VisibleRobot> visible = VisibleRobots();
+    const std::vector<Speaker> speakers = Speakers();
     const std::optional<Eigen::Vector3d> ball = sim.ball().Position();
     for (auto& c : connections) {
       if (c.peer.closed || !c.robot_id) continue;
@@ -548,7 +529,10 @@ struct AgentServer::Impl {
         const Pose3 head = robot->BodyPose(robot->model().BodyIndex("head"));
         c.vision->See(head, field, ball, visible, rng, *p.vision);
       }
-      if (c.side) Hear(c, p, *robot);
+      if (c.side) {
+        Hear(*c.robot_id, *c.side, robot->TorsoPose().translation().head<2>(), speakers, referee.state().game_time_s,
+             rules.audio_cut_distance_m, c.hearing, p.heard);
+      }
       ++c.perceptions_built;
       c.perception.clear();
       wire::FormatPerception(p, robot->model(), c.perception);

@@ -14,15 +14,7 @@ VisionSensor::VisionSensor(const VisionNoise& noise, const VisionLimits& limits,
   }
 }
 
-PolarMeasurement VisionSensor::ToPolar(const Eigen::Vector3d& rel) {
-  // The head frame is the model frame: x right, y forward, z up. Horizontal 0 = straight ahead (+y),
-  // positive to the left; vertical positive up (restrictedvisionperceptor.cpp).
-  PolarMeasurement p;
-  p.distance_m = rel.norm();
-  p.horizontal_rad = NormalizeAngle(std::atan2(rel.y(), rel.x()) - kPi / 2.0);
-  p.vertical_rad = std::atan2(rel.z(), std::hypot(rel.x(), rel.y()));
-  return p;
-}
+PolarMeasurement VisionSensor::ToPolar(const Eigen::Vector3d& rel) { return HeadToPolar(rel); }
 
 bool VisionSensor::InView(const Eigen::Vector3d& rel) const {
   const PolarMeasurement p = ToPolar(rel);

@@ -143,7 +143,7 @@ Eigen::Vector2d FormationSpot(const TeamConfig& team, const FieldGeometry& field
   const Eigen::Vector2d home = team.players[static_cast<std::size_t>(u)].home_m;
   Eigen::Vector2d spot(home.x() + team.shift_x * ball.x(), home.y() + team.shift_y * ball.y());
   spot.x() = std::clamp(spot.x(), team.min_x_m, field.HalfLength() - field.penalty_length_m - team.penalty_area_margin_m);
-  spot.y() = std::clamp(spot.y(), -field.HalfWidth() + 0.5, field.HalfWidth() - 0.5);
+  spot.y() = std::clamp(spot.y(), -field.HalfWidth() + team.touch_line_margin_m, field.HalfWidth() - team.touch_line_margin_m);
   // Out of the own penalty area: only the goalie and the player at the ball belong there.
   const double area_x = -field.HalfLength() + field.penalty_length_m + team.penalty_area_margin_m;
   const double area_y = field.PenaltyAreaHalfWidth() + team.penalty_area_margin_m;
@@ -175,14 +175,14 @@ Intent Decide(const WorldState& w, const DecisionContext& c) {
   const bool goalie = w.unum == kGoalieUniformNumber;
   if (IsOurKickOff(mode, w.side)) {
     // One touch by the taker (it may not touch the ball again before someone else has): a kick forward.
-    if (w.unum == c.team.kickoff_taker) return WithBall(Intent::Kind::kKick, Eigen::Vector2d(5.0, -1.0));
+    if (w.unum == c.team.kickoff_taker) return WithBall(Intent::Kind::kKick, c.team.kickoff_kick_target_m);
     const Eigen::Vector2d spot = FormationSpot(c.team, c.field, w.unum, Eigen::Vector2d::Zero());
-    return goalie ? Goalie(w, c) : GoTo(Eigen::Vector2d(std::min(spot.x(), -0.3), spot.y()), HeadingTo(spot, ball));
+    return goalie ? Goalie(w, c) : GoTo(Eigen::Vector2d(std::min(spot.x(), c.team.kickoff_max_x_m), spot.y()), HeadingTo(spot, ball));
   }
   if (IsTheirSetPiece(mode, w.side)) {
     if (goalie) return Goalie(w, c);
     Eigen::Vector2d spot = AwayFromBall(FormationSpot(c.team, c.field, w.unum, ball), ball, c.team.set_piece_distance_m);
-    if (IsOurKickOff(mode, Opponent(w.side))) spot.x() = std::min(spot.x(), -0.3);
+    if (IsOurKickOff(mode, Opponent(w.side))) spot.x() = std::min(spot.x(), c.team.kickoff_max_x_m);
     return GoTo(spot, HeadingTo(spot, ball));
   }
   if (goalie) return Goalie(w, c);

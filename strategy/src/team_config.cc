@@ -20,6 +20,9 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.goalie_clear_distance_m = s.Double("goalie_clear_distance_m", 0.0, 30.0, c.goalie_clear_distance_m);
   c.set_piece_distance_m = s.Double("set_piece_distance_m", 0.0, 10.0, c.set_piece_distance_m);
   c.kickoff_taker = static_cast<int>(s.Int("kickoff_taker", 1, kMaxUniformNumber, c.kickoff_taker));
+  c.kickoff_kick_target_m = s.Vector2("kickoff_kick_target_m", -15.0, 15.0);
+  c.kickoff_max_x_m = s.Double("kickoff_max_x_m", -15.0, 0.0, c.kickoff_max_x_m);
+  c.touch_line_margin_m = s.Double("touch_line_margin_m", 0.0, 5.0, c.touch_line_margin_m);
   c.taker_behind_ball_m = s.Double("taker_behind_ball_m", 0.1, 2.0, c.taker_behind_ball_m);
   c.taker_hands_off_s = s.Double("taker_hands_off_s", 0.0, 300.0, c.taker_hands_off_s);
   c.hands_off_release_m = s.Double("hands_off_release_m", 0.0, 5.0, c.hands_off_release_m);

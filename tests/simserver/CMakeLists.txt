@@ -3,6 +3,7 @@ nomo_add_test(nomo_simserver_test
   SOURCES
     agent_server_test.cc
     charging_rule_test.cc
+    hearing_test.cc
     physics_validation_test.cc
     sim_robot_test.cc
     vision_test.cc

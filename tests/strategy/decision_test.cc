@@ -118,6 +118,26 @@ TEST_F(DecisionTest, TheGoalieGuardsAndClears) {
   EXPECT_GT(clear.ball_target_in_team_m.x(), -5.0);  // away from the goal
 }
 
+TEST_F(DecisionTest, KickOffTargetHoldLineAndTouchLineMarginComeFromTheTeamFile) {
+  team_.kickoff_kick_target_m = Eigen::Vector2d(6.0, 2.0);
+  team_.kickoff_max_x_m = -1.5;
+  team_.touch_line_margin_m = 2.0;
+  const Intent taker = Decide(World(team_.kickoff_taker, Pose2(-0.5, 0.0, 0.0), {0.0, 0.0}, PlayMode::kKickOffLeft), Context());
+  ASSERT_EQ(taker.kind, Intent::Kind::kKick);
+  EXPECT_DOUBLE_EQ(taker.ball_target_in_team_m.x(), 6.0);
+  EXPECT_DOUBLE_EQ(taker.ball_target_in_team_m.y(), 2.0);
+  for (int unum = 2; unum <= 11; ++unum) {
+    if (unum == team_.kickoff_taker) continue;
+    const Intent i = Decide(World(unum, Pose2(-3.0, 0.0, 0.0), {0.0, 0.0}, PlayMode::kKickOffLeft), Context());
+    ASSERT_EQ(i.kind, Intent::Kind::kGoTo);
+    EXPECT_LE(i.target_in_team.x(), -1.5) << unum;
+  }
+  for (double y : {-9.9, 9.9}) {
+    const Eigen::Vector2d spot = FormationSpot(team_, field_, 7, Eigen::Vector2d(0.0, y * 3.0));
+    EXPECT_LE(std::abs(spot.y()), field_.HalfWidth() - 2.0 + 1e-9);
+  }
+}
+
 TEST_F(DecisionTest, TheGoalieAsksForPassModeToClearUnderPressureOnly) {
   // A still ball at the goalie's feet in its area, an opponent 1.8 m from the ball: pass mode.
   WorldState w = World(1, Pose2(Eigen::Vector2d(-13.8, 0.5), 0.0), Eigen::Vector2d(-13.5, 0.6));

@@ -86,8 +86,6 @@ class Localizer {
   LocalizerConfig config_;
 };
 
-// A polar measurement as a point in the head frame (x right, y forward, z up).
-Eigen::Vector3d PolarToHead(const PolarMeasurement& m);
 // World heading of a frame whose forward axis is +y (the torso's and the head's).
 double HeadingOfForwardY(const Eigen::Matrix3d& R_world_frame);
 

@@ -41,6 +41,14 @@ struct SkillConfig {
   double head_pitch_offset_rad = 0.35;  // look this much above the ball (keeps landmarks in view)
   double head_scan_amplitude_rad = 0.8;
   double head_scan_period_s = 6.0;
+  // Watching the ball: the head's yaw within +-head_track_max_yaw_rad, its pitch within these limits;
+  // the eye height assumed is the torso's (at least head_track_min_torso_m) plus head_above_torso_m.
+  double head_track_max_yaw_rad = 1.5;
+  double head_track_min_pitch_rad = -0.6;
+  double head_track_max_pitch_rad = 0.2;
+  double head_track_min_torso_m = 0.3;
+  double head_above_torso_m = 0.1;
+  double head_scan_pitch_rad = -0.25;  // the pitch while scanning for landmarks
 };
 
 Result<SkillConfig> LoadSkillConfig(const std::string& file);

@@ -4,6 +4,7 @@
 // the foot frame for FRP, the head (camera) frame for vision.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -23,6 +24,37 @@ struct PolarMeasurement {
   double horizontal_rad = 0.0;
   double vertical_rad = 0.0;
 };
+
+// The NAO camera's view cone, either side of straight ahead, horizontally and vertically
+// (naoneckhead.rsg: setViewCones 120 120, halved).
+inline constexpr double kViewHalfConeDeg = 60.0;
+
+// The server's polar convention (RestrictedVisionPerceptor), the one definition of it: the head frame
+// is the model frame, x right, y forward, z up; horizontal 0 along +y, positive towards -x (left);
+// vertical positive up. A template so that the localiser's automatic derivatives use it too;
+// `planar_eps` keeps the derivative finite straight above or below the head.
+template <typename T>
+void HeadToPolar(const T& x, const T& y, const T& z, T& distance, T& horizontal, T& vertical, double planar_eps = 0.0) {
+  using std::atan2;
+  using std::sqrt;
+  const T planar = sqrt(x * x + y * y + T(planar_eps));
+  distance = sqrt(planar * planar + z * z);
+  horizontal = atan2(-x, y);
+  vertical = atan2(z, planar);
+}
+
+inline PolarMeasurement HeadToPolar(const Eigen::Vector3d& p_in_head_m) {
+  PolarMeasurement m;
+  HeadToPolar(p_in_head_m.x(), p_in_head_m.y(), p_in_head_m.z(), m.distance_m, m.horizontal_rad, m.vertical_rad);
+  return m;
+}
+
+// The inverse: the point in the head frame.
+inline Eigen::Vector3d PolarToHead(const PolarMeasurement& m) {
+  const double c = std::cos(m.vertical_rad);
+  return {-m.distance_m * c * std::sin(m.horizontal_rad), m.distance_m * c * std::cos(m.horizontal_rad),
+          m.distance_m * std::sin(m.vertical_rad)};
+}
 
 // The 8 fixed landmarks, in the order of FieldGeometry::landmarks.
 enum class LandmarkId : std::uint8_t { kF1L, kF2L, kF1R, kF2R, kG1L, kG2L, kG1R, kG2R };

@@ -70,7 +70,9 @@ struct WalkSprint {
   double slowed_margin_m_s = 0.02;     // on the way out: straight on until the gait is this close to the request
 };
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr);
+struct FallDetectorConfig;
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr,
+                                      FallDetectorConfig* fall = nullptr);
 
 struct WalkState {
   bool walking = false;

@@ -26,7 +26,7 @@ struct VisionNoise {
 };
 
 struct VisionLimits {
-  double half_cone_deg = 60.0;  // setViewCones 120 120, halved as integers
+  double half_cone_deg = kViewHalfConeDeg;
   double min_distance_m = 0.1;
 };
 

@@ -28,6 +28,9 @@ struct TeamConfig {
   double goalie_clear_distance_m = 2.5;
   double set_piece_distance_m = 2.2;
   int kickoff_taker = 10;  // beamed next to the ball, takes our kick-offs with one kick
+  Eigen::Vector2d kickoff_kick_target_m{5.0, -1.0};  // where the taker's one kick aims
+  double kickoff_max_x_m = -0.3;  // at kick-offs the others hold their spots no further forward than this
+  double touch_line_margin_m = 0.5;  // formation spots stay this far inside the touch lines
   double taker_behind_ball_m = 0.5;  // the taker's beam spot, this far behind the ball
   // After its kick-off kick the taker leaves the ball alone (the rules forbid a second touch before
   // another player's) for this long, or until another player has been within hands_off_release_m of it.
