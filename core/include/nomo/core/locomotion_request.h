@@ -37,9 +37,16 @@ struct LocomotionLimits {
   double sprint_stop_m = 0.0;
 };
 
+// The robot's posture from the IMU, as the motion controller's fall detector decides it: the one
+// decision of "fallen" that the world model, skills and strategy read.
+enum class Posture : std::uint8_t { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
+// Down: lying (falling is a passing state; a fast walk's rocking can read as one for a cycle).
+constexpr bool Fallen(Posture p) { return p == Posture::kLyingOnFront || p == Posture::kLyingOnBack || p == Posture::kLyingOnSide; }
+
 // What locomotion did in a cycle, returned from its step as data: the next cycle's world model reads
-// the odometry, strategy the motion state.
+// the odometry and the posture, strategy the motion state.
 struct MotionStatus {
+  Posture posture = Posture::kUpright;
   // How the body moved according to the gait (robot ground frame); zero during keyframe motions.
   double forward_m_s = 0.0;
   double side_m_s = 0.0;

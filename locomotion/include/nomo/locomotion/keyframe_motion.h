@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nomo/core/error.h"
+#include "nomo/core/locomotion_request.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/robot_model.h"
 
@@ -60,7 +61,7 @@ class MotionPlayer {
 };
 
 // Fall detection from the accelerometer (gravity's direction in the torso frame) and the gyro.
-enum class Posture { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
+using nomo::Posture;
 
 // config/locomotion.toml [fall] (loaded with the steering, LoadWalkSteering).
 struct FallDetectorConfig {
