@@ -51,8 +51,9 @@ target_compile_definitions(nomo-agent PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CO
 set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(nlohmann_json 3 REQUIRED)
-# The match recorder: monitor stream -> the game's events (nomo-match live and from a monitor log).
-add_library(nomo_match_recorder STATIC match/match_recorder.cc)
+# nomo-match's parts: the match recorder (monitor stream -> the game's events, live and from a monitor
+# log) and the process supervisor.
+add_library(nomo_match_recorder STATIC match/match_recorder.cc match/process_supervisor.cc)
 add_library(nomo::match_recorder ALIAS nomo_match_recorder)
 target_include_directories(nomo_match_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nomo_match_recorder PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json)

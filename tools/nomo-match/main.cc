@@ -4,12 +4,9 @@
 // always cleans up its processes, also on Ctrl-C. Exit code: 0 for a complete game without agent
 // crashes or disconnects, 1 otherwise, 2 for bad arguments, 130 when interrupted.
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -30,6 +27,7 @@
 
 #include "nomo/core/play_mode.h"
 #include "match/match_recorder.h"
+#include "match/process_supervisor.h"
 #include "nomo/simserver_client/monitor_scene.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -38,37 +36,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_interrupted{false};
 void OnSignal(int) { g_interrupted = true; }
-
-struct Child {
-  pid_t pid = -1;
-  std::string name;  // "sim", "left 3", "right team"
-  std::string side;  // "left"/"right" for agents and team commands
-  int unum = 0;      // 0 for the server and team commands
-  bool running = true;
-  int exit_code = 0;
-  int signal = 0;
-  double exited_at_game_s = -1.0;
-};
-
-// fork + exec with its own process group and output to `log`; the child dies with us (PDEATHSIG).
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  setpgid(0, 0);
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd >= 0) {
-    dup2(fd, STDOUT_FILENO);
-    dup2(fd, STDERR_FILENO);
-    close(fd);
-  }
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  execvp(args[0], args.data());
-  std::fprintf(stderr, "nomo-match: cannot run %s\n", argv[0].c_str());
-  _exit(127);
-}
 
 int FreePort() {
   // Bind to port 0 and read the number back; the small race is acceptable for a local tool.
@@ -200,29 +167,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  std::vector<Child> children;
-  auto cleanup = [&] {
-    for (Child& c : children) {
-      // rcssserver3d ignores SIGTERM and leaves its run loop on SIGINT.
-      if (c.running) kill(-c.pid, c.name == "server" ? SIGINT : SIGTERM);
-    }
-    const auto deadline = Clock::now() + std::chrono::seconds(5);
-    for (Child& c : children) {
-      while (c.running && Clock::now() < deadline) {
-        int st = 0;
-        if (waitpid(c.pid, &st, WNOHANG) == c.pid) {
-          c.running = false;
-        } else {
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-      }
-      if (c.running) {
-        kill(-c.pid, SIGKILL);
-        waitpid(c.pid, nullptr, 0);
-        c.running = false;
-      }
-    }
-  };
+  nomo::match::ProcessSupervisor processes;
 
   // The server.
   std::string host = "127.0.0.1";
@@ -240,7 +185,10 @@ int main(int argc, char** argv) {
     }
   } else if (!server_cmd.empty()) {
     monitor_port = external_monitor_port;
-    children.push_back({Spawn({"/bin/sh", "-c", server_cmd}, out + "/logs/server.log"), "server", ""});
+    nomo::match::Child server;
+    server.name = "server";
+    server.server = true;
+    processes.Spawn({"/bin/sh", "-c", server_cmd}, out + "/logs/server.log", server);
   } else {
     agent_port = FreePort();
     monitor_port = FreePort();
@@ -253,7 +201,10 @@ int main(int argc, char** argv) {
       h << duration_s / 2.0;
       cmd.insert(cmd.end(), {"--half-time", h.str()});
     }
-    children.push_back({Spawn(cmd, out + "/logs/sim.log"), "sim", ""});
+    nomo::match::Child sim;
+    sim.name = "sim";
+    sim.server = true;
+    processes.Spawn(cmd, out + "/logs/sim.log", sim);
   }
 
   nomo::wire::ConnectOptions mo;
@@ -263,7 +214,6 @@ int main(int argc, char** argv) {
   auto monitor = nomo::wire::TcpConnection::Connect(mo);
   if (!monitor) {
     std::fprintf(stderr, "nomo-match: no monitor port: %s\n", monitor.error().message.c_str());
-    cleanup();
     return 1;
   }
   std::ofstream monitor_log(out + "/monitor.log");
@@ -281,17 +231,7 @@ int main(int argc, char** argv) {
     }
     return r.status == nomo::wire::ReceiveStatus::kTimeout;
   };
-  auto reap = [&](double game_time) {
-    for (Child& c : children) {
-      int st = 0;
-      if (c.running && waitpid(c.pid, &st, WNOHANG) == c.pid) {
-        c.running = false;
-        c.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-        c.signal = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
-        c.exited_at_game_s = game_time;
-      }
-    }
-  };
+  auto reap = [&](double game_time) { processes.Reap(game_time); };
   auto on_field = [&](nomo::Side side, int unum) { return scene.Truth().Find(side, unum) != nullptr; };
 
   // The teams, one agent after the other (the real server needs that).
@@ -300,9 +240,11 @@ int main(int argc, char** argv) {
     const nomo::Side side = s == 0 ? nomo::Side::kLeft : nomo::Side::kRight;
     const std::string side_name = s == 0 ? "left" : "right";
     if (teams[s].kind == "cmd") {
-      children.push_back({Spawn({"/bin/sh", "-c", teams[s].command + " " + host + " " + std::to_string(agent_port) + " " + teams[s].name},
-                                out + "/logs/" + side_name + "_team.log"),
-                          side_name + " team", side_name});
+      nomo::match::Child team;
+      team.name = side_name + " team";
+      team.side = side_name;
+      processes.Spawn({"/bin/sh", "-c", teams[s].command + " " + host + " " + std::to_string(agent_port) + " " + teams[s].name},
+                      out + "/logs/" + side_name + "_team.log", team);
     }
     // A smaller team fields the goalie and the forwards first.
     static const int kOrder[] = {1, 10, 11, 7, 9, 8, 4, 2, 3, 5, 6};
@@ -315,8 +257,11 @@ int main(int argc, char** argv) {
         if (!real_time && embedded) cmd.push_back("--sync");
         if (teams[s].kind == "chase") cmd.insert(cmd.end(), {"--strategy", "chase"});
         cmd.insert(cmd.end(), agent_args.begin(), agent_args.end());
-        children.push_back({Spawn(cmd, out + "/logs/" + side_name + "_" + std::to_string(u) + ".log"), side_name + " " + std::to_string(u),
-                            side_name, u});
+        nomo::match::Child agent;
+        agent.name = side_name + " " + std::to_string(u);
+        agent.side = side_name;
+        agent.unum = u;
+        processes.Spawn(cmd, out + "/logs/" + side_name + "_" + std::to_string(u) + ".log", agent);
       }
       const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_s);
       while (!on_field(side, u) && Clock::now() < deadline && !g_interrupted) {
@@ -389,8 +334,8 @@ int main(int argc, char** argv) {
   // Agents still running at the end are fine; any that left before is a crash or a disconnect.
   nlohmann::json agents = nlohmann::json::array();
   int problems = 0;
-  for (const Child& c : children) {
-    if (c.unum == 0 && c.name != "left team" && c.name != "right team") {
+  for (const nomo::match::Child& c : processes.children()) {
+    if (c.server) {
       if (!c.running && !game_over) {
         ++problems;
         record["server_exit"] = {{"code", c.exit_code}, {"signal", c.signal}};
@@ -410,7 +355,7 @@ int main(int argc, char** argv) {
     }
     agents.push_back(a);
   }
-  cleanup();
+  processes.StopAll();
   // Agent statistics are written at their exit.
   for (auto& a : agents) {
     std::ifstream stats(out + "/logs/" + a["side"].get<std::string>() + "_" + std::to_string(a["unum"].get<int>()) + ".json");
