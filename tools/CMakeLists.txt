@@ -21,7 +21,9 @@ target_include_directories(nomo_gait_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nomo_gait_tune PUBLIC nomo::core nomo::optim nomo::locomotion PRIVATE nomo::simserver Threads::Threads)
 nomo_target_options(nomo_gait_tune)
 
-nomo_add_executable(nomo-gait-tune SOURCES nomo-gait-tune/main.cc DEPS nomo::gait_tune CLI11::CLI11)
+nomo_add_executable(nomo-gait-tune SOURCES nomo-gait-tune/main.cc nomo-gait-tune/tune.cc nomo-gait-tune/evaluate.cc
+                    nomo-gait-tune/benchmark.cc nomo-gait-tune/stride.cc DEPS nomo::gait_tune CLI11::CLI11)
+target_include_directories(nomo-gait-tune PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Distributed evaluation under Open MPI: optional, on when Open MPI and Boost.MPI are installed
 # (tools/install-deps.sh installs them).
