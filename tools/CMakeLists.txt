@@ -66,6 +66,13 @@ target_compile_definitions(nomo-match PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CO
 set_target_properties(nomo-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-match nomo-sim nomo-agent)
 
-nomo_add_executable(nomo-getup-search SOURCES getup-search/main.cc DEPS nomo::gait_tune nomo::simserver nomo::locomotion CLI11::CLI11)
+# The get-up search's motion encoding (a unit-box point <-> a keyframe motion).
+add_library(nomo_getup_encoding STATIC getup_search/motion_encoding.cc)
+add_library(nomo::getup_encoding ALIAS nomo_getup_encoding)
+target_include_directories(nomo_getup_encoding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_getup_encoding PUBLIC nomo::locomotion)
+nomo_target_options(nomo_getup_encoding)
+
+nomo_add_executable(nomo-getup-search SOURCES getup-search/main.cc DEPS nomo::getup_encoding nomo::gait_tune nomo::simserver nomo::locomotion CLI11::CLI11)
 target_compile_definitions(nomo-getup-search PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-getup-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

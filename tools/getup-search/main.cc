@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 
+#include "getup_search/motion_encoding.h"
 #include "nomo/optim/cmaes.h"
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
@@ -32,20 +33,9 @@ namespace {
 
 using nomo::JointId;
 
-// Per frame: shoulder pitch, shoulder roll, elbow roll, hip roll, hip pitch, knee, ankle pitch, hip
-// yaw-pitch, duration (the roll uses the first seven on each side).
-constexpr int kJoints = 8;
-constexpr int kPerFrame = kJoints + 1;
-constexpr int kFrames = 4;
-constexpr int kParams = kPerFrame * kFrames + 1;  // + the final frame's duration
-const JointId kLeft[kJoints] = {JointId::kLShoulderPitch, JointId::kLShoulderRoll, JointId::kLElbowRoll,  JointId::kLHipRoll,
-                                JointId::kLHipPitch,      JointId::kLKneePitch,    JointId::kLAnklePitch, JointId::kLHipYawPitch};
-const JointId kRight[kJoints] = {JointId::kRShoulderPitch, JointId::kRShoulderRoll, JointId::kRElbowRoll,  JointId::kRHipRoll,
-                                 JointId::kRHipPitch,      JointId::kRKneePitch,    JointId::kRAnklePitch, JointId::kRHipYawPitch};
-const bool kMirrorSign[kJoints] = {false, true, true, true, false, false, false, false};  // roll joints change sign
+using namespace nomo::getup;  // the motion encoding: kFrames, kLeft, BuildGetUp, ...
 
 constexpr double kDt = nomo::kCycleSeconds;
-constexpr double kArmsAlongBodyRad = -1.5707963267948966;  // shoulder pitch: arms hanging / along the body
 // Standing, as the acceptance test counts it: torso z axis within ~25 deg of vertical, torso at 85 % of
 // its standing height.
 constexpr double kUprightMin = 0.9, kStandHeightFraction = 0.85;
@@ -54,102 +44,11 @@ bool Standing(const nomo::Pose3& torso, double stand_z) {
   return torso.RotationMatrix()(2, 2) > kUprightMin && torso.translation().z() > kStandHeightFraction * stand_z;
 }
 
-// Legs straight, arms along the body: where every motion starts (lying flat). Rolling the arms out
-// here as well (as a lying robot holds them) made type 0's front get-up stand in 4 of 10 trials, not 8.
-nomo::PerJoint<double> StraightPose(const nomo::RobotModel& model) {
-  nomo::PerJoint<double> pose;
-  for (const auto& j : model.joints) pose.Set(j.id, 0.0);
-  pose.Set(JointId::kLShoulderPitch, kArmsAlongBodyRad);
-  pose.Set(JointId::kRShoulderPitch, kArmsAlongBodyRad);
-  return pose;
-}
-
-// Where every motion ends (standing): the same with the arms rolled out of the thighs' way
-// (kLyingArmsOutRad, at least as far as in the walk's stance). Hanging straight down, the lower arms
-// overlap the thighs' boxes, and a robot springing up swings them past the self-collision tolerance.
-nomo::PerJoint<double> StandingPose(const nomo::RobotModel& model, const nomo::PerJoint<double>& stance) {
-  nomo::PerJoint<double> pose = StraightPose(model);
-  pose.Set(JointId::kLShoulderRoll, stance[JointId::kLShoulderRoll]);
-  pose.Set(JointId::kRShoulderRoll, stance[JointId::kRShoulderRoll]);
-  nomo::loco::RollArmsOut(pose, nomo::loco::kLyingArmsOutRad);
-  return pose;
-}
-
 // One control cycle: track the targets, step the world.
 void Tick(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, const nomo::PerJoint<double>& targets, nomo::PerJoint<double>& v) {
   pd.Command(targets, world.perception().joint_angle_rad, kDt, v);
   world.Act(v);
   world.Step();
-}
-
-// Every motion starts by lying flat: legs straight, arms along the body, held until the body has come
-// to rest. Wherever the fall left the joints (and a few degrees of tilt and roll), the searched frames
-// then start from nearly the same state; without it a dynamic get-up is chaotic in its start.
-nomo::loco::Keyframe Flatten(const nomo::RobotModel& model) {
-  nomo::loco::Keyframe flat;
-  flat.target_rad = StraightPose(model);
-  flat.duration_s = 0.3;
-  flat.hold_s = 0.5;
-  return flat;
-}
-
-nomo::loco::KeyframeMotion Build(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const std::string& name,
-                                 const nomo::PerJoint<double>& stance) {
-  nomo::loco::KeyframeMotion m;
-  m.name = name;
-  m.p_gain = 0.9;
-  m.frames.push_back(Flatten(model));
-  for (int f = 0; f < kFrames; ++f) {
-    nomo::loco::Keyframe k;
-    for (int j = 0; j < kJoints; ++j) {
-      const nomo::JointModel* jm = model.Joint(kLeft[j]);
-      const double v = jm->min_rad + unit[f * kPerFrame + j] * (jm->max_rad - jm->min_rad);
-      k.target_rad.Set(kLeft[j], v);
-      const nomo::JointModel* rm = model.Joint(kRight[j]);
-      k.target_rad.Set(kRight[j], std::clamp(kMirrorSign[j] ? -v : v, rm->min_rad, rm->max_rad));
-    }
-    k.target_rad.Set(JointId::kLAnkleRoll, 0.0);
-    k.target_rad.Set(JointId::kRAnkleRoll, 0.0);
-    k.duration_s = 0.15 + 1.0 * unit[f * kPerFrame + kJoints];
-    m.frames.push_back(k);
-  }
-  nomo::loco::Keyframe stand;
-  stand.target_rad = StandingPose(model, stance);
-  stand.duration_s = 0.3 + 1.2 * unit[kPerFrame * kFrames];
-  stand.hold_s = 0.2;
-  m.frames.push_back(stand);
-  return m;
-}
-
-// Rolling over from the back to the front: two free keyframes, both sides independent (a roll is not
-// symmetric), then the walk's stance, so the front get-up can follow.
-constexpr int kRollFrames = 2;
-constexpr int kRollPerFrame = 15;  // 7 left, 7 right, duration
-constexpr int kRollParams = kRollFrames * kRollPerFrame;
-
-nomo::loco::KeyframeMotion BuildRoll(const nomo::RobotModel& model, const Eigen::VectorXd& unit, const nomo::PerJoint<double>& stance) {
-  nomo::loco::KeyframeMotion m;
-  m.name = "roll_over";
-  m.p_gain = 0.9;
-  m.frames.push_back(Flatten(model));
-  for (int f = 0; f < kRollFrames; ++f) {
-    nomo::loco::Keyframe k;
-    for (int side = 0; side < 2; ++side) {
-      for (int j = 0; j < 7; ++j) {
-        const JointId id = side == 0 ? kLeft[j] : kRight[j];
-        const nomo::JointModel* jm = model.Joint(id);
-        k.target_rad.Set(id, jm->min_rad + unit[f * kRollPerFrame + side * 7 + j] * (jm->max_rad - jm->min_rad));
-      }
-    }
-    k.duration_s = 0.15 + 1.0 * unit[f * kRollPerFrame + 14];
-    m.frames.push_back(k);
-  }
-  nomo::loco::Keyframe rest;
-  rest.target_rad = stance;
-  rest.duration_s = 0.5;
-  rest.hold_s = 0.5;
-  m.frames.push_back(rest);
-  return m;
 }
 
 struct Trial {
@@ -418,61 +317,25 @@ int main(int argc, char** argv) {
   }
 
   const std::string name = front ? "getup_front" : "getup_back";
-  // Start from a plausible sequence (degrees: shoulder pitch, shoulder roll, elbow roll, hip roll, hip
-  // pitch, knee, ankle pitch; then seconds). Front: push up on the arms, tuck the legs under, swing the
-  // arms back to bring the torso over the feet. Back: arms pushing down behind, legs tucked, sit up.
-  const double kFront[kFrames][kPerFrame] = {{-60, 0, 0, 0, 100, -130, 30, 0, 0.4}, {60, 0, 0, 0, 100, -130, 30, 0, 0.6},
-                                             {0, 0, 0, 0, 90, -120, 45, 0, 0.5}, {-90, 0, 0, 0, 60, -110, 50, 0, 0.6}};
-  const double kBack[kFrames][kPerFrame] = {{-110, 0, 0, 0, 90, -120, 40, 0, 0.4}, {-120, 0, 0, 0, 60, -125, 60, 0, 0.5},
-                                            {-40, 0, 0, 0, 90, -125, 45, 0, 0.6}, {-90, 0, 0, 0, 60, -110, 50, 0, 0.6}};
-  Eigen::VectorXd start(kParams);
-  for (int f = 0; f < kFrames; ++f) {
-    for (int j = 0; j < kJoints; ++j) {
-      const nomo::JointModel* jm = model->Joint(kLeft[j]);
-      const double v = nomo::DegToRad(front ? kFront[f][j] : kBack[f][j]);
-      start[f * kPerFrame + j] = std::clamp((v - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.02, 0.98);
-    }
-    start[f * kPerFrame + kJoints] = std::clamp(((front ? kFront[f][kJoints] : kBack[f][kJoints]) - 0.15) / 1.0, 0.02, 0.98);
-  }
-  start[kPerFrame * kFrames] = 0.4;
-  if (!from.empty() && !roll) {
-    auto m = nomo::loco::LoadKeyframeMotion(from, *model);
-    // This tool's shape: [the flattening frame,] four searched frames, the final stand.
-    const std::size_t n = m ? m->frames.size() : 0;
-    if (!m || (n != kFrames + 1 && n != kFrames + 2)) {
-      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", from.c_str(), m ? "not a motion of this tool's shape" : m.error().message.c_str());
-      return 2;
-    }
-    const std::size_t first = n - kFrames - 1;
-    for (int f = 0; f < kFrames; ++f) {
-      const auto& frame = m->frames[first + static_cast<std::size_t>(f)];
-      for (int j = 0; j < kJoints; ++j) {
-        const nomo::JointModel* jm = model->Joint(kLeft[j]);
-        start[f * kPerFrame + j] = std::clamp((frame.target_rad[kLeft[j]] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
-      }
-      start[f * kPerFrame + kJoints] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
-    }
-    start[kPerFrame * kFrames] = std::clamp((m->frames.back().duration_s - 0.3) / 1.2, 0.0, 1.0);
-  }
+  // Start from a plausible sequence (config/motions/seeds/getup_front.toml or getup_back.toml), or
+  // from a motion of this tool's shape (--from).
+  const std::string start_file = !from.empty() ? from : config_dir + "/motions/seeds/" + name + ".toml";
+  Eigen::VectorXd start = Eigen::VectorXd::Constant(kParams, 0.5);
   Eigen::VectorXd roll_start = Eigen::VectorXd::Constant(kRollParams, 0.5);
-  if (!from.empty() && roll) {
-    // BuildRoll's shape: the lie-flat frame, kRollFrames searched frames, the rest in the stance.
-    auto m = nomo::loco::LoadKeyframeMotion(from, *model);
-    if (!m || m->frames.size() != kRollFrames + 2) {
-      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", from.c_str(), m ? "not a roll of this tool's shape" : m.error().message.c_str());
+  if (!roll || !from.empty()) {
+    auto m = nomo::loco::LoadKeyframeMotion(start_file, *model);
+    if (!m) {
+      std::fprintf(stderr, "nomo-getup-search: %s\n", m.error().message.c_str());
       return 2;
     }
-    for (int f = 0; f < kRollFrames; ++f) {
-      const auto& frame = m->frames[1 + static_cast<std::size_t>(f)];
-      for (int side = 0; side < 2; ++side) {
-        for (int j = 0; j < 7; ++j) {
-          const JointId id = side == 0 ? kLeft[j] : kRight[j];
-          const nomo::JointModel* jm = model->Joint(id);
-          roll_start[f * kRollPerFrame + side * 7 + j] = std::clamp((frame.target_rad[id] - jm->min_rad) / (jm->max_rad - jm->min_rad), 0.0, 1.0);
-        }
-      }
-      roll_start[f * kRollPerFrame + 14] = std::clamp((frame.duration_s - 0.15) / 1.0, 0.0, 1.0);
+    // A seed stays off the box's faces (CMA-ES moves from a face only one way); a motion given is taken as it is.
+    const double lo = from.empty() ? 0.02 : 0.0, hi = from.empty() ? 0.98 : 1.0;
+    auto u = roll ? EncodeRoll(*model, *m, lo, hi) : EncodeGetUp(*model, *m, lo, hi);
+    if (!u) {
+      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", start_file.c_str(), u.error().message.c_str());
+      return 2;
     }
+    (roll ? roll_start : start) = *u;
   }
   nomo::tune::CmaEsOptions o;
   o.lambda = lambda;
@@ -485,7 +348,7 @@ int main(int argc, char** argv) {
     std::vector<nomo::loco::KeyframeMotion> motions;
     for (int c = 0; c < pop.cols(); ++c) {
       const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(pop.col(c));
-      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name, fallen_pose));
+      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : BuildGetUp(*model, unit, name, fallen_pose));
     }
     // One job per (candidate, trial); a candidate's score is the mean over its trials.
     const int jobs = static_cast<int>(pop.cols()) * trials;
@@ -529,7 +392,7 @@ int main(int argc, char** argv) {
     // With new poses every generation the best single score is partly luck; the distribution's mean is
     // the robust estimate. Written beside --out as <out>.mean.toml.
     const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(cma.mean());
-    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : Build(*model, unit, name, fallen_pose);
+    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : BuildGetUp(*model, unit, name, fallen_pose);
     Write(out + ".mean.toml", motion, "The search distribution's mean after " + std::to_string(generations) + " generations, robot type " + std::to_string(type) + ".");
     std::printf("mean motion written to %s.mean.toml\n", out.c_str());
   }
