@@ -134,7 +134,7 @@ GetUpResult GetUp(int type, bool front, int k) {
     world.Act(v);
     world.Step();
     const Pose3 T = world.robot().TorsoPose();
-    upright_cycles = T.RotationMatrix()(2, 2) > 0.9 && T.translation().z() > 0.85 * stand_z && !mc->busy() ? upright_cycles + 1 : 0;
+    upright_cycles = loco::StoodUp(T, stand_z) && !mc->busy() ? upright_cycles + 1 : 0;
     if (upright_cycles >= 25) {  // standing for 0.5 s after the motion
       r.up = true;
       r.seconds = (n + 1) * kCycleSeconds;

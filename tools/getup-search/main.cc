@@ -36,13 +36,8 @@ using nomo::JointId;
 using namespace nomo::getup;  // the motion encoding: kFrames, kLeft, BuildGetUp, ...
 
 constexpr double kDt = nomo::kCycleSeconds;
-// Standing, as the acceptance test counts it: torso z axis within ~25 deg of vertical, torso at 85 % of
-// its standing height.
-constexpr double kUprightMin = 0.9, kStandHeightFraction = 0.85;
-
-bool Standing(const nomo::Pose3& torso, double stand_z) {
-  return torso.RotationMatrix()(2, 2) > kUprightMin && torso.translation().z() > kStandHeightFraction * stand_z;
-}
+// Standing, as the acceptance test counts it (loco::StoodUp).
+bool Standing(const nomo::Pose3& torso, double stand_z) { return nomo::loco::StoodUp(torso, stand_z); }
 
 // One control cycle: track the targets, step the world.
 void Tick(nomo::sim::LockstepWorld& world, nomo::loco::PdController& pd, const nomo::PerJoint<double>& targets, nomo::PerJoint<double>& v) {

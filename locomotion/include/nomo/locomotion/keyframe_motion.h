@@ -12,6 +12,7 @@
 
 #include "nomo/core/error.h"
 #include "nomo/core/locomotion_request.h"
+#include "nomo/core/pose3.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/robot_model.h"
 
@@ -62,6 +63,14 @@ class MotionPlayer {
 
 // Fall detection from the accelerometer (gravity's direction in the torso frame) and the gyro.
 using nomo::Posture;
+
+// Stood up, by the ground truth (the get-up search and the acceptance tests): the torso's z axis
+// within about 25 deg of vertical and its centre at 85 % of the standing height or higher.
+inline constexpr double kStoodUpMinUprightCos = 0.9;
+inline constexpr double kStoodUpHeightFraction = 0.85;
+inline bool StoodUp(const Pose3& T_world_torso, double stand_height_m) {
+  return T_world_torso.RotationMatrix()(2, 2) > kStoodUpMinUprightCos && T_world_torso.translation().z() > kStoodUpHeightFraction * stand_height_m;
+}
 
 // config/locomotion.toml [fall] (loaded with the steering, LoadWalkSteering).
 struct FallDetectorConfig {
