@@ -8,6 +8,7 @@ add_subdirectory(optim)
 add_subdirectory(simserver_client)
 add_subdirectory(simserver)
 add_subdirectory(locomotion)
+add_subdirectory(field2d)
 add_subdirectory(strategy)
 add_subdirectory(agent)
 add_subdirectory(integration)
@@ -69,4 +70,11 @@ endif()
 if(NOMO_BUILD_TESTS AND NOMO_WITH_MPI)
   add_test(NAME tools.gait_tune_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gait_tune_mpi_test.sh $<TARGET_FILE:nomo-gait-tune>)
   set_tests_properties(tools.gait_tune_mpi PROPERTIES TIMEOUT 300)
+endif()
+
+if(NOMO_BUILD_TESTS)
+  # The shipped 2D model is what the calibration measures today (re-run `nomo-tactics calibrate` after
+  # a change of the walk, the ball or the physics).
+  add_test(NAME tools.field2d_model_is_current
+           COMMAND bash -c "$<TARGET_FILE:nomo-tactics> calibrate --config ${CMAKE_SOURCE_DIR}/config --out ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml > /dev/null 2>&1 && diff ${CMAKE_SOURCE_DIR}/config/field2d.toml ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml")
 endif()

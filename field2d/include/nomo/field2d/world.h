@@ -1,0 +1,87 @@
+#pragma once
+// The fast 2D field: a Box2D 2.4 world of the field in metres, top-down (the 3D world's goals and
+// outer walls as static bodies, the ball as a dynamic disc, each robot as a disc of its type), with
+// the dynamics measured from nomo-sim (Field2dModel). World frame as the 3D world's: x towards the
+// right team's goal, origin at the centre spot. Deterministic: Box2D's solver is, and nothing random
+// is drawn here.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nomo/core/error.h"
+#include "nomo/core/field.h"
+#include "nomo/core/game_state.h"
+#include "nomo/core/pose2.h"
+#include "nomo/field2d/model.h"
+
+namespace nomo::field2d {
+
+struct Robot2d {
+  Side side = Side::kLeft;
+  int unum = 1;
+  int type = 0;
+  Pose2 pose;  // world frame; heading 0 = facing +x
+  Eigen::Vector2d velocity_m_s = Eigen::Vector2d::Zero();  // world frame
+  double turn_rad_s = 0.0;
+};
+
+struct Ball2d {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_m_s = Eigen::Vector2d::Zero();
+};
+
+// The whole 2D state, plain data.
+struct State2d {
+  double time_s = 0.0;
+  Ball2d ball;
+  std::vector<Robot2d> robots;
+};
+
+// One robot's command for a step: walk velocities in its own frame (forward, to the left,
+// counter-clockwise), clamped to its type's limits; or a kick that sets the ball's velocity (world
+// frame) when the ball is within reach.
+struct Command2d {
+  double forward_m_s = 0.0;
+  double side_m_s = 0.0;
+  double turn_rad_s = 0.0;
+  std::optional<Eigen::Vector2d> kick_velocity_m_s;
+  double kick_reach_m = 0.3;  // from the robot's centre to the ball's
+};
+
+// What happened in a step.
+struct StepEvents {
+  std::optional<Side> goal_for;  // the team that scored: the ball crossed a goal line between the posts
+  bool ball_out = false;         // over a touch or goal line elsewhere
+  std::vector<int> ball_touched_by;  // robot indices that touched or kicked the ball
+};
+
+class World2d {
+ public:
+  World2d(const FieldGeometry& field, const Field2dModel& model);
+  ~World2d();
+  World2d(const World2d&) = delete;
+  World2d& operator=(const World2d&) = delete;
+
+  // Replaces the world's state (robots are created or removed to match).
+  void Reset(const State2d& state);
+  // One step of `dt_s` with one command per robot (in state order). A non-finite command, or the
+  // wrong number of them, is refused: nothing is stepped.
+  Result<StepEvents> Step(double dt_s, const std::vector<Command2d>& commands);
+  State2d state() const;
+  // The ball's kinetic energy plus the robots' (tests: without commands it never grows).
+  double KineticEnergy() const;
+
+  const FieldGeometry& field() const { return field_; }
+  const Field2dModel& model() const { return model_; }
+
+ private:
+  struct Impl;
+  FieldGeometry field_;
+  Field2dModel model_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nomo::field2d

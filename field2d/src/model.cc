@@ -1,0 +1,74 @@
+#include "nomo/field2d/model.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "nomo/core/config.h"
+
+namespace nomo::field2d {
+
+Result<Field2dModel> LoadField2dModel(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable root = (*doc)->Root();
+  Field2dModel m;
+  ConfigTable b = root.Table("ball");
+  m.ball.radius_m = b.Double("radius_m", 0.01, 1.0, m.ball.radius_m);
+  m.ball.mass_kg = b.Double("mass_kg", 0.001, 10.0, m.ball.mass_kg);
+  m.ball.decel_m_s2 = b.Double("decel_m_s2", 0.0, 100.0, m.ball.decel_m_s2);
+  m.ball.drag_per_s = b.Double("drag_per_s", 0.0, 100.0, m.ball.drag_per_s);
+  m.ball.stop_speed_m_s = b.Double("stop_speed_m_s", 0.0, 1.0, m.ball.stop_speed_m_s);
+  m.ball.restitution = b.Double("restitution", 0.0, 1.0, m.ball.restitution);
+  if (m.ball.decel_m_s2 <= 0.0 && m.ball.drag_per_s <= 0.0) b.Fail("decel_m_s2", "a ball must slow down: decel_m_s2 or drag_per_s above 0");
+  for (ConfigTable r : b.TableArray("roll")) {
+    m.ball.measured_stop_m.emplace_back(r.Double("speed_m_s", 0.0, 50.0), r.Double("distance_m", 0.0, 200.0));
+  }
+  std::array<bool, kRobotTypeCount> seen{};
+  for (ConfigTable t : root.TableArray("robot")) {
+    const auto type = static_cast<std::size_t>(t.Int("type", 0, kRobotTypeCount - 1));
+    if (seen[type]) t.Fail("type", "robot type " + std::to_string(type) + " appears twice");
+    seen[type] = true;
+    RobotTypeModel& r = m.types[type];
+    r.radius_m = t.Double("radius_m", 0.05, 1.0, r.radius_m);
+    r.max_forward_m_s = t.Double("max_forward_m_s", 0.0, 5.0);
+    r.max_backward_m_s = t.Double("max_backward_m_s", 0.0, 5.0);
+    r.max_side_m_s = t.Double("max_side_m_s", 0.0, 5.0);
+    r.max_turn_rad_s = t.Double("max_turn_rad_s", 0.0, 20.0);
+    r.accel_m_s2 = t.Double("accel_m_s2", 0.01, 100.0, r.accel_m_s2);
+  }
+  for (std::size_t t = 0; t < seen.size(); ++t) {
+    if (!seen[t]) root.Fail("robot", "no [[robot]] with type = " + std::to_string(t));
+  }
+  if (auto s = (*doc)->Finish(); !s) return s.error();
+  return m;
+}
+
+std::string FormatField2dModel(const Field2dModel& m, const std::string& header) {
+  std::string out = header;
+  char buf[256];
+  auto line = [&](const char* fmt, auto... v) {
+    std::snprintf(buf, sizeof buf, fmt, v...);
+    out += buf;
+  };
+  line("\n[ball]\nradius_m = %.17g\nmass_kg = %.17g\ndecel_m_s2 = %.17g\ndrag_per_s = %.17g\nstop_speed_m_s = %.17g\nrestitution = %.17g\n",
+       m.ball.radius_m, m.ball.mass_kg, m.ball.decel_m_s2, m.ball.drag_per_s, m.ball.stop_speed_m_s, m.ball.restitution);
+  for (const auto& [v, d] : m.ball.measured_stop_m) line("[[ball.roll]]\nspeed_m_s = %.17g\ndistance_m = %.17g\n", v, d);
+  for (std::size_t t = 0; t < m.types.size(); ++t) {
+    const RobotTypeModel& r = m.types[t];
+    line("\n[[robot]]\ntype = %zu\nradius_m = %.17g\nmax_forward_m_s = %.17g\nmax_backward_m_s = %.17g\nmax_side_m_s = %.17g\n", t, r.radius_m,
+         r.max_forward_m_s, r.max_backward_m_s, r.max_side_m_s);
+    line("max_turn_rad_s = %.17g\naccel_m_s2 = %.17g\n", r.max_turn_rad_s, r.accel_m_s2);
+  }
+  return out;
+}
+
+double RollDistance(const BallModel& ball, double v0) {
+  const double a = ball.decel_m_s2, b = ball.drag_per_s;
+  const double v1 = std::max(0.0, v0 - ball.stop_speed_m_s);  // rolls until it is slower than the stop speed
+  if (b <= 1e-12) return a > 0.0 ? v1 * (v0 + ball.stop_speed_m_s) / (2.0 * a) : 0.0;
+  if (a <= 1e-12) return v1 / b;
+  // x = (v0 - vs)/b - a/b^2 ln((a + b v0) / (a + b vs))
+  return v1 / b - a / (b * b) * std::log((a + b * v0) / (a + b * ball.stop_speed_m_s));
+}
+
+}  // namespace nomo::field2d

@@ -1,0 +1,203 @@
+#include "nomo/field2d/world.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "nomo/core/angles.h"
+
+namespace nomo::field2d {
+namespace {
+
+// Box2D holds bodies as rigid discs; a robot's mass only decides who pushes whom.
+constexpr float kRobotMassKg = 5.0f;
+constexpr int kVelocityIterations = 8;
+constexpr int kPositionIterations = 3;
+
+b2Vec2 ToB2(const Eigen::Vector2d& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+Eigen::Vector2d FromB2(const b2Vec2& v) { return Eigen::Vector2d(v.x, v.y); }
+
+bool Finite(const Command2d& c) {
+  return std::isfinite(c.forward_m_s) && std::isfinite(c.side_m_s) && std::isfinite(c.turn_rad_s) &&
+         (!c.kick_velocity_m_s || c.kick_velocity_m_s->allFinite()) && std::isfinite(c.kick_reach_m);
+}
+
+}  // namespace
+
+struct World2d::Impl {
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* ball = nullptr;
+  std::vector<b2Body*> robots;
+  std::vector<Robot2d> meta;  // side, unum, type of each robot body
+  double time_s = 0.0;
+
+  ~Impl() {
+    // b2World frees its bodies.
+  }
+
+  void AddStaticBox(double cx, double cy, double hx, double hy) {
+    b2BodyDef def;
+    def.position.Set(static_cast<float>(cx), static_cast<float>(cy));
+    b2Body* body = world.CreateBody(&def);
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(hx), static_cast<float>(hy));
+    body->CreateFixture(&box, 0.0f);
+  }
+};
+
+World2d::World2d(const FieldGeometry& field, const Field2dModel& model)
+    : field_(field), model_(model), impl_(std::make_unique<Impl>()) {
+  // The 3D world's static objects, seen from above: each goal's two sides and back (boxes of the bar
+  // thickness), and the outer walls.
+  const double t = field_.goal_bar_thickness_m;
+  const double depth = field_.goal_depth_m;
+  for (double s : {-1.0, 1.0}) {
+    const double cx = s * (field_.HalfLength() + depth / 2.0);
+    for (double side : {-1.0, 1.0}) impl_->AddStaticBox(cx, side * (field_.goal_width_m / 2.0 + t / 2.0), depth / 2.0, t / 2.0);
+    impl_->AddStaticBox(cx + s * (depth / 2.0 - t / 2.0), 0.0, t / 2.0, field_.goal_width_m / 2.0 + t);
+    impl_->AddStaticBox(s * field_.wall_x_m, 0.0, 0.5, field_.wall_y_m + 0.5);
+    impl_->AddStaticBox(0.0, s * field_.wall_y_m, field_.wall_x_m + 0.5, 0.5);
+  }
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.bullet = true;  // a fast ball must not tunnel through a post
+  impl_->ball = impl_->world.CreateBody(&def);
+  b2CircleShape disc;
+  disc.m_radius = static_cast<float>(model_.ball.radius_m);
+  b2FixtureDef fd;
+  fd.shape = &disc;
+  fd.density = static_cast<float>(model_.ball.mass_kg / (kPi * model_.ball.radius_m * model_.ball.radius_m));
+  fd.restitution = static_cast<float>(model_.ball.restitution);
+  fd.friction = 0.0f;
+  impl_->ball->CreateFixture(&fd);
+}
+
+World2d::~World2d() = default;
+
+void World2d::Reset(const State2d& s) {
+  Impl& w = *impl_;
+  for (b2Body* b : w.robots) w.world.DestroyBody(b);
+  w.robots.clear();
+  w.meta = s.robots;
+  for (const Robot2d& r : s.robots) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.fixedRotation = true;  // the walk turns the robot, collisions do not
+    def.position = ToB2(r.pose.translation());
+    def.angle = static_cast<float>(r.pose.heading());
+    b2Body* body = w.world.CreateBody(&def);
+    b2CircleShape disc;
+    const double radius = model_.types[static_cast<std::size_t>(std::clamp(r.type, 0, kRobotTypeCount - 1))].radius_m;
+    disc.m_radius = static_cast<float>(radius);
+    b2FixtureDef fd;
+    fd.shape = &disc;
+    fd.density = kRobotMassKg / static_cast<float>(kPi * radius * radius);
+    fd.restitution = static_cast<float>(model_.ball.restitution);
+    fd.friction = 0.0f;
+    body->CreateFixture(&fd);
+    body->SetLinearVelocity(ToB2(r.velocity_m_s));
+    w.robots.push_back(body);
+  }
+  w.ball->SetTransform(ToB2(s.ball.position_m), 0.0f);
+  w.ball->SetLinearVelocity(ToB2(s.ball.velocity_m_s));
+  w.ball->SetAwake(true);
+  w.time_s = s.time_s;
+}
+
+Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& commands) {
+  Impl& w = *impl_;
+  if (commands.size() != w.robots.size()) {
+    return Error{"field2d step: " + std::to_string(commands.size()) + " commands for " + std::to_string(w.robots.size()) + " robots"};
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) return Error{"field2d step: dt must be a positive number"};
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    if (!Finite(commands[i])) return Error{"field2d step: robot " + std::to_string(i) + ": a command is not a finite number; not stepped"};
+  }
+  StepEvents events;
+  const Eigen::Vector2d ball_before = FromB2(w.ball->GetPosition());
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const Command2d& c = commands[i];
+    const RobotTypeModel& t = model_.types[static_cast<std::size_t>(std::clamp(w.meta[i].type, 0, kRobotTypeCount - 1))];
+    b2Body* body = w.robots[i];
+    const double heading = body->GetAngle();
+    const double fwd = std::clamp(c.forward_m_s, -t.max_backward_m_s, t.max_forward_m_s);
+    const double side = std::clamp(c.side_m_s, -t.max_side_m_s, t.max_side_m_s);
+    const Eigen::Vector2d want(fwd * std::cos(heading) - side * std::sin(heading), fwd * std::sin(heading) + side * std::cos(heading));
+    Eigen::Vector2d v = FromB2(body->GetLinearVelocity());
+    const Eigen::Vector2d dv = want - v;
+    const double max_dv = t.accel_m_s2 * dt;
+    v += dv.norm() > max_dv ? Eigen::Vector2d(dv.normalized() * max_dv) : dv;
+    body->SetLinearVelocity(ToB2(v));
+    const double turn = std::clamp(c.turn_rad_s, -t.max_turn_rad_s, t.max_turn_rad_s);
+    body->SetTransform(body->GetPosition(), static_cast<float>(NormalizeAngle(heading + turn * dt)));
+    if (c.kick_velocity_m_s && (FromB2(w.ball->GetPosition()) - FromB2(body->GetPosition())).norm() <= c.kick_reach_m) {
+      w.ball->SetLinearVelocity(ToB2(*c.kick_velocity_m_s));
+      w.ball->SetAwake(true);
+      events.ball_touched_by.push_back(static_cast<int>(i));
+    }
+  }
+  // The rolling ball slows as dv/dt = -a - b v over the step (exactly), and never reverses.
+  const Eigen::Vector2d bv = FromB2(w.ball->GetLinearVelocity());
+  const double speed = bv.norm();
+  const double decel = model_.ball.decel_m_s2, drag = model_.ball.drag_per_s;
+  const double next = drag > 1e-12 ? (speed + decel / drag) * std::exp(-drag * dt) - decel / drag : speed - decel * dt;
+  if (next <= model_.ball.stop_speed_m_s || speed <= 0.0) {
+    w.ball->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  } else {
+    w.ball->SetLinearVelocity(ToB2(bv * (next / speed)));
+  }
+  w.world.Step(static_cast<float>(dt), kVelocityIterations, kPositionIterations);
+  for (b2ContactEdge* e = w.ball->GetContactList(); e; e = e->next) {
+    if (!e->contact->IsTouching()) continue;
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+      if (e->other == w.robots[i] && std::find(events.ball_touched_by.begin(), events.ball_touched_by.end(), static_cast<int>(i)) ==
+                                         events.ball_touched_by.end()) {
+        events.ball_touched_by.push_back(static_cast<int>(i));
+      }
+    }
+  }
+  // Goals and outs from the ball's centre, as the 3D referee: a goal crosses a goal line between the
+  // posts; anything else past a line is out.
+  const Eigen::Vector2d b = FromB2(w.ball->GetPosition());
+  const double hl = field_.HalfLength(), hw = field_.HalfWidth();
+  for (double s : {-1.0, 1.0}) {
+    const bool crossed = s * ball_before.x() < hl && s * b.x() >= hl;
+    if (!crossed) continue;
+    // Where it crossed the line.
+    const double u = (s * hl - ball_before.x()) / (b.x() - ball_before.x());
+    const double y = ball_before.y() + u * (b.y() - ball_before.y());
+    if (std::abs(y) < field_.goal_width_m / 2.0) {
+      events.goal_for = s > 0 ? Side::kLeft : Side::kRight;  // into the right goal: the left team scores
+    } else {
+      events.ball_out = true;
+    }
+  }
+  if (!events.goal_for && ((std::abs(b.y()) >= hw && std::abs(ball_before.y()) < hw))) events.ball_out = true;
+  w.time_s += dt;
+  return events;
+}
+
+State2d World2d::state() const {
+  const Impl& w = *impl_;
+  State2d s;
+  s.time_s = w.time_s;
+  s.ball.position_m = FromB2(w.ball->GetPosition());
+  s.ball.velocity_m_s = FromB2(w.ball->GetLinearVelocity());
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    Robot2d r = w.meta[i];
+    r.pose = Pose2(FromB2(w.robots[i]->GetPosition()), w.robots[i]->GetAngle());
+    r.velocity_m_s = FromB2(w.robots[i]->GetLinearVelocity());
+    s.robots.push_back(r);
+  }
+  return s;
+}
+
+double World2d::KineticEnergy() const {
+  const Impl& w = *impl_;
+  double e = 0.5 * model_.ball.mass_kg * FromB2(w.ball->GetLinearVelocity()).squaredNorm();
+  for (b2Body* r : w.robots) e += 0.5 * static_cast<double>(r->GetMass()) * FromB2(r->GetLinearVelocity()).squaredNorm();
+  return e;
+}
+
+}  // namespace nomo::field2d

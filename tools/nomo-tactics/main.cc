@@ -1,0 +1,146 @@
+// nomo-tactics: the 2D tactics lab on field2d. So far one subcommand:
+//   nomo-tactics calibrate [--config DIR] [--out FILE]
+// measures the 2D field's dynamics in the embedded simulator (balls launched at 1-10 m/s; each robot
+// type's walk limits and footprint) and writes config/field2d.toml.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
+
+#include "nomo/core/field.h"
+#include "nomo/core/robot_model.h"
+#include "nomo/core/sim_clock.h"
+#include "nomo/field2d/model.h"
+#include "nomo/locomotion/cpg_walk.h"
+#include "nomo/locomotion/motion_controller.h"
+#include "nomo/simserver/simulation.h"
+
+namespace {
+
+// A ball launched along the field from near one corner, on the ground, rolls until it rests.
+double MeasureRoll(const nomo::FieldGeometry& field, double speed_m_s) {
+  nomo::sim::Simulation sim;
+  sim.AddFieldObjects(field);
+  const double r = sim.physics().constants().ball_radius_m;
+  const Eigen::Vector3d start(-field.HalfLength() + 0.5, -field.HalfWidth() + 1.0, r);
+  sim.ball().SetPosition(start);
+  sim.ball().SetVelocity(Eigen::Vector3d(speed_m_s, 0.0, 0.0));
+  for (int n = 0; n < static_cast<int>(120.0 / nomo::kCycleSeconds); ++n) {
+    sim.Step();
+    if (n > 10 && sim.ball().Velocity().norm() < 1e-4) break;
+  }
+  return (sim.ball().Position() - start).head<2>().norm();
+}
+
+// dv/dt = -a - b v fitted to the roll distances (Gauss-Newton on a, b).
+void FitRoll(nomo::field2d::BallModel& ball) {
+  double a = 0.5, b = 0.5;
+  for (int it = 0; it < 100; ++it) {
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(ball.measured_stop_m.size()), 2);
+    Eigen::VectorXd res(J.rows());
+    for (Eigen::Index i = 0; i < J.rows(); ++i) {
+      const auto [v, d] = ball.measured_stop_m[static_cast<std::size_t>(i)];
+      auto model = [&](double aa, double bb) {
+        nomo::field2d::BallModel m = ball;
+        m.decel_m_s2 = aa;
+        m.drag_per_s = bb;
+        return nomo::field2d::RollDistance(m, v);
+      };
+      // Relative residuals: every launch counts alike.
+      res[i] = (model(a, b) - d) / d;
+      const double ha = 1e-6 * std::max(1.0, a), hb = 1e-6 * std::max(1.0, b);
+      J(i, 0) = (model(a + ha, b) - model(a - ha, b)) / (2 * ha) / d;
+      J(i, 1) = (model(a, b + hb) - model(a, b - hb)) / (2 * hb) / d;
+    }
+    const Eigen::Vector2d step = (J.transpose() * J + 1e-9 * Eigen::Matrix2d::Identity()).ldlt().solve(-J.transpose() * res);
+    a = std::max(1e-6, a + step[0]);
+    b = std::max(0.0, b + step[1]);
+    if (step.norm() < 1e-12) break;
+  }
+  ball.decel_m_s2 = a;
+  ball.drag_per_s = b;
+}
+
+// The disc a robot stands in: the farthest horizontal extent of its torso and legs in the zero pose.
+double Footprint(const nomo::RobotModel& m) {
+  double r = 0.0;
+  for (const nomo::BodyPart& b : m.bodies) {
+    if (!b.collider || b.name.find("arm") != std::string::npos) continue;
+    const double half = b.shape == nomo::Shape::kBox ? 0.5 * b.box_size_m.head<2>().norm() : b.radius_m;
+    r = std::max(r, b.centre_in_torso_m.head<2>().norm() + half);
+  }
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nomo-tactics: the 2D tactics lab on field2d"};
+  app.require_subcommand(1);
+  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  std::string out;
+  auto* calibrate = app.add_subcommand("calibrate", "measure the 2D field's dynamics in nomo-sim and write the data file");
+  calibrate->add_option("--config", config_dir, "config folder (field.toml, robots/, walk/, locomotion.toml)")->check(CLI::ExistingDirectory);
+  calibrate->add_option("--out", out, "the data file to write (default: CONFIG/field2d.toml)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (out.empty()) out = config_dir + "/field2d.toml";
+  auto field = nomo::LoadFieldGeometry(config_dir + "/field.toml");
+  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
+  if (!field || !steering) {
+    std::fprintf(stderr, "nomo-tactics calibrate: %s\n", (!field ? field.error() : steering.error()).message.c_str());
+    return 1;
+  }
+  nomo::field2d::Field2dModel m;
+  const nomo::sim::PhysicsConstants physics;
+  m.ball.radius_m = physics.ball_radius_m;
+  m.ball.mass_kg = physics.ball_mass_kg;
+  for (double v = 1.0; v <= 10.0 + 1e-9; v += 1.0) {
+    const double d = MeasureRoll(*field, v);
+    m.ball.measured_stop_m.emplace_back(v, d);
+    std::fprintf(stderr, "ball at %4.1f m/s rolls %6.3f m\n", v, d);
+  }
+  FitRoll(m.ball);
+  for (int t = 0; t < nomo::kRobotTypeCount; ++t) {
+    auto model = nomo::LoadRobotModel(config_dir, t);
+    if (!model) {
+      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", model.error().message.c_str());
+      return 1;
+    }
+    auto mc = nomo::loco::MotionController::Create(*model, config_dir);
+    if (!mc) {
+      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", mc.error().message.c_str());
+      return 1;
+    }
+    const nomo::LocomotionLimits l = (*mc)->Limits();
+    nomo::field2d::RobotTypeModel& r = m.types[static_cast<std::size_t>(t)];
+    r.radius_m = Footprint(*model);
+    r.max_forward_m_s = l.max_forward_m_s;
+    r.max_backward_m_s = l.max_backward_m_s;
+    r.max_side_m_s = l.max_side_m_s;
+    r.max_turn_rad_s = l.max_turn_rad_s;
+    r.accel_m_s2 = steering->forward_accel_m_s2;
+  }
+  const std::string header =
+      "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"
+      "# again after a change of the walk, the ball or the physics). The ball slows as dv/dt = -decel - drag v,\n"
+      "# fitted to the roll distances of launches at 1-10 m/s ([[ball.roll]], kept for the calibration test);\n"
+      "# each robot type walks within its locomotion's published limits (the safe envelope), accelerates as\n"
+      "# the walk's steering allows, and is a disc of its torso and legs' footprint.\n";
+  std::ofstream f(out);
+  f << nomo::field2d::FormatField2dModel(m, header);
+  if (!f) {
+    std::fprintf(stderr, "nomo-tactics calibrate: %s: cannot write\n", out.c_str());
+    return 1;
+  }
+  std::printf("nomo-tactics calibrate: ball decel %.4f m/s^2, drag %.4f /s; wrote %s\n", m.ball.decel_m_s2, m.ball.drag_per_s, out.c_str());
+  return 0;
+}
