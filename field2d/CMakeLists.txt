@@ -3,6 +3,7 @@ find_package(box2d REQUIRED)
 nomo_add_library(field2d
   SOURCES
     src/model.cc
+    src/rollout.cc
     src/world.cc
   PUBLIC_DEPS nomo::core
   PRIVATE_DEPS box2d::box2d)

@@ -2,6 +2,7 @@ if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_field2d_test
   SOURCES
     model_test.cc
+    rollout_test.cc
     world_test.cc
   DEPS nomo::field2d)
 endif()

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "nomo/core/rng.h"
+#include "nomo/field2d/rollout.h"
 #include "nomo/field2d/world.h"
 
 namespace {
@@ -53,6 +54,17 @@ void PassRollout2s(benchmark::State& state) {
   }
 }
 BENCHMARK(PassRollout2s);
+
+// A pass candidate: the ball's 2 s from a kick, and who of the 22 reaches it first.
+void PassCandidate2s(benchmark::State& state) {
+  Setup setup;
+  nomo::Rng rng(3);
+  const nomo::field2d::State2d s = Match(rng);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(nomo::field2d::Rollout(setup.field, setup.model, s, Eigen::Vector2d(5.0, 1.0), 2.0));
+  }
+}
+BENCHMARK(PassCandidate2s);
 
 }  // namespace
 
