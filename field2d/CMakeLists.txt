@@ -5,5 +5,6 @@ nomo_add_library(field2d
     src/model.cc
     src/rollout.cc
     src/world.cc
+    src/world_state.cc
   PUBLIC_DEPS nomo::core
   PRIVATE_DEPS box2d::box2d)

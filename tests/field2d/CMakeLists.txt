@@ -3,6 +3,7 @@ nomo_add_test(nomo_field2d_test
   SOURCES
     model_test.cc
     rollout_test.cc
+    world_state_test.cc
     world_test.cc
   DEPS nomo::field2d)
 endif()

@@ -2,6 +2,7 @@ if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_strategy_test
   SOURCES
     decision_test.cc
+    decision_on_field2d_test.cc
     player_test.cc
-  DEPS nomo::strategy)
+  DEPS nomo::strategy nomo::field2d)
 endif()
