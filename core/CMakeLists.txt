@@ -8,5 +8,6 @@ nomo_add_library(core
     src/pose2.cc
     src/pose3.cc
     src/robot_model.cc
+    src/rules.cc
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS tomlplusplus::tomlplusplus)

@@ -2,6 +2,7 @@
 find_package(box2d REQUIRED)
 nomo_add_library(field2d
   SOURCES
+    src/match.cc
     src/model.cc
     src/rollout.cc
     src/world.cc

@@ -15,7 +15,6 @@ nomo_add_library(simserver
     src/monitor_stream.cc
     src/physics_world.cc
     src/referee.cc
-    src/rules.cc
     src/sim_ball.cc
     src/self_collision_rule.cc
     src/sim_robot.cc

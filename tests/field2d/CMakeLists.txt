@@ -1,6 +1,7 @@
 if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_field2d_test
   SOURCES
+    match_test.cc
     model_test.cc
     rollout_test.cc
     world_state_test.cc

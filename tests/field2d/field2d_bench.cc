@@ -3,6 +3,10 @@
 #include <benchmark/benchmark.h>
 
 #include "nomo/core/rng.h"
+#include <cmath>
+
+#include "nomo/core/angles.h"
+#include "nomo/field2d/match.h"
 #include "nomo/field2d/rollout.h"
 #include "nomo/field2d/world.h"
 
@@ -65,6 +69,41 @@ void PassCandidate2s(benchmark::State& state) {
   }
 }
 BENCHMARK(PassCandidate2s);
+
+// A whole 600 s 11 v 11 2D game with a trivial policy: everyone walks at the ball and kicks it at the
+// opponent goal.
+nomo::field2d::Policy Chase(nomo::Side side) {
+  return [side](const nomo::field2d::State2d& s, const nomo::GameState&, std::vector<nomo::field2d::Command2d>& out) {
+    const Eigen::Vector2d goal(side == nomo::Side::kLeft ? 15.0 : -15.0, 0.0);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const auto& r = s.robots[i];
+      if (r.side != side) continue;
+      const Eigen::Vector2d d = s.ball.position_m - r.pose.translation();
+      out[i].turn_rad_s = 3.0 * nomo::AngleDifference(std::atan2(d.y(), d.x()), r.pose.heading());
+      out[i].forward_m_s = 1.0;
+      if (d.norm() < 0.3) out[i].kick_velocity_m_s = (goal - s.ball.position_m).normalized() * 5.0;
+    }
+  };
+}
+
+void WholeMatch11v11(benchmark::State& state) {
+  Setup setup;
+  const nomo::Rules rules = *nomo::LoadRules(std::string(NOMO_CONFIG_DIR) + "/rules.toml");
+  nomo::field2d::State2d kick_off;
+  for (int k = 0; k < 11; ++k) {
+    kick_off.robots.push_back({nomo::Side::kLeft, k + 1, k % 5, nomo::Pose2(-1.0 - 1.2 * k, -5.0 + k, 0.0)});
+    kick_off.robots.push_back({nomo::Side::kRight, k + 1, k % 5, nomo::Pose2(1.0 + 1.2 * k, 5.0 - k, 3.141592653589793)});
+  }
+  int goals = 0;
+  for (auto _ : state) {
+    nomo::field2d::Match2d m(setup.field, setup.model, rules, kick_off);
+    auto r = m.Play(Chase(nomo::Side::kLeft), Chase(nomo::Side::kRight));
+    goals = r ? r->score_left + r->score_right : -1;
+    benchmark::DoNotOptimize(goals);
+  }
+  state.counters["goals"] = goals;
+}
+BENCHMARK(WholeMatch11v11)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "nomo/simserver/rules.h"
+#include "nomo/core/rules.h"
 
 namespace nomo::sim {
 

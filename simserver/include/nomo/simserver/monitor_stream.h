@@ -12,7 +12,7 @@
 
 #include "nomo/core/field.h"
 #include "nomo/core/game_state.h"
-#include "nomo/simserver/rules.h"
+#include "nomo/core/rules.h"
 #include "nomo/simserver/simulation.h"
 #include "nomo/simserver_client/monitor_scene.h"
 

@@ -14,7 +14,7 @@
 #include "nomo/core/game_state.h"
 #include "nomo/core/rng.h"
 #include "nomo/simserver/charging_rule.h"
-#include "nomo/simserver/rules.h"
+#include "nomo/core/rules.h"
 #include "nomo/simserver/self_collision_rule.h"
 #include "nomo/simserver/simulation.h"
 #include "nomo/simserver_client/monitor_scene.h"

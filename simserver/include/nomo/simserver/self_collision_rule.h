@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "nomo/core/joint_id.h"
-#include "nomo/simserver/rules.h"
+#include "nomo/core/rules.h"
 #include "nomo/simserver/sim_robot.h"
 
 namespace nomo::sim {

@@ -1,11 +1,12 @@
 #pragma once
-// The soccer rules the referee applies, loaded from config/rules.toml (defaults = rcssserver3d's).
+// The soccer rules, loaded from config/rules.toml (defaults = rcssserver3d's): the embedded
+// simulator's referee and the 2D field's play by the same file.
 
 #include <string>
 
 #include "nomo/core/error.h"
 
-namespace nomo::sim {
+namespace nomo {
 
 struct Rules {
   double half_time_s = 300.0;
@@ -78,4 +79,9 @@ struct Rules {
 
 Result<Rules> LoadRules(const std::string& file);
 
+}  // namespace nomo
+
+namespace nomo::sim {
+using nomo::LoadRules;
+using nomo::Rules;
 }  // namespace nomo::sim

@@ -1,8 +1,8 @@
-#include "nomo/simserver/rules.h"
+#include "nomo/core/rules.h"
 
 #include "nomo/core/config.h"
 
-namespace nomo::sim {
+namespace nomo {
 
 Result<Rules> LoadRules(const std::string& file) {
   auto doc = ConfigDocument::Load(file);
@@ -80,4 +80,4 @@ Result<Rules> LoadRules(const std::string& file) {
   return r;
 }
 
-}  // namespace nomo::sim
+}  // namespace nomo

@@ -1,0 +1,160 @@
+#include "nomo/field2d/match.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace nomo::field2d {
+namespace {
+
+bool IsSetPiece(PlayMode m) {
+  return m == PlayMode::kKickInLeft || m == PlayMode::kKickInRight || m == PlayMode::kCornerKickLeft || m == PlayMode::kCornerKickRight ||
+         m == PlayMode::kGoalKickLeft || m == PlayMode::kGoalKickRight;
+}
+std::optional<Side> Kicking(PlayMode m) {
+  switch (m) {
+    case PlayMode::kKickOffLeft: case PlayMode::kKickInLeft: case PlayMode::kCornerKickLeft: case PlayMode::kGoalKickLeft:
+      return Side::kLeft;
+    case PlayMode::kKickOffRight: case PlayMode::kKickInRight: case PlayMode::kCornerKickRight: case PlayMode::kGoalKickRight:
+      return Side::kRight;
+    default:
+      return std::nullopt;
+  }
+}
+PlayMode For(Side s, PlayMode left, PlayMode right) { return s == Side::kLeft ? left : right; }
+
+}  // namespace
+
+Match2d::Match2d(const FieldGeometry& field, const Field2dModel& model, const Rules& rules, State2d kick_off)
+    : field_(field), rules_(rules), world_(field, model), kick_off_(std::move(kick_off)) {
+  KickOff(Side::kLeft);
+}
+
+void Match2d::SetState(const State2d& state, PlayMode mode) {
+  State2d s = state;
+  s.time_s = world_.state().time_s;
+  world_.Reset(s);
+  Mode(mode);
+}
+
+void Match2d::Mode(PlayMode m) {
+  game_.play_mode = m;
+  mode_time_s_ = 0.0;
+}
+
+void Match2d::KickOff(Side side) {
+  State2d s = kick_off_;
+  s.time_s = world_.state().time_s;
+  s.ball = Ball2d{};
+  world_.Reset(s);
+  Mode(For(side, PlayMode::kKickOffLeft, PlayMode::kKickOffRight));
+}
+
+void Match2d::KeepOpponentsOff(Side kicking, const Eigen::Vector2d& spot) {
+  State2d s = world_.state();
+  bool moved = false;
+  for (Robot2d& r : s.robots) {
+    if (r.side == kicking) continue;
+    const Eigen::Vector2d d = r.pose.translation() - spot;
+    if (d.norm() >= rules_.free_kick_distance_m) continue;
+    const Eigen::Vector2d dir = d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(kicking == Side::kLeft ? 1.0 : -1.0, 0.0);
+    r.pose = Pose2(spot + dir * rules_.free_kick_move_dist_m, r.pose.heading());
+    r.velocity_m_s.setZero();
+    moved = true;
+  }
+  if (moved) world_.Reset(s);
+}
+
+void Match2d::SetPiece(PlayMode mode, const Eigen::Vector2d& spot) {
+  State2d s = world_.state();
+  s.ball = Ball2d{spot, Eigen::Vector2d::Zero()};
+  world_.Reset(s);
+  Mode(mode);
+  KeepOpponentsOff(*Kicking(mode), spot);
+}
+
+Status Match2d::Step(const Policy& left, const Policy& right, double dt) {
+  if (game_.play_mode == PlayMode::kGameOver) return Ok{};
+  const State2d before = world_.state();
+  commands_.assign(before.robots.size(), Command2d{});
+  right_commands_.assign(before.robots.size(), Command2d{});
+  if (left) left(before, game_, commands_);
+  if (right) right(before, game_, right_commands_);
+  if (commands_.size() != before.robots.size() || right_commands_.size() != before.robots.size()) {
+    return Error{"match2d: a policy must leave one command per robot"};
+  }
+  for (std::size_t i = 0; i < before.robots.size(); ++i) {
+    if (before.robots[i].side == Side::kRight) commands_[i] = right_commands_[i];
+  }
+  const bool paused = game_.play_mode == PlayMode::kGoalLeft || game_.play_mode == PlayMode::kGoalRight;
+  if (paused) std::fill(commands_.begin(), commands_.end(), Command2d{});
+  auto events = world_.Step(dt, commands_);
+  if (!events) return events.error();
+  ++result_.steps;
+  mode_time_s_ += dt;
+  game_.game_time_s += dt;
+  std::optional<Side> toucher;
+  if (!events->ball_touched_by.empty()) toucher = before.robots[static_cast<std::size_t>(events->ball_touched_by.front())].side;
+  if (toucher) last_touch_ = toucher;
+
+  const PlayMode mode = game_.play_mode;
+  const Eigen::Vector2d ball = world_.state().ball.position_m;
+  if (mode == PlayMode::kGoalLeft || mode == PlayMode::kGoalRight) {
+    if (mode_time_s_ >= rules_.goal_pause_s) KickOff(mode == PlayMode::kGoalLeft ? Side::kRight : Side::kLeft);
+  } else if (events->goal_for && mode != PlayMode::kKickOffLeft && mode != PlayMode::kKickOffRight) {
+    (*events->goal_for == Side::kLeft ? game_.score_left : game_.score_right) += 1;
+    Mode(For(*events->goal_for, PlayMode::kGoalLeft, PlayMode::kGoalRight));
+  } else if (events->ball_out || events->goal_for) {
+    const double hl = field_.HalfLength(), hw = field_.HalfWidth(), r = world_.model().ball.radius_m;
+    const Side against = last_touch_ ? *last_touch_ : (ball.x() < 0 ? Side::kLeft : Side::kRight);
+    if (std::abs(ball.y()) >= hw) {
+      ++result_.kick_ins;
+      SetPiece(For(Opponent(against), PlayMode::kKickInLeft, PlayMode::kKickInRight),
+               Eigen::Vector2d(std::clamp(ball.x(), -hl + r, hl - r), (ball.y() > 0 ? 1.0 : -1.0) * (hw - r)));
+    } else {
+      const Side defending = ball.x() < 0 ? Side::kLeft : Side::kRight;
+      const double sign = defending == Side::kLeft ? -1.0 : 1.0;
+      if (against == defending) {
+        ++result_.corners;
+        SetPiece(For(Opponent(defending), PlayMode::kCornerKickLeft, PlayMode::kCornerKickRight),
+                 Eigen::Vector2d(sign * (hl - r), (ball.y() > 0 ? 1.0 : -1.0) * rules_.corner_y_m));
+      } else {
+        ++result_.goal_kicks;
+        SetPiece(For(defending, PlayMode::kGoalKickLeft, PlayMode::kGoalKickRight), Eigen::Vector2d(sign * rules_.goal_kick_x_m, 0.0));
+      }
+    }
+  } else if (mode == PlayMode::kKickOffLeft || mode == PlayMode::kKickOffRight) {
+    if (toucher) {
+      Mode(PlayMode::kPlayOn);
+    } else if (mode_time_s_ > rules_.drop_ball_time_s) {
+      ++result_.drop_balls;
+      Mode(PlayMode::kPlayOn);
+    }
+  } else if (IsSetPiece(mode)) {
+    if (mode_time_s_ < rules_.kick_in_pause_s) KeepOpponentsOff(*Kicking(mode), ball);
+    if (toucher && mode_time_s_ >= rules_.kick_in_pause_s) {
+      Mode(PlayMode::kPlayOn);
+    } else if (mode_time_s_ > rules_.drop_ball_time_s) {
+      ++result_.drop_balls;
+      Mode(PlayMode::kPlayOn);
+    }
+  }
+  if (half_ == 1 && game_.game_time_s >= rules_.half_time_s) {
+    half_ = 2;
+    KickOff(Side::kRight);
+  } else if (half_ == 2 && game_.game_time_s >= 2.0 * rules_.half_time_s) {
+    Mode(PlayMode::kGameOver);
+  }
+  result_.score_left = game_.score_left;
+  result_.score_right = game_.score_right;
+  result_.game_time_s = game_.game_time_s;
+  return Ok{};
+}
+
+Result<MatchResult> Match2d::Play(const Policy& left, const Policy& right, double dt) {
+  while (game_.play_mode != PlayMode::kGameOver) {
+    if (auto s = Step(left, right, dt); !s) return s.error();
+  }
+  return result_;
+}
+
+}  // namespace nomo::field2d
