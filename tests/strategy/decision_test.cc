@@ -5,23 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "strategy_fixture.h"
+
 #include "nomo/core/angles.h"
 
 namespace nomo::strategy {
 namespace {
 
-class DecisionTest : public ::testing::Test {
+class DecisionTest : public testing::StrategyFixture {
  protected:
-  void SetUp() override {
-    auto f = LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
-    ASSERT_TRUE(f) << f.error().message;
-    field_ = *f;
-    auto t = LoadTeamConfig(std::string(NOMO_CONFIG_DIR) + "/team.toml");
-    ASSERT_TRUE(t) << t.error().message;
-    team_ = *t;
-    limits_.max_forward_m_s = 0.3;
-    limits_.max_turn_rad_s = 0.5;
-  }
 
   WorldState World(int unum, const Pose2& me, const Eigen::Vector2d& ball, PlayMode mode = PlayMode::kPlayOn) const {
     WorldState w;
@@ -38,9 +30,6 @@ class DecisionTest : public ::testing::Test {
 
   DecisionContext Context(StrategyKind kind = StrategyKind::kPlay) const { return {field_, team_, limits_, kind}; }
 
-  FieldGeometry field_;
-  TeamConfig team_;
-  LocomotionLimits limits_;
 };
 
 TEST_F(DecisionTest, TeamFileIsLegal) {

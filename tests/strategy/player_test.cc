@@ -4,20 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include "strategy_fixture.h"
+
 namespace nomo::strategy {
 namespace {
 
-class PlayerTest : public ::testing::Test {
+class PlayerTest : public testing::StrategyFixture {
  protected:
   void SetUp() override {
-    auto f = LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
-    ASSERT_TRUE(f) << f.error().message;
-    field_ = *f;
-    auto t = LoadTeamConfig(std::string(NOMO_CONFIG_DIR) + "/team.toml");
-    ASSERT_TRUE(t) << t.error().message;
-    team_ = *t;
-    limits_.max_forward_m_s = 0.3;
-    limits_.max_turn_rad_s = 0.5;
+    StrategyFixture::SetUp();
     limits_.kick_spot_left_m = -0.05;
   }
   WorldState World(int unum, PlayMode mode, double t_s) const {
@@ -36,9 +31,6 @@ class PlayerTest : public ::testing::Test {
     return {{field_, team_, limits_, StrategyKind::kPlay}, b, motion};
   }
 
-  FieldGeometry field_;
-  TeamConfig team_;
-  LocomotionLimits limits_;
   PlayerMemory memory_;
 };
 
