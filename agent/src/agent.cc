@@ -38,7 +38,7 @@ const Actions& Agent::Step(const Perception& p) {
   last_time_s_ = p.server_time_s;
   ++cycles_;
 
-  const WorldState& w = world_model_->Update(p, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s, motion_status_.posture});
+  const WorldState& w = world_model_->Update(p, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s});
   const strategy::PlayerContext context{{field_, team_, motion_->Limits(), options_.strategy}, options_.behavior, motion_status_};
   intent_ = strategy::PlayerIntent(w, context, memory_);
   if (intent_.beam_in_team) {

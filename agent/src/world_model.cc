@@ -32,6 +32,7 @@ Result<WorldModelConfig> LoadWorldModelConfig(const std::string& file) {
   c.tilt_correction_per_s = s.Double("tilt_correction_per_s", 0.0, 50.0, c.tilt_correction_per_s);
   c.tilt_prior_sigma_rad = DegToRad(s.Double("tilt_prior_sigma_deg", 0.01, 90.0, RadToDeg(c.tilt_prior_sigma_rad)));
   c.height_prior_sigma_m = s.Double("height_prior_sigma_m", 1e-4, 1.0, c.height_prior_sigma_m);
+  c.fallen_tilt_rad = DegToRad(s.Double("fallen_tilt_deg", 10.0, 90.0, RadToDeg(c.fallen_tilt_rad)));
   c.lost_position_sigma_m = s.Double("lost_position_sigma_m", 0.01, 100.0, c.lost_position_sigma_m);
   c.lost_heading_sigma_rad = DegToRad(s.Double("lost_heading_sigma_deg", 0.1, 180.0, RadToDeg(c.lost_heading_sigma_rad)));
   c.fix_gate_sigmas = s.Double("fix_gate_sigmas", 1.0, 100.0, c.fix_gate_sigmas);
@@ -135,7 +136,7 @@ void WorldModel::Predict(const Perception& p, const Odometry& odometry, double d
 }
 
 void WorldModel::Correct(const Vision& vision, const Pose3& T_torso_head, double time_s) {
-  const bool fallen = state_.self.fallen;
+  const bool fallen = Tilt(T_world_torso_.RotationMatrix()) > config_.fallen_tilt_rad;
   const double height_sigma = fallen ? 0.15 : config_.height_prior_sigma_m;
   const double tilt_sigma = fallen ? 3.0 * config_.tilt_prior_sigma_rad : config_.tilt_prior_sigma_rad;
   std::optional<Localization> fix;
@@ -232,8 +233,7 @@ const WorldState& WorldModel::Update(const Perception& p, const Odometry& odomet
 
   const std::vector<Pose3> bodies = loco::ForwardKinematics(model_, p.joint_angle_rad);
   Predict(p, odometry, dt);
-  const bool fallen = Fallen(odometry.posture);
-  state_.self.fallen = fallen;
+  const bool fallen = Tilt(T_world_torso_.RotationMatrix()) > config_.fallen_tilt_rad;
   if (!fallen) {
     Eigen::Vector3d t = T_world_torso_.translation();
     t.z() = KinematicHeight(bodies);
@@ -248,6 +248,7 @@ const WorldState& WorldModel::Update(const Perception& p, const Odometry& odomet
     TrackBall(*p.vision, T_world_head);
     TrackPlayers(*p.vision, T_world_head, p.server_time_s);
   }
+  state_.self.fallen = fallen;
   Publish(p.server_time_s);
   return state_;
 }

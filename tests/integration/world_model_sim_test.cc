@@ -12,7 +12,6 @@
 
 #include "nomo/core/angles.h"
 #include "nomo/locomotion/cpg_walk.h"
-#include "nomo/locomotion/keyframe_motion.h"
 #include "nomo/simserver/lockstep_world.h"
 
 namespace nomo::agent {
@@ -177,18 +176,13 @@ TEST(WorldModelAfterAFall, KeepsItsPositionWhileFallingAndLying) {
     WorldModel wm(field, model, config, "NomoFC");
     wm.OnBeam(start);
     loco::PdController pd(model, 0.8, 0.0);
-    // "Fallen" is the fall detector's decision, as the agent passes it from locomotion.
-    loco::FallDetector fall;
     PerJoint<double> targets, v;
     for (const auto& j : model.joints) targets.Set(j.id, 0.0);
     bool fell = false;
     double worst_lying = 0.0;
     int lying_cycles = 0;
-    Posture posture = Posture::kUpright;
     for (int n = 0; n < 750; ++n) {
-      const WorldState& ws = wm.Update(world.perception(), Odometry{0.0, 0.0, posture});
-      const Perception& pr = world.perception();
-      if (pr.accel_in_torso_m_s2 && pr.gyro_in_torso_rad_s) posture = fall.Update(*pr.accel_in_torso_m_s2, *pr.gyro_in_torso_rad_s, kCycleSeconds);
+      const WorldState& ws = wm.Update(world.perception(), {});
       const double t = n * kCycleSeconds;
       targets.Set(JointId::kHeadYaw, 1.2 * std::sin(t * 1.5));
       if (t > 2.0) {  // collapse

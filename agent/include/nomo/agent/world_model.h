@@ -17,7 +17,6 @@
 #include "nomo/core/world_state.h"
 #include "nomo/core/error.h"
 #include "nomo/core/field.h"
-#include "nomo/core/locomotion_request.h"
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
 
@@ -32,6 +31,7 @@ struct WorldModelConfig {
   double tilt_correction_per_s = 1.0;          // complementary filter gain towards gravity
   double tilt_prior_sigma_rad = 0.05;
   double height_prior_sigma_m = 0.02;
+  double fallen_tilt_rad = 0.87;               // 50 deg: on the ground
   double lost_position_sigma_m = 0.5;
   double lost_heading_sigma_rad = 0.35;
   double fix_gate_sigmas = 5.0;                // a fix further than this from the prediction is suspect
@@ -42,12 +42,10 @@ struct WorldModelConfig {
 
 Result<WorldModelConfig> LoadWorldModelConfig(const std::string& file);
 
-// What locomotion reported for the last cycle: how the robot moved (robot ground frame) and its
-// posture (the fall detector's, the one decision of "fallen").
+// How the robot moved during the last cycle according to locomotion (robot ground frame).
 struct Odometry {
   double forward_m_s = 0.0;
   double side_m_s = 0.0;  // to the left
-  Posture posture = Posture::kUpright;
 };
 
 class WorldModel {

@@ -37,14 +37,14 @@ struct LocomotionLimits {
   double sprint_stop_m = 0.0;
 };
 
-// The robot's posture from the IMU, as the motion controller's fall detector decides it: the one
-// decision of "fallen" that the world model, skills and strategy read.
+// The robot's posture from the IMU, as the motion controller's fall detector decides it (it starts
+// the get-ups). The world model's "fallen" is its own attitude tilted past 50 deg: a robot tipping
+// over then stops walking and asks for a get-up at once, where waiting for this posture's "lying"
+// (60 deg, low-passed) let it walk on while tipping and foul itself more (self-collisions, 3 seeds).
 enum class Posture : std::uint8_t { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
-// Down: lying (falling is a passing state; a fast walk's rocking can read as one for a cycle).
-constexpr bool Fallen(Posture p) { return p == Posture::kLyingOnFront || p == Posture::kLyingOnBack || p == Posture::kLyingOnSide; }
 
 // What locomotion did in a cycle, returned from its step as data: the next cycle's world model reads
-// the odometry and the posture, strategy the motion state.
+// the odometry, strategy the motion state.
 struct MotionStatus {
   Posture posture = Posture::kUpright;
   // How the body moved according to the gait (robot ground frame); zero during keyframe motions.
