@@ -1,11 +1,16 @@
 #include "nomo/field2d/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "nomo/core/config.h"
 
 namespace nomo::field2d {
+
+const RobotTypeModel& TypeOf(const Field2dModel& model, int type) {
+  return model.types[static_cast<std::size_t>(std::clamp(type, 0, kRobotTypeCount - 1))];
+}
 
 Result<Field2dModel> LoadField2dModel(const std::string& file) {
   auto doc = ConfigDocument::Load(file);
@@ -35,6 +40,7 @@ Result<Field2dModel> LoadField2dModel(const std::string& file) {
     r.max_side_m_s = t.Double("max_side_m_s", 0.0, 5.0);
     r.max_turn_rad_s = t.Double("max_turn_rad_s", 0.0, 20.0);
     r.accel_m_s2 = t.Double("accel_m_s2", 0.01, 100.0, r.accel_m_s2);
+    r.kick_reach_m = t.Double("kick_reach_m", 0.0, 2.0, r.kick_reach_m);
   }
   for (std::size_t t = 0; t < seen.size(); ++t) {
     if (!seen[t]) root.Fail("robot", "no [[robot]] with type = " + std::to_string(t));
@@ -57,9 +63,25 @@ std::string FormatField2dModel(const Field2dModel& m, const std::string& header)
     const RobotTypeModel& r = m.types[t];
     line("\n[[robot]]\ntype = %zu\nradius_m = %.17g\nmax_forward_m_s = %.17g\nmax_backward_m_s = %.17g\nmax_side_m_s = %.17g\n", t, r.radius_m,
          r.max_forward_m_s, r.max_backward_m_s, r.max_side_m_s);
-    line("max_turn_rad_s = %.17g\naccel_m_s2 = %.17g\n", r.max_turn_rad_s, r.accel_m_s2);
+    line("max_turn_rad_s = %.17g\naccel_m_s2 = %.17g\nkick_reach_m = %.17g\n", r.max_turn_rad_s, r.accel_m_s2, r.kick_reach_m);
   }
   return out;
+}
+
+RollStep Roll(const BallModel& ball, double speed, double dt) {
+  const double a = ball.decel_m_s2, b = ball.drag_per_s;
+  RollStep s;
+  if (b > 1e-12) {
+    const double decay = std::exp(-b * dt);
+    s.speed_m_s = (speed + a / b) * decay - a / b;
+    s.distance_m = (speed + a / b) * (1.0 - decay) / b - a / b * dt;
+  } else {
+    s.speed_m_s = speed - a * dt;
+    s.distance_m = (speed + std::max(s.speed_m_s, 0.0)) / 2.0 * dt;
+  }
+  s.distance_m = std::max(0.0, s.distance_m);
+  if (s.speed_m_s <= ball.stop_speed_m_s) s.speed_m_s = 0.0;
+  return s;
 }
 
 double RollDistance(const BallModel& ball, double v0) {

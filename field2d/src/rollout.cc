@@ -21,17 +21,14 @@ RolloutResult Rollout(const FieldGeometry& field, const Field2dModel& model, con
   const BallModel& ball = model.ball;
   Eigen::Vector2d p = state.ball.position_m;
   Eigen::Vector2d v = v0;
-  const double hl = field.HalfLength(), hw = field.HalfWidth();
   double t = 0.0;
   bool moving = v.norm() > ball.stop_speed_m_s;
-  const auto reach_of = [&](const Robot2d& r) {
-    return model.types[static_cast<std::size_t>(std::clamp(r.type, 0, kRobotTypeCount - 1))].radius_m + ball.radius_m;
-  };
+  const auto reach_of = [&](const Robot2d& r) { return TypeOf(model, r.type).radius_m + ball.radius_m; };
   // Who is there first: the earliest t at which a robot could be at the ball's position at t.
   const auto check_interceptions = [&](const Eigen::Vector2d& at, double when) {
     for (std::size_t i = 0; i < state.robots.size(); ++i) {
       const Robot2d& r = state.robots[i];
-      const RobotTypeModel& tm = model.types[static_cast<std::size_t>(std::clamp(r.type, 0, kRobotTypeCount - 1))];
+      const RobotTypeModel& tm = TypeOf(model, r.type);
       if (TimeToReach(r, tm, at, reach_of(r)) > when) continue;
       auto& team = r.side == Side::kLeft ? out.first_left : out.first_right;
       if (!team) team = static_cast<int>(i);
@@ -45,33 +42,16 @@ RolloutResult Rollout(const FieldGeometry& field, const Field2dModel& model, con
   while (t < horizon_s && (!out.first_left || !out.first_right)) {
     if (moving && !out.goal_for && !out.out) {
       const double speed = v.norm();
-      const double a = ball.decel_m_s2, b = ball.drag_per_s;
-      const double next = b > 1e-12 ? (speed + a / b) * std::exp(-b * dt) - a / b : speed - a * dt;
-      // Exact distance over the step for dv/dt = -a - b v (or the stop within it).
-      const double travelled = std::max(0.0, b > 1e-12 ? (speed + a / b) * (1.0 - std::exp(-b * dt)) / b - a / b * dt : (speed + std::max(next, 0.0)) / 2.0 * dt);
+      const RollStep step = Roll(ball, speed, dt);
       const Eigen::Vector2d before = p;
-      p += v / speed * travelled;
-      if (next <= ball.stop_speed_m_s) {
-        moving = false;
-        v.setZero();
-      } else {
-        v *= next / speed;
-      }
-      for (double s : {-1.0, 1.0}) {
-        if (s * before.x() < hl && s * p.x() >= hl) {
-          const double u = (s * hl - before.x()) / (p.x() - before.x());
-          const Eigen::Vector2d cross = before + u * (p - before);
-          if (std::abs(cross.y()) < field.goal_width_m / 2.0) {
-            out.goal_for = s > 0 ? Side::kLeft : Side::kRight;
-          } else {
-            out.out = true;
-          }
-          p = cross;
-        }
-      }
-      if (!out.goal_for && !out.out && std::abs(p.y()) >= hw) {
-        out.out = true;
-        p.y() = std::clamp(p.y(), -hw, hw);
+      p += v / speed * step.distance_m;
+      v *= step.speed_m_s / speed;
+      moving = step.speed_m_s > 0.0;
+      const LineCrossing crossed = CrossLines(field, before, p);
+      if (crossed.goal_for || crossed.out) {
+        out.goal_for = crossed.goal_for;
+        out.out = crossed.out;
+        p = crossed.crossing;
       }
       out.ball_end_m = p;
       out.ball_end_s = t + dt;

@@ -20,10 +20,33 @@ Eigen::Vector2d FromB2(const b2Vec2& v) { return Eigen::Vector2d(v.x, v.y); }
 
 bool Finite(const Command2d& c) {
   return std::isfinite(c.forward_m_s) && std::isfinite(c.side_m_s) && std::isfinite(c.turn_rad_s) &&
-         (!c.kick_velocity_m_s || c.kick_velocity_m_s->allFinite()) && std::isfinite(c.kick_reach_m);
+         (!c.kick_velocity_m_s || c.kick_velocity_m_s->allFinite());
 }
 
 }  // namespace
+
+LineCrossing CrossLines(const FieldGeometry& field, const Eigen::Vector2d& before, const Eigen::Vector2d& after) {
+  LineCrossing c;
+  c.crossing = after;
+  const double hl = field.HalfLength(), hw = field.HalfWidth();
+  for (double s : {-1.0, 1.0}) {
+    if (!(s * before.x() < hl && s * after.x() >= hl)) continue;
+    const double u = (s * hl - before.x()) / (after.x() - before.x());
+    c.crossing = before + u * (after - before);
+    if (std::abs(c.crossing.y()) < field.goal_width_m / 2.0) {
+      c.goal_for = s > 0 ? Side::kLeft : Side::kRight;  // into the right goal: the left team scores
+    } else {
+      c.out = true;
+    }
+    return c;
+  }
+  if (std::abs(after.y()) >= hw && std::abs(before.y()) < hw) {
+    c.out = true;
+    const double u = ((after.y() > 0 ? hw : -hw) - before.y()) / (after.y() - before.y());
+    c.crossing = before + u * (after - before);
+  }
+  return c;
+}
 
 struct World2d::Impl {
   b2World world{b2Vec2(0.0f, 0.0f)};
@@ -31,10 +54,6 @@ struct World2d::Impl {
   std::vector<b2Body*> robots;
   std::vector<Robot2d> meta;  // side, unum, type of each robot body
   double time_s = 0.0;
-
-  ~Impl() {
-    // b2World frees its bodies.
-  }
 
   void AddStaticBox(double cx, double cy, double hx, double hy) {
     b2BodyDef def;
@@ -88,7 +107,7 @@ void World2d::Reset(const State2d& s) {
     def.angle = static_cast<float>(r.pose.heading());
     b2Body* body = w.world.CreateBody(&def);
     b2CircleShape disc;
-    const double radius = model_.types[static_cast<std::size_t>(std::clamp(r.type, 0, kRobotTypeCount - 1))].radius_m;
+    const double radius = TypeOf(model_, r.type).radius_m;
     disc.m_radius = static_cast<float>(radius);
     b2FixtureDef fd;
     fd.shape = &disc;
@@ -118,7 +137,7 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
   const Eigen::Vector2d ball_before = FromB2(w.ball->GetPosition());
   for (std::size_t i = 0; i < commands.size(); ++i) {
     const Command2d& c = commands[i];
-    const RobotTypeModel& t = model_.types[static_cast<std::size_t>(std::clamp(w.meta[i].type, 0, kRobotTypeCount - 1))];
+    const RobotTypeModel& t = TypeOf(model_, w.meta[i].type);
     b2Body* body = w.robots[i];
     const double heading = body->GetAngle();
     const double fwd = std::clamp(c.forward_m_s, -t.max_backward_m_s, t.max_forward_m_s);
@@ -131,22 +150,17 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
     body->SetLinearVelocity(ToB2(v));
     const double turn = std::clamp(c.turn_rad_s, -t.max_turn_rad_s, t.max_turn_rad_s);
     body->SetTransform(body->GetPosition(), static_cast<float>(NormalizeAngle(heading + turn * dt)));
-    if (c.kick_velocity_m_s && (FromB2(w.ball->GetPosition()) - FromB2(body->GetPosition())).norm() <= c.kick_reach_m) {
+    if (c.kick_velocity_m_s && (FromB2(w.ball->GetPosition()) - FromB2(body->GetPosition())).norm() <= t.kick_reach_m) {
       w.ball->SetLinearVelocity(ToB2(*c.kick_velocity_m_s));
       w.ball->SetAwake(true);
       events.ball_touched_by.push_back(static_cast<int>(i));
     }
   }
-  // The rolling ball slows as dv/dt = -a - b v over the step (exactly), and never reverses.
+  // The rolling ball slows as the measured roll says over the step, and never reverses.
   const Eigen::Vector2d bv = FromB2(w.ball->GetLinearVelocity());
   const double speed = bv.norm();
-  const double decel = model_.ball.decel_m_s2, drag = model_.ball.drag_per_s;
-  const double next = drag > 1e-12 ? (speed + decel / drag) * std::exp(-drag * dt) - decel / drag : speed - decel * dt;
-  if (next <= model_.ball.stop_speed_m_s || speed <= 0.0) {
-    w.ball->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
-  } else {
-    w.ball->SetLinearVelocity(ToB2(bv * (next / speed)));
-  }
+  const double next = speed > 0.0 ? Roll(model_.ball, speed, dt).speed_m_s : 0.0;
+  w.ball->SetLinearVelocity(next > 0.0 ? ToB2(bv * (next / speed)) : b2Vec2(0.0f, 0.0f));
   w.world.Step(static_cast<float>(dt), kVelocityIterations, kPositionIterations);
   for (b2ContactEdge* e = w.ball->GetContactList(); e; e = e->next) {
     if (!e->contact->IsTouching()) continue;
@@ -157,23 +171,9 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
       }
     }
   }
-  // Goals and outs from the ball's centre, as the 3D referee: a goal crosses a goal line between the
-  // posts; anything else past a line is out.
-  const Eigen::Vector2d b = FromB2(w.ball->GetPosition());
-  const double hl = field_.HalfLength(), hw = field_.HalfWidth();
-  for (double s : {-1.0, 1.0}) {
-    const bool crossed = s * ball_before.x() < hl && s * b.x() >= hl;
-    if (!crossed) continue;
-    // Where it crossed the line.
-    const double u = (s * hl - ball_before.x()) / (b.x() - ball_before.x());
-    const double y = ball_before.y() + u * (b.y() - ball_before.y());
-    if (std::abs(y) < field_.goal_width_m / 2.0) {
-      events.goal_for = s > 0 ? Side::kLeft : Side::kRight;  // into the right goal: the left team scores
-    } else {
-      events.ball_out = true;
-    }
-  }
-  if (!events.goal_for && ((std::abs(b.y()) >= hw && std::abs(ball_before.y()) < hw))) events.ball_out = true;
+  const LineCrossing crossed = CrossLines(field_, ball_before, FromB2(w.ball->GetPosition()));
+  events.goal_for = crossed.goal_for;
+  events.ball_out = crossed.out;
   w.time_s += dt;
   return events;
 }

@@ -167,7 +167,6 @@ void MotionController::StartMotion(const KeyframeMotion* motion, const Perceptio
 
 MotionStatus MotionController::Status() const {
   MotionStatus s;
-  s.posture = fall_.posture();
   const WalkRequest odo = Odometry();
   s.forward_m_s = odo.forward_m_s;
   s.side_m_s = odo.side_m_s;

@@ -116,10 +116,11 @@ void MonitorStream::Header(const MonitorGame& g, bool full, std::string& out) {
     std::snprintf(buf, sizeof buf,
                   "(FieldLength %g)(FieldWidth %g)(FieldHeight 40)(GoalWidth %g)(GoalDepth %g)(GoalHeight %g)(BorderSize 0)"
                   "(FreeKickDistance %g)(WaitBeforeKickOff 30)(AgentRadius %g)(BallRadius %g)(BallMass %g)"
-                  "(RuleGoalPauseTime %g)(RuleKickInPauseTime %g)(RuleHalfTime %g)(PassModeMinOppBallDist 1)(PassModeDuration 4)",
+                  "(RuleGoalPauseTime %g)(RuleKickInPauseTime %g)(RuleHalfTime %g)(PassModeMinOppBallDist %g)(PassModeDuration %g)",
                   field_.length_m, field_.width_m, field_.goal_width_m, field_.goal_depth_m, field_.goal_height_m,
                   rules_.free_kick_distance_m, rules_.agent_radius_m, physics_.ball_radius_m, physics_.ball_mass_kg,
-                  rules_.goal_pause_s, rules_.kick_in_pause_s, rules_.half_time_s);
+                  rules_.goal_pause_s, rules_.kick_in_pause_s, rules_.half_time_s, rules_.pass_mode_min_opp_ball_dist_m,
+                  rules_.pass_mode_duration_s);
     out += buf;
     out += "(play_modes";
     for (std::size_t i = 0; i < kPlayModeCount; ++i) {

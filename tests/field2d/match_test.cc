@@ -77,7 +77,7 @@ TEST_F(Match2dTest, OverTheTouchLineIsAKickInForTheOtherTeamWithItsOpponentsKept
   Match2d m(field_, model_, rules_, kick_off_);
   State2d s = kick_off_;
   // Left 1 kicks the ball out over the touch line; right 1 stands near where it goes out.
-  s.robots[0].pose = Pose2(0.0, 9.5, kPi / 2);
+  s.robots[0].pose = Pose2(0.0, 9.7 - 0.195, kPi / 2);  // the ball just within its kick reach
   s.robots[1].pose = Pose2(0.5, 9.8, 0.0);
   s.ball = Ball2d{Eigen::Vector2d(0.0, 9.7), Eigen::Vector2d::Zero()};
   m.SetState(s, PlayMode::kPlayOn);

@@ -124,17 +124,21 @@ TEST_F(World2dTest, ABallBetweenThePostsIsAGoalExactlyOnceOutsideThemItIsOut) {
   EXPECT_EQ(outs, 1);
 }
 
-TEST_F(World2dTest, AKickWithinReachSetsTheBallGoingAndCountsAsATouch) {
-  State2d s;
-  s.ball.position_m = Eigen::Vector2d(0.25, 0.0);
-  s.robots.push_back(Robot2d{Side::kLeft, 9, 0, Pose2(0.0, 0.0, 0.0)});
-  world_.Reset(s);
+TEST_F(World2dTest, AKickWithinItsTypesReachSetsTheBallGoingAndCountsAsATouch) {
+  const double reach = model_.types[0].kick_reach_m;
   Command2d kick;
   kick.kick_velocity_m_s = Eigen::Vector2d(5.0, 1.0);
-  auto e = world_.Step(kDt, {kick});
-  ASSERT_TRUE(e.ok());
-  ASSERT_EQ(e->ball_touched_by.size(), 1u);
-  EXPECT_GT(world_.state().ball.velocity_m_s.x(), 4.0);
+  for (const double at : {reach - 0.005, reach + 0.05}) {
+    State2d s;
+    s.ball.position_m = Eigen::Vector2d(at, 0.0);
+    s.robots.push_back(Robot2d{Side::kLeft, 9, 0, Pose2(0.0, 0.0, 0.0)});
+    world_.Reset(s);
+    auto e = world_.Step(kDt, {kick});
+    ASSERT_TRUE(e.ok());
+    const bool within = at < reach;
+    EXPECT_EQ(e->ball_touched_by.size(), within ? 1u : 0u) << at;
+    EXPECT_EQ(world_.state().ball.velocity_m_s.x() > 4.0, within) << at;
+  }
 }
 
 TEST_F(World2dTest, NonFiniteCommandsAndWrongCountsAreRefusedNotStepped) {

@@ -22,7 +22,7 @@ class ChargingRuleTest : public ::testing::Test {
   std::array<ChargingPlayer, 2> in_;
   Eigen::Vector2d ball_{5.0, 5.0};  // far from both
   Eigen::Vector2d contact_{0.15, 0.0};
-  ChargingSettings settings_;
+  ChargingSettings settings_ = ChargingSettingsOf(Rules{});  // the server's
 };
 
 TEST_F(ChargingRuleTest, AwayFromTheBallTheOneRunningIntoAStandingOpponentCharges) {

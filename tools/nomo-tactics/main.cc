@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
     r.max_side_m_s = l.max_side_m_s;
     r.max_turn_rad_s = l.max_turn_rad_s;
     r.accel_m_s2 = steering->forward_accel_m_s2;
+    // The kick's reach: from the torso to the kick spot, plus how far off it the kick still meets the ball.
+    r.kick_reach_m = std::hypot(l.kick_spot_forward_m, l.kick_spot_left_m) + l.kick_reach_m;
   }
   const std::string header =
       "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"

@@ -31,7 +31,10 @@ struct WorldModelConfig {
   double tilt_correction_per_s = 1.0;          // complementary filter gain towards gravity
   double tilt_prior_sigma_rad = 0.05;
   double height_prior_sigma_m = 0.02;
-  double fallen_tilt_rad = 0.87;               // 50 deg: on the ground
+  // 50 deg: on the ground. Its own decision, not the fall detector's "lying" (60 deg, low-passed): a
+  // robot tipping over then stops walking and asks for a get-up at once; waiting for "lying" let it
+  // walk on while tipping and foul itself more (self-collisions, 3 seeds of 11 v 11).
+  double fallen_tilt_rad = 0.87;
   double lost_position_sigma_m = 0.5;
   double lost_heading_sigma_rad = 0.35;
   double fix_gate_sigmas = 5.0;                // a fix further than this from the prediction is suspect

@@ -37,16 +37,9 @@ struct LocomotionLimits {
   double sprint_stop_m = 0.0;
 };
 
-// The robot's posture from the IMU, as the motion controller's fall detector decides it (it starts
-// the get-ups). The world model's "fallen" is its own attitude tilted past 50 deg: a robot tipping
-// over then stops walking and asks for a get-up at once, where waiting for this posture's "lying"
-// (60 deg, low-passed) let it walk on while tipping and foul itself more (self-collisions, 3 seeds).
-enum class Posture : std::uint8_t { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
-
 // What locomotion did in a cycle, returned from its step as data: the next cycle's world model reads
 // the odometry, strategy the motion state.
 struct MotionStatus {
-  Posture posture = Posture::kUpright;
   // How the body moved according to the gait (robot ground frame); zero during keyframe motions.
   double forward_m_s = 0.0;
   double side_m_s = 0.0;

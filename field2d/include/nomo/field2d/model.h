@@ -34,6 +34,7 @@ struct RobotTypeModel {
   double max_side_m_s = 0.0;
   double max_turn_rad_s = 0.0;
   double accel_m_s2 = 1.0;  // how fast it reaches a commanded speed
+  double kick_reach_m = 0.3;  // the ball's centre this close to the robot's can be kicked
 };
 
 struct Field2dModel {
@@ -41,11 +42,22 @@ struct Field2dModel {
   std::array<RobotTypeModel, kRobotTypeCount> types{};
 };
 
+// The model of robot type `type` (clamped to the known types).
+const RobotTypeModel& TypeOf(const Field2dModel& model, int type);
+
 Result<Field2dModel> LoadField2dModel(const std::string& file);
 // The TOML text of a model (the calibration tool writes it; LoadField2dModel reads it back exactly).
 std::string FormatField2dModel(const Field2dModel& model, const std::string& header_comment);
 
 // The roll distance of a ball launched at `v0_m_s` under the model (closed form of dv/dt = -a - b v).
 double RollDistance(const BallModel& ball, double v0_m_s);
+
+// One step of `dt_s` of the roll from `speed_m_s`, exactly: the speed after it (0 once below the stop
+// speed) and the distance covered.
+struct RollStep {
+  double speed_m_s = 0.0;
+  double distance_m = 0.0;
+};
+RollStep Roll(const BallModel& ball, double speed_m_s, double dt_s);
 
 }  // namespace nomo::field2d

@@ -42,13 +42,12 @@ struct State2d {
 
 // One robot's command for a step: walk velocities in its own frame (forward, to the left,
 // counter-clockwise), clamped to its type's limits; or a kick that sets the ball's velocity (world
-// frame) when the ball is within reach.
+// frame) when the ball is within its type's kick reach.
 struct Command2d {
   double forward_m_s = 0.0;
   double side_m_s = 0.0;
   double turn_rad_s = 0.0;
   std::optional<Eigen::Vector2d> kick_velocity_m_s;
-  double kick_reach_m = 0.3;  // from the robot's centre to the ball's
 };
 
 // What happened in a step.
@@ -57,6 +56,16 @@ struct StepEvents {
   bool ball_out = false;         // over a touch or goal line elsewhere
   std::vector<int> ball_touched_by;  // robot indices that touched or kicked the ball
 };
+
+// The ball's centre moving from `before` to `after`: a goal if it crossed a goal line between the posts
+// (goal_for: the team that scores), out if it crossed a goal or touch line elsewhere, as the 3D
+// referee judges it. `crossing` is where it crossed.
+struct LineCrossing {
+  std::optional<Side> goal_for;
+  bool out = false;
+  Eigen::Vector2d crossing = Eigen::Vector2d::Zero();
+};
+LineCrossing CrossLines(const FieldGeometry& field, const Eigen::Vector2d& before, const Eigen::Vector2d& after);
 
 class World2d {
  public:

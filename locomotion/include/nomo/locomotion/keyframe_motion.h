@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "nomo/core/error.h"
-#include "nomo/core/locomotion_request.h"
 #include "nomo/core/pose3.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/robot_model.h"
@@ -62,7 +61,7 @@ class MotionPlayer {
 };
 
 // Fall detection from the accelerometer (gravity's direction in the torso frame) and the gyro.
-using nomo::Posture;
+enum class Posture { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
 
 // Stood up, by the ground truth (the get-up search and the acceptance tests): the torso's z axis
 // within about 25 deg of vertical and its centre at 85 % of the standing height or higher.

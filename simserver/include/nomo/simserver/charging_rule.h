@@ -12,16 +12,17 @@
 
 namespace nomo::sim {
 
+// The rule's thresholds in the referee's units (cycles), from the rules: ChargingSettingsOf.
 struct ChargingSettings {
-  double min_speed_m_s = 0.4;              // ChargingMinSpeed
-  double min_ball_speed_angle_deg = 30.0;  // ChargingMinBallSpeedAngle
-  double min_delta_dist_m = 0.05;          // ChargingMinDeltaDist
-  double min_delta_angle_deg = 15.0;       // ChargingMinDeltaAng
-  double immunity_cycles = 50.0;           // ChargingImmunityTime / 0.02 (an int of seconds in the server)
-  double collision_min_cycles = 10.0000001;  // ChargingCollisionMinTime / 0.02, a float: 0.2f / 0.02
-  double max_ball_rules_dist_m = 1.0;      // ChargingMaxBallRulesDist
-  double min_coll_ball_dist_m = 0.1;       // ChargingMinCollBallDist
-  double min_collision_speed_m_s = 0.2;    // ChargingMinCollisionSpeed
+  double min_speed_m_s = 0.0;              // ChargingMinSpeed
+  double min_ball_speed_angle_deg = 0.0;   // ChargingMinBallSpeedAngle
+  double min_delta_dist_m = 0.0;           // ChargingMinDeltaDist
+  double min_delta_angle_deg = 0.0;        // ChargingMinDeltaAng
+  double immunity_cycles = 0.0;            // ChargingImmunityTime / 0.02 (an int of seconds in the server)
+  double collision_min_cycles = 0.0;       // ChargingCollisionMinTime / 0.02, a float: 0.2f / 0.02
+  double max_ball_rules_dist_m = 0.0;      // ChargingMaxBallRulesDist
+  double min_coll_ball_dist_m = 0.0;       // ChargingMinCollBallDist
+  double min_collision_speed_m_s = 0.0;    // ChargingMinCollisionSpeed
 };
 ChargingSettings ChargingSettingsOf(const Rules& rules);
 
