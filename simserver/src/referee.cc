@@ -241,7 +241,7 @@ void Referee::DropBall(Simulation& sim, const std::vector<Player>& players, bool
   ChangeMode(PlayMode::kPlayOn);
 }
 
-const Player* Referee::Toucher(const std::vector<Player>& players, int robot_id) const {
+const Player* Referee::PlayerOf(const std::vector<Player>& players, int robot_id) const {
   for (const Player& p : players) {
     if (p.robot_id == robot_id) return &p;
   }
@@ -460,8 +460,8 @@ void Referee::Charging(Simulation& sim, const std::vector<Player>& players) {
   const int recently_moved = Cycles(rules_.recently_moved_time_s);
   const double area_x = field_.HalfLength() - field_.penalty_length_m;
   for (const RobotContact& contact : sim.physics().robot_contacts()) {
-    const Player* a = Toucher(players, contact.robot_a);
-    const Player* b = Toucher(players, contact.robot_b);
+    const Player* a = PlayerOf(players, contact.robot_a);
+    const Player* b = PlayerOf(players, contact.robot_b);
     if (!a || !b || a->side == b->side || contact.points == 0) continue;
     const std::array<const Player*, 2> pair = a->side == Side::kLeft ? std::array{a, b} : std::array{b, a};
     bool skip = false;
@@ -588,7 +588,7 @@ void Referee::TouchGroups(Simulation& sim, const std::vector<Player>& players) {
     return parent[x] == x ? x : parent[x] = find(parent[x]);
   };
   for (const RobotContact& c : sim.physics().robot_contacts()) {
-    if (Toucher(players, c.robot_a) && Toucher(players, c.robot_b)) parent[find(c.robot_a)] = find(c.robot_b);
+    if (PlayerOf(players, c.robot_a) && PlayerOf(players, c.robot_b)) parent[find(c.robot_a)] = find(c.robot_b);
   }
   std::map<int, std::vector<const Player*>> groups;  // root -> members
   for (const Player& p : players) groups[find(p.robot_id)].push_back(&p);
@@ -693,7 +693,7 @@ void Referee::ClearPlayers(Simulation& sim, const std::vector<Player>& players) 
 void Referee::Fouls(Simulation& sim, const std::vector<Player>& players) {
   CountStanding(sim, players);
   for (const auto& t : sim.physics().ball_touches()) {
-    if (Toucher(players, t.robot)) players_[t.robot].counters.since_ball_touch = 0;
+    if (PlayerOf(players, t.robot)) players_[t.robot].counters.since_ball_touch = 0;
   }
   if (rules_.charging) Charging(sim, players);
   SelfCollisions(sim, players);
@@ -708,7 +708,7 @@ PassModeAnswer Referee::RequestPassMode(const Player& p, Simulation& sim, const 
   const PassModeTeam& team = pass_[p.side == Side::kLeft ? 0 : 1];
   if (state_.game_time_s - team.last_time_s < rules_.pass_mode_retry_wait_time_s) return PassModeAnswer::kTooSoon;
   for (const auto& t : sim.physics().ball_touches()) {
-    const Player* q = Toucher(players, t.robot);
+    const Player* q = PlayerOf(players, t.robot);
     if (q && q->side == p.side) return PassModeAnswer::kTeammateTouching;
   }
   if (sim.ball().Velocity().norm() > rules_.pass_mode_max_ball_speed_m_s) return PassModeAnswer::kBallMoving;
@@ -762,20 +762,13 @@ void Referee::Update(Simulation& sim, const std::vector<Player>& players) {
   if (state_.play_mode != PlayMode::kBeforeKickOff && state_.play_mode != PlayMode::kGameOver) {
     state_.game_time_s = std::round((state_.game_time_s + dt) * 1e6) / 1e6;
   }
-  // Touches this step; the first listed counts as the last toucher.
-  std::optional<int> toucher;
-  for (const auto& t : sim.physics().ball_touches()) {
-    if (Toucher(players, t.robot)) {
-      toucher = t.robot;
-      break;
-    }
-  }
-  const Player* touching = toucher ? Toucher(players, *toucher) : nullptr;
+  // The players touching the ball this step; the first listed counts as the last toucher.
   std::vector<const Player*> touchers;
   for (const auto& t : sim.physics().ball_touches()) {
-    const Player* p = Toucher(players, t.robot);
+    const Player* p = PlayerOf(players, t.robot);
     if (p && std::find(touchers.begin(), touchers.end(), p) == touchers.end()) touchers.push_back(p);
   }
+  const Player* touching = touchers.empty() ? nullptr : touchers.front();
   if (touching) {
     // Kick-off restrictions are lifted by an opponent's touch or a teammate's outside the circle.
     const Eigen::Vector3d b = sim.ball().Position();

@@ -126,7 +126,7 @@ class Referee {
   void RecordFoul(FoulType type, const Player& p);
   void MovePlayer(Simulation& sim, const Player& p, const Eigen::Vector2d& xy_world);
   void PlacePlayer(Simulation& sim, const Player& p, const Pose3& T_world_torso);
-  const Player* Toucher(const std::vector<Player>& players, int robot_id) const;
+  const Player* PlayerOf(const std::vector<Player>& players, int robot_id) const;  // nullptr: not a player
 
   FieldGeometry field_;
   Rules rules_;
