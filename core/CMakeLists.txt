@@ -1,6 +1,7 @@
 # nomo::core, layer 0: vocabulary. Third-party: Eigen and toml++ only.
 nomo_add_library(core
   SOURCES
+    src/attitude.cc
     src/config.cc
     src/field.cc
     src/joint_id.cc

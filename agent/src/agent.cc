@@ -20,6 +20,9 @@ Result<std::unique_ptr<Agent>> Agent::Create(const AgentOptions& o) {
   auto field = LoadFieldGeometry(o.config_dir + "/field.toml");
   if (!field) return field.error();
   a->field_ = *field;
+  auto imu = LoadAttitudeConfig(o.config_dir + "/imu.toml");
+  if (!imu) return imu.error();
+  a->attitude_ = AttitudeFilter(*imu);
   auto wm = LoadWorldModelConfig(o.config_dir + "/worldmodel.toml");
   if (!wm) return wm.error();
   a->world_model_ = std::make_unique<WorldModel>(a->field_, a->model_, *wm, o.team_name);
@@ -38,7 +41,8 @@ const Actions& Agent::Step(const Perception& p) {
   last_time_s_ = p.server_time_s;
   ++cycles_;
 
-  const WorldState& w = world_model_->Update(p, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s});
+  const Attitude& attitude = attitude_.Update(p, dt);
+  const WorldState& w = world_model_->Update(p, attitude, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s});
   const strategy::PlayerContext context{{field_, team_, motion_->Limits(), options_.strategy}, options_.behavior, motion_status_};
   intent_ = strategy::PlayerIntent(w, context, memory_);
   if (intent_.beam_in_team) {
@@ -48,7 +52,7 @@ const Actions& Agent::Step(const Perception& p) {
   }
   actions_.pass = intent_.request_pass_mode;
   request_ = skills_->Execute(intent_, w, p.server_time_s);
-  motion_status_ = motion_->Step(request_, p, dt, actions_.joint_velocity_rad_s);
+  motion_status_ = motion_->Step(request_, p, attitude, dt, actions_.joint_velocity_rad_s);
   return actions_;
 }
 

@@ -28,12 +28,12 @@ void BallFilter::Predict(double dt) {
 }
 
 void BallFilter::Update(const Eigen::Vector2d& z, const Eigen::Matrix2d& R) {
-  if (!known_ || (z - x_.head<2>()).norm() > config_.jump_gate_m + 3.0 * std::sqrt(P_.topLeftCorner<2, 2>().trace())) {
+  if (!known_ || (z - x_.head<2>()).norm() > config_.jump_gate_m + config_.jump_gate_sigmas * std::sqrt(P_.topLeftCorner<2, 2>().trace())) {
     known_ = true;
     x_ << z, 0.0, 0.0;
     P_.setZero();
     P_.topLeftCorner<2, 2>() = R;
-    P_(2, 2) = P_(3, 3) = 4.0;  // (2 m/s)^2: the velocity is unknown
+    P_(2, 2) = P_(3, 3) = config_.new_track_speed_sigma_m_s * config_.new_track_speed_sigma_m_s;
     return;
   }
   Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();

@@ -44,7 +44,7 @@ void PlayerTracker::Observe(bool teammate, int unum, const std::array<std::optio
   const double dt = time_s - t.last_seen_s;
   if (!fresh && dt > 1e-6 && dt < 1.0) {
     const Eigen::Vector2d v = (*position - t.position_m) / dt;
-    t.velocity_m_s = 0.7 * t.velocity_m_s + 0.3 * v;
+    t.velocity_m_s = (1.0 - config_.velocity_weight) * t.velocity_m_s + config_.velocity_weight * v;
   } else {
     t.velocity_m_s.setZero();
   }
@@ -52,13 +52,13 @@ void PlayerTracker::Observe(bool teammate, int unum, const std::array<std::optio
   t.teammate = teammate;
   t.position_m = *position;
   if (heading) t.heading_rad = heading;
-  if (p[kHead]) t.fallen = p[kHead]->z() < fallen_head_height_m_;
+  if (p[kHead]) t.fallen = p[kHead]->z() < config_.fallen_head_height_m;
   t.last_seen_s = time_s;
 }
 
 void PlayerTracker::Age(double time_s) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    it = time_s - it->second.last_seen_s > forget_after_s_ ? tracks_.erase(it) : std::next(it);
+    it = time_s - it->second.last_seen_s > config_.forget_after_s ? tracks_.erase(it) : std::next(it);
   }
 }
 

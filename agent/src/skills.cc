@@ -11,8 +11,6 @@ namespace nomo::agent {
 namespace {
 
 // The head's pitch for a ball closer than this is that for a ball this far (no look straight down).
-constexpr double kMinBallRangeM = 0.1;
-
 // A point in the robot's ground frame: x forward, y to the left.
 Eigen::Vector2d InRobot(const Pose2& me, const Eigen::Vector2d& p) { return me.Inverse() * p; }
 
@@ -32,6 +30,20 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.dribble_corridor_m = t.Double("dribble_corridor_m", 0.0, 1.0, c.dribble_corridor_m);
   c.dribble_min_speed_fraction = t.Double("dribble_min_speed_fraction", 0.0, 1.0, c.dribble_min_speed_fraction);
   c.arrive_m = t.Double("arrive_m", 0.0, 1.0, c.arrive_m);
+  c.arrive_heading_rad = DegToRad(t.Double("arrive_heading_deg", 0.0, 90.0, RadToDeg(c.arrive_heading_rad)));
+  c.far_stop_bearing_rad = DegToRad(t.Double("far_stop_bearing_deg", 1.0, 180.0, RadToDeg(c.far_stop_bearing_rad)));
+  c.min_speed_fraction = t.Double("min_speed_fraction", 0.0, 1.0, c.min_speed_fraction);
+  c.dribble_behind_m = t.Double("dribble_behind_m", 0.0, 1.0, c.dribble_behind_m);
+  c.dribble_corridor_widening = t.Double("dribble_corridor_widening", 0.0, 2.0, c.dribble_corridor_widening);
+  c.dribble_corridor_from_m = t.Double("dribble_corridor_from_m", 0.0, 5.0, c.dribble_corridor_from_m);
+  c.dribble_heading_rad = DegToRad(t.Double("dribble_heading_deg", 0.0, 180.0, RadToDeg(c.dribble_heading_rad)));
+  c.around_from_m = t.Double("around_from_m", 0.0, 2.0, c.around_from_m);
+  c.kick_fallback_dribble_s = t.Double("kick_fallback_dribble_s", 0.0, 60.0, c.kick_fallback_dribble_s);
+  c.kick_behind_tolerance_m = t.Double("kick_behind_tolerance_m", 0.0, 0.2, c.kick_behind_tolerance_m);
+  c.lineup_near_m = t.Double("lineup_near_m", 0.0, 5.0, c.lineup_near_m);
+  c.lineup_in_front_m = t.Double("lineup_in_front_m", 0.0, 2.0, c.lineup_in_front_m);
+  c.lineup_speed_fraction = t.Double("lineup_speed_fraction", 0.0, 1.0, c.lineup_speed_fraction);
+  c.head_track_min_range_m = t.Double("head_track_min_range_m", 0.01, 5.0, c.head_track_min_range_m);
   c.kick_forward_tolerance_m = t.Double("kick_forward_tolerance_m", 0.0, 0.2, c.kick_forward_tolerance_m);
   c.kick_side_tolerance_m = t.Double("kick_side_tolerance_m", 0.0, 0.2, c.kick_side_tolerance_m);
   c.kick_heading_tolerance_rad = DegToRad(t.Double("kick_heading_tolerance_deg", 0.0, 45.0, RadToDeg(c.kick_heading_tolerance_rad)));
@@ -58,7 +70,7 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
 void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) {
   const Eigen::Vector2d d = InRobot(me, target.translation());
   const double dist = d.norm();
-  const double vmax = limits_.max_forward_m_s * std::clamp(speed_fraction, 0.1, 1.0);
+  const double vmax = limits_.max_forward_m_s * std::clamp(speed_fraction, config_.min_speed_fraction, 1.0);
   r.motion = LocomotionRequest::Motion::kWalk;
   if (dist > config_.far_m) {
     // Far: turn towards the target and walk, slower while the bearing is large.
@@ -79,14 +91,14 @@ void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, L
       return;
     }
     r.turn_rad_s = std::clamp(config_.far_turn_gain_per_s * bearing, -limits_.max_turn_rad_s, limits_.max_turn_rad_s);
-    r.forward_m_s = vmax * std::clamp(1.0 - std::abs(bearing) / 1.0, 0.0, 1.0);
+    r.forward_m_s = vmax * std::clamp(1.0 - std::abs(bearing) / config_.far_stop_bearing_rad, 0.0, 1.0);
     r.side_m_s = 0.0;
     return;
   }
   straight_run_ = false;
   // Near: omnidirectional, and face the target heading.
   const double heading_error = AngleDifference(target.heading(), me.heading());
-  if (dist < config_.arrive_m && std::abs(heading_error) < 0.15) {
+  if (dist < config_.arrive_m && std::abs(heading_error) < config_.arrive_heading_rad) {
     r.motion = LocomotionRequest::Motion::kStand;
     return;
   }
@@ -105,8 +117,8 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
   const double along = rel.dot(g);    // negative: behind the ball
   const double across = rel.dot(n);
   const double heading = std::atan2(g.y(), g.x());
-  if (along < -0.05 && std::abs(across) < config_.dribble_corridor_m + 0.1 * std::max(0.0, -along - 0.3) &&
-      std::abs(AngleDifference(heading, me.heading())) < 0.6) {
+  const double corridor = config_.dribble_corridor_m + config_.dribble_corridor_widening * std::max(0.0, -along - config_.dribble_corridor_from_m);
+  if (along < -config_.dribble_behind_m && std::abs(across) < corridor && std::abs(AngleDifference(heading, me.heading())) < config_.dribble_heading_rad) {
     // Behind the ball and facing the target: walk through it.
     GoTo(me, Pose2(ball + g * config_.through_ball_m, heading), 1.0, r);
     r.motion = LocomotionRequest::Motion::kWalk;
@@ -115,7 +127,7 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
   }
   // Get behind it, around the ball if we are in front of it.
   Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
-  if (along > -0.15) approach += n * (across >= 0 ? config_.around_ball_m : -config_.around_ball_m);
+  if (along > -config_.around_from_m) approach += n * (across >= 0 ? config_.around_ball_m : -config_.around_ball_m);
   GoTo(me, Pose2(approach, heading), 1.0, r);
 }
 
@@ -134,18 +146,19 @@ bool Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, Loco
   const double f_err = b.x() - limits_.kick_spot_forward_m;
   const double s_err = b.y() - side;
   const double h_err = AngleDifference(heading, me.heading());
-  if (f_err > -0.005 && f_err < config_.kick_forward_tolerance_m && std::abs(s_err) < config_.kick_side_tolerance_m &&
+  if (f_err > -config_.kick_behind_tolerance_m && f_err < config_.kick_forward_tolerance_m && std::abs(s_err) < config_.kick_side_tolerance_m &&
       std::abs(h_err) < config_.kick_heading_tolerance_rad) {
     r.motion = kick_left_ ? LocomotionRequest::Motion::kKickLeft : LocomotionRequest::Motion::kKickRight;
     return true;
   }
   const double along = (me.translation() - ball).dot(g);
-  if (along > -0.1 || (me.translation() - spot).norm() > 0.6) {
+  const bool far = (me.translation() - spot).norm() > config_.lineup_near_m;
+  if (along > -config_.lineup_in_front_m || far) {
     Dribble(w, ball + g, r);  // far or in front: the dribble approach brings us behind the ball
-    if ((me.translation() - spot).norm() > 0.6) return false;
+    if (far) return false;
   }
   // Close: fine omnidirectional steps onto the spot, slowly.
-  GoTo(me, Pose2(spot, heading), 0.3, r);
+  GoTo(me, Pose2(spot, heading), config_.lineup_speed_fraction, r);
   r.motion = LocomotionRequest::Motion::kWalk;
   r.forward_m_s = std::clamp(InRobot(me, spot).x(), -config_.lineup_forward_m_s, config_.lineup_forward_m_s);
   r.side_m_s = std::clamp(InRobot(me, spot).y(), -config_.lineup_side_m_s, config_.lineup_side_m_s);
@@ -158,7 +171,7 @@ void Skills::Head(const Intent& intent, const WorldState& w, double t, Locomotio
     const Eigen::Vector2d b = InRobot(w.self.pose_in_team, w.ball.position_in_team_m);
     r.head_yaw_rad = std::clamp(std::atan2(b.y(), b.x()), -config_.head_track_max_yaw_rad, config_.head_track_max_yaw_rad);
     const double eye_m = std::max(w.self.torso_height_m, config_.head_track_min_torso_m) + config_.head_above_torso_m;
-    r.head_pitch_rad = std::clamp(-std::atan2(eye_m, std::max(b.norm(), kMinBallRangeM)) + config_.head_pitch_offset_rad,
+    r.head_pitch_rad = std::clamp(-std::atan2(eye_m, std::max(b.norm(), config_.head_track_min_range_m)) + config_.head_pitch_offset_rad,
                                   config_.head_track_min_pitch_rad, config_.head_track_max_pitch_rad);
     return;
   }
@@ -199,7 +212,7 @@ LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, dou
       if (LineUpKick(w, intent.ball_target_in_team_m, r)) {
         lineup_started_s_ = -1.0;
       } else if (t - lineup_started_s_ > config_.kick_lineup_timeout_s) {
-        dribble_until_s_ = t + 3.0;  // lining up takes too long (the ball moves, the walk drifts)
+        dribble_until_s_ = t + config_.kick_fallback_dribble_s;  // lining up takes too long (the ball moves, the walk drifts)
         lineup_started_s_ = -1.0;
       }
       break;

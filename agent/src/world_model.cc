@@ -25,14 +25,23 @@ Result<WorldModelConfig> LoadWorldModelConfig(const std::string& file) {
   c.ball.measurement_sigma_m = b.Double("measurement_sigma_m", 1e-4, 1.0, c.ball.measurement_sigma_m);
   c.ball.measurement_sigma_per_m = b.Double("measurement_sigma_per_m", 0.0, 1.0, c.ball.measurement_sigma_per_m);
   c.ball.jump_gate_m = b.Double("jump_gate_m", 0.01, 100.0, c.ball.jump_gate_m);
+  c.ball.jump_gate_sigmas = b.Double("jump_gate_sigmas", 0.0, 100.0, c.ball.jump_gate_sigmas);
+  c.ball.new_track_speed_sigma_m_s = b.Double("new_track_speed_sigma_m_s", 0.01, 100.0, c.ball.new_track_speed_sigma_m_s);
+  ConfigTable q = (*doc)->Root().Table("players");
+  c.players.fallen_head_height_m = q.Double("fallen_head_height_m", 0.0, 1.0, c.players.fallen_head_height_m);
+  c.players.forget_after_s = q.Double("forget_after_s", 0.1, 600.0, c.players.forget_after_s);
+  c.players.velocity_weight = q.Double("velocity_weight", 0.0, 1.0, c.players.velocity_weight);
   ConfigTable s = (*doc)->Root().Table("self");
   c.odometry_sigma_fraction = s.Double("odometry_sigma_fraction", 0.0, 10.0, c.odometry_sigma_fraction);
   c.odometry_sigma_m_per_s = s.Double("odometry_sigma_m_per_s", 0.0, 10.0, c.odometry_sigma_m_per_s);
   c.heading_sigma_rad_per_s = DegToRad(s.Double("heading_sigma_deg_per_s", 0.0, 100.0, RadToDeg(c.heading_sigma_rad_per_s)));
-  c.tilt_correction_per_s = s.Double("tilt_correction_per_s", 0.0, 50.0, c.tilt_correction_per_s);
+  c.imu_tilt_pull_per_s = s.Double("imu_tilt_pull_per_s", 0.0, 50.0, c.imu_tilt_pull_per_s);
   c.tilt_prior_sigma_rad = DegToRad(s.Double("tilt_prior_sigma_deg", 0.01, 90.0, RadToDeg(c.tilt_prior_sigma_rad)));
   c.height_prior_sigma_m = s.Double("height_prior_sigma_m", 1e-4, 1.0, c.height_prior_sigma_m);
-  c.fallen_tilt_rad = DegToRad(s.Double("fallen_tilt_deg", 10.0, 90.0, RadToDeg(c.fallen_tilt_rad)));
+  c.fallen_tilt_prior_sigma_rad = DegToRad(s.Double("fallen_tilt_prior_sigma_deg", 0.01, 90.0, RadToDeg(c.fallen_tilt_prior_sigma_rad)));
+  c.fallen_height_prior_sigma_m = s.Double("fallen_height_prior_sigma_m", 0.001, 1.0, c.fallen_height_prior_sigma_m);
+  c.fix_max_cost = s.Double("fix_max_cost", 0.1, 1e6, c.fix_max_cost);
+  c.kickoff_ball_sigma_m = s.Double("kickoff_ball_sigma_m", 0.0, 5.0, c.kickoff_ball_sigma_m);
   c.lost_position_sigma_m = s.Double("lost_position_sigma_m", 0.01, 100.0, c.lost_position_sigma_m);
   c.lost_heading_sigma_rad = DegToRad(s.Double("lost_heading_sigma_deg", 0.1, 180.0, RadToDeg(c.lost_heading_sigma_rad)));
   c.fix_gate_sigmas = s.Double("fix_gate_sigmas", 1.0, 100.0, c.fix_gate_sigmas);
@@ -60,7 +69,8 @@ Eigen::Matrix3d Upright(double h) { return Eigen::AngleAxisd(h - kPi / 2.0, Eige
 
 WorldModel::WorldModel(const FieldGeometry& field, const RobotModel& model, const WorldModelConfig& config, std::string team)
     : field_(field), model_(model), config_(config), team_(std::move(team)), localizer_(field, config.localizer),
-      ball_(config.ball) {
+      ball_(config.ball),
+      players_(config.players) {
   for (std::size_t i = 0; i < model_.bodies.size(); ++i) {
     const std::string& n = model_.bodies[i].name;
     if (n.find("foot") != std::string::npos || n.find("toe") != std::string::npos) foot_bodies_.push_back(static_cast<int>(i));
@@ -101,22 +111,18 @@ double WorldModel::KinematicHeight(const std::vector<Pose3>& bodies) const {
   return -lowest;
 }
 
-void WorldModel::Predict(const Perception& p, const Odometry& odometry, double dt) {
+void WorldModel::Predict(const Attitude& attitude, const Odometry& odometry, double dt) {
   Eigen::Matrix3d R = T_world_torso_.RotationMatrix();
-  // Gyro: angular velocity in the torso frame.
-  if (p.gyro_in_torso_rad_s) R = R * Exp(*p.gyro_in_torso_rad_s * dt);
-  // Accelerometer: at rest it reads +g along the world's up axis; pull the tilt towards that.
-  if (p.accel_in_torso_m_s2) {
-    const Eigen::Vector3d up = R * *p.accel_in_torso_m_s2;
-    const double n = up.norm();
-    if (n > 7.0 && n < 12.5) {
-      const Eigen::Vector3d axis = (up / n).cross(Eigen::Vector3d::UnitZ());
-      const double s = axis.norm();
-      if (s > 1e-9) {
-        const double angle = std::asin(std::min(s, 1.0)) * std::min(1.0, config_.tilt_correction_per_s * dt);
-        R = Exp(axis / s * angle) * R;
-      }
-    }
+  if (attitude.valid) {
+    // The gyro turns the whole torso (heading included); then the tilt moves towards the attitude's
+    // (the smallest rotation that brings its gravity direction to the world's up) at imu_tilt_pull_per_s.
+    // Not all the way: the tilt the vision fixes solve for (with the camera's calibration error in it)
+    // is the one the next fix is compared with.
+    R = R * Exp(attitude.gyro_rad_s * dt);
+    const Eigen::Vector3d up = R * attitude.up_in_torso;
+    const Eigen::Vector3d axis = up.cross(Eigen::Vector3d::UnitZ());
+    const double s = axis.norm();
+    if (s > 1e-9) R = Exp(axis / s * std::atan2(s, up.z()) * std::min(1.0, config_.imu_tilt_pull_per_s * dt)) * R;
   }
   const double h = HeadingOfForwardY(R);
   const Eigen::Vector2d fwd(std::cos(h), std::sin(h)), left(-std::sin(h), std::cos(h));
@@ -135,10 +141,9 @@ void WorldModel::Predict(const Perception& p, const Odometry& odometry, double d
   covariance_ = F * covariance_ * F.transpose() + Q;
 }
 
-void WorldModel::Correct(const Vision& vision, const Pose3& T_torso_head, double time_s) {
-  const bool fallen = Tilt(T_world_torso_.RotationMatrix()) > config_.fallen_tilt_rad;
-  const double height_sigma = fallen ? 0.15 : config_.height_prior_sigma_m;
-  const double tilt_sigma = fallen ? 3.0 * config_.tilt_prior_sigma_rad : config_.tilt_prior_sigma_rad;
+void WorldModel::Correct(const Vision& vision, const Pose3& T_torso_head, bool fallen, double time_s) {
+  const double height_sigma = fallen ? config_.fallen_height_prior_sigma_m : config_.height_prior_sigma_m;
+  const double tilt_sigma = fallen ? config_.fallen_tilt_prior_sigma_rad : config_.tilt_prior_sigma_rad;
   std::optional<Localization> fix;
   if (have_pose_ && !state_.self.lost) {
     PosePrior prior{T_world_torso_, covariance_, height_sigma, tilt_sigma};
@@ -151,7 +156,7 @@ void WorldModel::Correct(const Vision& vision, const Pose3& T_torso_head, double
                               AngleDifference(HeadingOfForwardY(fix->T_world_torso.RotationMatrix()),
                                               HeadingOfForwardY(T_world_torso_.RotationMatrix())));
       const double m2 = e.dot((covariance_ + fix->covariance_xy_yaw).ldlt().solve(e));
-      const bool suspect = m2 > config_.fix_gate_sigmas * config_.fix_gate_sigmas || fix->cost > 25.0;
+      const bool suspect = m2 > config_.fix_gate_sigmas * config_.fix_gate_sigmas || fix->cost > config_.fix_max_cost;
       suspect_fixes_ = suspect ? suspect_fixes_ + 1 : 0;
       if (suspect && suspect_fixes_ < config_.suspect_fixes_to_relocalise) fix.reset();
     }
@@ -210,14 +215,14 @@ void WorldModel::OnPlayMode(PlayMode previous, PlayMode now) {
     case PlayMode::kKickOffRight:
     case PlayMode::kGoalLeft:
     case PlayMode::kGoalRight:
-      ball_.Reset(Eigen::Vector2d::Zero(), 0.05);
+      ball_.Reset(Eigen::Vector2d::Zero(), config_.kickoff_ball_sigma_m);
       break;
     default:
       break;
   }
 }
 
-const WorldState& WorldModel::Update(const Perception& p, const Odometry& odometry) {
+const WorldState& WorldModel::Update(const Perception& p, const Attitude& attitude, const Odometry& odometry) {
   const double dt = last_time_s_ < 0 ? kCycleSeconds : std::clamp(p.server_time_s - last_time_s_, 0.0, 1.0);
   last_time_s_ = p.server_time_s;
   state_.server_time_s = p.server_time_s;
@@ -232,8 +237,8 @@ const WorldState& WorldModel::Update(const Perception& p, const Odometry& odomet
   OnPlayMode(previous, p.game.play_mode);
 
   const std::vector<Pose3> bodies = loco::ForwardKinematics(model_, p.joint_angle_rad);
-  Predict(p, odometry, dt);
-  const bool fallen = Tilt(T_world_torso_.RotationMatrix()) > config_.fallen_tilt_rad;
+  Predict(attitude, odometry, dt);
+  const bool fallen = attitude.fallen;
   if (!fallen) {
     Eigen::Vector3d t = T_world_torso_.translation();
     t.z() = KinematicHeight(bodies);
@@ -243,7 +248,7 @@ const WorldState& WorldModel::Update(const Perception& p, const Odometry& odomet
 
   const Pose3 T_torso_head = bodies[static_cast<std::size_t>(head_body_)];
   if (p.vision) {
-    Correct(*p.vision, T_torso_head, p.server_time_s);
+    Correct(*p.vision, T_torso_head, fallen, p.server_time_s);
     const Pose3 T_world_head = T_world_torso_ * T_torso_head;
     TrackBall(*p.vision, T_world_head);
     TrackPlayers(*p.vision, T_world_head, p.server_time_s);

@@ -20,7 +20,7 @@ double Approach(double current, double target, double max_delta) {
 
 }  // namespace
 
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope, WalkSprint* sprint, FallDetectorConfig* fall) {
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope, WalkSprint* sprint) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();
   ConfigTable s = (*doc)->Root().Table("steering");
@@ -53,14 +53,6 @@ Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* env
   gear.max_side_fraction = sp.Double("max_side_fraction", 0.0, 1.0, gear.max_side_fraction);
   gear.slowed_margin_m_s = sp.Double("slowed_margin_m_s", 0.0, 1.0, gear.slowed_margin_m_s);
   if (sprint) *sprint = gear;
-  ConfigTable f = (*doc)->Root().Table("fall");
-  FallDetectorConfig fd;
-  fd.up_filter_s = f.Double("up_filter_s", 0.0, 2.0, fd.up_filter_s);
-  fd.upright_max_tilt_rad = DegToRad(f.Double("upright_max_tilt_deg", 5.0, 85.0, RadToDeg(fd.upright_max_tilt_rad)));
-  fd.lying_min_tilt_rad = DegToRad(f.Double("lying_min_tilt_deg", 5.0, 90.0, RadToDeg(fd.lying_min_tilt_rad)));
-  fd.spinning_rate_rad_s = f.Double("spinning_rate_rad_s", 0.1, 50.0, fd.spinning_rate_rad_s);
-  if (fd.lying_min_tilt_rad < fd.upright_max_tilt_rad) f.Fail("lying_min_tilt_deg", "must not be below upright_max_tilt_deg");
-  if (fall) *fall = fd;
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return w;
 }
@@ -153,25 +145,9 @@ double CpgWalk::DesignPhase(double phase, double duty) {
   return kPi * (since_support - support) / (kTwoPi - support);
 }
 
-void CpgWalk::Sense(const Perception& p) {
-  if (p.gyro_in_torso_rad_s) SetMeasuredYawRate(p.gyro_in_torso_rad_s->z());
-  if (!params_.feedback.Any() || !p.gyro_in_torso_rad_s || !p.accel_in_torso_m_s2) return;
-  // Torso x is right, y forward, z up: pitch (nose up) about x, roll (right side down) about y.
-  const Eigen::Vector3d& g = *p.gyro_in_torso_rad_s;
-  const Eigen::Vector3d& a = *p.accel_in_torso_m_s2;
-  const double pitch_acc = std::atan2(a.y(), a.z());
-  const double roll_acc = std::atan2(-a.x(), a.z());
-  constexpr double kRateFilter = 0.5;   // per cycle: low-pass of the gyro (the wire's 0.01 deg/s steps)
-  constexpr double kAccelWeight = 0.04;  // per cycle: the accelerometer's pull on the integrated gyro
-  pitch_rate_ += kRateFilter * (g.x() - pitch_rate_);
-  roll_rate_ += kRateFilter * (g.y() - roll_rate_);
-  if (!attitude_valid_) {
-    pitch_rad_ = pitch_acc;
-    roll_rad_ = roll_acc;
-    attitude_valid_ = true;
-  }
-  pitch_rad_ = (1.0 - kAccelWeight) * (pitch_rad_ + g.x() * kCycleSeconds) + kAccelWeight * pitch_acc;
-  roll_rad_ = (1.0 - kAccelWeight) * (roll_rad_ + g.y() * kCycleSeconds) + kAccelWeight * roll_acc;
+void CpgWalk::Sense(const Attitude& attitude) {
+  SetMeasuredYawRate(attitude.gyro_rad_s.z());
+  attitude_ = attitude;
 }
 
 void CpgWalk::StandPose(PerJoint<double>& targets) const {
@@ -207,7 +183,7 @@ void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, d
   // Lateral sway at hips and ankles (the sole stays level).
   targets.Set(ids[1], targets[ids[1]] + roll);
   targets.Set(ids[5], targets[ids[5]] - roll);
-  if (params_.feedback.Any() && attitude_valid_) {
+  if (params_.feedback.Any() && attitude_.valid) {
     // Feedback, faded in with the gait: the torso's pitch and roll off their reference (UpdateFeedbackErrors)
     // are met at the hips and ankles (signs and sizes are the tuner's).
     const WalkFeedback& f = params_.feedback;
@@ -219,16 +195,16 @@ void CpgWalk::LegTargets(Side leg, double phase, double alpha, double lateral, d
 }
 
 void CpgWalk::UpdateFeedbackErrors() {
-  if (!params_.feedback.Any() || !attitude_valid_) return;
+  if (!params_.feedback.Any() || !attitude_.valid) return;
   if (params_.feedback.reference == FeedbackReference::kTilt) {
-    feedback_error_ = {pitch_rad_ + params_.r_rad, pitch_rate_, roll_rad_, roll_rate_};
+    feedback_error_ = {attitude_.pitch_rad + params_.r_rad, attitude_.rate_rad_s.x(), attitude_.roll_rad, attitude_.rate_rad_s.y()};
     return;
   }
   // Against the stride: the stretch of the left leg's phase this cycle is in. Its first visit only
   // records the attitude (no error yet); later ones answer the departure from the average, then learn.
   const double phase = PhaseOscillators::Wrap(state_.left_phase);
   const auto bin = std::min(kStrideBins - 1, static_cast<std::size_t>(phase / kTwoPi * static_cast<double>(kStrideBins)));
-  const std::array<double, 4> now = {pitch_rad_, pitch_rate_, roll_rad_, roll_rate_};
+  const std::array<double, 4> now = {attitude_.pitch_rad, attitude_.rate_rad_s.x(), attitude_.roll_rad, attitude_.rate_rad_s.y()};
   auto& usual = stride_attitude_[bin];
   if (stride_visits_[bin]++ == 0) usual = now;
   for (std::size_t i = 0; i < now.size(); ++i) {

@@ -138,31 +138,4 @@ bool MotionPlayer::Step(double dt, PerJoint<double>& targets) {
   return true;
 }
 
-Posture FallDetector::Update(const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro, double dt) {
-  if (acc.norm() > 1.0 && acc.allFinite()) {
-    const double k = config_.up_filter_s > 0.0 ? std::min(1.0, dt / config_.up_filter_s) : 1.0;
-    up_ = ((1.0 - k) * up_ + k * acc.normalized()).normalized();
-  }
-  tilt_ = std::acos(std::clamp(up_.z(), -1.0, 1.0));
-  const bool spinning = gyro.allFinite() && gyro.head<2>().norm() > config_.spinning_rate_rad_s;
-  if (tilt_ < config_.upright_max_tilt_rad) {
-    posture_ = spinning ? Posture::kFalling : Posture::kUpright;
-    lying_s_ = 0.0;
-    return posture_;
-  }
-  if (tilt_ < config_.lying_min_tilt_rad || spinning) {
-    posture_ = Posture::kFalling;
-    lying_s_ = 0.0;
-    return posture_;
-  }
-  lying_s_ += dt;
-  // Face down: the torso's forward axis (+y) points at the ground, so "up" has a negative y component.
-  if (std::abs(up_.y()) >= std::abs(up_.x())) {
-    posture_ = up_.y() < 0 ? Posture::kLyingOnFront : Posture::kLyingOnBack;
-  } else {
-    posture_ = Posture::kLyingOnSide;
-  }
-  return posture_;
-}
-
 }  // namespace nomo::loco

@@ -18,12 +18,10 @@ Result<std::unique_ptr<MotionController>> MotionController::Create(const RobotMo
   if (!params) return params.error();
   WalkEnvelope envelope;
   WalkSprint sprint;
-  FallDetectorConfig fall;
-  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope, &sprint, &fall);
+  auto steering = LoadWalkSteering(config_dir + "/locomotion.toml", &envelope, &sprint);
   if (!steering) return steering.error();
   std::unique_ptr<MotionController> c(new MotionController(model, *params, *steering, envelope));
   c->sprint_ = sprint;
-  c->fall_ = FallDetector(fall);
   const std::string sprint_file = config_dir + "/walk/sprint_type" + std::to_string(model.type) + ".toml";
   if (std::filesystem::exists(sprint_file)) {
     auto sprint_params = LoadWalkParameters(sprint_file, model);
@@ -121,9 +119,9 @@ void MotionController::LeaveSprint() {
 WalkRequest MotionController::Gear(const LocomotionRequest& request, const WalkRequest& enveloped, double dt) {
   if (!sprint_params_) return enveloped;
   const double top = limits_.max_forward_m_s;
-  // "Falling" counts: the fall detector says so for any pitch or roll rate above 2 rad/s, which a fast
+  // "Falling" counts: the posture says so for any pitch or roll rate above 2 rad/s, which a fast
   // gait's torso reaches on its own; a real fall ends lying, and that leaves the sprint.
-  const Posture posture = fall_.posture();
+  const Posture posture = posture_;
   const bool on_feet = posture == Posture::kUpright || posture == Posture::kFalling;
   const bool qualifies = request.motion == LocomotionRequest::Motion::kWalk && on_feet &&
                          request.forward_m_s >= sprint_.min_forward_fraction * top &&
@@ -179,13 +177,14 @@ MotionStatus MotionController::Status() const {
   return s;
 }
 
-MotionStatus MotionController::Step(const LocomotionRequest& request, const Perception& p, double dt, PerJoint<double>& velocities) {
-  if (p.accel_in_torso_m_s2 && p.gyro_in_torso_rad_s) fall_.Update(*p.accel_in_torso_m_s2, *p.gyro_in_torso_rad_s, dt);
-  walk_.Sense(p);
+MotionStatus MotionController::Step(const LocomotionRequest& request, const Perception& p, const Attitude& attitude, double dt,
+                                    PerJoint<double>& velocities) {
+  posture_ = attitude.posture;
+  walk_.Sense(attitude);
 
   if (!player_.active()) {
-    const Posture posture = fall_.posture();
-    const bool lying = posture == Posture::kLyingOnFront || posture == Posture::kLyingOnBack || posture == Posture::kLyingOnSide;
+    const Posture posture = posture_;
+    const bool lying = IsLying(posture);
     if (lying && request.motion == LocomotionRequest::Motion::kGetUp) {
       const KeyframeMotion* m = posture == Posture::kLyingOnBack ? getup_back_.get() : getup_front_.get();
       if (m) {
@@ -209,14 +208,14 @@ MotionStatus MotionController::Step(const LocomotionRequest& request, const Perc
     walk_pd_.Reset();
   }
 
-  const Posture posture = fall_.posture();
+  const Posture posture = posture_;
   WalkRequest walk_request;
   if (request.motion == LocomotionRequest::Motion::kWalk && posture == Posture::kUpright) {
     const LocomotionRequest safe = Envelope(request);
     walk_request = {safe.forward_m_s, safe.side_m_s, safe.turn_rad_s};
   }
   walk_request = Gear(request, walk_request, dt);
-  const bool lying = posture != Posture::kUpright && posture != Posture::kFalling;
+  const bool lying = IsLying(posture);
   if (lying) walk_.Reset();
   walk_.Step(walk_request, dt, targets_);
   if (lying) RollArmsOut(targets_, kLyingArmsOutRad);  // out of the thighs' way until a get-up takes over

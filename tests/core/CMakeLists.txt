@@ -2,6 +2,7 @@ if(NOMO_BUILD_TESTS)
 nomo_add_test(nomo_core_test
   SOURCES
     angles_test.cc
+    attitude_test.cc
     config_test.cc
     field_test.cc
     play_mode_test.cc

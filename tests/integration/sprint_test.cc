@@ -48,11 +48,12 @@ SprintRun RunSprint(int type, const std::string& config_dir, double straight_s, 
   // Variants: the start heading and the standing time differ, so the gait meets the shift in
   // another state each time (the walk is chaotic: one run says little).
   sim::LockstepWorld world(model, -8.0, 0.0, 0.02 * (variant % 5 - 2));  // facing about +x
+  AttitudeFilter imu;
   PerJoint<double> v;
   SprintRun r;
   bool turning = false;
   auto step = [&](const LocomotionRequest& q) {
-    mc->Step(q, world.perception(), kCycleSeconds, v);
+    mc->Step(q, world.perception(), imu.Update(world.perception(), kCycleSeconds), kCycleSeconds, v);
     world.Act(v);
     world.Step();
     (turning ? r.fell_turning : r.fell) |= world.robot().TorsoPose().translation().z() < 0.25;

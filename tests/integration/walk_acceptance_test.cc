@@ -31,6 +31,7 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
   EXPECT_TRUE(steering.ok()) << steering.error().message;
   loco::CpgWalk walk(model, *params, steering.ok() ? *steering : loco::WalkSteering{});
   auto pd = loco::PdController::ForWalk(model, *params);
+  AttitudeFilter imu;
   PerJoint<double> targets, velocities;
   WalkRun r;
   auto heading = [&] { return world.robot().TorsoPose().ToPose2(Eigen::Vector3d::UnitY()).heading(); };
@@ -39,7 +40,7 @@ WalkRun Walk(int type, const loco::WalkRequest& request, int cycles) {
       r.start = world.robot().TorsoPose().translation().head<2>();
     }
     const double before = heading();
-    walk.Sense(world.perception());
+    walk.Sense(imu.Update(world.perception(), kCycleSeconds));
     walk.Step(n < 50 ? loco::WalkRequest{} : request, kCycleSeconds, targets);
     pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, velocities);
     world.Act(velocities);
@@ -98,11 +99,12 @@ TEST(CurveWalkTest, StopsFromFullSpeedAndStands) {
   sim::LockstepWorld world(model, -5.0, 0.0, 0.0);
   loco::CpgWalk walk(model, params);
   auto pd = loco::PdController::ForWalk(model, params);
+  AttitudeFilter imu;
   PerJoint<double> targets, velocities;
   bool fell = false;
   for (int n = 0; n < 700; ++n) {
     const loco::WalkRequest request = n < 300 ? loco::WalkRequest{0.4, 0, 0} : loco::WalkRequest{};
-    walk.Sense(world.perception());
+    walk.Sense(imu.Update(world.perception(), kCycleSeconds));
     walk.Step(request, kCycleSeconds, targets);
     pd.Command(targets, world.perception().joint_angle_rad, kCycleSeconds, velocities);
     world.Act(velocities);

@@ -46,6 +46,7 @@ CourseResult WalkCourse(int type, std::uint64_t seed) {
   auto pd = loco::PdController::ForWalk(model, params);
   WorldModel wm(field, model, *config, "NomoFC");
   wm.OnBeam(Pose2(-8.0, -3.0, 0.0));
+  AttitudeFilter imu;
 
   CourseResult r;
   PerJoint<double> targets, velocities;
@@ -54,7 +55,8 @@ CourseResult WalkCourse(int type, std::uint64_t seed) {
     const double t = n * kCycleSeconds;
     const Perception& p = world.perception();
     const loco::WalkRequest odo = walk.Odometry();
-    const WorldState& ws = wm.Update(p, Odometry{odo.forward_m_s, odo.side_m_s});
+    const Attitude& attitude = imu.Update(p, kCycleSeconds);
+    const WorldState& ws = wm.Update(p, attitude, Odometry{odo.forward_m_s, odo.side_m_s});
 
     const Pose2 truth = world.robot().TorsoPose().ToPose2(Eigen::Vector3d::UnitY());
     if (t > 2.0) {
@@ -69,7 +71,7 @@ CourseResult WalkCourse(int type, std::uint64_t seed) {
     if (n == 1000) world.simulation().ball().SetVelocity(Eigen::Vector3d(0.3, 1.2, 0.0));  // roll it across
 
     const loco::WalkRequest request{t < 1.0 ? 0.0 : 0.2, 0.0, t < 1.0 ? 0.0 : 0.25 * std::sin(kTwoPi * t / 30.0)};
-    walk.Sense(p);
+    walk.Sense(attitude);
     walk.Step(request, kCycleSeconds, targets);
     targets.Set(JointId::kHeadYaw, 0.0);
     targets.Set(JointId::kHeadPitch, DegToRad(-15.0));
@@ -118,14 +120,15 @@ TEST(WorldModelMirroredFrames, TheRightTeamSeesTheSameFieldInItsOwnFrame) {
   sim::LockstepWorld world(model, 6.0, 2.0, kPi, &field);  // world pose of team pose (-6, -2, 0)
   world.EnableVision(field, 3);
   WorldModel wm(field, model, config, "NomoFC");
+  AttitudeFilter imu;
   Perception first = world.perception();
   first.game.side = Side::kRight;
   first.game.unum = 7;
-  wm.Update(first, {});
+  wm.Update(first, imu.Update(first, kCycleSeconds), {});
   wm.OnBeam(Pose2(-5.8, -2.1, 0.05));  // the beam target differs from the truth by the beam noise
   for (int n = 0; n < 30; ++n) {
     world.Step();
-    wm.Update(world.perception(), {});
+    wm.Update(world.perception(), imu.Update(world.perception(), kCycleSeconds), {});
   }
   const WorldState& ws = wm.state();
   EXPECT_EQ(ws.side, Side::kRight);
@@ -142,16 +145,17 @@ TEST(WorldModelLost, WithoutABeamOrAViewTheRobotSaysItIsLost) {
   const auto config = *LoadWorldModelConfig(std::string(NOMO_CONFIG_DIR) + "/worldmodel.toml");
   sim::LockstepWorld world(model, 0.0, 0.0, 0.0, &field);
   WorldModel wm(field, model, config, "NomoFC");
+  AttitudeFilter imu;
   for (int n = 0; n < 10; ++n) {
     world.Step();
-    wm.Update(world.perception(), {});
+    wm.Update(world.perception(), imu.Update(world.perception(), kCycleSeconds), {});
   }
   EXPECT_TRUE(wm.state().self.lost);  // no vision at all in this world
   // Now with vision: it relocalises globally and stops being lost.
   world.EnableVision(field, 1);
   for (int n = 0; n < 10; ++n) {
     world.Step();
-    wm.Update(world.perception(), {});
+    wm.Update(world.perception(), imu.Update(world.perception(), kCycleSeconds), {});
   }
   EXPECT_FALSE(wm.state().self.lost);
   EXPECT_GE(wm.relocalisations(), 1);
@@ -174,6 +178,7 @@ TEST(WorldModelAfterAFall, KeepsItsPositionWhileFallingAndLying) {
     sim::LockstepWorld world(model, start.x(), start.y(), start.heading(), &field);
     world.EnableVision(field, 11 + static_cast<std::uint64_t>(trial));
     WorldModel wm(field, model, config, "NomoFC");
+    AttitudeFilter imu;
     wm.OnBeam(start);
     loco::PdController pd(model, 0.8, 0.0);
     PerJoint<double> targets, v;
@@ -182,7 +187,7 @@ TEST(WorldModelAfterAFall, KeepsItsPositionWhileFallingAndLying) {
     double worst_lying = 0.0;
     int lying_cycles = 0;
     for (int n = 0; n < 750; ++n) {
-      const WorldState& ws = wm.Update(world.perception(), {});
+      const WorldState& ws = wm.Update(world.perception(), imu.Update(world.perception(), kCycleSeconds), {});
       const double t = n * kCycleSeconds;
       targets.Set(JointId::kHeadYaw, 1.2 * std::sin(t * 1.5));
       if (t > 2.0) {  // collapse

@@ -75,6 +75,7 @@ void BM_WorldModelUpdatePerCycle(benchmark::State& state) {
   const Setup s;
   const std::vector<View> views = RandomViews(s, 300);
   WorldModel wm(s.field, s.model, s.config, "NomoFC");
+  AttitudeFilter imu;
   std::size_t i = 0;
   double time = 0.0;
   std::vector<double> us;
@@ -87,7 +88,7 @@ void BM_WorldModelUpdatePerCycle(benchmark::State& state) {
     time += 0.02;
     ++i;
     const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(wm.Update(p, Odometry{0.3, 0.0}));
+    benchmark::DoNotOptimize(wm.Update(p, imu.Update(p, 0.02), Odometry{0.3, 0.0}));
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(us.begin(), us.end());

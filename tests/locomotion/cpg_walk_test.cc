@@ -453,13 +453,14 @@ TEST(CpgWalkTest, FeedbackMeetsALeaningTorso) {
   const RobotModel m = Model(0);
   auto targets_after = [&](const WalkParameters& params, double lean_rad) {
     CpgWalk walk(m, params);
+    AttitudeFilter imu;
     Perception p;
     p.gyro_in_torso_rad_s = Eigen::Vector3d::Zero();
     // Leaning forward by `lean`: nose down, a negative pitch.
     p.accel_in_torso_m_s2 = Eigen::Vector3d(0.0, 9.81 * std::sin(-lean_rad), 9.81 * std::cos(lean_rad));
     PerJoint<double> t;
     for (int i = 0; i < 60; ++i) {
-      walk.Sense(p);
+      walk.Sense(imu.Update(p, 0.02));
       walk.Step({0.2, 0, 0}, 0.02, t);
     }
     return t;
@@ -494,14 +495,16 @@ TEST(CpgWalkTest, StrideReferencedFeedbackAnswersAChangeOfLeanAndLearnsItAway) {
   // hip pitch (left) minus the open-loop walk's, cycle by cycle: the lean is `lean_rad` from cycle `from` on.
   const auto hip_offsets = [&](double lean_before, double lean_after, int from, int cycles) {
     CpgWalk closed_walk(m, stride), open_walk(m, open);
+    AttitudeFilter imu;
     Perception p;
     p.gyro_in_torso_rad_s = Eigen::Vector3d::Zero();
     std::vector<double> offsets;
     PerJoint<double> tc, to;
     for (int i = 0; i < cycles; ++i) {
       p.accel_in_torso_m_s2 = accel(i < from ? lean_before : lean_after);
-      closed_walk.Sense(p);
-      open_walk.Sense(p);
+      const Attitude& attitude = imu.Update(p, 0.02);
+      closed_walk.Sense(attitude);
+      open_walk.Sense(attitude);
       closed_walk.Step({0.2, 0, 0}, 0.02, tc);
       open_walk.Step({0.2, 0, 0}, 0.02, to);
       offsets.push_back(tc[JointId::kLHipPitch] - to[JointId::kLHipPitch]);

@@ -89,23 +89,5 @@ TEST(KeyframeMotionTest, TakeoverEasesIntoTheStanceAfterTheLastFrame) {
   EXPECT_EQ(WithTakeover(getup, stance, 0.0).frames.size(), 2u);
 }
 
-TEST(FallDetectorTest, PostureFromGravityAndRotation) {
-  FallDetector fd;
-  for (int i = 0; i < 50; ++i) fd.Update({0, 0, 9.81}, {0, 0, 0}, 0.02);
-  EXPECT_EQ(fd.posture(), Posture::kUpright);
-  EXPECT_EQ(fd.Update({0, 0, 9.81}, {3.0, 0, 0}, 0.02), Posture::kFalling);  // fast rotation
-  for (int i = 0; i < 50; ++i) fd.Update({0, -9.81, 0}, {0, 0, 0}, 0.02);  // forward axis down
-  EXPECT_EQ(fd.posture(), Posture::kLyingOnFront);
-  for (int i = 0; i < 50; ++i) fd.Update({0, 9.81, 0}, {0, 0, 0}, 0.02);
-  EXPECT_EQ(fd.posture(), Posture::kLyingOnBack);
-  for (int i = 0; i < 50; ++i) fd.Update({9.81, 0, 0}, {0, 0, 0}, 0.02);
-  EXPECT_EQ(fd.posture(), Posture::kLyingOnSide);
-  // One impact spike does not flip an upright robot.
-  FallDetector g;
-  for (int i = 0; i < 50; ++i) g.Update({0, 0, 9.81}, {0, 0, 0}, 0.02);
-  g.Update({0, 40.0, -20.0}, {0, 0, 0}, 0.02);
-  EXPECT_EQ(g.posture(), Posture::kUpright);
-}
-
 }  // namespace
 }  // namespace nomo::loco

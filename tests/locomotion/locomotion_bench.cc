@@ -45,10 +45,11 @@ void SprintGearCycle(benchmark::State& state) {
   straight.forward_m_s = mc->Limits().max_forward_m_s;
   LocomotionRequest turn = straight;
   turn.turn_rad_s = 0.3;
+  AttitudeFilter imu;
   PerJoint<double> velocities;
   long cycle = 0;
   for (auto _ : state) {
-    mc->Step(cycle++ % 300 < 200 ? straight : turn, p, 0.02, velocities);
+    mc->Step(cycle++ % 300 < 200 ? straight : turn, p, imu.Update(p, 0.02), 0.02, velocities);
     benchmark::DoNotOptimize(velocities.value[0]);
   }
   state.counters["sprints"] = mc->sprints_started();

@@ -19,6 +19,11 @@ Perception Lying(const RobotModel& model, const Eigen::Vector3d& up_in_torso, do
   return p;
 }
 
+// One cycle with the attitude the agent estimates from the same perception.
+MotionStatus StepWith(MotionController& mc, AttitudeFilter& imu, const LocomotionRequest& r, const Perception& p, PerJoint<double>& v) {
+  return mc.Step(r, p, imu.Update(p, 0.02), 0.02, v);
+}
+
 // The sprint set is optional per type; a broken one is refused naming its file, not ignored.
 TEST(MotionController, LoadsASprintSetWhereThereIsOneAndRefusesABrokenOne) {
   auto type1 = std::move(MotionController::Create(*LoadRobotModel(NOMO_CONFIG_DIR, 1), NOMO_CONFIG_DIR)).value();
@@ -69,11 +74,17 @@ TEST(MotionController, ALyingRobotRollsItsArmsOutOfTheThighsWay) {
   auto mc = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();
   LocomotionRequest stand;
   PerJoint<double> v;
-  for (int n = 0; n < 100; ++n) mc->Step(stand, Lying(model, {0, -1, 0}, n * 0.02), 0.02, v);
+  {
+    AttitudeFilter imu;
+    for (int n = 0; n < 100; ++n) StepWith(*mc, imu, stand, Lying(model, {0, -1, 0}, n * 0.02), v);
+  }
   EXPECT_GT(v[JointId::kLShoulderRoll], 0.5);  // from 0 towards +12 deg: left is positive outwards
   EXPECT_LT(v[JointId::kRShoulderRoll], -0.5);
   auto upright = std::move(MotionController::Create(model, NOMO_CONFIG_DIR)).value();
-  for (int n = 0; n < 100; ++n) upright->Step(stand, Lying(model, {0, 0, 1}, n * 0.02), 0.02, v);
+  {
+    AttitudeFilter imu;
+    for (int n = 0; n < 100; ++n) StepWith(*upright, imu, stand, Lying(model, {0, 0, 1}, n * 0.02), v);
+  }
   EXPECT_NEAR(v[JointId::kLShoulderRoll], 0.0, 1e-9);  // type 0's set keeps its arms hanging straight
 }
 
@@ -95,13 +106,19 @@ TEST(MotionController, StartsAGetUpWhenLyingAndOneIsConfigured) {
   getup.motion = LocomotionRequest::Motion::kGetUp;
   PerJoint<double> v;
   // Face down: the torso's forward axis points at the ground, so "up" is its -y.
-  for (int n = 0; n < 100 && !mc->busy(); ++n) mc->Step(getup, Lying(model, {0, -1, 0}, n * 0.02), 0.02, v);
+  {
+    AttitudeFilter imu;
+    for (int n = 0; n < 100 && !mc->busy(); ++n) StepWith(*mc, imu, getup, Lying(model, {0, -1, 0}, n * 0.02), v);
+  }
   EXPECT_TRUE(mc->getting_up());
   EXPECT_EQ(mc->getups_started(), 1);
   EXPECT_GT(v[JointId::kLHipPitch], 0.0);  // driving the hips towards 90 deg
   // On the back there is no motion for this type: nothing starts.
   auto other = std::move(MotionController::Create(model, dir.string())).value();
-  for (int n = 0; n < 100; ++n) other->Step(getup, Lying(model, {0, 1, 0}, n * 0.02), 0.02, v);
+  {
+    AttitudeFilter imu;
+    for (int n = 0; n < 100; ++n) StepWith(*other, imu, getup, Lying(model, {0, 1, 0}, n * 0.02), v);
+  }
   EXPECT_FALSE(other->busy());
   std::filesystem::remove_all(dir);
 }

@@ -90,11 +90,14 @@ Result<Fitness> MakeFitness(const TunerOptions& o) {
   if (!model) return model.error();
   auto steering = loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
   if (!steering) return steering.error();
+  auto attitude = LoadAttitudeConfig(o.config_dir + "/imu.toml");
+  if (!attitude) return attitude.error();
   const loco::WalkParameterRanges ranges(model->Legs(), o.ranges);
-  return Fitness([model = *model, steering = *steering, ranges, o](const Eigen::VectorXd& x, std::uint64_t noise_round) {
+  return Fitness([model = *model, steering = *steering, attitude = *attitude, ranges, o](const Eigen::VectorXd& x, std::uint64_t noise_round) {
     const loco::WalkParameters p = DecodeCandidate(ranges, x, o);
     WalkTrialOptions t;
     t.steering = steering;
+    t.attitude = attitude;
     t.combined = o.combined_fitness;
     t.circle = o.circle_fitness;
     t.window_s = o.window_s;

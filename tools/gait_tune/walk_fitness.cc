@@ -21,8 +21,8 @@ sim::LockstepWorld StartWorld(const RobotModel& model, const WalkTrialOptions& o
 }
 
 // This cycle's perception as the walk sees it (robust trials: joint-angle noise of 0.2 deg and gyro noise
-// of 0.02 rad/s); the gyro feeds the walk's heading hold.
-Perception Sense(const sim::LockstepWorld& world, loco::CpgWalk& walk, Rng& rng, bool noisy) {
+// of 0.02 rad/s); its attitude feeds the walk's heading hold and feedback.
+Perception Sense(const sim::LockstepWorld& world, loco::CpgWalk& walk, AttitudeFilter& imu, Rng& rng, bool noisy) {
   Perception p = world.perception();
   if (noisy) {
     for (std::size_t i = 0; i < kJointCount; ++i) {
@@ -30,7 +30,7 @@ Perception Sense(const sim::LockstepWorld& world, loco::CpgWalk& walk, Rng& rng,
     }
   }
   if (noisy && p.gyro_in_torso_rad_s) p.gyro_in_torso_rad_s->z() += rng.Normal(0.0, 0.02);
-  walk.Sense(p);
+  walk.Sense(imu.Update(p, kCycleSeconds));
   return p;
 }
 
@@ -40,6 +40,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
   sim::LockstepWorld world = StartWorld(model, o, rng, &heading);
   world.SetSelfCollisionRule(o.self_collision_rule);
   loco::CpgWalk walk(model, params, o.steering);
+  AttitudeFilter imu(o.attitude);
   auto pd = loco::PdController::ForWalk(model, params);
   const LocomotionLimits limits = walk.Limits();
   // As fast as both limits allow on this radius.
@@ -59,7 +60,7 @@ WalkTrial EvaluateCircle(const RobotModel& model, const loco::WalkParameters& pa
       const Eigen::Vector2d r = start.translation() - centre;
       previous = std::atan2(r.y(), r.x());
     }
-    const Perception p = Sense(world, walk, rng, o.noisy);
+    const Perception p = Sense(world, walk, imu, rng, o.noisy);
     loco::WalkRequest request;
     if (n >= stand_cycles) request = {v, 0.0, w};
     walk.Step(request, kCycleSeconds, targets);
@@ -134,6 +135,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
   loco::WalkSteering steering = o.steering;
   steering.forward_accel_m_s2 = kUnlimitedAccelM_S2;
   loco::CpgWalk walk(model, params, steering);
+  AttitudeFilter imu(o.attitude);
   auto pd = loco::PdController::ForWalk(model, params);
   const double speed = o.speed_m_s >= 0 ? o.speed_m_s : walk.Limits().max_forward_m_s;
   PerJoint<double> targets, velocities;
@@ -152,7 +154,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
       start = torso.translation().head<2>();
       start_heading = torso.ToPose2(Eigen::Vector3d::UnitY()).heading();
     }
-    const Perception p = Sense(world, walk, rng, o.noisy);
+    const Perception p = Sense(world, walk, imu, rng, o.noisy);
     loco::WalkRequest request;
     if (n >= stand_cycles) request.forward_m_s = speed;
     walk.Step(request, kCycleSeconds, targets);
@@ -175,7 +177,7 @@ WalkTrial EvaluateWalk(const RobotModel& model, const loco::WalkParameters& para
     const int turn_cycles = static_cast<int>(std::lround(4.0 / kCycleSeconds));
     for (int n = 0; n < stop_cycles + turn_cycles; ++n) {
       const Perception& p = world.perception();
-      walk.Sense(p);
+      walk.Sense(imu.Update(p, kCycleSeconds));
       loco::WalkRequest request;
       if (n >= stop_cycles) request.turn_rad_s = walk.Limits().max_turn_rad_s;
       walk.Step(request, kCycleSeconds, targets);

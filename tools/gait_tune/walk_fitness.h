@@ -24,6 +24,7 @@ struct WalkTrialOptions {
   bool noisy = false;
   std::uint64_t seed = 1;
   loco::WalkSteering steering;  // from config/locomotion.toml
+  AttitudeConfig attitude;       // from config/imu.toml
   // A fall within the window (straight or circle) also costs this much: eq. 8 alone (0) charges a late
   // fall only the little distance it did not walk, and a search trades a late fall for speed.
   double window_fall_penalty_m = 0.0;

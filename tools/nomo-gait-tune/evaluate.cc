@@ -46,6 +46,11 @@ int RunEvaluate(const EvaluateArgs& a, const nomo::tune::TunerOptions& o) {
     std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", steering.error().message.c_str());
     return 1;
   }
+  auto attitude = nomo::LoadAttitudeConfig(o.config_dir + "/imu.toml");
+  if (!attitude) {
+    std::fprintf(stderr, "nomo-gait-tune evaluate: %s\n", attitude.error().message.c_str());
+    return 1;
+  }
   double fitness = 0, mean_speed = 0, lateral = 0, laps = 0, radial = 0, stride_hz = 0;
   int falls = 0, self_collisions = 0, collided = 0;
   std::string fall_times;  // JSON array items: when each fall happened, seconds since the walk started
@@ -55,6 +60,7 @@ int RunEvaluate(const EvaluateArgs& a, const nomo::tune::TunerOptions& o) {
     t.noisy = robust;
     t.speed_m_s = speed;
     t.steering = *steering;
+    t.attitude = *attitude;
     t.circle = circle;
     t.combined = combined;
     t.window_fall_penalty_m = eval_fall_penalty >= 0.0 ? eval_fall_penalty : o.fall_penalty_m;

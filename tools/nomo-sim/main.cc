@@ -86,7 +86,15 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
       done = true;
       return;
     }
+    auto attitude = nomo::LoadAttitudeConfig(options.config_dir + "/imu.toml");
+    if (!attitude) {
+      std::fprintf(stderr, "nomo-sim demo: %s\n", attitude.error().message.c_str());
+      agent_failed = true;
+      done = true;
+      return;
+    }
     nomo::loco::CpgWalk walk(*model, *params, *steering);
+    nomo::AttitudeFilter imu(*attitude);
     auto pd = nomo::loco::PdController::ForWalk(*model, *params);
     nomo::PerJoint<double> targets, velocities;
     const int cycles = static_cast<int>(seconds / 0.02);
@@ -101,7 +109,7 @@ int RunDemo(nomo::sim::AgentServerOptions options, double seconds) {
       nomo::loco::WalkRequest request;
       if (t > 1.0 && t < 7.0) request.forward_m_s = 0.4;          // walk, stop,
       if (t >= 9.5 && t < 12.5) request.turn_rad_s = 0.8;         // turn on the spot, stop
-      walk.Sense(**p);
+      walk.Sense(imu.Update(**p, 0.02));
       walk.Step(request, 0.02, targets);
       pd.Command(targets, (*p)->joint_angle_rad, 0.02, velocities);
       nomo::Actions act;

@@ -37,8 +37,8 @@ class Agent {
  public:
   static Result<std::unique_ptr<Agent>> Create(const AgentOptions& options);
 
-  // One cycle, glue only: perception -> world model -> strategy (PlayerIntent) -> skills ->
-  // locomotion -> actions, each stage plain data in and out; the world model reads last cycle's
+  // One cycle, glue only: perception -> attitude (from the IMU, once) -> world model -> strategy
+  // (PlayerIntent) -> skills -> locomotion -> actions, each stage plain data in and out; the world model reads last cycle's
   // odometry from locomotion's status, strategy its motion state. Scene and init are the caller's
   // (AgentLink::CreateRobot, which consumes the first perception).
   const Actions& Step(const Perception& perception);
@@ -52,6 +52,7 @@ class Agent {
   std::int64_t cycles() const { return cycles_; }
   std::int64_t beams() const { return memory_.beams; }
   const MotionStatus& motion_status() const { return motion_status_; }
+  const Attitude& attitude() const { return attitude_.attitude(); }
 
  private:
   Agent() = default;
@@ -60,6 +61,7 @@ class Agent {
   RobotModel model_;
   FieldGeometry field_;
   strategy::TeamConfig team_;
+  AttitudeFilter attitude_;
   std::unique_ptr<WorldModel> world_model_;
   std::unique_ptr<loco::MotionController> motion_;
   std::unique_ptr<Skills> skills_;

@@ -16,6 +16,8 @@ struct BallFilterConfig {
   double measurement_sigma_m = 0.02;       // plus 1 % of the distance
   double measurement_sigma_per_m = 0.01;
   double jump_gate_m = 1.0;                // a measurement this far from the prediction restarts the track
+  double jump_gate_sigmas = 3.0;           // ... plus this many of the position's sigmas
+  double new_track_speed_sigma_m_s = 2.0;  // a new track's velocity is unknown: this sigma
 };
 
 class BallFilter {

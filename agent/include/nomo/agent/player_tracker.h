@@ -26,11 +26,16 @@ struct TrackedPlayer {
   double last_seen_s = 0.0;
 };
 
+// config/worldmodel.toml [players].
+struct PlayerTrackerConfig {
+  double fallen_head_height_m = 0.3;  // a head below this is a robot on the ground
+  double forget_after_s = 10.0;       // a track not seen for this long is dropped
+  double velocity_weight = 0.3;       // each sighting's share in the smoothed velocity
+};
+
 class PlayerTracker {
  public:
-  // `fallen_head_height_m`: a head below this is a robot on the ground.
-  explicit PlayerTracker(double fallen_head_height_m = 0.3, double forget_after_s = 10.0)
-      : fallen_head_height_m_(fallen_head_height_m), forget_after_s_(forget_after_s) {}
+  explicit PlayerTracker(const PlayerTrackerConfig& config = {}) : config_(config) {}
 
   // One seen player, its parts already in world coordinates (absent parts nullopt).
   void Observe(bool teammate, int unum, const std::array<std::optional<Eigen::Vector3d>, kSeenBodyPartCount>& parts_in_world,
@@ -42,8 +47,7 @@ class PlayerTracker {
   const std::map<std::pair<bool, int>, TrackedPlayer>& tracks() const { return tracks_; }
 
  private:
-  double fallen_head_height_m_;
-  double forget_after_s_;
+  PlayerTrackerConfig config_;
   std::map<std::pair<bool, int>, TrackedPlayer> tracks_;
 };
 

@@ -23,11 +23,27 @@ struct SkillConfig {
   double dribble_min_speed_fraction = 0.5;  // of the top speed, while pushing the ball
   double through_ball_m = 0.40;       // ... and how far past it to aim
   double dribble_corridor_m = 0.12;   // lateral offset from the ball's line that counts as behind it
-  double arrive_m = 0.08;             // GoTo: close enough
+  double arrive_m = 0.08;             // GoTo: close enough ...
+  double arrive_heading_rad = 0.15;   // ... and facing the target heading within this
+  double far_stop_bearing_rad = 1.0;  // far: the forward speed falls linearly to 0 at this bearing
+  double min_speed_fraction = 0.1;    // the least of the top speed a go-to asks for
+  // Dribble: behind the ball means at least dribble_behind_m behind it, within the corridor (widening
+  // by dribble_corridor_widening per metre beyond dribble_corridor_from_m behind), facing the target
+  // within dribble_heading_rad; in front of it (less than around_from_m behind) means going around.
+  double dribble_behind_m = 0.05;
+  double dribble_corridor_widening = 0.1;
+  double dribble_corridor_from_m = 0.3;
+  double dribble_heading_rad = 0.6;
+  double around_from_m = 0.15;
   double kick_forward_tolerance_m = 0.02;
   double kick_side_tolerance_m = 0.025;
   double kick_heading_tolerance_rad = 0.14;
-  double kick_lineup_timeout_s = 6.0; // then dribble for a while instead
+  double kick_lineup_timeout_s = 6.0; // then dribble for kick_fallback_dribble_s instead
+  double kick_fallback_dribble_s = 3.0;
+  double kick_behind_tolerance_m = 0.005;  // how far short of the foot's ball spot the ball may be
+  double lineup_near_m = 0.6;         // line-up: within this of the kick spot, fine steps onto it ...
+  double lineup_in_front_m = 0.1;     // ... unless less than this behind the ball (then around it first)
+  double lineup_speed_fraction = 0.3; // the fine steps' share of the top speed
   double lineup_forward_m_s = 0.08;   // the fine steps onto the kick spot
   double lineup_side_m_s = 0.06;
   // A far go-to at full speed on a robot with a sprint gear: when the target is at least
@@ -48,6 +64,7 @@ struct SkillConfig {
   double head_track_max_pitch_rad = 0.2;
   double head_track_min_torso_m = 0.3;
   double head_above_torso_m = 0.1;
+  double head_track_min_range_m = 0.1;  // the ball's distance is taken as at least this for the pitch
   double head_scan_pitch_rad = -0.25;  // the pitch while scanning for landmarks
 };
 

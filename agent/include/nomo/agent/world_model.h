@@ -17,6 +17,7 @@
 #include "nomo/core/world_state.h"
 #include "nomo/core/error.h"
 #include "nomo/core/field.h"
+#include "nomo/core/attitude.h"
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
 
@@ -25,16 +26,17 @@ namespace nomo::agent {
 struct WorldModelConfig {
   LocalizerConfig localizer;
   BallFilterConfig ball;
+  PlayerTrackerConfig players;
   double odometry_sigma_fraction = 0.3;        // of the distance walked since the last cycle
   double odometry_sigma_m_per_s = 0.01;        // random walk while standing
   double heading_sigma_rad_per_s = 0.02;       // gyro integration (two-decimal rounding)
-  double tilt_correction_per_s = 1.0;          // complementary filter gain towards gravity
+  double imu_tilt_pull_per_s = 1.0;            // the held tilt's pull towards the IMU attitude's
   double tilt_prior_sigma_rad = 0.05;
   double height_prior_sigma_m = 0.02;
-  // 50 deg: on the ground. Its own decision, not the fall detector's "lying" (60 deg, low-passed): a
-  // robot tipping over then stops walking and asks for a get-up at once; waiting for "lying" let it
-  // walk on while tipping and foul itself more (self-collisions, 3 seeds of 11 v 11).
-  double fallen_tilt_rad = 0.87;
+  double fallen_tilt_prior_sigma_rad = 0.15;   // fallen: the attitude is less sure ...
+  double fallen_height_prior_sigma_m = 0.15;   // ... and the height is not the stance's
+  double fix_max_cost = 25.0;                  // a fix costing more than this (squared sigmas) is suspect too
+  double kickoff_ball_sigma_m = 0.05;          // where the rules put the ball for a kick-off
   double lost_position_sigma_m = 0.5;
   double lost_heading_sigma_rad = 0.35;
   double fix_gate_sigmas = 5.0;                // a fix further than this from the prediction is suspect
@@ -55,7 +57,9 @@ class WorldModel {
  public:
   WorldModel(const FieldGeometry& field, const RobotModel& model, const WorldModelConfig& config, std::string team_name);
 
-  const WorldState& Update(const Perception& perception, const Odometry& odometry);
+  // One cycle: the perception, the attitude the agent estimated from its IMU (the tilt and "fallen" are
+  // the attitude's), and the gait's odometry.
+  const WorldState& Update(const Perception& perception, const Attitude& attitude, const Odometry& odometry);
   // The robot was beamed to `pose_in_team` (the beam target: a strong prior, heading of the forward axis).
   void OnBeam(const Pose2& pose_in_team);
   // Forget the pose (tests, kidnapping): the next vision frame relocalises globally.
@@ -67,8 +71,8 @@ class WorldModel {
   int relocalisations() const { return relocalisations_; }
 
  private:
-  void Predict(const Perception& p, const Odometry& odometry, double dt);
-  void Correct(const Vision& vision, const Pose3& T_torso_head, double time_s);
+  void Predict(const Attitude& attitude, const Odometry& odometry, double dt);
+  void Correct(const Vision& vision, const Pose3& T_torso_head, bool fallen, double time_s);
   void TrackBall(const Vision& vision, const Pose3& T_world_head);
   void TrackPlayers(const Vision& vision, const Pose3& T_world_head, double time_s);
   void OnPlayMode(PlayMode previous, PlayMode now);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <string>
 
+#include "nomo/core/attitude.h"
 #include "nomo/core/error.h"
 #include "nomo/core/joint_id.h"
 #include "nomo/core/locomotion_request.h"
@@ -70,9 +71,7 @@ struct WalkSprint {
   double slowed_margin_m_s = 0.02;     // on the way out: straight on until the gait is this close to the request
 };
 
-struct FallDetectorConfig;
-Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr,
-                                      FallDetectorConfig* fall = nullptr);
+Result<WalkSteering> LoadWalkSteering(const std::string& file, WalkEnvelope* envelope = nullptr, WalkSprint* sprint = nullptr);
 
 struct WalkState {
   bool walking = false;
@@ -97,8 +96,8 @@ class CpgWalk {
   // heading: the difference between the measured and the requested turn is integrated and steered
   // out (an open-loop CPG drifts a little sideways on every step otherwise).
   void SetMeasuredYawRate(double yaw_rate_rad_s) { measured_yaw_rate_ = yaw_rate_rad_s; }
-  // The above from a perception (its GYR, if it has one), once per cycle.
-  void Sense(const Perception& p);
+  // The torso's attitude once per cycle (its gyro's yaw rate as above; pitch and roll for the feedback).
+  void Sense(const Attitude& attitude);
   void Reset();
   const WalkState& state() const { return state_; }
   // The request as the gait currently realises it (after smoothing): the walk's odometry.
@@ -145,9 +144,7 @@ class CpgWalk {
   double measured_yaw_rate_ = 0.0;
   WalkParameters blend_from_, blend_to_;
   double blend_s_ = 0.0, blend_elapsed_s_ = 0.0;  // blend_s_ 0: not blending
-  // Torso attitude for the feedback: complementary filter of gyro and accelerometer (rad, rad/s).
-  double pitch_rad_ = 0.0, roll_rad_ = 0.0, pitch_rate_ = 0.0, roll_rate_ = 0.0;
-  bool attitude_valid_ = false;
+  Attitude attitude_;  // the latest, for the feedback
   // FeedbackReference::kStride: the attitude (pitch, pitch rate, roll, roll rate) the stride usually has
   // at each of kStrideBins stretches of the left leg's phase, learnt while walking (an exponential
   // average per stretch, kStrideLearnRate per visit), and this cycle's errors against it.

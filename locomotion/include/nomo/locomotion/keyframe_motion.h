@@ -60,9 +60,6 @@ class MotionPlayer {
   double elapsed_ = 0.0;
 };
 
-// Fall detection from the accelerometer (gravity's direction in the torso frame) and the gyro.
-enum class Posture { kUpright, kFalling, kLyingOnFront, kLyingOnBack, kLyingOnSide };
-
 // Stood up, by the ground truth (the get-up search and the acceptance tests): the torso's z axis
 // within about 25 deg of vertical and its centre at 85 % of the standing height or higher.
 inline constexpr double kStoodUpMinUprightCos = 0.9;
@@ -70,30 +67,5 @@ inline constexpr double kStoodUpHeightFraction = 0.85;
 inline bool StoodUp(const Pose3& T_world_torso, double stand_height_m) {
   return T_world_torso.RotationMatrix()(2, 2) > kStoodUpMinUprightCos && T_world_torso.translation().z() > kStoodUpHeightFraction * stand_height_m;
 }
-
-// config/locomotion.toml [fall] (loaded with the steering, LoadWalkSteering).
-struct FallDetectorConfig {
-  double up_filter_s = 0.1;           // low-pass of the gravity direction: impacts do not flip the posture
-  double upright_max_tilt_rad = 0.6981317007977318;  // 40 deg: upright below this tilt
-  double lying_min_tilt_rad = 1.0471975511965976;    // 60 deg: lying above it (falling between)
-  double spinning_rate_rad_s = 2.0;   // a rotation about x or y this fast is a fall in progress
-};
-
-class FallDetector {
- public:
-  explicit FallDetector(FallDetectorConfig config = {}) : config_(config) {}
-  // acc: ACC in m/s^2 (the reaction to gravity points up at rest); gyro in rad/s; torso frame.
-  Posture Update(const Eigen::Vector3d& acc_m_s2, const Eigen::Vector3d& gyro_rad_s, double dt_s);
-  Posture posture() const { return posture_; }
-  // Torso tilt from upright, from the filtered gravity direction.
-  double tilt_rad() const { return tilt_; }
-
- private:
-  FallDetectorConfig config_;
-  Eigen::Vector3d up_ = Eigen::Vector3d::UnitZ();  // low-passed up direction in the torso frame
-  Posture posture_ = Posture::kUpright;
-  double tilt_ = 0.0;
-  double lying_s_ = 0.0;
-};
 
 }  // namespace nomo::loco

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "nomo/core/attitude.h"
 #include "nomo/core/error.h"
 #include "nomo/core/locomotion_request.h"
 #include "nomo/core/perception.h"
@@ -23,8 +24,10 @@ class MotionController {
   // sprint set walk/sprint_typeT.toml when present.
   static Result<std::unique_ptr<MotionController>> Create(const RobotModel& model, const std::string& config_dir);
 
-  // One cycle: the request and the latest perception in, joint velocities and what it did out.
-  MotionStatus Step(const LocomotionRequest& request, const Perception& perception, double dt_s, PerJoint<double>& velocities);
+  // One cycle: the request, the latest perception and the attitude estimated from it (AttitudeFilter)
+  // in; joint velocities and what it did out.
+  MotionStatus Step(const LocomotionRequest& request, const Perception& perception, const Attitude& attitude, double dt_s,
+                    PerJoint<double>& velocities);
   // The same status as the last Step returned.
   MotionStatus Status() const;
 
@@ -33,7 +36,7 @@ class MotionController {
   bool busy() const { return player_.active(); }
   bool kicking() const { return player_.active() && (current_ == kick_right_.get() || current_ == kick_left_.get()); }
   bool getting_up() const { return player_.active() && !kicking(); }
-  Posture posture() const { return fall_.posture(); }
+  Posture posture() const { return posture_; }  // as the last Step was told
   // How the body moved last cycle according to the gait (robot ground frame).
   WalkRequest Odometry() const { return player_.active() ? WalkRequest{} : walk_.Odometry(); }
   int kicks_started() const { return kicks_; }
@@ -59,7 +62,7 @@ class MotionController {
   PdController walk_pd_;
   PdController motion_pd_;
   MotionPlayer player_;
-  FallDetector fall_;
+  Posture posture_ = Posture::kUpright;
   std::unique_ptr<KeyframeMotion> kick_right_, kick_left_, getup_front_, getup_back_;
   const KeyframeMotion* current_ = nullptr;
   LocomotionLimits limits_;
