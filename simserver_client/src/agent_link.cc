@@ -7,20 +7,28 @@ AgentLink::AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, 
   out_.reserve(1024);
 }
 
-Status AgentLink::CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout) {
+Status AgentLink::SendScene() {
   Actions scene;
   scene.scene = SceneRequest{model_.scene, model_.type};
   // No (syn) here: the server ignores a syn sent before the robot exists.
   out_.clear();
   if (auto s = EncodeActions(scene, model_, out_); !s) return s;
-  if (auto s = channel_->Send(out_); !s) return s;
+  return channel_->Send(out_);
+}
+
+Status AgentLink::SendInit(int unum, const std::string& team_name) {
+  Actions init;
+  init.init = InitRequest{unum, team_name};
+  return SendActions(init);
+}
+
+Status AgentLink::CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout) {
+  if (auto s = SendScene(); !s) return s;
   // Nothing is sent before the robot exists, so the first perception says it does.
   if (auto p = ReceivePerception(timeout); !p) {
     return Error{"no first perception after (scene ...): " + p.error().message};
   }
-  Actions init;
-  init.init = InitRequest{unum, team_name};
-  return SendActions(init);
+  return SendInit(unum, team_name);
 }
 
 AgentLink::Received AgentLink::Receive(std::chrono::milliseconds timeout) {

@@ -79,6 +79,7 @@ Result<std::unique_ptr<TcpConnection>> TcpConnection::Connect(const ConnectOptio
 Received TcpConnection::Receive(std::chrono::milliseconds timeout) {
   Received r;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool polled = false;  // a zero timeout still reads what has arrived
   while (true) {
     if (auto frame = reader_.Next()) {
       r.status = ReceiveStatus::kMessage;
@@ -96,12 +97,14 @@ Received TcpConnection::Receive(std::chrono::milliseconds timeout) {
       r.error = peer_ + ": connection closed";
       return r;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0 && polled) {
       r.status = ReceiveStatus::kTimeout;
       r.error = peer_ + ": no message within " + std::to_string(timeout.count()) + " ms";
       return r;
     }
+    polled = true;
+    left = std::max(left, std::chrono::milliseconds(1));
     bool done = false;
     boost::system::error_code read_ec;
     std::size_t n = 0;

@@ -18,6 +18,7 @@
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/framing.h"
 #include "nomo/simserver_client/tcp_connection.h"
+#include "cycle_server.h"
 #include "server_thread.h"
 
 namespace nomo::sim {
@@ -67,8 +68,8 @@ TEST(AgentServerTest, LifeCycleSceneInitPerceptionsDisconnect) {
     }
     EXPECT_TRUE(st.LogContains("is NomoFC (left) number 1"));
   }
-  std::this_thread::sleep_for(100ms);  // the server sees the EOF
   st.Stop();
+  st.server().RunCycle();  // in this thread now: the cycle that reads the EOF
   EXPECT_EQ(st.server().agent_count(), 0u);
   EXPECT_TRUE(st.server().simulation().robots().empty());  // robot removed on disconnect
 }
@@ -81,28 +82,23 @@ void RunAgents(int count, const std::function<void(int)>& agent) {
 }
 
 TEST(AgentServerTest, InitPositionsAndTeams) {
-  ServerThread st(SyncOptions());
+  testing::CycleServer server;
+  // Alpha's scene first: its robot is built first, its init read first, so Alpha is the first team
+  // seen: Left. Beta asks for number 0: the first free one.
+  testing::SteppedAgent alpha(server, 3, "Alpha", 0), beta(server, 0, "Beta", 1);
+  ASSERT_TRUE(testing::JoinAll(server, {&alpha, &beta}));
   std::array<std::optional<int>, 2> unum;
   std::array<std::optional<Side>, 2> side;
-  RunAgents(2, [&](int i) {
-    if (i == 1) std::this_thread::sleep_for(100ms);  // Alpha is the first team seen: Left
-    wire::AgentLink link(Connect(st.port()), Model(i), wire::ServerMode::kSync);
-    ASSERT_TRUE(link.CreateRobot(i == 0 ? 3 : 0, i == 0 ? "Alpha" : "Beta", 2000ms).ok());
-    for (int n = 0; n < 15; ++n) {
-      auto p = link.ReceivePerception(2000ms);
-      ASSERT_TRUE(p.ok()) << p.error().message;
-      if ((*p)->game.unum) {
-        unum[static_cast<std::size_t>(i)] = (*p)->game.unum;
-        side[static_cast<std::size_t>(i)] = (*p)->game.side;
-      }
-      ASSERT_TRUE(link.SendActions({}).ok());
+  ASSERT_TRUE(testing::RunCycles(server, {&alpha, &beta}, 15, [&](std::size_t i, int, const Perception& p, Actions&) {
+    if (p.game.unum) {
+      unum[i] = p.game.unum;
+      side[i] = p.game.side;
     }
-  });
+  }));
   EXPECT_EQ(unum[0], 3);
   EXPECT_EQ(side[0], Side::kLeft);
   EXPECT_EQ(unum[1], 1);
   EXPECT_EQ(side[1], Side::kRight);
-  st.Stop();
 }
 
 TEST(AgentServerTest, InitMovesToTheTeamsPosition) {
@@ -202,28 +198,28 @@ TEST(AgentServerTest, BeamWithNoiseOnlyBeforeKickOff) {
 }
 
 TEST(AgentServerTest, SilentAgentIsWarnedThenDroppedOthersGoOn) {
-  ServerThread st(SyncOptions());
+  // Cycle-driven: the one wait is the server's own sync timeout (a busy machine only lengthens it).
+  testing::CycleServer server(SyncOptions());
+  testing::SteppedAgent talker(server, 1, "NomoFC", 0), silent(server, 2, "NomoFC", 0);
+  ASSERT_TRUE(testing::JoinAll(server, {&talker, &silent}));
+  server.Cycle();
+  ASSERT_TRUE(talker.Receive().ok());
+  ASSERT_TRUE(talker.Send({}).ok());
+  ASSERT_TRUE(silent.Receive().ok());  // and never answers
+  EXPECT_EQ(server.get().agent_count(), 2u);
   int got = 0;
-  RunAgents(2, [&](int i) {
-    wire::AgentLink link(Connect(st.port()), Model(0), wire::ServerMode::kSync);
-    ASSERT_TRUE(link.CreateRobot(i + 1, "NomoFC", 2000ms).ok());
-    if (i == 1) {
-      ASSERT_TRUE(link.ReceivePerception(2000ms).ok());  // then never answers
-      std::this_thread::sleep_for(1500ms);
-      return;
-    }
-    for (int n = 0; n < 40; ++n) {
-      auto p = link.ReceivePerception(3000ms);
-      ASSERT_TRUE(p.ok()) << p.error().message;
-      ++got;
-      ASSERT_TRUE(link.SendActions({}).ok());
-    }
-  });
+  for (int n = 0; n < 40; ++n) {
+    server.Cycle();  // the first one waits for the silent agent: warned at 300 ms, dropped at 600 ms
+    auto p = talker.Receive();
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    ++got;
+    ASSERT_TRUE(talker.Send({}).ok());
+  }
   EXPECT_EQ(got, 40);
-  EXPECT_TRUE(st.LogContains("no (syn) for 300 ms"));
-  EXPECT_TRUE(st.LogContains("no (syn) within 600 ms; dropped"));
-  st.Stop();
-  EXPECT_GE(st.server().sync_stalls(), 1);  // the soak test counts on it
+  EXPECT_TRUE(server.LogContains("no (syn) for 300 ms"));
+  EXPECT_TRUE(server.LogContains("no (syn) within 600 ms; dropped"));
+  EXPECT_EQ(server.get().agent_count(), 1u);
+  EXPECT_GE(server.get().sync_stalls(), 1);  // the soak test counts on it
 }
 
 TEST(AgentServerTest, BogusLengthPrefixClosesOnlyThatConnection) {

@@ -29,6 +29,11 @@ class AgentLink {
   // and its init effector are only built in the next physics update. The first perception is
   // consumed here; the agent's cycles start with the next one.
   Status CreateRobot(int unum, const std::string& team_name, std::chrono::milliseconds timeout);
+  // CreateRobot's two sends, for a caller that drives the server between them (a test stepping the
+  // server cycle by cycle in its own thread): the scene alone, then the init and (syn) in reply to the
+  // first perception.
+  Status SendScene();
+  Status SendInit(int unum, const std::string& team_name);
 
   // What the next receive brought, as a value a caller can switch on.
   enum class Event { kPerception, kBadMessage, kTimeout, kClosed, kError };

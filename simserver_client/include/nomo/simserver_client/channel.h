@@ -21,7 +21,7 @@ struct Received {
 class MessageChannel {
  public:
   virtual ~MessageChannel() = default;
-  // Waits up to `timeout` for the next whole message.
+  // Waits up to `timeout` for the next whole message; a zero timeout takes one that has arrived.
   virtual Received Receive(std::chrono::milliseconds timeout) = 0;
   // Sends one message (the channel adds the framing).
   virtual Status Send(std::string_view payload) = 0;
