@@ -47,6 +47,21 @@ WorldState ToWorldState(const State2d& s, std::size_t index, const GameState& ga
   return w;
 }
 
+WorldState ToWorldState(const State2d& s, std::size_t index, const GameState& game, const ObservationModel& noise, Rng& rng) {
+  WorldState w = ToWorldState(s, index, game);
+  const auto jitter = [&](Eigen::Vector2d& p, double sigma) { p += Eigen::Vector2d(rng.Normal(0.0, sigma), rng.Normal(0.0, sigma)); };
+  const Eigen::Vector2d me = w.self.pose_in_team.translation();
+  Eigen::Vector2d self = me;
+  jitter(self, noise.self_sigma_m);
+  w.self.pose_in_team = Pose2(self, w.self.pose_in_team.heading() + rng.Normal(0.0, noise.self_heading_sigma_rad));
+  jitter(w.ball.position_in_team_m, noise.ball_sigma_m + noise.ball_sigma_per_m * (w.ball.position_in_team_m - me).norm());
+  w.ball.distance_m = (w.ball.position_in_team_m - self).norm();
+  for (auto* players : {&w.teammates, &w.opponents}) {
+    for (PlayerState& p : *players) jitter(p.position_in_team_m, noise.player_sigma_m + noise.player_sigma_per_m * (p.position_in_team_m - me).norm());
+  }
+  return w;
+}
+
 State2d FromWorldState(const WorldState& w, int robot_type) {
   State2d s;
   s.time_s = w.server_time_s;

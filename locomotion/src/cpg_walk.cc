@@ -158,6 +158,12 @@ void CpgWalk::StandPose(PerJoint<double>& targets) const {
   SetArms(targets);
 }
 
+double CpgWalk::StanceHeightM() const {
+  PerJoint<double> stance;
+  StandPose(stance);
+  return SoleDepthBelowTorsoM(model_, stance);
+}
+
 void CpgWalk::SetArms(PerJoint<double>& targets) const {
   targets.Set(JointId::kLShoulderPitch, steering_.arms_down_rad);
   targets.Set(JointId::kRShoulderPitch, steering_.arms_down_rad);

@@ -1,5 +1,7 @@
 #include "nomo/field2d/model.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -51,6 +53,56 @@ TEST(Field2dModelTest, RollDistanceClosedForms) {
   b.drag_per_s = 0.0;
   b.decel_m_s2 = 2.0;
   EXPECT_NEAR(RollDistance(b, 4.0), 4.0, 1e-12);  // pure deceleration: v0^2 / 2a
+}
+
+TEST(Field2dModelTest, LaunchSpeedIsTheInverseOfTheRoll) {
+  auto m = LoadField2dModel(std::string(NOMO_CONFIG_DIR) + "/field2d.toml");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  for (double d : {0.1, 0.7, 2.031, 5.0, 12.0}) EXPECT_NEAR(RollDistance(m->ball, LaunchSpeedFor(m->ball, d)), d, 1e-6 * d) << d;
+  EXPECT_EQ(LaunchSpeedFor(m->ball, 0.0), 0.0);
+  EXPECT_NEAR(LaunchSpeedFor(m->ball, 2.031), 3.0, 0.03);  // the physics traces' 3 m/s roll (the fit: within 1 %)
+}
+
+// A drawn 2D kick rolls as the simulator's kicks did: the mean and the spread of the distance, and the
+// direction's spread about the aim, within 10 % over many draws; the same seed draws the same kicks.
+TEST(Field2dModelTest, DrawnKicksRollAsTheSimulatorsKicksWithinTenPercent) {
+  auto m = LoadField2dModel(std::string(NOMO_CONFIG_DIR) + "/field2d.toml");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  for (int type = 0; type < kRobotTypeCount; ++type) {
+    const RobotTypeModel& t = TypeOf(*m, type);
+    ASSERT_FALSE(t.kicks.empty()) << type;
+    double measured_mean = 0.0;
+    for (const KickSample& k : t.kicks) measured_mean += k.distance_m;
+    measured_mean /= static_cast<double>(t.kicks.size());
+    Rng rng(7 + static_cast<std::uint64_t>(type));
+    const double aim = 0.4;
+    double sum = 0.0, sum_sq = 0.0, dir_sq = 0.0;
+    constexpr int kDraws = 4000;
+    for (int i = 0; i < kDraws; ++i) {
+      const Eigen::Vector2d v = KickVelocity(*m, type, aim, &rng);
+      const double d = RollDistance(m->ball, v.norm());
+      sum += d;
+      sum_sq += d * d;
+      if (v.norm() > 0) dir_sq += std::pow(std::remainder(std::atan2(v.y(), v.x()) - aim, 2 * M_PI), 2);
+    }
+    const double mean = sum / kDraws, sd = std::sqrt(std::max(0.0, sum_sq / kDraws - mean * mean));
+    EXPECT_NEAR(mean, measured_mean, 0.1 * measured_mean) << "type " << type;
+    EXPECT_NEAR(mean, t.kick_distance_m, 0.1 * t.kick_distance_m) << "type " << type;
+    EXPECT_NEAR(sd, t.kick_distance_sd_m, 0.1 * t.kick_distance_sd_m + 0.01) << "type " << type;
+    EXPECT_NEAR(std::sqrt(dir_sq / kDraws), t.kick_direction_sd_rad, 0.1 * t.kick_direction_sd_rad + 1e-3) << "type " << type;
+    // Without a generator: the mean distance straight along the aim.
+    const Eigen::Vector2d exact = KickVelocity(*m, type, aim, nullptr);
+    EXPECT_NEAR(RollDistance(m->ball, exact.norm()), t.kick_distance_m, 1e-6);
+    EXPECT_NEAR(std::atan2(exact.y(), exact.x()), aim, 1e-12);
+    Rng a(3), b(3);
+    EXPECT_EQ(KickVelocity(*m, type, aim, &a), KickVelocity(*m, type, aim, &b));
+  }
+  // The get-ups were measured too: each type stood up from most falls, in a few seconds.
+  for (int type = 0; type < kRobotTypeCount; ++type) {
+    EXPECT_GT(TypeOf(*m, type).getup_success, 0.5) << type;
+    EXPECT_GT(TypeOf(*m, type).getup_s, 2.0) << type;
+    EXPECT_GT(TypeOf(*m, type).kick_lineup_s, 0.0) << type;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "nomo/field2d/world_state.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "nomo/core/angles.h"
@@ -55,6 +57,34 @@ TEST(Field2dWorldStateTest, ToWorldStateAndBackIsTheSameState) {
       EXPECT_TRUE(found) << r.unum;
     }
   }
+}
+
+// With the observation model: errors of about its sigmas, the same for the same seed.
+TEST(Field2dWorldStateTest, ObservedWithNoiseTheErrorsHaveTheModelsSpread) {
+  const State2d s = Example();
+  ObservationModel noise;
+  noise.self_sigma_m = 0.02;
+  noise.ball_sigma_m = 0.01;
+  noise.ball_sigma_per_m = 0.01;
+  const WorldState exact = ToWorldState(s, 0, GameState{});
+  const double ball_range = (exact.ball.position_in_team_m - exact.self.pose_in_team.translation()).norm();
+  double self_sq = 0.0, ball_sq = 0.0, opp_sq = 0.0;
+  constexpr int kDraws = 3000;
+  Rng rng(11);
+  for (int i = 0; i < kDraws; ++i) {
+    const WorldState w = ToWorldState(s, 0, GameState{}, noise, rng);
+    self_sq += (w.self.pose_in_team.translation() - exact.self.pose_in_team.translation()).squaredNorm();
+    ball_sq += (w.ball.position_in_team_m - exact.ball.position_in_team_m).squaredNorm();
+    opp_sq += (w.opponents.at(0).position_in_team_m - exact.opponents.at(0).position_in_team_m).squaredNorm();
+  }
+  // Per axis: the squared error of both axes over 2.
+  EXPECT_NEAR(std::sqrt(self_sq / kDraws / 2), 0.02, 0.002);
+  EXPECT_NEAR(std::sqrt(ball_sq / kDraws / 2), 0.01 + 0.01 * ball_range, 0.1 * (0.01 + 0.01 * ball_range));
+  const double opp_range = (exact.opponents.at(0).position_in_team_m - exact.self.pose_in_team.translation()).norm();
+  EXPECT_NEAR(std::sqrt(opp_sq / kDraws / 2), noise.player_sigma_m + noise.player_sigma_per_m * opp_range,
+              0.1 * (noise.player_sigma_m + noise.player_sigma_per_m * opp_range));
+  Rng a(5), b(5);
+  EXPECT_EQ(ToWorldState(s, 0, GameState{}, noise, a).ball.position_in_team_m, ToWorldState(s, 0, GameState{}, noise, b).ball.position_in_team_m);
 }
 
 }  // namespace

@@ -96,9 +96,7 @@ double StanceHeightM(const RobotModel& model) {
   auto params = loco::LoadWalkParameters(NOMO_CONFIG_DIR, model.type, model);
   auto steering = loco::LoadWalkSteering(std::string(NOMO_CONFIG_DIR) + "/locomotion.toml");
   EXPECT_TRUE(params && steering);
-  PerJoint<double> stance;
-  loco::CpgWalk(model, *params, *steering).StandPose(stance);
-  return loco::SoleDepthBelowTorsoM(model, stance);
+  return loco::CpgWalk(model, *params, *steering).StanceHeightM();
 }
 
 // Lying face down or on the back (perturbed by k: heading, tilt, roll, settling time) with the walk's

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -99,16 +101,14 @@ struct TeamSpec {
   std::string command;        // kind == cmd: run as `sh -c "CMD HOST PORT NAME"`
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"nomo-match: a match between two teams on nomo-sim (or a given rcssserver3d)"};
+struct MatchOptions {
   int players = 11;
   double duration_s = 600.0;
   std::string out = "match-out";
   std::string bin_dir;
   std::string config_dir = NOMO_DEFAULT_CONFIG_DIR;
   std::string server_hostport, server_cmd;
+  int external_monitor_port = 3200;
   std::string left = "nomo", right = "chase", left_cmd, right_cmd;
   std::string left_name, right_name;
   std::uint64_t seed = 1;
@@ -116,229 +116,305 @@ int main(int argc, char** argv) {
   bool real_time = false;
   double connect_timeout_s = 20.0;
   std::vector<std::string> agent_args;
-  app.add_option("--players", players, "players per team")->check(CLI::Range(1, 11));
-  app.add_option("--duration", duration_s, "game seconds, both halves together (default 600 = 2 x 300)")->check(CLI::Range(2.0, 7200.0));
-  app.add_option("--out", out, "folder for the match record, the monitor log and every process's log");
-  app.add_option("--left", left, "left team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
-  app.add_option("--right", right, "right team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
-  app.add_option("--left-cmd", left_cmd, "left team start command, run as CMD HOST PORT TEAM (like start.sh)");
-  app.add_option("--right-cmd", right_cmd, "right team start command");
-  app.add_option("--left-name", left_name, "left team name");
-  app.add_option("--right-name", right_name, "right team name");
-  int external_monitor_port = 3200;
-  app.add_option("--server", server_hostport, "use a running server at HOST:PORT (its agent port)");
-  app.add_option("--monitor-port", external_monitor_port, "monitor/trainer port of --server or --server-cmd (default 3200)")
-      ->check(CLI::Range(1, 65535));
-  app.add_option("--server-cmd", server_cmd, "start this server command instead of nomo-sim (agent port 3100, monitor 3200)");
-  app.add_option("--bin-dir", bin_dir, "where nomo-sim and nomo-agent are (default: next to nomo-match)");
-  app.add_option("--config", config_dir, "config folder for the agents and nomo-sim")->check(CLI::ExistingDirectory);
-  app.add_option("--seed", seed, "nomo-sim seed");
-  app.add_option("--physics-threads", physics_threads, "nomo-sim physics threads")->check(CLI::Range(1, 64));
-  app.add_flag("--real-time", real_time, "run nomo-sim at 50 Hz instead of sync mode (as fast as the agents allow)");
-  app.add_option("--agent-arg", agent_args, "an extra argument for every nomo-agent (repeatable)")->allow_extra_args(false);
-  app.add_option("--connect-timeout", connect_timeout_s, "seconds to wait for each agent to appear")->check(CLI::Range(1.0, 600.0));
   std::string from_log;
-  app.add_option("--from-log", from_log, "no game: write the match record of a recorded monitor log (nomo-sim's or rcssserver3d's) to --out")
+};
+
+// The exit code when the program ends here (--help, bad arguments), nullopt to go on.
+std::optional<int> ParseOptions(int argc, char** argv, MatchOptions& o) {
+  CLI::App app{"nomo-match: a match between two teams on nomo-sim (or a given rcssserver3d)"};
+  app.add_option("--players", o.players, "players per team")->check(CLI::Range(1, 11));
+  app.add_option("--duration", o.duration_s, "game seconds, both halves together (default 600 = 2 x 300)")
+      ->check(CLI::Range(2.0, 7200.0));
+  app.add_option("--out", o.out, "folder for the match record, the monitor log and every process's log");
+  app.add_option("--left", o.left, "left team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
+  app.add_option("--right", o.right, "right team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
+  app.add_option("--left-cmd", o.left_cmd, "left team start command, run as CMD HOST PORT TEAM (like start.sh)");
+  app.add_option("--right-cmd", o.right_cmd, "right team start command");
+  app.add_option("--left-name", o.left_name, "left team name");
+  app.add_option("--right-name", o.right_name, "right team name");
+  app.add_option("--server", o.server_hostport, "use a running server at HOST:PORT (its agent port)");
+  app.add_option("--monitor-port", o.external_monitor_port, "monitor/trainer port of --server or --server-cmd (default 3200)")
+      ->check(CLI::Range(1, 65535));
+  app.add_option("--server-cmd", o.server_cmd, "start this server command instead of nomo-sim (agent port 3100, monitor 3200)");
+  app.add_option("--bin-dir", o.bin_dir, "where nomo-sim and nomo-agent are (default: next to nomo-match)");
+  app.add_option("--config", o.config_dir, "config folder for the agents and nomo-sim")->check(CLI::ExistingDirectory);
+  app.add_option("--seed", o.seed, "nomo-sim seed");
+  app.add_option("--physics-threads", o.physics_threads, "nomo-sim physics threads")->check(CLI::Range(1, 64));
+  app.add_flag("--real-time", o.real_time, "run nomo-sim at 50 Hz instead of sync mode (as fast as the agents allow)");
+  app.add_option("--agent-arg", o.agent_args, "an extra argument for every nomo-agent (repeatable)")->allow_extra_args(false);
+  app.add_option("--connect-timeout", o.connect_timeout_s, "seconds to wait for each agent to appear")
+      ->check(CLI::Range(1.0, 600.0));
+  app.add_option("--from-log", o.from_log,
+                 "no game: write the match record of a recorded monitor log (nomo-sim's or rcssserver3d's) to --out")
       ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  auto recorder_settings = nomo::match::LoadRecorderSettings(config_dir + "/match.toml");
-  if (!recorder_settings) {
-    std::fprintf(stderr, "nomo-match: %s\n", recorder_settings.error().message.c_str());
-    return 2;
-  }
-  if (!from_log.empty()) return RecordFromLog(from_log, out, *recorder_settings);
-  if (bin_dir.empty()) bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
-  std::filesystem::create_directories(out + "/logs");
-  TeamSpec teams[2];
-  teams[0] = {left_cmd.empty() ? left : "cmd", left_name, left_cmd};
-  teams[1] = {right_cmd.empty() ? right : "cmd", right_name, right_cmd};
-  for (int s = 0; s < 2; ++s) {
-    if (teams[s].name.empty()) teams[s].name = teams[s].kind == "chase" ? "NomoChase" : teams[s].kind == "cmd" ? "Guest" : "NomoFC";
+  return std::nullopt;
+}
+
+// The teams by --left/--right (or their start commands), named by kind unless named, never both alike.
+std::array<TeamSpec, 2> MakeTeams(const MatchOptions& o) {
+  std::array<TeamSpec, 2> teams;
+  teams[0] = {o.left_cmd.empty() ? o.left : "cmd", o.left_name, o.left_cmd};
+  teams[1] = {o.right_cmd.empty() ? o.right : "cmd", o.right_name, o.right_cmd};
+  for (TeamSpec& t : teams) {
+    if (t.name.empty()) t.name = t.kind == "chase" ? "NomoChase" : t.kind == "cmd" ? "Guest" : "NomoFC";
   }
   if (teams[0].name == teams[1].name) teams[1].name += "2";
+  return teams;
+}
 
+void InstallSignalHandlers() {
   struct sigaction sa{};
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
+}
 
-  nomo::match::ProcessSupervisor processes;
-
-  // The server.
+struct Server {
   std::string host = "127.0.0.1";
   int agent_port = 3100, monitor_port = 3200;
-  const bool embedded = server_hostport.empty() && server_cmd.empty();
-  if (!server_hostport.empty()) {
-    const auto colon = server_hostport.rfind(':');
+  bool embedded = false;  // our own nomo-sim (sync mode unless --real-time, ends the game itself)
+};
+
+// Starts nomo-sim or --server-cmd, or takes --server HOST:PORT; nullopt for a bad --server (reported).
+std::optional<Server> StartServer(const MatchOptions& o, nomo::match::ProcessSupervisor& processes) {
+  Server server;
+  server.embedded = o.server_hostport.empty() && o.server_cmd.empty();
+  if (!o.server_hostport.empty()) {
+    const auto colon = o.server_hostport.rfind(':');
     try {
-      host = server_hostport.substr(0, colon);
-      agent_port = std::stoi(server_hostport.substr(colon + 1));
-      monitor_port = external_monitor_port;
+      server.host = o.server_hostport.substr(0, colon);
+      server.agent_port = std::stoi(o.server_hostport.substr(colon + 1));
+      server.monitor_port = o.external_monitor_port;
     } catch (...) {
-      std::fprintf(stderr, "nomo-match: --server wants HOST:PORT, got \"%s\"\n", server_hostport.c_str());
-      return 2;
+      std::fprintf(stderr, "nomo-match: --server wants HOST:PORT, got \"%s\"\n", o.server_hostport.c_str());
+      return std::nullopt;
     }
-  } else if (!server_cmd.empty()) {
-    monitor_port = external_monitor_port;
-    nomo::match::Child server;
-    server.name = "server";
-    server.server = true;
-    processes.Spawn({"/bin/sh", "-c", server_cmd}, out + "/logs/server.log", server);
+  } else if (!o.server_cmd.empty()) {
+    server.monitor_port = o.external_monitor_port;
+    nomo::match::Child child;
+    child.name = "server";
+    child.server = true;
+    processes.Spawn({"/bin/sh", "-c", o.server_cmd}, o.out + "/logs/server.log", child);
   } else {
-    agent_port = FreePort();
-    monitor_port = FreePort();
-    std::vector<std::string> cmd = {bin_dir + "/nomo-sim", "--agent-port", std::to_string(agent_port), "--monitor-port",
-                                    std::to_string(monitor_port), "--seed", std::to_string(seed), "--config-dir", config_dir,
-                                    "--physics-threads", std::to_string(physics_threads)};
-    if (!real_time) cmd.push_back("--sync");
-    if (duration_s != 600.0) {
+    server.agent_port = FreePort();
+    server.monitor_port = FreePort();
+    std::vector<std::string> cmd = {o.bin_dir + "/nomo-sim", "--agent-port", std::to_string(server.agent_port),
+                                    "--monitor-port", std::to_string(server.monitor_port), "--seed",
+                                    std::to_string(o.seed), "--config-dir", o.config_dir, "--physics-threads",
+                                    std::to_string(o.physics_threads)};
+    if (!o.real_time) cmd.push_back("--sync");
+    if (o.duration_s != 600.0) {
       std::ostringstream h;
-      h << duration_s / 2.0;
+      h << o.duration_s / 2.0;
       cmd.insert(cmd.end(), {"--half-time", h.str()});
     }
     nomo::match::Child sim;
     sim.name = "sim";
     sim.server = true;
-    processes.Spawn(cmd, out + "/logs/sim.log", sim);
+    processes.Spawn(cmd, o.out + "/logs/sim.log", sim);
+  }
+  return server;
+}
+
+// The monitor/trainer connection: every message goes to the monitor log and into the scene, and a full
+// state is asked for whenever the scene needs one.
+class MonitorLink {
+ public:
+  // Connects (retrying while the server starts) or reports why not and returns null.
+  static std::unique_ptr<MonitorLink> Connect(const Server& server, const std::string& log_file) {
+    nomo::wire::ConnectOptions mo;
+    mo.host = server.host;
+    mo.port = server.monitor_port;
+    mo.attempts = 40;
+    auto connection = nomo::wire::TcpConnection::Connect(mo);
+    if (!connection) {
+      std::fprintf(stderr, "nomo-match: no monitor port: %s\n", connection.error().message.c_str());
+      return nullptr;
+    }
+    return std::unique_ptr<MonitorLink>(new MonitorLink(std::move(connection).value(), log_file));
   }
 
-  nomo::wire::ConnectOptions mo;
-  mo.host = host;
-  mo.port = monitor_port;
-  mo.attempts = 40;
-  auto monitor = nomo::wire::TcpConnection::Connect(mo);
-  if (!monitor) {
-    std::fprintf(stderr, "nomo-match: no monitor port: %s\n", monitor.error().message.c_str());
-    return 1;
-  }
-  std::ofstream monitor_log(out + "/monitor.log");
-  nomo::wire::MonitorScene scene;
-  const auto wall_start = Clock::now();
-  std::int64_t monitor_messages = 0;
-  auto poll = [&](int timeout_ms) -> bool {
-    const nomo::wire::Received r = (*monitor)->Receive(std::chrono::milliseconds(timeout_ms));
+  // Waits up to `timeout_ms` for a message; false when the connection is gone.
+  bool Poll(int timeout_ms) {
+    const nomo::wire::Received r = connection_->Receive(std::chrono::milliseconds(timeout_ms));
     if (r.status == nomo::wire::ReceiveStatus::kMessage) {
-      monitor_log << r.payload << '\n';
-      ++monitor_messages;
-      if (auto st = scene.Apply(r.payload); !st) std::fprintf(stderr, "nomo-match: monitor: %s\n", st.error().message.c_str());
-      if (scene.needs_full_state()) (void)(*monitor)->Send(nomo::wire::trainer::RequestFullState());
+      log_ << r.payload << '\n';
+      ++messages_;
+      if (auto st = scene_.Apply(r.payload); !st) {
+        std::fprintf(stderr, "nomo-match: monitor: %s\n", st.error().message.c_str());
+      }
+      if (scene_.needs_full_state()) Send(nomo::wire::trainer::RequestFullState());
       return true;
     }
     return r.status == nomo::wire::ReceiveStatus::kTimeout;
-  };
-  auto reap = [&](double game_time) { processes.Reap(game_time); };
-  auto on_field = [&](nomo::Side side, int unum) { return scene.Truth().Find(side, unum) != nullptr; };
+  }
+  void Send(const std::string& command) { (void)connection_->Send(command); }
+  bool OnField(nomo::Side side, int unum) const { return scene_.Truth().Find(side, unum) != nullptr; }
+  const nomo::wire::MonitorScene& scene() const { return scene_; }
+  std::int64_t messages() const { return messages_; }
 
-  // The teams, one agent after the other (the real server needs that).
-  bool failed_start = false;
-  for (int s = 0; s < 2 && !g_interrupted && !failed_start; ++s) {
-    const nomo::Side side = s == 0 ? nomo::Side::kLeft : nomo::Side::kRight;
-    const std::string side_name = s == 0 ? "left" : "right";
-    if (teams[s].kind == "cmd") {
-      nomo::match::Child team;
-      team.name = side_name + " team";
-      team.side = side_name;
-      processes.Spawn({"/bin/sh", "-c", teams[s].command + " " + host + " " + std::to_string(agent_port) + " " + teams[s].name},
-                      out + "/logs/" + side_name + "_team.log", team);
+ private:
+  MonitorLink(std::unique_ptr<nomo::wire::TcpConnection> connection, const std::string& log_file)
+      : connection_(std::move(connection)), log_(log_file) {}
+
+  std::unique_ptr<nomo::wire::TcpConnection> connection_;
+  std::ofstream log_;
+  nomo::wire::MonitorScene scene_;
+  std::int64_t messages_ = 0;
+};
+
+void SpawnAgent(const MatchOptions& o, const TeamSpec& team, const std::string& side_name, int unum,
+                const Server& server, nomo::match::ProcessSupervisor& processes) {
+  const std::string file = o.out + "/logs/" + side_name + "_" + std::to_string(unum);
+  std::vector<std::string> cmd = {o.bin_dir + "/nomo-agent", "--host", server.host, "--port",
+                                  std::to_string(server.agent_port), "--team", team.name, "--unum",
+                                  std::to_string(unum), "--config", o.config_dir, "--stats-file", file + ".json"};
+  if (!o.real_time && server.embedded) cmd.push_back("--sync");
+  if (team.kind == "chase") cmd.insert(cmd.end(), {"--strategy", "chase"});
+  cmd.insert(cmd.end(), o.agent_args.begin(), o.agent_args.end());
+  nomo::match::Child agent;
+  agent.name = side_name + " " + std::to_string(unum);
+  agent.side = side_name;
+  agent.unum = unum;
+  processes.Spawn(cmd, file + ".log", agent);
+}
+
+// One team, one player after the other, each waited for on the field; false when one did not appear
+// in time (reported).
+bool StartTeam(const MatchOptions& o, const TeamSpec& team, nomo::Side side, const Server& server,
+               nomo::match::ProcessSupervisor& processes, MonitorLink& monitor) {
+  const std::string side_name = side == nomo::Side::kLeft ? "left" : "right";
+  if (team.kind == "cmd") {
+    nomo::match::Child child;
+    child.name = side_name + " team";
+    child.side = side_name;
+    const std::string command = team.command + " " + server.host + " " + std::to_string(server.agent_port) + " " + team.name;
+    processes.Spawn({"/bin/sh", "-c", command}, o.out + "/logs/" + side_name + "_team.log", child);
+  }
+  // A smaller team fields the goalie and the forwards first.
+  static const int kOrder[] = {1, 10, 11, 7, 9, 8, 4, 2, 3, 5, 6};
+  for (int k = 0; k < o.players && !g_interrupted; ++k) {
+    const int u = kOrder[k];
+    if (team.kind != "cmd") SpawnAgent(o, team, side_name, u, server, processes);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(o.connect_timeout_s);
+    while (!monitor.OnField(side, u) && Clock::now() < deadline && !g_interrupted) {
+      if (!monitor.Poll(100)) break;
+      processes.Reap(0.0);
     }
-    // A smaller team fields the goalie and the forwards first.
-    static const int kOrder[] = {1, 10, 11, 7, 9, 8, 4, 2, 3, 5, 6};
-    for (int k = 0; k < players && !g_interrupted; ++k) {
-      const int u = kOrder[k];
-      if (teams[s].kind != "cmd") {
-        std::vector<std::string> cmd = {bin_dir + "/nomo-agent", "--host", host, "--port", std::to_string(agent_port), "--team",
-                                        teams[s].name, "--unum", std::to_string(u), "--config", config_dir, "--stats-file",
-                                        out + "/logs/" + side_name + "_" + std::to_string(u) + ".json"};
-        if (!real_time && embedded) cmd.push_back("--sync");
-        if (teams[s].kind == "chase") cmd.insert(cmd.end(), {"--strategy", "chase"});
-        cmd.insert(cmd.end(), agent_args.begin(), agent_args.end());
-        nomo::match::Child agent;
-        agent.name = side_name + " " + std::to_string(u);
-        agent.side = side_name;
-        agent.unum = u;
-        processes.Spawn(cmd, out + "/logs/" + side_name + "_" + std::to_string(u) + ".log", agent);
-      }
-      const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_s);
-      while (!on_field(side, u) && Clock::now() < deadline && !g_interrupted) {
-        if (!poll(100)) break;
-        reap(0.0);
-      }
-      if (!on_field(side, u)) {
-        std::fprintf(stderr, "nomo-match: %s player %d did not appear on the field within %.0f s\n", side_name.c_str(), u, connect_timeout_s);
-        failed_start = true;
-        break;
-      }
+    if (!monitor.OnField(side, u)) {
+      std::fprintf(stderr, "nomo-match: %s player %d did not appear on the field within %.0f s\n", side_name.c_str(), u,
+                   o.connect_timeout_s);
+      return false;
     }
   }
-  std::printf("nomo-match: %s (left) vs %s (right), %d players each, %s; logs in %s\n", teams[0].name.c_str(), teams[1].name.c_str(),
-              players, embedded ? "nomo-sim" : "external server", out.c_str());
-  std::fflush(stdout);
+  return true;
+}
 
-  // The game.
-  nlohmann::json record;
-  nomo::match::MatchRecorder recorder(*recorder_settings);
+// The teams, one agent after the other (the real server needs that); true when the start failed.
+bool StartTeams(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, const Server& server,
+                nomo::match::ProcessSupervisor& processes, MonitorLink& monitor) {
+  bool failed_start = false;
+  for (int s = 0; s < 2 && !g_interrupted && !failed_start; ++s) {
+    failed_start = !StartTeam(o, teams[s], s == 0 ? nomo::Side::kLeft : nomo::Side::kRight, server, processes, monitor);
+  }
+  std::printf("nomo-match: %s (left) vs %s (right), %d players each, %s; logs in %s\n", teams[0].name.c_str(),
+              teams[1].name.c_str(), o.players, server.embedded ? "nomo-sim" : "external server", o.out.c_str());
+  std::fflush(stdout);
+  return failed_start;
+}
+
+// The progress line, every 2 s of wall time and at the game's end, with the cycles per second since the last.
+class ProgressLine {
+ public:
+  explicit ProgressLine(const std::array<TeamSpec, 2>& teams) : names_{teams[0].name, teams[1].name} {}
+
+  void Update(const nomo::wire::MonitorHeader& h, nomo::PlayMode mode, bool game_over) {
+    const auto now = Clock::now();
+    if (now - last_wall_ <= std::chrono::seconds(2) && !game_over) return;
+    const double dw = std::chrono::duration<double>(now - last_wall_).count();
+    if (dw > 0 && h.game_time_s > last_game_t_) {
+      cycles_per_s_ = (h.game_time_s - last_game_t_) / 0.02 / dw;
+      cps_sum_ += cycles_per_s_;
+      ++cps_samples_;
+    }
+    last_game_t_ = h.game_time_s;
+    last_wall_ = now;
+    std::printf("t=%6.1f s  %s %d:%d %s  %-16s %5.0f cycles/s\n", h.game_time_s, names_[0].c_str(), h.score_left,
+                h.score_right, names_[1].c_str(), Name(mode).c_str(), cycles_per_s_);
+    std::fflush(stdout);
+  }
+  double average_cycles_per_s() const { return cps_samples_ ? cps_sum_ / cps_samples_ : 0.0; }
+
+ private:
+  std::array<std::string, 2> names_;
+  Clock::time_point last_wall_ = Clock::now();
+  double last_game_t_ = 0.0;
+  double cycles_per_s_ = 0.0, cps_sum_ = 0.0;
+  int cps_samples_ = 0;
+};
+
+struct GameResult {
+  bool game_over = false;
+  double cycles_per_s = 0.0;  // the average of the progress lines'
+};
+
+// The game: follows the monitor, gives the kick-offs, prints the progress, until game over (or an
+// interrupt, or the server goes away).
+GameResult PlayGame(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, bool embedded,
+                    nomo::match::ProcessSupervisor& processes, MonitorLink& monitor,
+                    nomo::match::MatchRecorder& recorder) {
   nomo::PlayMode mode = nomo::PlayMode::kUnknown;
-  int half_seen = 0;
   bool kicked_off_half[3] = {false, false, false};
   std::int64_t messages_in_bko = 0;
   bool game_over = false;
-  auto last_progress = Clock::now();
-  double progress_game_t = 0.0;
-  auto progress_wall = Clock::now();
-  double cycles_per_s = 0.0, cps_sum = 0.0;
-  int cps_samples = 0;
-  while (!failed_start && !g_interrupted && !game_over) {
-    if (!poll(2000)) {
+  ProgressLine progress(teams);
+  while (!g_interrupted && !game_over) {
+    if (!monitor.Poll(2000)) {
       std::fprintf(stderr, "nomo-match: the server closed the monitor connection\n");
       break;
     }
-    const nomo::wire::MonitorHeader& h = scene.header();
-    reap(h.game_time_s);
-    recorder.Observe(scene);
+    const nomo::wire::MonitorHeader& h = monitor.scene().header();
+    processes.Reap(h.game_time_s);
+    recorder.Observe(monitor.scene());
     if (h.play_mode != mode) {
       mode = h.play_mode;
       messages_in_bko = 0;
     }
-    if (h.half != half_seen) half_seen = h.half;
     // Kick-offs: the left team in the first half, the right in the second, once the players stood a moment.
-    if (mode == nomo::PlayMode::kBeforeKickOff && half_seen >= 1 && half_seen <= 2 && !kicked_off_half[half_seen]) {
+    const int half = h.half;
+    if (mode == nomo::PlayMode::kBeforeKickOff && half >= 1 && half <= 2 && !kicked_off_half[half]) {
       if (++messages_in_bko > kKickOffAfterMessages) {
-        (void)(*monitor)->Send(nomo::wire::trainer::KickOff(half_seen == 1 ? nomo::Side::kLeft : nomo::Side::kRight));
-        kicked_off_half[half_seen] = true;
+        monitor.Send(nomo::wire::trainer::KickOff(half == 1 ? nomo::Side::kLeft : nomo::Side::kRight));
+        kicked_off_half[half] = true;
       }
     }
-    if (mode == nomo::PlayMode::kGameOver || (!embedded && h.game_time_s >= duration_s)) game_over = true;
-    const auto now = Clock::now();
-    if (now - last_progress > std::chrono::seconds(2) || game_over) {
-      const double dw = std::chrono::duration<double>(now - progress_wall).count();
-      if (dw > 0 && h.game_time_s > progress_game_t) {
-        cycles_per_s = (h.game_time_s - progress_game_t) / 0.02 / dw;
-        cps_sum += cycles_per_s;
-        ++cps_samples;
-      }
-      progress_game_t = h.game_time_s;
-      progress_wall = now;
-      std::printf("t=%6.1f s  %s %d:%d %s  %-16s %5.0f cycles/s\n", h.game_time_s, teams[0].name.c_str(), h.score_left,
-                  h.score_right, teams[1].name.c_str(), Name(mode).c_str(), cycles_per_s);
-      std::fflush(stdout);
-      last_progress = now;
-    }
+    if (mode == nomo::PlayMode::kGameOver || (!embedded && h.game_time_s >= o.duration_s)) game_over = true;
+    progress.Update(h, mode, game_over);
   }
-  const double game_time = scene.header().game_time_s;
-  reap(game_time);
-  // Agents still running at the end are fine; any that left before is a crash or a disconnect.
+  return {game_over, progress.average_cycles_per_s()};
+}
+
+struct AgentsReport {
   nlohmann::json agents = nlohmann::json::array();
+  nlohmann::json server_exit;  // null unless the server left before the game's end
   int problems = 0;
+};
+
+// The agents' part of the record; stops every process. Agents still running at the end are fine; any
+// that left before is a crash or a disconnect.
+AgentsReport CollectAgents(nomo::match::ProcessSupervisor& processes, bool game_over, const std::string& out) {
+  AgentsReport report;
   for (const nomo::match::Child& c : processes.children()) {
     if (c.server) {
       if (!c.running && !game_over) {
-        ++problems;
-        record["server_exit"] = {{"code", c.exit_code}, {"signal", c.signal}};
+        ++report.problems;
+        report.server_exit = {{"code", c.exit_code}, {"signal", c.signal}};
       }
       continue;
     }
@@ -350,14 +426,14 @@ int main(int argc, char** argv) {
       const bool ok = c.name.find("team") != std::string::npos && c.exit_code == 0;  // start scripts exit by design
       if (!ok) {
         a["problem"] = c.signal ? "crashed" : "disconnected";
-        ++problems;
+        ++report.problems;
       }
     }
-    agents.push_back(a);
+    report.agents.push_back(a);
   }
   processes.StopAll();
   // Agent statistics are written at their exit.
-  for (auto& a : agents) {
+  for (auto& a : report.agents) {
     std::ifstream stats(out + "/logs/" + a["side"].get<std::string>() + "_" + std::to_string(a["unum"].get<int>()) + ".json");
     if (stats) {
       try {
@@ -366,23 +442,66 @@ int main(int argc, char** argv) {
       }
     }
   }
+  return report;
+}
+
+// Writes match.json and prints the final score and the fouls.
+void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, const nomo::match::MatchRecorder& recorder,
+                 const GameResult& game, const AgentsReport& report, const MonitorLink& monitor,
+                 Clock::time_point wall_start) {
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double game_time = monitor.scene().header().game_time_s;
   const std::array<std::string, 2> names{teams[0].name, teams[1].name};
+  nlohmann::json record;
+  if (!report.server_exit.is_null()) record["server_exit"] = report.server_exit;
   record.update(recorder.Events(names));
-  record["players_per_team"] = players;
-  record["agents"] = agents;
-  record["problems"] = problems;
-  record["complete"] = game_over;
+  record["players_per_team"] = o.players;
+  record["agents"] = report.agents;
+  record["problems"] = report.problems;
+  record["complete"] = game.game_over;
   record["interrupted"] = g_interrupted.load();
   record["wall_time_s"] = wall_s;
-  record["cycles_per_s"] = cps_samples ? cps_sum / cps_samples : 0.0;
-  record["monitor_log"] = out + "/monitor.log";
-  record["monitor_messages"] = monitor_messages;
-  std::ofstream(out + "/match.json") << record.dump(2) << '\n';
+  record["cycles_per_s"] = game.cycles_per_s;
+  record["monitor_log"] = o.out + "/monitor.log";
+  record["monitor_messages"] = monitor.messages();
+  std::ofstream(o.out + "/match.json") << record.dump(2) << '\n';
   std::printf("nomo-match: final score %s %d:%d %s (%s, %.0f s game time in %.0f s wall, %.0f cycles/s, %d problem%s); record %s/match.json\n",
-              teams[0].name.c_str(), recorder.score_left(), recorder.score_right(), teams[1].name.c_str(), game_over ? "complete" : "INCOMPLETE", game_time, wall_s,
-              cps_samples ? cps_sum / cps_samples : 0.0, problems, problems == 1 ? "" : "s", out.c_str());
+              names[0].c_str(), recorder.score_left(), recorder.score_right(), names[1].c_str(),
+              game.game_over ? "complete" : "INCOMPLETE", game_time, wall_s, game.cycles_per_s, report.problems,
+              report.problems == 1 ? "" : "s", o.out.c_str());
   std::printf("nomo-match: fouls (incidents) %s\n", recorder.FoulSummary(names).c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MatchOptions options;
+  if (const std::optional<int> exit_code = ParseOptions(argc, argv, options)) return *exit_code;
+  auto recorder_settings = nomo::match::LoadRecorderSettings(options.config_dir + "/match.toml");
+  if (!recorder_settings) {
+    std::fprintf(stderr, "nomo-match: %s\n", recorder_settings.error().message.c_str());
+    return 2;
+  }
+  if (!options.from_log.empty()) return RecordFromLog(options.from_log, options.out, *recorder_settings);
+  if (options.bin_dir.empty()) options.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+  std::filesystem::create_directories(options.out + "/logs");
+  const std::array<TeamSpec, 2> teams = MakeTeams(options);
+  InstallSignalHandlers();
+
+  nomo::match::ProcessSupervisor processes;
+  const std::optional<Server> server = StartServer(options, processes);
+  if (!server) return 2;
+  const std::unique_ptr<MonitorLink> monitor = MonitorLink::Connect(*server, options.out + "/monitor.log");
+  if (!monitor) return 1;
+  const auto wall_start = Clock::now();
+  const bool failed_start = StartTeams(options, teams, *server, processes, *monitor);
+
+  nomo::match::MatchRecorder recorder(*recorder_settings);
+  GameResult game;
+  if (!failed_start) game = PlayGame(options, teams, server->embedded, processes, *monitor, recorder);
+  processes.Reap(monitor->scene().header().game_time_s);
+  const AgentsReport report = CollectAgents(processes, game.game_over, options.out);
+  WriteRecord(options, teams, recorder, game, report, *monitor, wall_start);
   if (g_interrupted) return 130;
-  return game_over && problems == 0 && !failed_start ? 0 : 1;
+  return game.game_over && report.problems == 0 && !failed_start ? 0 : 1;
 }

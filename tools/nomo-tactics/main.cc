@@ -1,7 +1,8 @@
 // nomo-tactics: the 2D tactics lab on field2d. So far one subcommand:
 //   nomo-tactics calibrate [--config DIR] [--out FILE]
 // measures the 2D field's dynamics in the embedded simulator (balls launched at 1-10 m/s; each robot
-// type's walk limits and footprint) and writes config/field2d.toml.
+// type's walk limits and footprint; its kick skill from 1 m and its get-ups) and writes
+// config/field2d.toml.
 
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/simserver/simulation.h"
+#include "skill_trials.h"
 
 namespace {
 
@@ -77,6 +79,63 @@ double Footprint(const nomo::RobotModel& m) {
   return r;
 }
 
+// Mean and standard deviation.
+std::pair<double, double> MeanSd(const std::vector<double>& v) {
+  if (v.empty()) return {0.0, 0.0};
+  double m = 0.0, s = 0.0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  for (double x : v) s += (x - m) * (x - m);
+  return {m, v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+// The kick skill from 1 m at bearings 0, +-30, +-60 and +-90 deg from straight behind the ball.
+nomo::Status MeasureKicks(const std::string& config_dir, const nomo::RobotModel& model, nomo::field2d::RobotTypeModel& r) {
+  std::vector<double> lineup, motion, distance, direction_sq;
+  r.kicks.clear();
+  int tried = 0;
+  for (double bearing_deg : {0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0}) {
+    auto t = nomo::tactics::RunKickTrial(config_dir, model, nomo::DegToRad(bearing_deg), 1.0);
+    if (!t) return t.error();
+    ++tried;
+    std::fprintf(stderr, "type %d kick from %+4.0f deg: %s line-up %5.2f s, motion %4.2f s, %5.2f m, %+5.1f deg%s\n", model.type, bearing_deg,
+                 t->kicked ? "kicked," : "no kick", t->lineup_s, t->motion_s, t->distance_m, nomo::RadToDeg(t->direction_error_rad),
+                 t->fell ? ", fell" : "");
+    if (!t->kicked) continue;
+    lineup.push_back(t->lineup_s);
+    motion.push_back(t->motion_s);
+    r.kicks.push_back({t->distance_m, t->direction_error_rad});
+    distance.push_back(t->distance_m);
+    direction_sq.push_back(t->direction_error_rad * t->direction_error_rad);
+  }
+  if (r.kicks.empty()) return nomo::Error{"type " + std::to_string(model.type) + ": no kick started in " + std::to_string(tried) + " trials"};
+  const auto [d, sd] = MeanSd(distance);
+  r.kick_distance_m = d;
+  r.kick_distance_sd_m = sd;
+  r.kick_lineup_s = MeanSd(lineup).first;
+  r.kick_motion_s = MeanSd(motion).first;
+  r.kick_direction_sd_rad = std::sqrt(MeanSd(direction_sq).first);  // about the aim, bias included
+  return nomo::Ok{};
+}
+
+// Five falls on the front and five on the back.
+nomo::Status MeasureGetUps(const std::string& config_dir, const nomo::RobotModel& model, nomo::field2d::RobotTypeModel& r) {
+  std::vector<double> seconds;
+  int trials = 0;
+  for (bool front : {true, false}) {
+    for (int k = 0; k < 5; ++k) {
+      auto t = nomo::tactics::RunGetUpTrial(config_dir, model, front, k);
+      if (!t) return t.error();
+      ++trials;
+      if (t->up) seconds.push_back(t->seconds);
+    }
+  }
+  r.getup_s = MeanSd(seconds).first;
+  r.getup_success = static_cast<double>(seconds.size()) / trials;
+  std::fprintf(stderr, "type %d get-ups: %zu of %d up, mean %.2f s\n", model.type, seconds.size(), trials, r.getup_s);
+  return nomo::Ok{};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -100,6 +159,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   nomo::field2d::Field2dModel m;
+  // The observation model is not measured here: kept from the config's model, when it has one.
+  if (auto previous = nomo::field2d::LoadField2dModel(config_dir + "/field2d.toml")) m.observation = previous->observation;
   const nomo::sim::PhysicsConstants physics;
   m.ball.radius_m = physics.ball_radius_m;
   m.ball.mass_kg = physics.ball_mass_kg;
@@ -130,13 +191,23 @@ int main(int argc, char** argv) {
     r.accel_m_s2 = steering->forward_accel_m_s2;
     // The kick's reach: from the torso to the kick spot, plus how far off it the kick still meets the ball.
     r.kick_reach_m = std::hypot(l.kick_spot_forward_m, l.kick_spot_left_m) + l.kick_reach_m;
+    for (const nomo::Status& s : {MeasureKicks(config_dir, *model, r), MeasureGetUps(config_dir, *model, r)}) {
+      if (!s) {
+        std::fprintf(stderr, "nomo-tactics calibrate: %s\n", s.error().message.c_str());
+        return 1;
+      }
+    }
   }
   const std::string header =
       "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"
       "# again after a change of the walk, the ball or the physics). The ball slows as dv/dt = -decel - drag v,\n"
       "# fitted to the roll distances of launches at 1-10 m/s ([[ball.roll]], kept for the calibration test);\n"
       "# each robot type walks within its locomotion's published limits (the safe envelope), accelerates as\n"
-      "# the walk's steering allows, and is a disc of its torso and legs' footprint.\n";
+      "# the walk's steering allows, and is a disc of its torso and legs' footprint. Kicks: the agent's kick\n"
+      "# skill from 1 m at 7 bearings about the ball (line-up time, motion time, roll distance and its spread,\n"
+      "# direction spread; [[robot.kick]] keeps each kick: a 2D kick draws one of them); get-ups: 5 falls on\n"
+      "# the front and 5 on the back (mean time to standing, share up within 8 s). [observation] is the world\n"
+      "# model's measured accuracy (docs/results/localisation.md), kept as found.\n";
   std::ofstream f(out);
   f << nomo::field2d::FormatField2dModel(m, header);
   if (!f) {

@@ -88,8 +88,11 @@ SoakResult RunSoak(const SoakOptions& options) {
   std::vector<std::thread> agents;
   for (int i = 0; i < options.robots; ++i) {
     agents.emplace_back(RandomAgent, (*server)->port(), i, options.config_dir, options.seed, std::ref(stop), std::ref(ready));
-    // One after another, as start scripts do for the real server.
-    for (int k = 0; k < 500 && ready.load() <= i; ++k) (*server)->RunCycle();
+    // One after another, as start scripts do for the real server. Bounded by time, not by cycles: with
+    // the others in lock step a cycle takes a millisecond, and a busy machine can take longer than
+    // hundreds of them to start a thread that loads its robot model and connects.
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (ready.load() <= i && std::chrono::steady_clock::now() < deadline) (*server)->RunCycle();
   }
   result.robots_connected = static_cast<int>((*server)->agent_count());
   for (int i = 0; i < 10; ++i) (*server)->RunCycle();

@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "nomo/core/error.h"
+#include "nomo/core/rng.h"
 #include "nomo/core/robot_model.h"
 
 namespace nomo::field2d {
@@ -26,6 +29,12 @@ struct BallModel {
   std::vector<std::pair<double, double>> measured_stop_m;  // (launch speed m/s, roll distance m)
 };
 
+// One kick as measured: where the ball rolled, and its direction against the aimed one.
+struct KickSample {
+  double distance_m = 0.0;
+  double direction_error_rad = 0.0;
+};
+
 // One robot type's walk, from the locomotion's published limits and its own footprint.
 struct RobotTypeModel {
   double radius_m = 0.2;  // the disc a robot is in the 2D world
@@ -35,10 +44,41 @@ struct RobotTypeModel {
   double max_turn_rad_s = 0.0;
   double accel_m_s2 = 1.0;  // how fast it reaches a commanded speed
   double kick_reach_m = 0.3;  // the ball's centre this close to the robot's can be kicked
+  // The kick skill as run in nomo-sim from 1 m away (the agent's skills and motion controller on the
+  // ground truth): how long the line-up takes until the kick starts, how long the kick motion then
+  // holds the robot, and where the ball goes: roll distance (mean and spread) and the spread of its
+  // direction about the aimed one.
+  double kick_lineup_s = 0.0;
+  double kick_motion_s = 0.0;
+  double kick_distance_m = 0.0;
+  double kick_distance_sd_m = 0.0;
+  double kick_direction_sd_rad = 0.0;
+  // Get-ups in nomo-sim (front and back, through the motion controller): the mean time from the
+  // request to standing, and the share that stood up within 8 s.
+  double getup_s = 0.0;
+  double getup_success = 0.0;
+  // The kicks as measured in nomo-sim: a drawn kick is one of them (their distances are far from
+  // normal: a clean kick rolls about 3 m, a scuffed one under 0.5 m).
+  std::vector<KickSample> kicks;
+};
+
+// How wrong a 2D robot's belief is when noise is asked for (ToWorldState): normal errors on its own
+// pose, and on the ball's and the other players' positions growing with their distance. The values are
+// the world model's measured accuracy in nomo-sim (docs/results/localisation.md: position p95 3.7 cm,
+// heading p95 0.1 deg, ball p95 1.9 cm within 5 m), not measured by the calibration tool, which keeps
+// them as it finds them.
+struct ObservationModel {
+  double self_sigma_m = 0.019;
+  double self_heading_sigma_rad = 0.05 * 3.14159265358979323846 / 180.0;  // 0.05 deg
+  double ball_sigma_m = 0.005;
+  double ball_sigma_per_m = 0.002;
+  double player_sigma_m = 0.05;  // a player's position is the mean of its seen parts: coarser
+  double player_sigma_per_m = 0.01;
 };
 
 struct Field2dModel {
   BallModel ball;
+  ObservationModel observation;
   std::array<RobotTypeModel, kRobotTypeCount> types{};
 };
 
@@ -51,6 +91,13 @@ std::string FormatField2dModel(const Field2dModel& model, const std::string& hea
 
 // The roll distance of a ball launched at `v0_m_s` under the model (closed form of dv/dt = -a - b v).
 double RollDistance(const BallModel& ball, double v0_m_s);
+// Its inverse: the launch speed that rolls `distance_m` (0 for a distance of 0 or less).
+double LaunchSpeedFor(const BallModel& ball, double distance_m);
+
+// The ball's velocity (world frame) a kick of robot type `type` aimed along `direction_rad` gives it:
+// with `rng`, one of the type's measured kicks drawn at random (its distance, its direction error);
+// without, the mean distance exactly along the aim.
+Eigen::Vector2d KickVelocity(const Field2dModel& model, int type, double direction_rad, Rng* rng);
 
 // One step of `dt_s` of the roll from `speed_m_s`, exactly: the speed after it (0 once below the stop
 // speed) and the distance covered.

@@ -12,6 +12,8 @@ namespace nomo::field2d {
 // Robot `index`'s view of `state` (team frame, every player and the ball known and fresh), in
 // the game `game`.
 WorldState ToWorldState(const State2d& state, std::size_t index, const GameState& game);
+// The same with the observation model's errors drawn from `rng` (deterministic for its seed).
+WorldState ToWorldState(const State2d& state, std::size_t index, const GameState& game, const ObservationModel& noise, Rng& rng);
 
 // The 2D state of an agent's belief: itself, the ball and the players it tracks (a tracked player
 // of unknown type is type 0; one without a heading faces the ball).

@@ -89,6 +89,8 @@ class CpgWalk {
   LocomotionLimits Limits() const;
   // The standing pose the walk starts from and returns to (legs at height H, arms down).
   void StandPose(PerJoint<double>& targets) const;
+  // The torso's height above the soles in that stance (where a get-up hands over to the walk).
+  double StanceHeightM() const;
 
   // Advances the gait by dt for the (smoothed) request and writes target joint angles.
   void Step(const WalkRequest& request, double dt_s, PerJoint<double>& targets);

@@ -32,6 +32,8 @@ class MotionController {
   MotionStatus Status() const;
 
   LocomotionLimits Limits() const { return limits_; }
+  // The torso's height above the soles in the walk set's stance (a get-up has stood up near it).
+  double StanceHeightM() const { return walk_.StanceHeightM(); }
   // A keyframe motion (kick, get-up) is running and ignores new requests until it ends.
   bool busy() const { return player_.active(); }
   bool kicking() const { return player_.active() && (current_ == kick_right_.get() || current_ == kick_left_.get()); }
