@@ -37,6 +37,9 @@ Result<Field2dModel> LoadField2dModel(const std::string& file) {
   n.ball_sigma_per_m = o.Double("ball_sigma_per_m", 0.0, 1.0, n.ball_sigma_per_m);
   n.player_sigma_m = o.Double("player_sigma_m", 0.0, 5.0, n.player_sigma_m);
   n.player_sigma_per_m = o.Double("player_sigma_per_m", 0.0, 1.0, n.player_sigma_per_m);
+  ConfigTable contacts = root.Table("contacts");
+  m.contacts.fall_rate = contacts.Double("fall_rate", 0.0, 1.0, m.contacts.fall_rate);
+  m.contacts.contacts_measured = static_cast<int>(contacts.Int("contacts_measured", 0, 100000000));
   std::array<bool, kRobotTypeCount> seen{};
   for (ConfigTable t : root.TableArray("robot")) {
     const auto type = static_cast<std::size_t>(t.Int("type", 0, kRobotTypeCount - 1));
@@ -82,6 +85,7 @@ std::string FormatField2dModel(const Field2dModel& m, const std::string& header)
   line("\n[observation]\nself_sigma_m = %.17g\nself_heading_sigma_deg = %.15g\nball_sigma_m = %.17g\nball_sigma_per_m = %.17g\n", n.self_sigma_m,
        RadToDeg(n.self_heading_sigma_rad), n.ball_sigma_m, n.ball_sigma_per_m);
   line("player_sigma_m = %.17g\nplayer_sigma_per_m = %.17g\n", n.player_sigma_m, n.player_sigma_per_m);
+  line("\n[contacts]\nfall_rate = %.17g\ncontacts_measured = %d\n", m.contacts.fall_rate, m.contacts.contacts_measured);
   for (std::size_t t = 0; t < m.types.size(); ++t) {
     const RobotTypeModel& r = m.types[t];
     line("\n[[robot]]\ntype = %zu\nradius_m = %.17g\nmax_forward_m_s = %.17g\nmax_backward_m_s = %.17g\nmax_side_m_s = %.17g\n", t, r.radius_m,

@@ -3,6 +3,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 
 #include "nomo/core/angles.h"
@@ -52,8 +53,10 @@ struct World2d::Impl {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* ball = nullptr;
   std::vector<b2Body*> robots;
-  std::vector<Robot2d> meta;  // side, unum, type of each robot body
+  std::vector<Robot2d> meta;  // side, unum, type and fall timer of each robot body
   double time_s = 0.0;
+  Rng rng{1};
+  std::set<std::pair<std::size_t, std::size_t>> touching;  // robot pairs in contact after the last step
 
   void AddStaticBox(double cx, double cy, double hx, double hy) {
     b2BodyDef def;
@@ -122,7 +125,10 @@ void World2d::Reset(const State2d& s) {
   w.ball->SetLinearVelocity(ToB2(s.ball.velocity_m_s));
   w.ball->SetAwake(true);
   w.time_s = s.time_s;
+  w.touching.clear();
 }
+
+void World2d::Seed(std::uint64_t seed) { impl_->rng.Seed(seed); }
 
 Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& commands) {
   Impl& w = *impl_;
@@ -136,8 +142,12 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
   StepEvents events;
   const Eigen::Vector2d ball_before = FromB2(w.ball->GetPosition());
   for (std::size_t i = 0; i < commands.size(); ++i) {
-    const Command2d& c = commands[i];
-    const RobotTypeModel& t = TypeOf(model_, w.meta[i].type);
+    Robot2d& meta = w.meta[i];
+    const bool down = meta.fallen_s > 0.0;
+    meta.fallen_s = std::max(0.0, meta.fallen_s - dt);
+    static const Command2d kIdle{};
+    const Command2d& c = down ? kIdle : commands[i];  // a robot on the ground does nothing
+    const RobotTypeModel& t = TypeOf(model_, meta.type);
     b2Body* body = w.robots[i];
     const double heading = body->GetAngle();
     const double fwd = std::clamp(c.forward_m_s, -t.max_backward_m_s, t.max_forward_m_s);
@@ -171,6 +181,25 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
       }
     }
   }
+  // A new contact between two robots fells each of them at the measured rate.
+  std::set<std::pair<std::size_t, std::size_t>> touching;
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    for (b2ContactEdge* e = w.robots[i]->GetContactList(); e; e = e->next) {
+      if (!e->contact->IsTouching()) continue;
+      const auto j = static_cast<std::size_t>(std::find(w.robots.begin(), w.robots.end(), e->other) - w.robots.begin());
+      if (j < w.robots.size() && i < j) touching.emplace(i, j);
+    }
+  }
+  for (const auto& [i, j] : touching) {
+    if (w.touching.count({i, j})) continue;
+    for (std::size_t k : {i, j}) {
+      if (w.meta[k].fallen_s <= 0.0 && w.rng.Uniform01() < model_.contacts.fall_rate) {
+        w.meta[k].fallen_s = TypeOf(model_, w.meta[k].type).getup_s;
+        events.fell.push_back(static_cast<int>(k));
+      }
+    }
+  }
+  w.touching = std::move(touching);
   const LineCrossing crossed = CrossLines(field_, ball_before, FromB2(w.ball->GetPosition()));
   events.goal_for = crossed.goal_for;
   events.ball_out = crossed.out;

@@ -155,6 +155,41 @@ TEST_F(World2dTest, NonFiniteCommandsAndWrongCountsAreRefusedNotStepped) {
   EXPECT_FALSE(world_.Step(-1.0, {Command2d{}}).ok());
 }
 
+// Two robots walking into each other: with a fall rate of 1 both go down for their type's get-up time
+// and do nothing meanwhile; with 0 neither does; the same seed, the same falls.
+TEST_F(World2dTest, ANewContactFellsRobotsAtTheMeasuredRate) {
+  const auto run = [&](double rate, std::uint64_t seed) {
+    Field2dModel m = model_;
+    m.contacts.fall_rate = rate;
+    World2d w(field_, m);
+    w.Seed(seed);
+    State2d s;
+    s.robots.push_back(Robot2d{Side::kLeft, 1, 0, Pose2(-1.0, 0.0, 0.0)});
+    s.robots.push_back(Robot2d{Side::kRight, 1, 0, Pose2(1.0, 0.0, kPi)});
+    s.ball.position_m = Eigen::Vector2d(0.0, 5.0);
+    w.Reset(s);
+    std::vector<int> fell;
+    std::vector<Command2d> walk(2);
+    for (auto& c : walk) c.forward_m_s = 1.0;
+    for (int n = 0; n < 300; ++n) {
+      auto e = w.Step(kDt, walk);
+      EXPECT_TRUE(e.ok());
+      fell.insert(fell.end(), e->fell.begin(), e->fell.end());
+    }
+    return std::pair{fell, w.state()};
+  };
+  const auto [none, apart] = run(0.0, 1);
+  EXPECT_TRUE(none.empty());
+  const auto [both, down] = run(1.0, 1);
+  ASSERT_EQ(both.size(), 2u);
+  for (const Robot2d& r : down.robots) {
+    EXPECT_GT(r.fallen_s, 0.0);
+    EXPECT_LE(r.fallen_s, TypeOf(model_, 0).getup_s);
+    EXPECT_LT(r.velocity_m_s.norm(), 0.05);  // on the ground: not walking
+  }
+  EXPECT_EQ(run(0.5, 9).first, run(0.5, 9).first);
+}
+
 TEST_F(World2dTest, TheSameStateAndCommandsGiveTheSameWorld) {
   State2d s;
   s.ball.position_m = Eigen::Vector2d(1.0, 1.0);

@@ -32,6 +32,37 @@ TEST(MatchRecorderTest, RecordsTheRealServersMonitorTrace) {
   EXPECT_NE(e["robots"][0]["side"], e["robots"][1]["side"]);
   EXPECT_EQ(e["fouls"].size(), 0u);
   EXPECT_EQ(recorder.play_mode(), PlayMode::kPlayOn);
+  // The two probes stand far apart: no contact, no fall.
+  EXPECT_EQ(e["contacts"]["robot_contacts"], 0);
+  EXPECT_EQ(e["contacts"]["falls"], 0);
+}
+
+// Two robots in play come within the contact distance; one of them is on the ground a second later
+// (a fall after the contact), the other falls much later (not the contact's); a contact that goes on
+// is one contact.
+TEST(MatchRecorderTest, CountsContactsAndTheFallsAfterThem) {
+  MatchRecorder recorder;
+  const auto truth = [](double x2, double z1, double z2) {
+    wire::GroundTruth g;
+    for (int k = 0; k < 2; ++k) {
+      wire::RobotTruth r;
+      r.side = k == 0 ? Side::kLeft : Side::kRight;
+      r.unum = 1;
+      r.parts["torso"] = Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(k == 0 ? 0.0 : x2, 0.0, k == 0 ? z1 : z2));
+      g.robots.push_back(r);
+    }
+    return g;
+  };
+  recorder.ObserveContacts(truth(2.0, 0.35, 0.35), 10.0);  // apart
+  recorder.ObserveContacts(truth(0.25, 0.35, 0.35), 10.1);  // in contact
+  recorder.ObserveContacts(truth(0.2, 0.35, 0.35), 10.2);   // still: the same contact
+  recorder.ObserveContacts(truth(0.2, 0.1, 0.35), 11.1);    // the left one is down: after the contact
+  recorder.ObserveContacts(truth(1.5, 0.1, 0.35), 12.0);
+  recorder.ObserveContacts(truth(1.5, 0.1, 0.1), 20.0);     // the right one falls alone
+  const nlohmann::json e = recorder.Events({"A", "B"});
+  EXPECT_EQ(e["contacts"]["robot_contacts"], 2);
+  EXPECT_EQ(e["contacts"]["falls"], 2);
+  EXPECT_EQ(e["contacts"]["falls_after_contact"], 1);
 }
 
 TEST(MatchRecorderTest, SettingsLoadAndBadOnesNameTheKey) {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -221,176 +222,228 @@ void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const s
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"nomo-getup-search: CMA-ES for get-up motions in nomo-sim's physics"};
-  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR, out, evaluate;
-  bool back = false;
-  int type = 0, generations = 200, trials = 4, lambda = 16, workers = 1;
+// The command line.
+struct Options {
+  std::string config_dir = NOMO_DEFAULT_CONFIG_DIR, out, evaluate, from;
+  bool back = false, roll = false, fresh = false, trace = false;
+  int type = 0, generations = 200, trials = 4, lambda = 16, workers = 1, first_trial = 0;
   std::uint64_t seed = 1;
   double sigma = 0.25;
-  app.add_flag("--back", back, "lying on the back (default: on the front)");
-  bool roll = false;
-  app.add_flag("--roll", roll, "search a roll from the back onto the front (the back get-up = roll + front get-up)");
-  app.add_option("--type", type, "robot type")->check(CLI::Range(0, 4));
-  app.add_option("--generations", generations, "CMA-ES generations")->check(CLI::Range(1, 100000));
-  app.add_option("--trials", trials, "perturbed lying poses per evaluation")->check(CLI::Range(1, 50));
-  app.add_option("--lambda", lambda, "population")->check(CLI::Range(4, 1000));
-  app.add_option("--sigma", sigma, "initial step size (unit box)")->check(CLI::Range(0.01, 1.0));
-  app.add_option("--seed", seed, "seed");
-  app.add_option("--workers", workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
-  app.add_option("--config", config_dir, "config folder")->check(CLI::ExistingDirectory);
-  auto* out_opt = app.add_option("--out", out, "motion file to write (toml)");
-  app.add_option("--evaluate", evaluate, "no search: run this motion file in --trials perturbed lying poses and report each")
+
+  // A get-up from lying on the front (neither --back nor --roll).
+  bool front() const { return !back && !roll; }
+};
+
+// The exit code when the program ends here (--help, bad arguments), nullopt to go on.
+std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
+  CLI::App app{"nomo-getup-search: CMA-ES for get-up motions in nomo-sim's physics"};
+  app.add_flag("--back", o.back, "lying on the back (default: on the front)");
+  app.add_flag("--roll", o.roll, "search a roll from the back onto the front (the back get-up = roll + front get-up)");
+  app.add_option("--type", o.type, "robot type")->check(CLI::Range(0, 4));
+  app.add_option("--generations", o.generations, "CMA-ES generations")->check(CLI::Range(1, 100000));
+  app.add_option("--trials", o.trials, "perturbed lying poses per evaluation")->check(CLI::Range(1, 50));
+  app.add_option("--lambda", o.lambda, "population")->check(CLI::Range(4, 1000));
+  app.add_option("--sigma", o.sigma, "initial step size (unit box)")->check(CLI::Range(0.01, 1.0));
+  app.add_option("--seed", o.seed, "seed");
+  app.add_option("--workers", o.workers, "parallel evaluations (threads, one simulator world each)")->check(CLI::Range(1, 256));
+  app.add_option("--config", o.config_dir, "config folder")->check(CLI::ExistingDirectory);
+  auto* out_opt = app.add_option("--out", o.out, "motion file to write (toml)");
+  app.add_option("--evaluate", o.evaluate, "no search: run this motion file in --trials perturbed lying poses and report each")
       ->check(CLI::ExistingFile)
       ->excludes(out_opt);
-  int first_trial = 0;
-  bool fresh = false;
-  app.add_flag("--fresh", fresh, "new perturbed poses every generation (robust search; without it the same --trials poses each time)");
-  app.add_option("--first-trial", first_trial, "with --evaluate: the first perturbed pose (the search uses 0 .. trials-1)")->check(CLI::Range(0, 100000));
-  bool trace = false;
-  app.add_flag("--trace", trace, "with --evaluate (and --workers 1): print the torso's orientation every 0.1 s");
-  std::string from;
-  app.add_option("--from", from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
+  app.add_flag("--fresh", o.fresh, "new perturbed poses every generation (robust search; without it the same --trials poses each time)");
+  app.add_option("--first-trial", o.first_trial, "with --evaluate: the first perturbed pose (the search uses 0 .. trials-1)")->check(CLI::Range(0, 100000));
+  app.add_flag("--trace", o.trace, "with --evaluate (and --workers 1): print the torso's orientation every 0.1 s");
+  app.add_option("--from", o.from, "start from this motion file (one written by this tool, e.g. another type's)")->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
-    if (evaluate.empty() && out.empty()) throw CLI::RequiredError("--out (or --evaluate)");
+    if (o.evaluate.empty() && o.out.empty()) throw CLI::RequiredError("--out (or --evaluate)");
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const bool front = !back && !roll;
-  auto model = nomo::LoadRobotModel(config_dir, type);
-  if (!model) {
-    std::fprintf(stderr, "nomo-getup-search: %s\n", model.error().message.c_str());
-    return 2;
-  }
-  auto params = nomo::loco::LoadWalkParameters(config_dir, type, *model);
-  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
-  if (!params || !steering) {
-    std::fprintf(stderr, "nomo-getup-search: %s\n", (!params ? params.error() : steering.error()).message.c_str());
-    return 2;
-  }
+  return std::nullopt;
+}
+
+// What the search and --evaluate both need: the robot, the walk's stance as a fall leaves it, and the
+// motion controller's handover into that stance.
+struct Setup {
+  nomo::RobotModel model;
+  nomo::PerJoint<double> fallen_pose;
+  Handover handover;
+};
+
+nomo::Result<Setup> LoadSetup(const Options& o) {
+  auto model = nomo::LoadRobotModel(o.config_dir, o.type);
+  if (!model) return model.error();
+  auto params = nomo::loco::LoadWalkParameters(o.config_dir, o.type, *model);
+  auto steering = nomo::loco::LoadWalkSteering(o.config_dir + "/locomotion.toml");
+  if (!params || !steering) return !params ? params.error() : steering.error();
   nomo::PerJoint<double> fallen_pose;
   nomo::loco::CpgWalk(*model, *params, *steering).StandPose(fallen_pose);
-  const Handover handover{fallen_pose, nomo::loco::SoleDepthBelowTorsoM(*model, fallen_pose), steering->takeover_s,
-                          nomo::loco::PdController::ForWalk(*model, *params)};
+  Handover handover{fallen_pose, nomo::loco::SoleDepthBelowTorsoM(*model, fallen_pose), steering->takeover_s,
+                    nomo::loco::PdController::ForWalk(*model, *params)};
+  return Setup{*model, fallen_pose, std::move(handover)};
+}
 
-  if (!evaluate.empty()) {
-    auto m = nomo::loco::LoadKeyframeMotion(evaluate, *model);
-    if (!m) {
-      std::fprintf(stderr, "nomo-getup-search: %s\n", m.error().message.c_str());
-      return 2;
+// --evaluate: the motion in --trials perturbed lying poses from --first-trial on, each reported. Exit
+// code 0 when it got up (with --roll: onto the front) in every one, 1 when not, 2 on a bad file.
+int Evaluate(const Options& o, const Setup& s) {
+  auto m = nomo::loco::LoadKeyframeMotion(o.evaluate, s.model);
+  if (!m) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", m.error().message.c_str());
+    return 2;
+  }
+  const auto trials = static_cast<std::size_t>(o.trials);
+  std::vector<Trial> results(trials);
+  std::vector<int> fronts(trials, 0);
+  std::vector<double> roll_scores(trials, 0.0);
+  Parallel(o.trials, o.workers, [&](int k) {
+    bool f = false;
+    if (o.roll) {
+      roll_scores[static_cast<std::size_t>(k)] = RunRoll(s.model, s.fallen_pose, *m, o.first_trial + k, &f, o.trace);
+      fronts[static_cast<std::size_t>(k)] = f;
+    } else {
+      results[static_cast<std::size_t>(k)] =
+          Run(s.model, s.fallen_pose, *m, o.front(), o.first_trial + k, s.handover, o.trace);
     }
-    std::vector<Trial> results(static_cast<std::size_t>(trials));
-    std::vector<int> fronts(static_cast<std::size_t>(trials), 0);
-    std::vector<double> roll_scores(static_cast<std::size_t>(trials), 0.0);
-    Parallel(trials, workers, [&](int k) {
+    return 0.0;
+  });
+  int ok = 0;
+  for (int k = 0; k < o.trials; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (o.roll) {
+      ok += fronts[i];
+      std::printf("trial %d: %s, score %.3f\n", o.first_trial + k, fronts[i] ? "on the front" : "not on the front",
+                  roll_scores[i]);
+    } else {
+      ok += results[i].up;
+      std::printf("trial %d: %s, %.2f s, score %.3f, %d self-collision fouls\n", o.first_trial + k,
+                  results[i].up ? "up" : "down", results[i].up ? results[i].up_after_s : results[i].duration_s,
+                  results[i].score, results[i].self_collisions);
+    }
+  }
+  std::printf("%s %d of %d (motion %.2f s)\n", o.roll ? "on the front in" : "up in", ok, o.trials, m->Duration());
+  return ok == o.trials ? 0 : 1;
+}
+
+// The unit-box point the search starts from: a plausible sequence (config/motions/seeds/getup_front.toml
+// or getup_back.toml), or a motion of this tool's shape (--from); a roll without --from starts from the
+// box's centre.
+nomo::Result<Eigen::VectorXd> StartPoint(const Options& o, const Setup& s, const std::string& name) {
+  if (o.roll && o.from.empty()) return Eigen::VectorXd(Eigen::VectorXd::Constant(kRollParams, 0.5));
+  const std::string start_file = !o.from.empty() ? o.from : o.config_dir + "/motions/seeds/" + name + ".toml";
+  auto m = nomo::loco::LoadKeyframeMotion(start_file, s.model);
+  if (!m) return m.error();
+  // A seed stays off the box's faces (CMA-ES moves from a face only one way); a motion given is taken as it is.
+  const double lo = o.from.empty() ? 0.02 : 0.0, hi = o.from.empty() ? 0.98 : 1.0;
+  auto u = o.roll ? EncodeRoll(s.model, *m, lo, hi) : EncodeGetUp(s.model, *m, lo, hi);
+  if (!u) return nomo::Error{start_file + ": " + u.error().message};
+  return u;
+}
+
+// The motion a unit-box point encodes: a roll, or the get-up `name`.
+nomo::loco::KeyframeMotion Build(const Options& o, const Setup& s, const std::string& name,
+                                 const Eigen::VectorXd& unit) {
+  return o.roll ? BuildRoll(s.model, unit, s.fallen_pose) : BuildGetUp(s.model, unit, name, s.fallen_pose);
+}
+
+// Every (candidate, trial) of generation g: its score and whether it succeeded (up, or on the front),
+// at index candidate * trials + trial.
+struct Jobs {
+  std::vector<double> scores;
+  std::vector<int> successes;
+};
+
+Jobs RunJobs(const Options& o, const Setup& s, const std::vector<nomo::loco::KeyframeMotion>& motions, int g) {
+  // One job per (candidate, trial); a candidate's score is the mean over its trials.
+  const int jobs = static_cast<int>(motions.size()) * o.trials;
+  Jobs j;
+  j.successes.assign(static_cast<std::size_t>(jobs), 0);
+  j.scores = Parallel(jobs, o.workers, [&](int job) {
+    const auto& motion = motions[static_cast<std::size_t>(job / o.trials)];
+    const int k = job % o.trials + (o.fresh ? g * o.trials : 0);
+    if (o.roll) {
       bool f = false;
-      if (roll) {
-        roll_scores[static_cast<std::size_t>(k)] = RunRoll(*model, fallen_pose, *m, first_trial + k, &f, trace);
-        fronts[static_cast<std::size_t>(k)] = f;
-      } else {
-        results[static_cast<std::size_t>(k)] = Run(*model, fallen_pose, *m, front, first_trial + k, handover, trace);
-      }
-      return 0.0;
-    });
-    int ok = 0;
-    for (int k = 0; k < trials; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      if (roll) {
-        ok += fronts[i];
-        std::printf("trial %d: %s, score %.3f\n", first_trial + k, fronts[i] ? "on the front" : "not on the front", roll_scores[i]);
-      } else {
-        ok += results[i].up;
-        std::printf("trial %d: %s, %.2f s, score %.3f, %d self-collision fouls\n", first_trial + k, results[i].up ? "up" : "down",
-                    results[i].up ? results[i].up_after_s : results[i].duration_s, results[i].score, results[i].self_collisions);
-      }
+      const double score = RunRoll(s.model, s.fallen_pose, motion, k, &f);
+      j.successes[static_cast<std::size_t>(job)] = f;
+      return score;
     }
-    std::printf("%s %d of %d (motion %.2f s)\n", roll ? "on the front in" : "up in", ok, trials, m->Duration());
-    return ok == trials ? 0 : 1;
-  }
+    const Trial t = Run(s.model, s.fallen_pose, motion, o.front(), k, s.handover);
+    j.successes[static_cast<std::size_t>(job)] = t.up;
+    return t.score;
+  });
+  return j;
+}
 
-  const std::string name = front ? "getup_front" : "getup_back";
-  // Start from a plausible sequence (config/motions/seeds/getup_front.toml or getup_back.toml), or
-  // from a motion of this tool's shape (--from).
-  const std::string start_file = !from.empty() ? from : config_dir + "/motions/seeds/" + name + ".toml";
-  Eigen::VectorXd start = Eigen::VectorXd::Constant(kParams, 0.5);
-  Eigen::VectorXd roll_start = Eigen::VectorXd::Constant(kRollParams, 0.5);
-  if (!roll || !from.empty()) {
-    auto m = nomo::loco::LoadKeyframeMotion(start_file, *model);
-    if (!m) {
-      std::fprintf(stderr, "nomo-getup-search: %s\n", m.error().message.c_str());
-      return 2;
+// One CMA-ES generation; each candidate that beats `best` is reported and written to --out at once.
+void RunGeneration(const Options& o, const Setup& s, const std::string& name, int g, nomo::tune::CmaEs& cma,
+                   double& best) {
+  const Eigen::MatrixXd pop = cma.Ask();
+  std::vector<nomo::loco::KeyframeMotion> motions;
+  for (int c = 0; c < pop.cols(); ++c) motions.push_back(Build(o, s, name, nomo::tune::CmaEs::ToUnitBox(pop.col(c))));
+  const Jobs jobs = RunJobs(o, s, motions, g);
+  std::vector<double> fitness;
+  for (int c = 0; c < pop.cols(); ++c) {
+    double score = 0.0;
+    int ok = 0;
+    for (int k = 0; k < o.trials; ++k) {
+      score += jobs.scores[static_cast<std::size_t>(c * o.trials + k)];
+      ok += jobs.successes[static_cast<std::size_t>(c * o.trials + k)];
     }
-    // A seed stays off the box's faces (CMA-ES moves from a face only one way); a motion given is taken as it is.
-    const double lo = from.empty() ? 0.02 : 0.0, hi = from.empty() ? 0.98 : 1.0;
-    auto u = roll ? EncodeRoll(*model, *m, lo, hi) : EncodeGetUp(*model, *m, lo, hi);
-    if (!u) {
-      std::fprintf(stderr, "nomo-getup-search: %s: %s\n", start_file.c_str(), u.error().message.c_str());
-      return 2;
+    score /= o.trials;
+    fitness.push_back(-score);
+    if (score > best) {
+      best = score;
+      const auto& motion = motions[static_cast<std::size_t>(c)];
+      std::printf("gen %d: score %.3f, %s %d/%d, %.2f s\n", g, score, o.roll ? "on the front in" : "up in", ok,
+                  o.trials, motion.Duration());
+      std::fflush(stdout);
+      Write(o.out, motion,
+            o.roll ? "Roll over from the back onto the front, robot type " + std::to_string(o.type) + "."
+                   : std::string("Get up from lying on the ") + (o.front() ? "front" : "back") + ", robot type " +
+                         std::to_string(o.type) + ".");
     }
-    (roll ? roll_start : start) = *u;
   }
-  nomo::tune::CmaEsOptions o;
-  o.lambda = lambda;
-  o.sigma0 = sigma;
-  o.seed = seed;
-  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(roll ? roll_start : start), o);
+  cma.Tell(fitness);
+}
+
+// The search: --generations of CMA-ES from the start point, the best motion written to --out.
+int Search(const Options& o, const Setup& s) {
+  const std::string name = o.front() ? "getup_front" : "getup_back";
+  const nomo::Result<Eigen::VectorXd> start = StartPoint(o, s, name);
+  if (!start) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", start.error().message.c_str());
+    return 2;
+  }
+  nomo::tune::CmaEsOptions co;
+  co.lambda = o.lambda;
+  co.sigma0 = o.sigma;
+  co.seed = o.seed;
+  nomo::tune::CmaEs cma(nomo::tune::CmaEs::FromUnitBox(*start), co);
   double best = -1e9;
-  for (int g = 0; g < generations; ++g) {
-    const Eigen::MatrixXd pop = cma.Ask();
-    std::vector<nomo::loco::KeyframeMotion> motions;
-    for (int c = 0; c < pop.cols(); ++c) {
-      const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(pop.col(c));
-      motions.push_back(roll ? BuildRoll(*model, unit, fallen_pose) : BuildGetUp(*model, unit, name, fallen_pose));
-    }
-    // One job per (candidate, trial); a candidate's score is the mean over its trials.
-    const int jobs = static_cast<int>(pop.cols()) * trials;
-    std::vector<int> successes(static_cast<std::size_t>(jobs), 0);
-    const std::vector<double> scores = Parallel(jobs, workers, [&](int job) {
-      const auto& motion = motions[static_cast<std::size_t>(job / trials)];
-      const int k = job % trials + (fresh ? g * trials : 0);
-      if (roll) {
-        bool f = false;
-        const double s = RunRoll(*model, fallen_pose, motion, k, &f);
-        successes[static_cast<std::size_t>(job)] = f;
-        return s;
-      }
-      const Trial t = Run(*model, fallen_pose, motion, front, k, handover);
-      successes[static_cast<std::size_t>(job)] = t.up;
-      return t.score;
-    });
-    std::vector<double> fitness;
-    for (int c = 0; c < pop.cols(); ++c) {
-      double s = 0.0;
-      int ok = 0;
-      for (int k = 0; k < trials; ++k) {
-        s += scores[static_cast<std::size_t>(c * trials + k)];
-        ok += successes[static_cast<std::size_t>(c * trials + k)];
-      }
-      s /= trials;
-      fitness.push_back(-s);
-      if (s > best) {
-        best = s;
-        const auto& motion = motions[static_cast<std::size_t>(c)];
-        std::printf("gen %d: score %.3f, %s %d/%d, %.2f s\n", g, s, roll ? "on the front in" : "up in", ok, trials, motion.Duration());
-        std::fflush(stdout);
-        Write(out, motion,
-              roll ? "Roll over from the back onto the front, robot type " + std::to_string(type) + "."
-                   : std::string("Get up from lying on the ") + (front ? "front" : "back") + ", robot type " + std::to_string(type) + ".");
-      }
-    }
-    cma.Tell(fitness);
-  }
-  if (fresh) {
+  for (int g = 0; g < o.generations; ++g) RunGeneration(o, s, name, g, cma, best);
+  if (o.fresh) {
     // With new poses every generation the best single score is partly luck; the distribution's mean is
     // the robust estimate. Written beside --out as <out>.mean.toml.
-    const Eigen::VectorXd unit = nomo::tune::CmaEs::ToUnitBox(cma.mean());
-    const auto motion = roll ? BuildRoll(*model, unit, fallen_pose) : BuildGetUp(*model, unit, name, fallen_pose);
-    Write(out + ".mean.toml", motion, "The search distribution's mean after " + std::to_string(generations) + " generations, robot type " + std::to_string(type) + ".");
-    std::printf("mean motion written to %s.mean.toml\n", out.c_str());
+    const auto motion = Build(o, s, name, nomo::tune::CmaEs::ToUnitBox(cma.mean()));
+    Write(o.out + ".mean.toml", motion,
+          "The search distribution's mean after " + std::to_string(o.generations) + " generations, robot type " +
+              std::to_string(o.type) + ".");
+    std::printf("mean motion written to %s.mean.toml\n", o.out.c_str());
   }
-  std::printf("best score %.3f written to %s\n", best, out.c_str());
+  std::printf("best score %.3f written to %s\n", best, o.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (const std::optional<int> exit_code = ParseOptions(argc, argv, options)) return *exit_code;
+  const nomo::Result<Setup> setup = LoadSetup(options);
+  if (!setup) {
+    std::fprintf(stderr, "nomo-getup-search: %s\n", setup.error().message.c_str());
+    return 2;
+  }
+  return !options.evaluate.empty() ? Evaluate(options, *setup) : Search(options, *setup);
 }

@@ -16,6 +16,9 @@ Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
   ConfigTable r = (*doc)->Root().Table("recorder");
   s.touch_radius_m = r.Double("touch_radius_m", 0.01, 2.0, s.touch_radius_m);
   s.touch_parts = r.StringArray("touch_parts", s.touch_parts);
+  s.contact_distance_m = r.Double("contact_distance_m", 0.01, 2.0, s.contact_distance_m);
+  s.fallen_torso_m = r.Double("fallen_torso_m", 0.01, 1.0, s.fallen_torso_m);
+  s.fall_after_contact_s = r.Double("fall_after_contact_s", 0.0, 60.0, s.fall_after_contact_s);
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return s;
 }
@@ -60,12 +63,43 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
       }
     }
   }
+  if (mode_ == PlayMode::kPlayOn) ObserveContacts(truth, h.game_time_s);
   if (h.score_left != score_[0] || h.score_right != score_[1]) {
     goals_.push_back(Goal{h.game_time_s, h.score_left != score_[0] ? Side::kLeft : Side::kRight, last_toucher_});
     score_ = {h.score_left, h.score_right};
   }
   // One foul per incident: a removal is recorded in every cycle it lasts (26 records).
   for (; fouls_seen_ < h.fouls.size(); ++fouls_seen_) fouls_.Add(h.fouls[fouls_seen_], h.game_time_s);
+}
+
+void MatchRecorder::ObserveContacts(const wire::GroundTruth& truth, double t) {
+  std::vector<std::pair<RobotKey, Eigen::Vector3d>> torsos;
+  for (const wire::RobotTruth& r : truth.robots) {
+    auto torso = r.parts.find("torso");
+    if (r.side && torso != r.parts.end()) torsos.emplace_back(RobotKey{*r.side, r.unum}, torso->second.translation());
+  }
+  std::set<std::pair<RobotKey, RobotKey>> now;
+  for (std::size_t i = 0; i < torsos.size(); ++i) {
+    for (std::size_t j = i + 1; j < torsos.size(); ++j) {
+      if ((torsos[i].second - torsos[j].second).head<2>().norm() >= settings_.contact_distance_m) continue;
+      const auto pair = std::minmax(torsos[i].first, torsos[j].first);
+      now.insert(pair);
+      if (in_contact_.count(pair)) continue;
+      robot_contacts_ += 2;
+      last_contact_s_[pair.first] = last_contact_s_[pair.second] = t;
+    }
+  }
+  in_contact_ = std::move(now);
+  for (const auto& [key, p] : torsos) {
+    const bool down = p.z() < settings_.fallen_torso_m;
+    bool& was = down_[key];
+    if (down && !was) {
+      ++falls_;
+      auto c = last_contact_s_.find(key);
+      if (c != last_contact_s_.end() && t - c->second <= settings_.fall_after_contact_s) ++falls_after_contact_;
+    }
+    was = down;
+  }
 }
 
 nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_names) const {
@@ -100,6 +134,7 @@ nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_name
   for (const auto& [t, m] : modes_) modes.push_back({{"time", t}, {"mode", std::string(ToWireString(m))}});
   e["play_modes"] = modes;
   e["ball"] = {{"touches", touches_}, {"travelled_in_play_m", ball_travel_m_}};
+  e["contacts"] = {{"robot_contacts", robot_contacts_}, {"falls_after_contact", falls_after_contact_}, {"falls", falls_}};
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& [key, t] : tracks_) {
     // Forward is towards the opponents' goal: +x for the left team, -x for the right.

@@ -4,11 +4,12 @@
 // records a game live in nomo-match and again, offline, from its monitor log.
 //
 // Events: play-mode changes, goals with the last toucher, ball touches and the ball's travel in
-// play, fouls counted per incident (wire::FoulIncidents), and each robot's ground-truth travel in
-// the first half from its kick-off on.
+// play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
+// first half from its kick-off on, and contacts between robots in play with the falls that followed.
 
 #include <array>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <utility>
@@ -29,6 +30,9 @@ namespace nomo::match {
 struct RecorderSettings {
   double touch_radius_m = 0.16;  // a body part's centre this close to the ball's is a touch
   std::vector<std::string> touch_parts = {"lfoot", "rfoot", "torso", "lshank", "rshank"};
+  double contact_distance_m = 0.3;   // two robots' torso centres this close: a contact (in play)
+  double fallen_torso_m = 0.25;      // a torso centre this low: the robot is on the ground
+  double fall_after_contact_s = 2.0; // a fall this soon after a contact counts as the contact's
 };
 Result<RecorderSettings> LoadRecorderSettings(const std::string& file);
 
@@ -38,6 +42,8 @@ class MatchRecorder {
 
   // After each monitor message has been applied to `scene`.
   void Observe(const wire::MonitorScene& scene);
+  // The contact and fall counting of one ground truth at game time `t` (Observe calls it in play).
+  void ObserveContacts(const wire::GroundTruth& truth, double t);
 
   PlayMode play_mode() const { return mode_; }
   int half() const { return half_; }
@@ -78,6 +84,12 @@ class MatchRecorder {
   std::size_t fouls_seen_ = 0;
   wire::FoulIncidents fouls_;
   std::map<std::pair<Side, int>, RobotTrack> tracks_;
+  using RobotKey = std::pair<Side, int>;
+  std::set<std::pair<RobotKey, RobotKey>> in_contact_;
+  std::map<RobotKey, double> last_contact_s_;
+  std::map<RobotKey, bool> down_;
+  int robot_contacts_ = 0;  // each robot of each new contact
+  int falls_ = 0, falls_after_contact_ = 0;
 };
 
 }  // namespace nomo::match

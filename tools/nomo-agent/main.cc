@@ -5,6 +5,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,74 +28,105 @@ double Percentile(std::vector<double>& v, double q) {
   return v[k];
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"nomo-agent: one NomoFC player for rcssserver3d 0.7.x or nomo-sim"};
+// The command line.
+struct Options {
   std::string host = "127.0.0.1";
   int port = 3100;
-  nomo::agent::AgentOptions options;
-  options.config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  nomo::agent::AgentOptions agent;
   bool sync = false;
   std::string strategy = "play", behavior = "play", stats_file;
   int connect_attempts = 20;
   int trace_every = 0;
-  app.add_option("--host", host, "server address");
-  app.add_option("--port", port, "server agent port")->check(CLI::Range(1, 65535));
-  app.add_option("--team", options.team_name, "team name");
-  app.add_option("--unum", options.unum, "uniform number 1-11")->check(CLI::Range(1, 11));
-  app.add_option("--type", options.robot_type, "robot type 0-4 (default: config team.toml for the uniform number)")
+};
+
+// The exit code when the program ends here (--help, bad arguments), nullopt to go on.
+std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
+  CLI::App app{"nomo-agent: one NomoFC player for rcssserver3d 0.7.x or nomo-sim"};
+  o.agent.config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  app.add_option("--host", o.host, "server address");
+  app.add_option("--port", o.port, "server agent port")->check(CLI::Range(1, 65535));
+  app.add_option("--team", o.agent.team_name, "team name");
+  app.add_option("--unum", o.agent.unum, "uniform number 1-11")->check(CLI::Range(1, 11));
+  app.add_option("--type", o.agent.robot_type, "robot type 0-4 (default: config team.toml for the uniform number)")
       ->check(CLI::Range(0, 4));
-  app.add_option("--config", options.config_dir, "config folder (team.toml, robots/, walk/, motions/)")->check(CLI::ExistingDirectory);
-  app.add_flag("--sync", sync, "the server runs in sync mode: end every reply with (syn)");
-  app.add_option("--strategy", strategy, "play | chase (the baseline: everyone at the ball)");
-  app.add_option("--behavior", behavior, "play | stand | walk-forward | kick (single-skill challenges)");
-  app.add_option("--connect-attempts", connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
-  app.add_option("--trace-every", trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
-  app.add_option("--stats-file", stats_file, "write the think-time statistics (JSON) here at exit");
+  app.add_option("--config", o.agent.config_dir, "config folder (team.toml, robots/, walk/, motions/)")->check(CLI::ExistingDirectory);
+  app.add_flag("--sync", o.sync, "the server runs in sync mode: end every reply with (syn)");
+  app.add_option("--strategy", o.strategy, "play | chase (the baseline: everyone at the ball)");
+  app.add_option("--behavior", o.behavior, "play | stand | walk-forward | kick (single-skill challenges)");
+  app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
+  app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
+  app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const std::string who = options.team_name + " #" + std::to_string(options.unum);
-  auto s = nomo::agent::ParseStrategy(strategy);
-  auto b = nomo::agent::ParseBehavior(behavior);
+  return std::nullopt;
+}
+
+// The player by --strategy, --behavior and the config; nullptr (the reason on stderr) when one is bad.
+std::unique_ptr<nomo::agent::Agent> CreateAgent(const Options& o, const std::string& who) {
+  auto s = nomo::agent::ParseStrategy(o.strategy);
+  auto b = nomo::agent::ParseBehavior(o.behavior);
   if (!s || !b) {
     std::fprintf(stderr, "nomo-agent: %s\n", (!s ? s.error() : b.error()).message.c_str());
-    return 2;
+    return nullptr;
   }
+  nomo::agent::AgentOptions options = o.agent;
   options.strategy = *s;
   options.behavior = *b;
   auto agent = nomo::agent::Agent::Create(options);
   if (!agent) {
     std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), agent.error().message.c_str());
-    return 2;
+    return nullptr;
   }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  std::signal(SIGPIPE, SIG_IGN);
+  return std::move(agent).value();
+}
 
+// Connects to the server and creates the robot; nullptr (the reason on stderr) when either fails.
+std::unique_ptr<nomo::wire::AgentLink> Connect(const Options& o, const nomo::RobotModel& model,
+                                               const std::string& who) {
   nomo::wire::ConnectOptions co;
-  co.host = host;
-  co.port = port;
-  co.attempts = connect_attempts;
+  co.host = o.host;
+  co.port = o.port;
+  co.attempts = o.connect_attempts;
   auto connection = nomo::wire::TcpConnection::Connect(co);
   if (!connection) {
     std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), connection.error().message.c_str());
-    return 1;
+    return nullptr;
   }
-  nomo::wire::AgentLink link(std::move(connection).value(), (*agent)->model(),
-                             sync ? nomo::wire::ServerMode::kSync : nomo::wire::ServerMode::kRealTime);
-  if (auto st = link.CreateRobot(options.unum, options.team_name, std::chrono::seconds(30)); !st) {
+  const nomo::wire::ServerMode mode = o.sync ? nomo::wire::ServerMode::kSync : nomo::wire::ServerMode::kRealTime;
+  auto link = std::make_unique<nomo::wire::AgentLink>(std::move(connection).value(), model, mode);
+  if (auto st = link->CreateRobot(o.agent.unum, o.agent.team_name, std::chrono::seconds(30)); !st) {
     std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), st.error().message.c_str());
-    return 1;
+    return nullptr;
   }
+  return link;
+}
 
+// --trace-every: the belief and the decision of this cycle.
+void TraceCycle(const nomo::agent::Agent& agent, const nomo::Perception& p) {
+  const nomo::WorldState& w = agent.world();
+  const nomo::LocomotionRequest& r = agent.request();
+  std::fprintf(stderr, "t=%.2f %s self (%.2f %.2f %.0f deg)%s%s ball %s(%.2f %.2f) age %.1f intent %d -> motion %d v (%.2f %.2f %.2f)\n",
+               p.game.game_time_s, std::string(nomo::ToWireString(w.game.play_mode)).c_str(), w.self.pose_in_team.x(),
+               w.self.pose_in_team.y(), w.self.pose_in_team.heading() * 57.29578, w.self.lost ? " LOST" : "",
+               w.self.fallen ? " FALLEN" : "", w.ball.known ? "" : "unknown ", w.ball.position_in_team_m.x(),
+               w.ball.position_in_team_m.y(), w.ball.age_s, static_cast<int>(agent.intent().kind),
+               static_cast<int>(r.motion), r.forward_m_s, r.side_m_s, r.turn_rad_s);
+}
+
+// How a run ended, and the agent's think time of every cycle.
+struct RunResult {
   std::vector<double> think_ms;
-  think_ms.reserve(40000);
   int exit_code = 0;
   std::string reason = "stopped by signal";
+};
+
+// The per-cycle pipeline until SIGINT/SIGTERM, the server closes the connection, or a receive or send fails.
+RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace_every, const std::string& who) {
+  RunResult run;
+  run.think_ms.reserve(40000);
   bool was_lost = false;
   while (!g_stop) {
     const nomo::wire::AgentLink::Received got = link.Receive(std::chrono::seconds(30));
@@ -106,49 +139,62 @@ int main(int argc, char** argv) {
     }
     if (got.event != Event::kPerception) {
       const bool closed = got.event == Event::kClosed;
-      reason = (closed ? "server closed the connection: " : got.event == Event::kTimeout ? "no perception: " : "receive failed: ") + got.error;
-      exit_code = closed ? 0 : 1;
+      run.reason = (closed ? "server closed the connection: " : got.event == Event::kTimeout ? "no perception: " : "receive failed: ") + got.error;
+      run.exit_code = closed ? 0 : 1;
       break;
     }
     const nomo::Perception* p = got.perception;
     const auto t0 = std::chrono::steady_clock::now();
-    const nomo::Actions& actions = (*agent)->Step(*p);
-    think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    const bool lost = (*agent)->world().self.lost;
-    if (lost != was_lost && (*agent)->cycles() > 50) {
+    const nomo::Actions& actions = agent.Step(*p);
+    run.think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const bool lost = agent.world().self.lost;
+    if (lost != was_lost && agent.cycles() > 50) {
       std::fprintf(stderr, "nomo-agent %s: t=%.2f %s\n", who.c_str(), p->game.game_time_s, lost ? "lost: relocalising" : "localised again");
     }
     was_lost = lost;
-    if (trace_every > 0 && (*agent)->cycles() % trace_every == 0) {
-      const nomo::WorldState& w = (*agent)->world();
-      const nomo::LocomotionRequest& r = (*agent)->request();
-      std::fprintf(stderr, "t=%.2f %s self (%.2f %.2f %.0f deg)%s%s ball %s(%.2f %.2f) age %.1f intent %d -> motion %d v (%.2f %.2f %.2f)\n",
-                   p->game.game_time_s, std::string(nomo::ToWireString(w.game.play_mode)).c_str(), w.self.pose_in_team.x(),
-                   w.self.pose_in_team.y(), w.self.pose_in_team.heading() * 57.29578, w.self.lost ? " LOST" : "",
-                   w.self.fallen ? " FALLEN" : "", w.ball.known ? "" : "unknown ", w.ball.position_in_team_m.x(),
-                   w.ball.position_in_team_m.y(), w.ball.age_s, static_cast<int>((*agent)->intent().kind), static_cast<int>(r.motion),
-                   r.forward_m_s, r.side_m_s, r.turn_rad_s);
-    }
+    if (trace_every > 0 && agent.cycles() % trace_every == 0) TraceCycle(agent, *p);
     if (auto st = link.SendActions(actions); !st) {
-      reason = "send failed: " + st.error().message;
-      exit_code = 1;
+      run.reason = "send failed: " + st.error().message;
+      run.exit_code = 1;
       break;
     }
   }
-  const double p50 = Percentile(think_ms, 0.5), p99 = Percentile(think_ms, 0.99);
-  const double max = think_ms.empty() ? 0.0 : *std::max_element(think_ms.begin(), think_ms.end());
+  return run;
+}
+
+// The run's summary on stderr and, with --stats-file, as JSON.
+void Report(const nomo::agent::Agent& agent, const Options& o, const std::string& who, RunResult& run) {
+  const double p50 = Percentile(run.think_ms, 0.5), p99 = Percentile(run.think_ms, 0.99);
+  const double max = run.think_ms.empty() ? 0.0 : *std::max_element(run.think_ms.begin(), run.think_ms.end());
   std::fprintf(stderr, "nomo-agent %s (type %d): %s; %lld cycles, think p50 %.3f ms p99 %.3f ms max %.2f ms, %lld kicks, %lld sprints, %lld beams\n",
-               who.c_str(), (*agent)->robot_type(), reason.c_str(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
-               static_cast<long long>((*agent)->motion().kicks_started()), static_cast<long long>((*agent)->motion().sprints_started()),
-               static_cast<long long>((*agent)->beams()));
-  if (!stats_file.empty()) {
-    if (std::FILE* f = std::fopen(stats_file.c_str(), "w")) {
-      std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
-                      "\"kicks\": %d, \"sprints\": %d, \"exit\": \"%s\"}\n",
-                   options.team_name.c_str(), options.unum, (*agent)->robot_type(), static_cast<long long>((*agent)->cycles()), p50, p99, max,
-                   (*agent)->motion().kicks_started(), (*agent)->motion().sprints_started(), exit_code == 0 ? "ok" : "error");
-      std::fclose(f);
-    }
+               who.c_str(), agent.robot_type(), run.reason.c_str(), static_cast<long long>(agent.cycles()), p50, p99,
+               max, static_cast<long long>(agent.motion().kicks_started()),
+               static_cast<long long>(agent.motion().sprints_started()), static_cast<long long>(agent.beams()));
+  if (o.stats_file.empty()) return;
+  if (std::FILE* f = std::fopen(o.stats_file.c_str(), "w")) {
+    std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
+                    "\"kicks\": %d, \"sprints\": %d, \"exit\": \"%s\"}\n",
+                 o.agent.team_name.c_str(), o.agent.unum, agent.robot_type(), static_cast<long long>(agent.cycles()), p50,
+                 p99, max, agent.motion().kicks_started(), agent.motion().sprints_started(),
+                 run.exit_code == 0 ? "ok" : "error");
+    std::fclose(f);
   }
-  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (const std::optional<int> exit_code = ParseOptions(argc, argv, options)) return *exit_code;
+  const std::string who = options.agent.team_name + " #" + std::to_string(options.agent.unum);
+  const std::unique_ptr<nomo::agent::Agent> agent = CreateAgent(options, who);
+  if (!agent) return 2;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::unique_ptr<nomo::wire::AgentLink> link = Connect(options, agent->model(), who);
+  if (!link) return 1;
+  RunResult run = Play(*agent, *link, options.trace_every, who);
+  Report(*agent, options, who, run);
+  return run.exit_code;
 }

@@ -1,8 +1,9 @@
 // nomo-tactics: the 2D tactics lab on field2d. So far one subcommand:
-//   nomo-tactics calibrate [--config DIR] [--out FILE]
+//   nomo-tactics calibrate [--config DIR] [--out FILE] [--matches match.json ...]
 // measures the 2D field's dynamics in the embedded simulator (balls launched at 1-10 m/s; each robot
 // type's walk limits and footprint; its kick skill from 1 m and its get-ups) and writes
-// config/field2d.toml.
+// config/field2d.toml; with --matches, the share of robot contacts that end in a fall, from nomo-match
+// records of games in nomo-sim (without, the config's is kept).
 
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <Eigen/Dense>
 
 #include "nomo/core/field.h"
@@ -136,6 +138,27 @@ nomo::Status MeasureGetUps(const std::string& config_dir, const nomo::RobotModel
   return nomo::Ok{};
 }
 
+// The contacts of nomo-match records: robot contacts in play and the falls that followed them.
+nomo::Status CountContacts(const std::vector<std::string>& records, nomo::field2d::ContactModel& c) {
+  long contacts = 0, falls = 0;
+  for (const std::string& file : records) {
+    std::ifstream in(file);
+    nlohmann::json j;
+    try {
+      in >> j;
+      contacts += j.at("contacts").at("robot_contacts").get<long>();
+      falls += j.at("contacts").at("falls_after_contact").get<long>();
+    } catch (const std::exception& e) {
+      return nomo::Error{file + ": not a match record with contacts: " + e.what()};
+    }
+  }
+  if (contacts == 0) return nomo::Error{"no robot contacts in the " + std::to_string(records.size()) + " match records"};
+  c.fall_rate = static_cast<double>(falls) / static_cast<double>(contacts);
+  c.contacts_measured = static_cast<int>(contacts);
+  std::fprintf(stderr, "contacts: %ld falls after %ld robot contacts (%zu records): %.3f\n", falls, contacts, records.size(), c.fall_rate);
+  return nomo::Ok{};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,6 +169,8 @@ int main(int argc, char** argv) {
   auto* calibrate = app.add_subcommand("calibrate", "measure the 2D field's dynamics in nomo-sim and write the data file");
   calibrate->add_option("--config", config_dir, "config folder (field.toml, robots/, walk/, locomotion.toml)")->check(CLI::ExistingDirectory);
   calibrate->add_option("--out", out, "the data file to write (default: CONFIG/field2d.toml)");
+  std::vector<std::string> matches;
+  calibrate->add_option("--matches", matches, "nomo-match records (match.json) to measure the contact falls from")->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -160,7 +185,16 @@ int main(int argc, char** argv) {
   }
   nomo::field2d::Field2dModel m;
   // The observation model is not measured here: kept from the config's model, when it has one.
-  if (auto previous = nomo::field2d::LoadField2dModel(config_dir + "/field2d.toml")) m.observation = previous->observation;
+  if (auto previous = nomo::field2d::LoadField2dModel(config_dir + "/field2d.toml")) {
+    m.observation = previous->observation;
+    m.contacts = previous->contacts;
+  }
+  if (!matches.empty()) {
+    if (auto s = CountContacts(matches, m.contacts); !s) {
+      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", s.error().message.c_str());
+      return 1;
+    }
+  }
   const nomo::sim::PhysicsConstants physics;
   m.ball.radius_m = physics.ball_radius_m;
   m.ball.mass_kg = physics.ball_mass_kg;
@@ -207,7 +241,8 @@ int main(int argc, char** argv) {
       "# skill from 1 m at 7 bearings about the ball (line-up time, motion time, roll distance and its spread,\n"
       "# direction spread; [[robot.kick]] keeps each kick: a 2D kick draws one of them); get-ups: 5 falls on\n"
       "# the front and 5 on the back (mean time to standing, share up within 8 s). [observation] is the world\n"
-      "# model's measured accuracy (docs/results/localisation.md), kept as found.\n";
+      "# model's measured accuracy (docs/results/localisation.md), kept as found; [contacts] from nomo-match\n"
+      "# records given with --matches (else kept as found).\n";
   std::ofstream f(out);
   f << nomo::field2d::FormatField2dModel(m, header);
   if (!f) {

@@ -76,9 +76,18 @@ struct ObservationModel {
   double player_sigma_per_m = 0.01;
 };
 
+// Robots that run into each other: the share of contacts that end with the robot on the ground (within
+// a couple of seconds), from nomo-sim match records (nomo-match's "contacts"), and how many robot
+// contacts that share was counted from.
+struct ContactModel {
+  double fall_rate = 0.0;
+  int contacts_measured = 0;
+};
+
 struct Field2dModel {
   BallModel ball;
   ObservationModel observation;
+  ContactModel contacts;
   std::array<RobotTypeModel, kRobotTypeCount> types{};
 };
 

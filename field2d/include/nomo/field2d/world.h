@@ -2,9 +2,11 @@
 // The fast 2D field: a Box2D 2.4 world of the field in metres, top-down (the 3D world's goals and
 // outer walls as static bodies, the ball as a dynamic disc, each robot as a disc of its type), with
 // the dynamics measured from nomo-sim (Field2dModel). World frame as the 3D world's: x towards the
-// right team's goal, origin at the centre spot. Deterministic: Box2D's solver is, and nothing random
-// is drawn here.
+// right team's goal, origin at the centre spot. Deterministic for a seed: Box2D's solver is, and the
+// one random draw (does a new contact between two robots fell each of them, at the measured rate) comes
+// from the world's seeded generator.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -26,6 +28,7 @@ struct Robot2d {
   Pose2 pose;  // world frame; heading 0 = facing +x
   Eigen::Vector2d velocity_m_s = Eigen::Vector2d::Zero();  // world frame
   double turn_rad_s = 0.0;
+  double fallen_s = 0.0;  // left of a fall (its type's get-up time): no walking, turning or kicking
 };
 
 struct Ball2d {
@@ -55,6 +58,7 @@ struct StepEvents {
   std::optional<Side> goal_for;  // the team that scored: the ball crossed a goal line between the posts
   bool ball_out = false;         // over a touch or goal line elsewhere
   std::vector<int> ball_touched_by;  // robot indices that touched or kicked the ball
+  std::vector<int> fell;             // robot indices a new contact with another robot felled
 };
 
 // The ball's centre moving from `before` to `after`: a goal if it crossed a goal line between the posts
@@ -76,6 +80,8 @@ class World2d {
 
   // Replaces the world's state (robots are created or removed to match).
   void Reset(const State2d& state);
+  // The generator of the contact falls (seed 1 unless set).
+  void Seed(std::uint64_t seed);
   // One step of `dt_s` with one command per robot (in state order). A non-finite command, or the
   // wrong number of them, is refused: nothing is stepped.
   Result<StepEvents> Step(double dt_s, const std::vector<Command2d>& commands);
