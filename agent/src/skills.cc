@@ -39,6 +39,8 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.dribble_heading_rad = DegToRad(t.Double("dribble_heading_deg", 0.0, 180.0, RadToDeg(c.dribble_heading_rad)));
   c.around_from_m = t.Double("around_from_m", 0.0, 2.0, c.around_from_m);
   c.kick_fallback_dribble_s = t.Double("kick_fallback_dribble_s", 0.0, 60.0, c.kick_fallback_dribble_s);
+  c.kick_settle_s = t.Double("kick_settle_s", 0.0, 5.0, c.kick_settle_s);
+  c.kick_settle_widening = t.Double("kick_settle_widening", 1.0, 5.0, c.kick_settle_widening);
   c.kick_behind_tolerance_m = t.Double("kick_behind_tolerance_m", 0.0, 0.2, c.kick_behind_tolerance_m);
   c.lineup_near_m = t.Double("lineup_near_m", 0.0, 5.0, c.lineup_near_m);
   c.lineup_in_front_m = t.Double("lineup_in_front_m", 0.0, 2.0, c.lineup_in_front_m);
@@ -50,6 +52,7 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.kick_lineup_timeout_s = t.Double("kick_lineup_timeout_s", 0.0, 60.0, c.kick_lineup_timeout_s);
   c.lineup_forward_m_s = t.Double("lineup_forward_m_s", 0.0, 1.0, c.lineup_forward_m_s);
   c.lineup_side_m_s = t.Double("lineup_side_m_s", 0.0, 1.0, c.lineup_side_m_s);
+  c.lineup_min_m_s = t.Double("lineup_min_m_s", 0.0, 1.0, c.lineup_min_m_s);
   c.sprint_run_min_m = t.Double("sprint_run_min_m", 0.0, 100.0, c.sprint_run_min_m);
   c.sprint_bearing_rad = DegToRad(t.Double("sprint_bearing_deg", 0.0, 45.0, RadToDeg(c.sprint_bearing_rad)));
   c.sprint_keep_bearing_rad = DegToRad(t.Double("sprint_keep_bearing_deg", 0.0, 90.0, RadToDeg(c.sprint_keep_bearing_rad)));
@@ -131,7 +134,7 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
   GoTo(me, Pose2(approach, heading), 1.0, r);
 }
 
-bool Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r) {
+Skills::LineUp Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, double t, LocomotionRequest& r) {
   const Pose2& me = w.self.pose_in_team;
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   Eigen::Vector2d g = target - ball;
@@ -146,23 +149,48 @@ bool Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, Loco
   const double f_err = b.x() - limits_.kick_spot_forward_m;
   const double s_err = b.y() - side;
   const double h_err = AngleDifference(heading, me.heading());
-  if (f_err > -config_.kick_behind_tolerance_m && f_err < config_.kick_forward_tolerance_m && std::abs(s_err) < config_.kick_side_tolerance_m &&
-      std::abs(h_err) < config_.kick_heading_tolerance_rad) {
+  // Once in it, the window is wider while the robot settles: stopping shifts the torso a little.
+  const double k = in_window_since_s_ >= 0 ? config_.kick_settle_widening : 1.0;
+  if (f_err > -k * config_.kick_behind_tolerance_m && f_err < k * config_.kick_forward_tolerance_m &&
+      std::abs(s_err) < k * config_.kick_side_tolerance_m && std::abs(h_err) < k * config_.kick_heading_tolerance_rad) {
+    // In the window: stand still a moment first (a kick started mid-step swings the torso off the
+    // spot), then kick if still in it.
+    if (in_window_since_s_ < 0) in_window_since_s_ = t;
+    if (t - in_window_since_s_ < config_.kick_settle_s) {
+      r.motion = LocomotionRequest::Motion::kStand;
+      return LineUp::kStepping;
+    }
+    in_window_since_s_ = -1.0;
     r.motion = kick_left_ ? LocomotionRequest::Motion::kKickLeft : LocomotionRequest::Motion::kKickRight;
-    return true;
+    return LineUp::kKicking;
   }
-  const double along = (me.translation() - ball).dot(g);
+  in_window_since_s_ = -1.0;
+  const Eigen::Vector2d rel = me.translation() - ball;
+  const double along = rel.dot(g);
   const bool far = (me.translation() - spot).norm() > config_.lineup_near_m;
   if (along > -config_.lineup_in_front_m || far) {
-    Dribble(w, ball + g, r);  // far or in front: the dribble approach brings us behind the ball
-    if (far) return false;
+    // Far or in front: to the point behind the ball (around it from in front), never through it: a
+    // ball pushed on the way rolls off the spot and the line-up starts again.
+    Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
+    if (along > -config_.around_from_m) approach += n * (rel.dot(n) >= 0 ? config_.around_ball_m : -config_.around_ball_m);
+    GoTo(me, Pose2(approach, heading), 1.0, r);
+    if (far) return LineUp::kApproaching;
   }
   // Close: fine omnidirectional steps onto the spot, slowly.
   GoTo(me, Pose2(spot, heading), config_.lineup_speed_fraction, r);
   r.motion = LocomotionRequest::Motion::kWalk;
-  r.forward_m_s = std::clamp(InRobot(me, spot).x(), -config_.lineup_forward_m_s, config_.lineup_forward_m_s);
-  r.side_m_s = std::clamp(InRobot(me, spot).y(), -config_.lineup_side_m_s, config_.lineup_side_m_s);
-  return false;
+  // Each axis at least at the walk's least effective speed while off by more than half its tolerance:
+  // asked for less, the gait hardly moves, and a proportional approach stalls short of the spot.
+  const auto step = [](double error, double half_tolerance, double min_speed, double max_speed) {
+    if (std::abs(error) <= half_tolerance) return 0.0;
+    return std::copysign(std::clamp(std::abs(error), min_speed, max_speed), error);
+  };
+  // Aimed at the middle of the kick's window, from the ball as the robot sees it.
+  const double middle = 0.5 * (config_.kick_forward_tolerance_m - config_.kick_behind_tolerance_m);
+  const double window = config_.kick_forward_tolerance_m + config_.kick_behind_tolerance_m;
+  r.forward_m_s = step(f_err - middle, 0.25 * window, config_.lineup_min_m_s, config_.lineup_forward_m_s);
+  r.side_m_s = step(s_err, 0.5 * config_.kick_side_tolerance_m, config_.lineup_min_m_s, config_.lineup_side_m_s);
+  return LineUp::kStepping;
 }
 
 void Skills::Head(const Intent& intent, const WorldState& w, double t, LocomotionRequest& r) const {
@@ -208,9 +236,12 @@ LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, dou
         Dribble(w, intent.ball_target_in_team_m, r);
         break;
       }
-      if (lineup_started_s_ < 0) lineup_started_s_ = t;
-      if (LineUpKick(w, intent.ball_target_in_team_m, r)) {
+      // The time-out counts the fine steps only: the walk to the ball takes what the distance takes.
+      const LineUp stage = LineUpKick(w, intent.ball_target_in_team_m, t, r);
+      if (stage != LineUp::kStepping) {
         lineup_started_s_ = -1.0;
+      } else if (lineup_started_s_ < 0) {
+        lineup_started_s_ = t;
       } else if (t - lineup_started_s_ > config_.kick_lineup_timeout_s) {
         dribble_until_s_ = t + config_.kick_fallback_dribble_s;  // lining up takes too long (the ball moves, the walk drifts)
         lineup_started_s_ = -1.0;

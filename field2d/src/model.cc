@@ -60,7 +60,7 @@ Result<Field2dModel> LoadField2dModel(const std::string& file) {
     r.kick_direction_sd_rad = DegToRad(t.Double("kick_direction_sd_deg", 0.0, 180.0));
     r.getup_s = t.Double("getup_s", 0.0, 120.0);
     r.getup_success = t.Double("getup_success", 0.0, 1.0);
-    for (ConfigTable k : t.TableArray("kick")) {
+    for (ConfigTable k : t.Has("kick") ? t.TableArray("kick") : std::vector<ConfigTable>{}) {  // none: it never kicked
       r.kicks.push_back({k.Double("distance_m", 0.0, 40.0), DegToRad(k.Double("direction_error_deg", -180.0, 180.0))});
     }
   }

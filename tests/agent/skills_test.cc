@@ -135,14 +135,22 @@ TEST(Skills, KickStartsOnlyOnTheSpot) {
   Intent k;
   k.kind = Intent::Kind::kKick;
   k.ball_target_in_team_m = {15, 0};
-  // The ball exactly on the right foot's spot: kick.
+  // The ball exactly on the right foot's spot: stand still for the settling time, then kick.
+  const SkillConfig c;
   const Pose2 me(-l.kick_spot_forward_m - 0.01, -l.kick_spot_left_m, 0.0);
-  EXPECT_EQ(s.Execute(k, World(me, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kKickRight);
+  EXPECT_EQ(s.Execute(k, World(me, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kStand);
+  EXPECT_EQ(s.Execute(k, World(me, {0, 0}), 0.5 * c.kick_settle_s).motion, LocomotionRequest::Motion::kStand);
+  EXPECT_EQ(s.Execute(k, World(me, {0, 0}), c.kick_settle_s + 0.02).motion, LocomotionRequest::Motion::kKickRight);
   // Mirrored: the left foot.
   Skills s2(l);
   const Pose2 me_left(-l.kick_spot_forward_m - 0.01, l.kick_spot_left_m, 0.0);
-  EXPECT_EQ(s2.Execute(k, World(me_left, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kKickLeft);
-  // 10 cm short: step closer, no kick.
+  EXPECT_EQ(s2.Execute(k, World(me_left, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kStand);
+  EXPECT_EQ(s2.Execute(k, World(me_left, {0, 0}), c.kick_settle_s + 0.02).motion, LocomotionRequest::Motion::kKickLeft);
+  // Off the spot during the settling (the ball rolled 10 cm): no kick, stepping again.
+  Skills moved(l);
+  EXPECT_EQ(moved.Execute(k, World(me, {0, 0}), 0.0).motion, LocomotionRequest::Motion::kStand);
+  EXPECT_EQ(moved.Execute(k, World(me, {0.1, 0}), c.kick_settle_s + 0.02).motion, LocomotionRequest::Motion::kWalk);
+  // 10 cm short: step closer (at least the least effective step speed), no kick.
   Skills s3(l);
   const LocomotionRequest r = s3.Execute(k, World(Pose2(-l.kick_spot_forward_m - 0.10, -l.kick_spot_left_m, 0.0), {0, 0}), 0.0);
   EXPECT_EQ(r.motion, LocomotionRequest::Motion::kWalk);

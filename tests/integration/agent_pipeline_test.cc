@@ -124,19 +124,33 @@ TEST(AgentInTheSimulator, WalkForwardChallengeWalksStraightAtTheOpponentGoal) {
   EXPECT_LT((agent->world().self.pose_in_team.translation() - end.head<2>()).norm(), 0.15);
 }
 
+// The kick challenge from ten starts 1.2-1.5 m behind the ball (sideways and turned a little, each
+// with its own vision noise): the whole agent walks to the ball, lines up and kicks. It kicks in 9 of
+// the 10 within 30 s, and 6 of them send the ball 2 m or more towards the goal (a clean kick rolls about
+// 3 m; docs/results/field2d.md has the kick skill's figures).
 TEST(AgentInTheSimulator, KickChallengeWalksToTheBallAndKicksIt) {
   const FieldGeometry field = *LoadFieldGeometry(std::string(NOMO_CONFIG_DIR) + "/field.toml");
-  auto agent = ChallengeAgent(10, Behavior::kKick);
-  sim::LockstepWorld world(agent->model(), -1.5, 0.3, 0.0, &field);
-  world.EnableVision(field, 6);
-  const Eigen::Vector3d ball0(0.0, 0.0, 0.042);
-  world.simulation().ball().SetPosition(ball0);
-  Play(*agent, world, 1500, [&] { return agent->motion().kicks_started() > 0; });
-  ASSERT_EQ(agent->motion().kicks_started(), 1) << "no kick within 30 s";
-  Play(*agent, world, 250);
-  const Eigen::Vector3d ball = world.simulation().ball().Position();
-  std::printf("kick challenge: ball moved %.2f m towards (%.2f, %.2f)\n", (ball - ball0).head<2>().norm(), ball.x(), ball.y());
-  EXPECT_GT(ball.x() - ball0.x(), 1.5);
+  int kicked = 0, clean = 0;
+  for (int k = 0; k < 10; ++k) {
+    auto agent = ChallengeAgent(10, Behavior::kKick);
+    sim::LockstepWorld world(agent->model(), -1.5 + 0.1 * (k % 3), 0.3 * ((k % 5) - 2), 0.2 * ((k % 4) - 1.5), &field);
+    world.EnableVision(field, 6 + static_cast<std::uint64_t>(k));
+    const Eigen::Vector3d ball0(0.0, 0.0, 0.042);
+    world.simulation().ball().SetPosition(ball0);
+    Play(*agent, world, 1500, [&] { return agent->motion().kicks_started() > 0; });
+    const double kick_s = world.time_s();
+    if (agent->motion().kicks_started() == 0) {
+      std::printf("kick challenge %d: no kick within 30 s\n", k);
+      continue;
+    }
+    ++kicked;
+    Play(*agent, world, 250);
+    const Eigen::Vector3d ball = world.simulation().ball().Position();
+    std::printf("kick challenge %d: kicked at %.1f s, the ball %.2f m towards the goal\n", k, kick_s, ball.x() - ball0.x());
+    clean += ball.x() - ball0.x() >= 2.0 ? 1 : 0;
+  }
+  EXPECT_GE(kicked, 9);
+  EXPECT_GE(clean, 6);
 }
 
 }  // namespace

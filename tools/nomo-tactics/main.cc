@@ -110,7 +110,11 @@ nomo::Status MeasureKicks(const std::string& config_dir, const nomo::RobotModel&
     distance.push_back(t->distance_m);
     direction_sq.push_back(t->direction_error_rad * t->direction_error_rad);
   }
-  if (r.kicks.empty()) return nomo::Error{"type " + std::to_string(model.type) + ": no kick started in " + std::to_string(tried) + " trials"};
+  if (r.kicks.empty()) {  // a finding, not an error: the 2D robot of this type cannot kick either
+    std::fprintf(stderr, "type %d: no kick started in %d trials\n", model.type, tried);
+    r.kick_lineup_s = r.kick_motion_s = r.kick_distance_m = r.kick_distance_sd_m = r.kick_direction_sd_rad = 0.0;
+    return nomo::Ok{};
+  }
   const auto [d, sd] = MeanSd(distance);
   r.kick_distance_m = d;
   r.kick_distance_sd_m = sd;

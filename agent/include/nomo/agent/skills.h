@@ -38,14 +38,17 @@ struct SkillConfig {
   double kick_forward_tolerance_m = 0.02;
   double kick_side_tolerance_m = 0.025;
   double kick_heading_tolerance_rad = 0.14;
-  double kick_lineup_timeout_s = 6.0; // then dribble for kick_fallback_dribble_s instead
+  double kick_lineup_timeout_s = 6.0; // fine steps onto the spot this long: then dribble for kick_fallback_dribble_s
   double kick_fallback_dribble_s = 3.0;
+  double kick_settle_s = 0.4;         // in the window: stand this long, then kick if still in it ...
+  double kick_settle_widening = 1.5;  // ... in it widened by this factor meanwhile
   double kick_behind_tolerance_m = 0.005;  // how far short of the foot's ball spot the ball may be
   double lineup_near_m = 0.6;         // line-up: within this of the kick spot, fine steps onto it ...
   double lineup_in_front_m = 0.1;     // ... unless less than this behind the ball (then around it first)
   double lineup_speed_fraction = 0.3; // the fine steps' share of the top speed
   double lineup_forward_m_s = 0.08;   // the fine steps onto the kick spot
   double lineup_side_m_s = 0.06;
+  double lineup_min_m_s = 0.04;       // ... and at least this while off by more than half the tolerance
   // A far go-to at full speed on a robot with a sprint gear: when the target is at least
   // sprint_run_min_m away and within sprint_bearing_rad, run straight (turning no more than the gear
   // allows) so that locomotion shifts up; keep it while the bearing stays within sprint_keep_bearing_rad
@@ -80,12 +83,16 @@ class Skills {
  private:
   void GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r);
   void Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r);
-  bool LineUpKick(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r);
+  // Where the line-up stands: still on the way to the ball, in the fine steps onto the kick spot, or
+  // kicking (the request is the kick).
+  enum class LineUp { kApproaching, kStepping, kKicking };
+  LineUp LineUpKick(const WorldState& w, const Eigen::Vector2d& target, double time_s, LocomotionRequest& r);
   void Head(const Intent& intent, const WorldState& w, double time_s, LocomotionRequest& r) const;
 
   LocomotionLimits limits_;
   SkillConfig config_;
   double lineup_started_s_ = -1.0;
+  double in_window_since_s_ = -1.0;  // the ball has been in the kick's window since
   double dribble_until_s_ = -1.0;
   bool kick_left_ = false;
   bool straight_run_ = false;  // a far go-to running straight for the sprint gear (SkillConfig::sprint_*)
