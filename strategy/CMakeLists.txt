@@ -3,5 +3,6 @@ nomo_add_library(strategy
   SOURCES
     src/decision.cc
     src/player.cc
+    src/role_assignment.cc
     src/team_config.cc
   PUBLIC_DEPS nomo::core)

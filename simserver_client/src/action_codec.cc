@@ -92,111 +92,146 @@ Status EncodeActions(const Actions& a, const RobotModel& model, std::string& out
   return Ok{};
 }
 
+namespace {
+
+void Warn(DecodedActions& out, const Sexp& where, const std::string& what) {
+  out.warnings.push_back("byte " + std::to_string(where.offset()) + ": " + what);
+}
+
+// (scene FILE [TYPE])
+void DecodeScene(const Sexp& p, DecodedActions& out) {
+  const Sexp arg = p.first().next();
+  if (!arg.is_atom()) {
+    Warn(out, p, "scene: expected (scene FILE [TYPE])");
+    return;
+  }
+  SceneRequest scene;
+  scene.rsg.assign(arg.atom());
+  if (const Sexp type = arg.next(); type.valid()) {
+    const auto t = type.is_atom() ? ParseInt(type.atom()) : std::nullopt;
+    if (!t || *t < 0 || *t >= kRobotTypeCount) {
+      Warn(out, type, "scene: robot type must be 0-4");
+      return;
+    }
+    scene.robot_type = static_cast<int>(*t);
+  }
+  out.actions.scene = std::move(scene);
+}
+
+// (init (unum N) (teamname NAME)): kept only with a team name and no bad element.
+void DecodeInit(const Sexp& p, DecodedActions& out) {
+  InitRequest init;
+  bool has_team = false;
+  bool ok = true;
+  for (Sexp c = p.first().next(); c.valid(); c = c.next()) {
+    const Sexp v = c.first().next();
+    if (c.is_list() && c.head() == "unum" && v.is_atom()) {
+      const auto n = ParseInt(v.atom());
+      if (!n || *n < 0 || *n > kMaxUniformNumber) {
+        Warn(out, v, "init: unum must be 0-11");
+        ok = false;
+      } else {
+        init.unum = static_cast<int>(*n);
+      }
+    } else if (c.is_list() && c.head() == "teamname" && v.is_atom()) {
+      init.team_name.assign(v.atom());
+      has_team = true;
+    } else {
+      Warn(out, c, "init: unexpected element");
+    }
+  }
+  if (!has_team) {
+    Warn(out, p, "init: missing (teamname NAME)");
+  } else if (ok) {
+    out.actions.init = std::move(init);
+  }
+}
+
+// (beam X Y ROT), the rotation in degrees.
+void DecodeBeam(const Sexp& p, DecodedActions& out) {
+  std::array<double, 3> v{};
+  int n = 0;
+  bool numeric = true;
+  for (Sexp c = p.first().next(); c.valid() && n < 4; c = c.next(), ++n) {
+    const auto d = c.is_atom() ? ParseDouble(c.atom()) : std::nullopt;
+    if (!d || n == 3) {
+      numeric = false;
+      break;
+    }
+    v[static_cast<std::size_t>(n)] = *d;
+  }
+  if (!numeric || n != 3) {
+    Warn(out, p, "beam: expected (beam X Y ROT) with three numbers; ignored");
+    return;
+  }
+  out.actions.beam = BeamRequest{v[0], v[1], DegToRad(v[2])};
+}
+
+// (say MESSAGE)
+void DecodeSay(const Sexp& p, DecodedActions& out) {
+  const Sexp arg = p.first().next();
+  if (!arg.is_atom() || arg.next().valid()) {
+    Warn(out, p, "say: expected one token; dropped");
+    return;
+  }
+  if (auto s = ValidateSayMessage(arg.atom()); !s) {
+    Warn(out, p, s.error().message + "; dropped");
+    return;
+  }
+  out.actions.say = std::string(arg.atom());
+}
+
+// (EFFECTOR VELOCITY) for a hinge joint's motor.
+void DecodeJointVelocity(const Sexp& p, JointId joint, DecodedActions& out) {
+  const std::string_view name = p.head();
+  const Sexp arg = p.first().next();
+  const auto v = arg.is_atom() && !arg.next().valid() ? ParseDouble(arg.atom()) : std::nullopt;
+  if (!v && !arg.is_atom()) {
+    Warn(out, p, std::string(name) + ": motor velocity expected; command ignored, as rcssserver3d does");
+    return;
+  }
+  if (!v) {
+    // rcssserver3d reads the first argument with atof: its numeric prefix, or 0 rad/s.
+    const double read = std::strtod(std::string(arg.atom()).c_str(), nullptr);
+    const double as_atof = std::isfinite(read) ? read : 0.0;
+    Warn(out, p, std::string(name) + ": velocity must be one number; read as " + std::to_string(as_atof) + ", as rcssserver3d's atof does");
+    out.actions.joint_velocity_rad_s.Set(joint, as_atof);
+    return;
+  }
+  out.actions.joint_velocity_rad_s.Set(joint, *v);
+}
+
+// One top-level predicate, by its name.
+void DecodePredicate(const Sexp& p, DecodedActions& out) {
+  const std::string_view name = p.head();
+  if (name == "syn") {
+    out.actions.syn = true;
+  } else if (name == "pass") {
+    out.actions.pass = true;
+  } else if (name == "scene") {
+    DecodeScene(p, out);
+  } else if (name == "init") {
+    DecodeInit(p, out);
+  } else if (name == "beam") {
+    DecodeBeam(p, out);
+  } else if (name == "say") {
+    DecodeSay(p, out);
+  } else if (const auto joint = JointFromEffectorName(name)) {
+    DecodeJointVelocity(p, *joint, out);
+  } else {
+    Warn(out, p, "no effector for predicate \"" + std::string(name) + "\"; ignored");
+  }
+}
+
+}  // namespace
+
 void ActionDecoder::Decode(std::string_view message, DecodedActions& out) {
   out.actions = Actions{};
   out.warnings.clear();
   // The server skips text outside lists and non-ASCII bytes; so do we, but the caller hears of a
   // structural error (an unbalanced '(' loses the rest of the message on the real server too).
   out.parse_error = parser_.Parse(message, SexpOptions{.allow_top_level_atoms = true, .skip_invalid_bytes = true});
-  auto warn = [&out](const Sexp& where, const std::string& what) {
-    out.warnings.push_back("byte " + std::to_string(where.offset()) + ": " + what);
-  };
-  for (std::size_t i = 0; i < parser_.top_level_count(); ++i) {
-    const Sexp p = parser_.top_level(i);
-    const std::string_view name = p.head();
-    const Sexp arg = p.first().next();
-    if (name == "syn") {
-      out.actions.syn = true;
-    } else if (name == "pass") {
-      out.actions.pass = true;
-    } else if (name == "scene") {
-      if (!arg.is_atom()) {
-        warn(p, "scene: expected (scene FILE [TYPE])");
-        continue;
-      }
-      SceneRequest scene;
-      scene.rsg.assign(arg.atom());
-      if (const Sexp type = arg.next(); type.valid()) {
-        const auto t = type.is_atom() ? ParseInt(type.atom()) : std::nullopt;
-        if (!t || *t < 0 || *t >= kRobotTypeCount) {
-          warn(type, "scene: robot type must be 0-4");
-          continue;
-        }
-        scene.robot_type = static_cast<int>(*t);
-      }
-      out.actions.scene = std::move(scene);
-    } else if (name == "init") {
-      InitRequest init;
-      bool has_team = false;
-      bool ok = true;
-      for (Sexp c = arg; c.valid(); c = c.next()) {
-        const Sexp v = c.first().next();
-        if (c.is_list() && c.head() == "unum" && v.is_atom()) {
-          const auto n = ParseInt(v.atom());
-          if (!n || *n < 0 || *n > kMaxUniformNumber) {
-            warn(v, "init: unum must be 0-11");
-            ok = false;
-          } else {
-            init.unum = static_cast<int>(*n);
-          }
-        } else if (c.is_list() && c.head() == "teamname" && v.is_atom()) {
-          init.team_name.assign(v.atom());
-          has_team = true;
-        } else {
-          warn(c, "init: unexpected element");
-        }
-      }
-      if (!has_team) {
-        warn(p, "init: missing (teamname NAME)");
-      } else if (ok) {
-        out.actions.init = std::move(init);
-      }
-    } else if (name == "beam") {
-      std::array<double, 3> v{};
-      int n = 0;
-      bool numeric = true;
-      for (Sexp c = arg; c.valid() && n < 4; c = c.next(), ++n) {
-        const auto d = c.is_atom() ? ParseDouble(c.atom()) : std::nullopt;
-        if (!d || n == 3) {
-          numeric = false;
-          break;
-        }
-        v[static_cast<std::size_t>(n)] = *d;
-      }
-      if (!numeric || n != 3) {
-        warn(p, "beam: expected (beam X Y ROT) with three numbers; ignored");
-        continue;
-      }
-      out.actions.beam = BeamRequest{v[0], v[1], DegToRad(v[2])};
-    } else if (name == "say") {
-      if (!arg.is_atom() || arg.next().valid()) {
-        warn(p, "say: expected one token; dropped");
-        continue;
-      }
-      if (auto s = ValidateSayMessage(arg.atom()); !s) {
-        warn(p, s.error().message + "; dropped");
-        continue;
-      }
-      out.actions.say = std::string(arg.atom());
-    } else if (const auto joint = JointFromEffectorName(name)) {
-      const auto v = arg.is_atom() && !arg.next().valid() ? ParseDouble(arg.atom()) : std::nullopt;
-      if (!v && !arg.is_atom()) {
-        warn(p, std::string(name) + ": motor velocity expected; command ignored, as rcssserver3d does");
-        continue;
-      }
-      if (!v) {
-        // rcssserver3d reads the first argument with atof: its numeric prefix, or 0 rad/s.
-        const double read = std::strtod(std::string(arg.atom()).c_str(), nullptr);
-        const double as_atof = std::isfinite(read) ? read : 0.0;
-        warn(p, std::string(name) + ": velocity must be one number; read as " + std::to_string(as_atof) + ", as rcssserver3d's atof does");
-        out.actions.joint_velocity_rad_s.Set(*joint, as_atof);
-        continue;
-      }
-      out.actions.joint_velocity_rad_s.Set(*joint, *v);
-    } else {
-      warn(p, "no effector for predicate \"" + std::string(name) + "\"; ignored");
-    }
-  }
+  for (std::size_t i = 0; i < parser_.top_level_count(); ++i) DecodePredicate(parser_.top_level(i), out);
 }
 
 }  // namespace nomo::wire

@@ -4,5 +4,10 @@ nomo_add_test(nomo_strategy_test
     decision_test.cc
     decision_on_field2d_test.cc
     player_test.cc
+    role_assignment_test.cc
   DEPS nomo::strategy nomo::field2d)
+endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-strategy SOURCES strategy_bench.cc DEPS nomo::strategy)
 endif()

@@ -163,6 +163,68 @@ nomo::Status CountContacts(const std::vector<std::string>& records, nomo::field2
   return nomo::Ok{};
 }
 
+// One robot type: its walk's limits and footprint, and its kicks and get-ups measured.
+nomo::Status MeasureType(const std::string& config_dir, int type, double accel_m_s2, nomo::field2d::RobotTypeModel& r) {
+  auto model = nomo::LoadRobotModel(config_dir, type);
+  if (!model) return model.error();
+  auto mc = nomo::loco::MotionController::Create(*model, config_dir);
+  if (!mc) return mc.error();
+  const nomo::LocomotionLimits l = (*mc)->Limits();
+  r.radius_m = Footprint(*model);
+  r.max_forward_m_s = l.max_forward_m_s;
+  r.max_backward_m_s = l.max_backward_m_s;
+  r.max_side_m_s = l.max_side_m_s;
+  r.max_turn_rad_s = l.max_turn_rad_s;
+  r.accel_m_s2 = accel_m_s2;
+  // The kick's reach: from the torso to the kick spot, plus how far off it the kick still meets the ball.
+  r.kick_reach_m = std::hypot(l.kick_spot_forward_m, l.kick_spot_left_m) + l.kick_reach_m;
+  if (auto s = MeasureKicks(config_dir, *model, r); !s) return s;
+  return MeasureGetUps(config_dir, *model, r);
+}
+
+// The whole model: what this tool does not measure kept from the config's, the ball, every type.
+nomo::Result<nomo::field2d::Field2dModel> Calibrate(const std::string& config_dir, const std::vector<std::string>& matches) {
+  auto field = nomo::LoadFieldGeometry(config_dir + "/field.toml");
+  if (!field) return field.error();
+  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
+  if (!steering) return steering.error();
+  nomo::field2d::Field2dModel m;
+  // The observation model is not measured here, nor the contacts without match records: kept from the
+  // config's model, when it has one.
+  if (auto previous = nomo::field2d::LoadField2dModel(config_dir + "/field2d.toml")) {
+    m.observation = previous->observation;
+    m.contacts = previous->contacts;
+  }
+  if (!matches.empty()) {
+    if (auto s = CountContacts(matches, m.contacts); !s) return s.error();
+  }
+  const nomo::sim::PhysicsConstants physics;
+  m.ball.radius_m = physics.ball_radius_m;
+  m.ball.mass_kg = physics.ball_mass_kg;
+  for (double v = 1.0; v <= 10.0 + 1e-9; v += 1.0) {
+    const double d = MeasureRoll(*field, v);
+    m.ball.measured_stop_m.emplace_back(v, d);
+    std::fprintf(stderr, "ball at %4.1f m/s rolls %6.3f m\n", v, d);
+  }
+  FitRoll(m.ball);
+  for (int t = 0; t < nomo::kRobotTypeCount; ++t) {
+    if (auto s = MeasureType(config_dir, t, steering->forward_accel_m_s2, m.types[static_cast<std::size_t>(t)]); !s) return s.error();
+  }
+  return m;
+}
+
+constexpr const char* kHeader =
+    "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"
+    "# again after a change of the walk, the ball or the physics). The ball slows as dv/dt = -decel - drag v,\n"
+    "# fitted to the roll distances of launches at 1-10 m/s ([[ball.roll]], kept for the calibration test);\n"
+    "# each robot type walks within its locomotion's published limits (the safe envelope), accelerates as\n"
+    "# the walk's steering allows, and is a disc of its torso and legs' footprint. Kicks: the agent's kick\n"
+    "# skill from 1 m at 7 bearings about the ball (line-up time, motion time, roll distance and its spread,\n"
+    "# direction spread; [[robot.kick]] keeps each kick: a 2D kick draws one of them); get-ups: 5 falls on\n"
+    "# the front and 5 on the back (mean time to standing, share up within 8 s). [observation] is the world\n"
+    "# model's measured accuracy (docs/results/localisation.md), kept as found; [contacts] from nomo-match\n"
+    "# records given with --matches (else kept as found).\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,78 +243,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   if (out.empty()) out = config_dir + "/field2d.toml";
-  auto field = nomo::LoadFieldGeometry(config_dir + "/field.toml");
-  auto steering = nomo::loco::LoadWalkSteering(config_dir + "/locomotion.toml");
-  if (!field || !steering) {
-    std::fprintf(stderr, "nomo-tactics calibrate: %s\n", (!field ? field.error() : steering.error()).message.c_str());
+  auto m = Calibrate(config_dir, matches);
+  if (!m) {
+    std::fprintf(stderr, "nomo-tactics calibrate: %s\n", m.error().message.c_str());
     return 1;
   }
-  nomo::field2d::Field2dModel m;
-  // The observation model is not measured here: kept from the config's model, when it has one.
-  if (auto previous = nomo::field2d::LoadField2dModel(config_dir + "/field2d.toml")) {
-    m.observation = previous->observation;
-    m.contacts = previous->contacts;
-  }
-  if (!matches.empty()) {
-    if (auto s = CountContacts(matches, m.contacts); !s) {
-      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", s.error().message.c_str());
-      return 1;
-    }
-  }
-  const nomo::sim::PhysicsConstants physics;
-  m.ball.radius_m = physics.ball_radius_m;
-  m.ball.mass_kg = physics.ball_mass_kg;
-  for (double v = 1.0; v <= 10.0 + 1e-9; v += 1.0) {
-    const double d = MeasureRoll(*field, v);
-    m.ball.measured_stop_m.emplace_back(v, d);
-    std::fprintf(stderr, "ball at %4.1f m/s rolls %6.3f m\n", v, d);
-  }
-  FitRoll(m.ball);
-  for (int t = 0; t < nomo::kRobotTypeCount; ++t) {
-    auto model = nomo::LoadRobotModel(config_dir, t);
-    if (!model) {
-      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", model.error().message.c_str());
-      return 1;
-    }
-    auto mc = nomo::loco::MotionController::Create(*model, config_dir);
-    if (!mc) {
-      std::fprintf(stderr, "nomo-tactics calibrate: %s\n", mc.error().message.c_str());
-      return 1;
-    }
-    const nomo::LocomotionLimits l = (*mc)->Limits();
-    nomo::field2d::RobotTypeModel& r = m.types[static_cast<std::size_t>(t)];
-    r.radius_m = Footprint(*model);
-    r.max_forward_m_s = l.max_forward_m_s;
-    r.max_backward_m_s = l.max_backward_m_s;
-    r.max_side_m_s = l.max_side_m_s;
-    r.max_turn_rad_s = l.max_turn_rad_s;
-    r.accel_m_s2 = steering->forward_accel_m_s2;
-    // The kick's reach: from the torso to the kick spot, plus how far off it the kick still meets the ball.
-    r.kick_reach_m = std::hypot(l.kick_spot_forward_m, l.kick_spot_left_m) + l.kick_reach_m;
-    for (const nomo::Status& s : {MeasureKicks(config_dir, *model, r), MeasureGetUps(config_dir, *model, r)}) {
-      if (!s) {
-        std::fprintf(stderr, "nomo-tactics calibrate: %s\n", s.error().message.c_str());
-        return 1;
-      }
-    }
-  }
-  const std::string header =
-      "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"
-      "# again after a change of the walk, the ball or the physics). The ball slows as dv/dt = -decel - drag v,\n"
-      "# fitted to the roll distances of launches at 1-10 m/s ([[ball.roll]], kept for the calibration test);\n"
-      "# each robot type walks within its locomotion's published limits (the safe envelope), accelerates as\n"
-      "# the walk's steering allows, and is a disc of its torso and legs' footprint. Kicks: the agent's kick\n"
-      "# skill from 1 m at 7 bearings about the ball (line-up time, motion time, roll distance and its spread,\n"
-      "# direction spread; [[robot.kick]] keeps each kick: a 2D kick draws one of them); get-ups: 5 falls on\n"
-      "# the front and 5 on the back (mean time to standing, share up within 8 s). [observation] is the world\n"
-      "# model's measured accuracy (docs/results/localisation.md), kept as found; [contacts] from nomo-match\n"
-      "# records given with --matches (else kept as found).\n";
   std::ofstream f(out);
-  f << nomo::field2d::FormatField2dModel(m, header);
+  f << nomo::field2d::FormatField2dModel(*m, kHeader);
   if (!f) {
     std::fprintf(stderr, "nomo-tactics calibrate: %s: cannot write\n", out.c_str());
     return 1;
   }
-  std::printf("nomo-tactics calibrate: ball decel %.4f m/s^2, drag %.4f /s; wrote %s\n", m.ball.decel_m_s2, m.ball.drag_per_s, out.c_str());
+  std::printf("nomo-tactics calibrate: ball decel %.4f m/s^2, drag %.4f /s; wrote %s\n", m->ball.decel_m_s2, m->ball.drag_per_s, out.c_str());
   return 0;
 }

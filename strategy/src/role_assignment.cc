@@ -1,0 +1,145 @@
+#include "nomo/strategy/role_assignment.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace nomo::strategy {
+namespace {
+
+// Kuhn's augmenting paths: whether every row can be matched to a column with cost <= threshold.
+bool PerfectMatching(const Eigen::MatrixXd& cost, double threshold) {
+  const auto n = static_cast<int>(cost.rows());
+  std::vector<int> row_of(static_cast<std::size_t>(n), -1);
+  std::vector<char> seen;
+  const auto augment = [&](auto&& self, int r) -> bool {
+    for (int c = 0; c < n; ++c) {
+      if (cost(r, c) > threshold || seen[static_cast<std::size_t>(c)]) continue;
+      seen[static_cast<std::size_t>(c)] = 1;
+      int& owner = row_of[static_cast<std::size_t>(c)];
+      if (owner < 0 || self(self, owner)) {
+        owner = r;
+        return true;
+      }
+    }
+    return false;
+  };
+  for (int r = 0; r < n; ++r) {
+    seen.assign(static_cast<std::size_t>(n), 0);
+    if (!augment(augment, r)) return false;
+  }
+  return true;
+}
+
+// The Hungarian algorithm (shortest augmenting paths with potentials, O(n^3)) for the minimum sum.
+std::vector<int> MinimumSum(const Eigen::MatrixXd& w) {
+  const auto n = static_cast<int>(w.rows());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // 1-based rows and columns, column 0 the virtual start.
+  std::vector<double> u(static_cast<std::size_t>(n + 1), 0.0), v(static_cast<std::size_t>(n + 1), 0.0);
+  std::vector<int> p(static_cast<std::size_t>(n + 1), 0), way(static_cast<std::size_t>(n + 1), 0);
+  for (int i = 1; i <= n; ++i) {
+    p[0] = i;
+    int j0 = 0;
+    std::vector<double> minv(static_cast<std::size_t>(n + 1), kInf);
+    std::vector<char> used(static_cast<std::size_t>(n + 1), 0);
+    do {
+      used[static_cast<std::size_t>(j0)] = 1;
+      const int i0 = p[static_cast<std::size_t>(j0)];
+      double delta = kInf;
+      int j1 = 0;
+      for (int j = 1; j <= n; ++j) {
+        if (used[static_cast<std::size_t>(j)]) continue;
+        const double cur = w(i0 - 1, j - 1) - u[static_cast<std::size_t>(i0)] - v[static_cast<std::size_t>(j)];
+        if (cur < minv[static_cast<std::size_t>(j)]) {
+          minv[static_cast<std::size_t>(j)] = cur;
+          way[static_cast<std::size_t>(j)] = j0;
+        }
+        if (minv[static_cast<std::size_t>(j)] < delta) {
+          delta = minv[static_cast<std::size_t>(j)];
+          j1 = j;
+        }
+      }
+      for (int j = 0; j <= n; ++j) {
+        if (used[static_cast<std::size_t>(j)]) {
+          u[static_cast<std::size_t>(p[static_cast<std::size_t>(j)])] += delta;
+          v[static_cast<std::size_t>(j)] -= delta;
+        } else {
+          minv[static_cast<std::size_t>(j)] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (p[static_cast<std::size_t>(j0)] != 0);
+    do {
+      const int j1 = way[static_cast<std::size_t>(j0)];
+      p[static_cast<std::size_t>(j0)] = p[static_cast<std::size_t>(j1)];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  std::vector<int> target_of(static_cast<std::size_t>(n), -1);
+  for (int j = 1; j <= n; ++j) target_of[static_cast<std::size_t>(p[static_cast<std::size_t>(j)] - 1)] = j - 1;
+  return target_of;
+}
+
+bool IsPermutation(const std::vector<int>& a, std::size_t n) {
+  if (a.size() != n) return false;
+  std::vector<char> seen(n, 0);
+  for (int t : a) {
+    if (t < 0 || static_cast<std::size_t>(t) >= n || seen[static_cast<std::size_t>(t)]) return false;
+    seen[static_cast<std::size_t>(t)] = 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+Assignment Evaluate(const Eigen::MatrixXd& cost, const std::vector<int>& target_of) {
+  Assignment a;
+  a.target_of = target_of;
+  for (std::size_t r = 0; r < target_of.size(); ++r) {
+    const double c = cost(static_cast<Eigen::Index>(r), target_of[r]);
+    a.max_cost = std::max(a.max_cost, c);
+    a.sum_sq_cost += c * c;
+  }
+  return a;
+}
+
+Assignment AssignRoles(const Eigen::MatrixXd& cost) {
+  assert(cost.rows() == cost.cols());
+  const auto n = static_cast<std::size_t>(cost.rows());
+  if (n == 0) return {};
+  // The bottleneck: the smallest of the costs at which a perfect matching exists.
+  std::vector<double> values(cost.data(), cost.data() + cost.size());
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  std::size_t lo = 0, hi = values.size() - 1;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (PerfectMatching(cost, values[mid])) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  const double bottleneck = values[lo];
+  // Among those, the least sum of squares: an edge above the bottleneck costs more than any assignment
+  // within it could. A tiny index term breaks exact ties, the same way on every team-mate.
+  const double forbidden = 1.0 + static_cast<double>(n) * bottleneck * bottleneck * 4.0 + 1e6;
+  Eigen::MatrixXd w(cost.rows(), cost.cols());
+  for (Eigen::Index r = 0; r < cost.rows(); ++r) {
+    for (Eigen::Index c = 0; c < cost.cols(); ++c) {
+      w(r, c) = cost(r, c) > bottleneck ? forbidden : cost(r, c) * cost(r, c) + 1e-12 * static_cast<double>(r * cost.cols() + c);
+    }
+  }
+  return Evaluate(cost, MinimumSum(w));
+}
+
+Assignment AssignRolesWithHysteresis(const Eigen::MatrixXd& cost, const std::vector<int>& previous, double margin) {
+  Assignment best = AssignRoles(cost);
+  if (!IsPermutation(previous, static_cast<std::size_t>(cost.rows()))) return best;
+  Assignment kept = Evaluate(cost, previous);
+  return kept.max_cost <= best.max_cost + margin ? kept : best;
+}
+
+}  // namespace nomo::strategy
