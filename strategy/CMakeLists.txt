@@ -4,5 +4,6 @@ nomo_add_library(strategy
     src/decision.cc
     src/player.cc
     src/role_assignment.cc
+    src/team_message.cc
     src/team_config.cc
   PUBLIC_DEPS nomo::core)

@@ -51,6 +51,7 @@ const Actions& Agent::Step(const Perception& p) {
     world_model_->OnBeam(b);
   }
   actions_.pass = intent_.request_pass_mode;
+  if (intent_.say) actions_.say = *intent_.say;
   request_ = skills_->Execute(intent_, w, p.server_time_s);
   motion_status_ = motion_->Step(request_, p, attitude, dt, actions_.joint_velocity_rad_s);
   return actions_;

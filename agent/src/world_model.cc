@@ -27,6 +27,10 @@ Result<WorldModelConfig> LoadWorldModelConfig(const std::string& file) {
   c.ball.jump_gate_m = b.Double("jump_gate_m", 0.01, 100.0, c.ball.jump_gate_m);
   c.ball.jump_gate_sigmas = b.Double("jump_gate_sigmas", 0.0, 100.0, c.ball.jump_gate_sigmas);
   c.ball.new_track_speed_sigma_m_s = b.Double("new_track_speed_sigma_m_s", 0.01, 100.0, c.ball.new_track_speed_sigma_m_s);
+  ConfigTable team = (*doc)->Root().Table("team");
+  c.team.max_age_s = team.Double("max_age_s", 0.0, 60.0, c.team.max_age_s);
+  c.team.ball_margin_s = team.Double("ball_margin_s", 0.0, 60.0, c.team.ball_margin_s);
+  c.team.ball_sigma_m = team.Double("ball_sigma_m", 0.0, 10.0, c.team.ball_sigma_m);
   ConfigTable q = (*doc)->Root().Table("players");
   c.players.fallen_head_height_m = q.Double("fallen_head_height_m", 0.0, 1.0, c.players.fallen_head_height_m);
   c.players.forget_after_s = q.Double("forget_after_s", 0.1, 600.0, c.players.forget_after_s);
@@ -254,8 +258,63 @@ const WorldState& WorldModel::Update(const Perception& p, const Attitude& attitu
     TrackPlayers(*p.vision, T_world_head, p.server_time_s);
   }
   state_.self.fallen = fallen;
+  HearTeam(p.heard, p.server_time_s);
   Publish(p.server_time_s);
+  MergeTeam(p.server_time_s);
   return state_;
+}
+
+void WorldModel::HearTeam(const std::vector<HeardMessage>& heard, double time_s) {
+  for (const HeardMessage& h : heard) {
+    if (h.self || h.team != team_) continue;
+    const std::optional<strategy::TeamMessage> m = strategy::DecodeTeamMessage(h.message);
+    if (!m) {
+      ++bad_team_messages_;
+      continue;
+    }
+    if (state_.unum != 0 && m->unum == state_.unum) continue;
+    ++team_messages_heard_;
+    heard_[m->unum] = Heard{*m, time_s};
+  }
+  for (auto it = heard_.begin(); it != heard_.end();) it = time_s - it->second.time_s > config_.team.max_age_s ? heard_.erase(it) : std::next(it);
+}
+
+// What team-mates said, where it is newer than what we see: their positions, and the ball when ours is
+// unknown or much older than theirs.
+void WorldModel::MergeTeam(double time_s) {
+  const Heard* freshest_ball = nullptr;
+  double freshest_ball_age = 1e9;
+  for (const auto& [unum, h] : heard_) {
+    const double age = time_s - h.time_s + kCycleSeconds;  // said last cycle
+    auto seen = std::find_if(state_.teammates.begin(), state_.teammates.end(), [&](const PlayerState& p) { return p.unum == unum; });
+    if (seen == state_.teammates.end() || seen->age_s > age) {
+      PlayerState p;
+      p.unum = unum;
+      p.teammate = true;
+      p.position_in_team_m = h.message.position_in_team_m;
+      p.heading_in_team_rad = h.message.heading_in_team_rad;
+      p.fallen = h.message.fallen;
+      p.age_s = age;
+      if (seen == state_.teammates.end()) {
+        state_.teammates.push_back(p);
+      } else {
+        *seen = p;
+      }
+    }
+    if (h.message.ball_known && h.message.ball_age_s + age < freshest_ball_age) {
+      freshest_ball = &h;
+      freshest_ball_age = h.message.ball_age_s + age;
+    }
+  }
+  BallState& b = state_.ball;
+  if (freshest_ball && (!b.known || b.age_s > freshest_ball_age + config_.team.ball_margin_s)) {
+    b.known = true;
+    b.position_in_team_m = freshest_ball->message.ball_in_team_m;
+    b.velocity_in_team_m_s.setZero();
+    b.position_covariance = Eigen::Matrix2d::Identity() * config_.team.ball_sigma_m * config_.team.ball_sigma_m;
+    b.age_s = freshest_ball_age;
+    b.distance_m = (b.position_in_team_m - state_.self.pose_in_team.translation()).norm();
+  }
 }
 
 void WorldModel::Publish(double time_s) {

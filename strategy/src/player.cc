@@ -1,5 +1,7 @@
 #include "nomo/strategy/player.h"
 
+#include "nomo/strategy/team_message.h"
+
 namespace nomo::strategy {
 namespace {
 
@@ -60,6 +62,22 @@ std::optional<Pose2> Beam(const WorldState& w, const PlayerContext& c, PlayerMem
   return target;
 }
 
+// In its turn, a playing robot that knows where it is tells the team where it is and where the ball
+// is (the chase baseline keeps quiet).
+std::optional<std::string> TeamSay(const WorldState& w, const PlayerContext& c) {
+  if (c.decision.kind != StrategyKind::kPlay || w.unum == 0 || !w.self.localized || w.self.lost) return std::nullopt;
+  if (!SpeaksThisCycle(w.unum, w.server_time_s)) return std::nullopt;
+  TeamMessage m;
+  m.unum = w.unum;
+  m.position_in_team_m = w.self.pose_in_team.translation();
+  m.heading_in_team_rad = w.self.pose_in_team.heading();
+  m.fallen = w.self.fallen;
+  m.ball_known = w.ball.known;
+  m.ball_in_team_m = w.ball.position_in_team_m;
+  m.ball_age_s = w.ball.age_s;
+  return EncodeTeamMessage(m);
+}
+
 }  // namespace
 
 Result<Behavior> ParseBehavior(const std::string& name) {
@@ -82,6 +100,7 @@ Intent PlayerIntent(const WorldState& w, const PlayerContext& c, PlayerMemory& m
   Intent i = ChallengeIntent(w, c);
   if (HandsOff(w, c, m) && (i.kind == Intent::Kind::kKick || i.kind == Intent::Kind::kDribble)) i = Intent{};
   i.beam_in_team = beam;
+  i.say = TeamSay(w, c);
   return i;
 }
 

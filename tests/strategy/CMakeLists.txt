@@ -5,6 +5,7 @@ nomo_add_test(nomo_strategy_test
     decision_on_field2d_test.cc
     player_test.cc
     role_assignment_test.cc
+    team_message_test.cc
   DEPS nomo::strategy nomo::field2d)
 endif()
 

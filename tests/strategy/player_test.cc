@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "nomo/strategy/team_message.h"
 #include "strategy_fixture.h"
 
 namespace nomo::strategy {
@@ -112,6 +113,29 @@ TEST_F(PlayerTest, ChallengeBehaviours) {
   EXPECT_EQ(PlayerIntent(World(3, PlayMode::kPlayOn, 3.5), Context(Behavior::kKick, after), memory_).kind, Intent::Kind::kStand);
   // Stand: always.
   EXPECT_EQ(PlayerIntent(World(3, PlayMode::kPlayOn, 4.0), Context(Behavior::kStand), memory_).kind, Intent::Kind::kStand);
+}
+
+// In its turn (number u in the even cycles c with (c / 2) mod 11 = u - 1) a localised player says
+// where it and the ball are; out of turn, lost, or on the chase baseline it keeps quiet.
+TEST_F(PlayerTest, SaysItsTeamMessageInItsTurn) {
+  const double turn_of_4 = 2 * 3 * 0.02;  // cycle 6
+  WorldState w = World(4, PlayMode::kPlayOn, turn_of_4);
+  w.ball.position_in_team_m = Eigen::Vector2d(1.0, 2.0);
+  const Intent said = PlayerIntent(w, Context(), memory_);
+  ASSERT_TRUE(said.say.has_value());
+  const auto m = DecodeTeamMessage(*said.say);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->unum, 4);
+  EXPECT_LT((m->position_in_team_m - Eigen::Vector2d(-5.0, 0.0)).norm(), 0.01);
+  EXPECT_LT((m->ball_in_team_m - Eigen::Vector2d(1.0, 2.0)).norm(), 0.01);
+  EXPECT_FALSE(PlayerIntent(World(4, PlayMode::kPlayOn, turn_of_4 + 0.02), Context(), memory_).say);  // odd cycle
+  EXPECT_FALSE(PlayerIntent(World(5, PlayMode::kPlayOn, turn_of_4), Context(), memory_).say);         // not its turn
+  w.self.lost = true;
+  EXPECT_FALSE(PlayerIntent(w, Context(), memory_).say);
+  w.self.lost = false;
+  PlayerContext chase = Context();
+  chase.decision.kind = StrategyKind::kChase;
+  EXPECT_FALSE(PlayerIntent(w, chase, memory_).say);
 }
 
 TEST(PlayerNames, BehavioursAndStrategiesParseOrNameTheChoices) {

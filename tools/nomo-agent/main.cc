@@ -173,10 +173,10 @@ void Report(const nomo::agent::Agent& agent, const Options& o, const std::string
   if (o.stats_file.empty()) return;
   if (std::FILE* f = std::fopen(o.stats_file.c_str(), "w")) {
     std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
-                    "\"kicks\": %d, \"sprints\": %d, \"exit\": \"%s\"}\n",
+                    "\"kicks\": %d, \"sprints\": %d, \"team_messages\": {\"heard\": %d, \"bad\": %d}, \"exit\": \"%s\"}\n",
                  o.agent.team_name.c_str(), o.agent.unum, agent.robot_type(), static_cast<long long>(agent.cycles()), p50,
-                 p99, max, agent.motion().kicks_started(), agent.motion().sprints_started(),
-                 run.exit_code == 0 ? "ok" : "error");
+                 p99, max, agent.motion().kicks_started(), agent.motion().sprints_started(), agent.world_model().team_messages_heard(),
+                 agent.world_model().bad_team_messages(), run.exit_code == 0 ? "ok" : "error");
     std::fclose(f);
   }
 }

@@ -44,6 +44,7 @@ class Agent {
   const Actions& Step(const Perception& perception);
 
   const WorldState& world() const { return world_model_->state(); }
+  const WorldModel& world_model() const { return *world_model_; }
   const Intent& intent() const { return intent_; }
   const LocomotionRequest& request() const { return request_; }
   const RobotModel& model() const { return model_; }

@@ -8,6 +8,7 @@
 //    robot is lost (WorldState::self.lost) and relocalises globally from the landmarks.
 //  - Ball and players: tracked in world coordinates, published in the team frame.
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -20,11 +21,20 @@
 #include "nomo/core/attitude.h"
 #include "nomo/core/perception.h"
 #include "nomo/core/robot_model.h"
+#include "nomo/strategy/team_message.h"
 
 namespace nomo::agent {
 
+// config/worldmodel.toml [team]: what team-mates say (strategy/team_message.h).
+struct TeamHearingConfig {
+  double max_age_s = 3.0;       // a team-mate's message is believed this long
+  double ball_margin_s = 1.0;   // the team's ball replaces ours when ours is this much older
+  double ball_sigma_m = 0.3;    // ... with this uncertainty
+};
+
 struct WorldModelConfig {
   LocalizerConfig localizer;
+  TeamHearingConfig team;
   BallFilterConfig ball;
   PlayerTrackerConfig players;
   double odometry_sigma_fraction = 0.3;        // of the distance walked since the last cycle
@@ -69,6 +79,9 @@ class WorldModel {
   const Pose3& T_world_torso() const { return T_world_torso_; }
   const std::optional<Localization>& last_fix() const { return last_fix_; }
   int relocalisations() const { return relocalisations_; }
+  // Messages heard from the own team that were not team messages (garbled, another format).
+  int bad_team_messages() const { return bad_team_messages_; }
+  int team_messages_heard() const { return team_messages_heard_; }
 
  private:
   void Predict(const Attitude& attitude, const Odometry& odometry, double dt);
@@ -76,6 +89,8 @@ class WorldModel {
   void TrackBall(const Vision& vision, const Pose3& T_world_head);
   void TrackPlayers(const Vision& vision, const Pose3& T_world_head, double time_s);
   void OnPlayMode(PlayMode previous, PlayMode now);
+  void HearTeam(const std::vector<HeardMessage>& heard, double time_s);
+  void MergeTeam(double time_s);
   void Publish(double time_s);
   double KinematicHeight(const std::vector<Pose3>& bodies) const;
 
@@ -86,6 +101,13 @@ class WorldModel {
   Localizer localizer_;
   BallFilter ball_;
   PlayerTracker players_;
+  struct Heard {
+    strategy::TeamMessage message;
+    double time_s = 0.0;
+  };
+  std::map<int, Heard> heard_;  // by uniform number
+  int bad_team_messages_ = 0;
+  int team_messages_heard_ = 0;
   WorldState state_;
 
   Pose3 T_world_torso_;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -30,6 +31,8 @@ struct Intent {
   bool request_pass_mode = false;
   // Beam to this pose this cycle (before kick-off and in goal pauses only).
   std::optional<Pose2> beam_in_team;
+  // Say this to the team this cycle (a team message, strategy/team_message.h).
+  std::optional<std::string> say;
 };
 
 }  // namespace nomo
