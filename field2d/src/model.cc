@@ -53,6 +53,8 @@ Result<Field2dModel> LoadField2dModel(const std::string& file) {
     r.max_turn_rad_s = t.Double("max_turn_rad_s", 0.0, 20.0);
     r.accel_m_s2 = t.Double("accel_m_s2", 0.01, 100.0, r.accel_m_s2);
     r.kick_reach_m = t.Double("kick_reach_m", 0.0, 2.0, r.kick_reach_m);
+    r.measured_walk_5m_s = t.Double("measured_walk_5m_s", 0.0, 600.0);
+    r.measured_turn_180_s = t.Double("measured_turn_180_s", 0.0, 600.0);
     r.kick_lineup_s = t.Double("kick_lineup_s", 0.0, 120.0);
     r.kick_motion_s = t.Double("kick_motion_s", 0.0, 20.0);
     r.kick_distance_m = t.Double("kick_distance_m", 0.0, 40.0);
@@ -91,6 +93,7 @@ std::string FormatField2dModel(const Field2dModel& m, const std::string& header)
     line("\n[[robot]]\ntype = %zu\nradius_m = %.17g\nmax_forward_m_s = %.17g\nmax_backward_m_s = %.17g\nmax_side_m_s = %.17g\n", t, r.radius_m,
          r.max_forward_m_s, r.max_backward_m_s, r.max_side_m_s);
     line("max_turn_rad_s = %.17g\naccel_m_s2 = %.17g\nkick_reach_m = %.17g\n", r.max_turn_rad_s, r.accel_m_s2, r.kick_reach_m);
+    line("measured_walk_5m_s = %.17g\nmeasured_turn_180_s = %.17g\n", r.measured_walk_5m_s, r.measured_turn_180_s);
     line("kick_lineup_s = %.17g\nkick_motion_s = %.17g\nkick_distance_m = %.17g\nkick_distance_sd_m = %.17g\n", r.kick_lineup_s,
          r.kick_motion_s, r.kick_distance_m, r.kick_distance_sd_m);
     line("kick_direction_sd_deg = %.17g\ngetup_s = %.17g\ngetup_success = %.17g\n", RadToDeg(r.kick_direction_sd_rad), r.getup_s,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
 
 namespace nomo::field2d {
@@ -153,6 +154,34 @@ TEST_F(World2dTest, NonFiniteCommandsAndWrongCountsAreRefusedNotStepped) {
   EXPECT_DOUBLE_EQ(world_.state().time_s, 0.0);
   EXPECT_FALSE(world_.Step(kDt, {}).ok());
   EXPECT_FALSE(world_.Step(-1.0, {Command2d{}}).ok());
+}
+
+// Each type's 2D robot walks 5 m and turns 180 deg from standing as its 3D robot did in nomo-sim
+// (the calibration's measurements: the walk through the motion controller, sprint gear included), within 10 %.
+TEST_F(World2dTest, WalksFiveMetresAndTurnsHalfATurnAsTheSimulatorsRobotsDid) {
+  for (int type = 0; type < kRobotTypeCount; ++type) {
+    const RobotTypeModel& t = TypeOf(model_, type);
+    for (bool turning : {false, true}) {
+      const double measured = turning ? t.measured_turn_180_s : t.measured_walk_5m_s;
+      if (measured <= 0.0) continue;  // not reached in the 3D trial (type 3 falls walking at its limit)
+      State2d s;
+      s.robots.push_back(Robot2d{Side::kLeft, 1, type, Pose2(-8.0, 0.0, 0.0)});
+      s.ball.position_m = Eigen::Vector2d(0.0, 8.0);
+      world_.Reset(s);
+      Command2d c;
+      (turning ? c.turn_rad_s : c.forward_m_s) = 100.0;  // clamped to the type's top
+      double turned = 0.0, time = -1.0;
+      for (int n = 1; n <= 3000 && time < 0; ++n) {
+        const double before = world_.state().robots[0].pose.heading();
+        ASSERT_TRUE(world_.Step(kDt, {c}).ok());
+        const Robot2d r = world_.state().robots[0];
+        turned += AngleDifference(r.pose.heading(), before);
+        const bool done = turning ? turned >= kPi : (r.pose.translation() - Eigen::Vector2d(-8.0, 0.0)).norm() >= 5.0;
+        if (done) time = n * kDt;
+      }
+      EXPECT_NEAR(time, measured, 0.1 * measured) << "type " << type << (turning ? " turning" : " walking");
+    }
+  }
 }
 
 // Two robots walking into each other: with a fall rate of 1 both go down for their type's get-up time

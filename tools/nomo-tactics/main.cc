@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <Eigen/Dense>
 
+#include "nomo/core/angles.h"
 #include "nomo/core/field.h"
 #include "nomo/core/robot_model.h"
 #include "nomo/core/sim_clock.h"
@@ -178,6 +179,18 @@ nomo::Status MeasureType(const std::string& config_dir, int type, double accel_m
   r.accel_m_s2 = accel_m_s2;
   // The kick's reach: from the torso to the kick spot, plus how far off it the kick still meets the ball.
   r.kick_reach_m = std::hypot(l.kick_spot_forward_m, l.kick_spot_left_m) + l.kick_reach_m;
+  auto walk = nomo::tactics::RunWalkTrial(config_dir, *model);
+  if (!walk) return walk.error();
+  r.measured_walk_5m_s = walk->walk_5m_s;
+  r.measured_turn_180_s = walk->turn_180_s;
+  // The 2D robot's top speeds from these times (the published limits leave out the sprint gear and the
+  // walk's own ramps): from standing at accel a to v, d = 5 m takes d / v + v / (2 a) (when v^2 / 2a < d).
+  if (walk->walk_5m_s > 0.0) {
+    const double t = walk->walk_5m_s, a = accel_m_s2, d = 5.0;
+    if (t * t > 2.0 * d / a) r.max_forward_m_s = a * (t - std::sqrt(t * t - 2.0 * d / a));
+  }
+  if (walk->turn_180_s > 0.0) r.max_turn_rad_s = nomo::kPi / walk->turn_180_s;
+  std::fprintf(stderr, "type %d walk: 5 m in %.2f s, 180 deg in %.2f s\n", type, walk->walk_5m_s, walk->turn_180_s);
   if (auto s = MeasureKicks(config_dir, *model, r); !s) return s;
   return MeasureGetUps(config_dir, *model, r);
 }
@@ -217,8 +230,9 @@ constexpr const char* kHeader =
     "# The 2D field's dynamics, measured in nomo-sim by `nomo-tactics calibrate` (do not edit by hand: run it\n"
     "# again after a change of the walk, the ball or the physics). The ball slows as dv/dt = -decel - drag v,\n"
     "# fitted to the roll distances of launches at 1-10 m/s ([[ball.roll]], kept for the calibration test);\n"
-    "# each robot type walks within its locomotion's published limits (the safe envelope), accelerates as\n"
-    "# the walk's steering allows, and is a disc of its torso and legs' footprint. Kicks: the agent's kick\n"
+    "# each robot type steps back and sideways within its locomotion's published limits, walks and turns at\n"
+    "# the top speeds that match its 3D walk of 5 m and turn of 180 deg from standing (measured_*), accelerates\n"
+    "# as the walk's steering allows, and is a disc of its torso and legs' footprint. Kicks: the agent's kick\n"
     "# skill from 1 m at 7 bearings about the ball (line-up time, motion time, roll distance and its spread,\n"
     "# direction spread; [[robot.kick]] keeps each kick: a 2D kick draws one of them); get-ups: 5 falls on\n"
     "# the front and 5 on the back (mean time to standing, share up within 8 s). [observation] is the world\n"

@@ -109,6 +109,49 @@ Result<KickTrial> RunKickTrial(const std::string& config_dir, const RobotModel& 
   return t;
 }
 
+Result<WalkTrial> RunWalkTrial(const std::string& config_dir, const RobotModel& model) {
+  constexpr double kLimitS = 60.0;
+  WalkTrial t;
+  {
+    auto made = MakeRig(config_dir, model);
+    if (!made) return made.error();
+    Rig rig = std::move(made).value();
+    sim::LockstepWorld world(model, -8.0, 0.0, 0.0);
+    for (int n = 0; n < 50; ++n) rig.Step(world, LocomotionRequest{});
+    const Eigen::Vector2d start = world.robot().TorsoPose().translation().head<2>();
+    LocomotionRequest walk;
+    walk.motion = LocomotionRequest::Motion::kWalk;
+    walk.forward_m_s = rig.motion->Limits().max_forward_m_s;
+    for (int n = 0; n < static_cast<int>(kLimitS / kCycleSeconds); ++n) {
+      rig.Step(world, walk);
+      if ((world.robot().TorsoPose().translation().head<2>() - start).norm() >= 5.0) {
+        t.walk_5m_s = (n + 1) * kCycleSeconds;
+        break;
+      }
+    }
+  }
+  auto made = MakeRig(config_dir, model);
+  if (!made) return made.error();
+  Rig rig = std::move(made).value();
+  sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
+  for (int n = 0; n < 50; ++n) rig.Step(world, LocomotionRequest{});
+  LocomotionRequest turn;
+  turn.motion = LocomotionRequest::Motion::kWalk;
+  turn.turn_rad_s = rig.motion->Limits().max_turn_rad_s;
+  const auto heading = [&] { return world.robot().TorsoPose().ToPose2(Eigen::Vector3d::UnitY()).heading(); };
+  double turned = 0.0, previous = heading();
+  for (int n = 0; n < static_cast<int>(kLimitS / kCycleSeconds); ++n) {
+    rig.Step(world, turn);
+    turned += AngleDifference(heading(), previous);
+    previous = heading();
+    if (turned >= kPi) {
+      t.turn_180_s = (n + 1) * kCycleSeconds;
+      break;
+    }
+  }
+  return t;
+}
+
 Result<GetUpTrial> RunGetUpTrial(const std::string& config_dir, const RobotModel& model, bool front, int k) {
   auto made = MakeRig(config_dir, model);
   if (!made) return made.error();

@@ -32,4 +32,12 @@ struct GetUpTrial {
 // for 1 s, then asked to get up.
 Result<GetUpTrial> RunGetUpTrial(const std::string& config_dir, const RobotModel& model, bool front, int variant);
 
+// The walk through the motion controller from standing: the time to cover 5 m at the envelope's
+// forward limit, and to turn 180 deg on the spot at its turn limit (0 when not reached within 60 s).
+struct WalkTrial {
+  double walk_5m_s = 0.0;
+  double turn_180_s = 0.0;
+};
+Result<WalkTrial> RunWalkTrial(const std::string& config_dir, const RobotModel& model);
+
 }  // namespace nomo::tactics

@@ -57,6 +57,10 @@ struct RobotTypeModel {
   // request to standing, and the share that stood up within 8 s.
   double getup_s = 0.0;
   double getup_success = 0.0;
+  // The walk in nomo-sim from standing (the calibration test holds the 2D robot to them): 5 m at the
+  // forward limit, 180 deg on the spot at the turn limit.
+  double measured_walk_5m_s = 0.0;
+  double measured_turn_180_s = 0.0;
   // The kicks as measured in nomo-sim: a drawn kick is one of them (their distances are far from
   // normal: a clean kick rolls about 3 m, a scuffed one under 0.5 m).
   std::vector<KickSample> kicks;
