@@ -37,6 +37,32 @@ TEST(MatchRecorderTest, RecordsTheRealServersMonitorTrace) {
   EXPECT_EQ(e["contacts"]["falls"], 0);
 }
 
+// Passes: a touch followed by a team-mate's next touch, in play; a touch by the other team is none,
+// nor the same player touching again, nor anything outside play.
+TEST(MatchRecorderTest, CountsAPassWhenATeamMateTouchesTheBallNext) {
+  MatchRecorder recorder;
+  const auto truth = [](Side side, int unum, double ball_x) {
+    wire::GroundTruth g;
+    g.ball_in_world_m = Eigen::Vector3d(ball_x, 0.0, 0.042);
+    wire::RobotTruth r;
+    r.side = side;
+    r.unum = unum;
+    r.parts["rfoot"] = Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(ball_x - 0.1, 0.0, 0.02));
+    g.robots.push_back(r);
+    return g;
+  };
+  recorder.ObserveBall(truth(Side::kLeft, 7, 0.0), PlayMode::kPlayOn);
+  recorder.ObserveBall(truth(Side::kLeft, 7, 0.1), PlayMode::kPlayOn);   // the same player again
+  recorder.ObserveBall(truth(Side::kLeft, 9, 3.0), PlayMode::kPlayOn);   // a pass to 9
+  recorder.ObserveBall(truth(Side::kRight, 4, 4.0), PlayMode::kPlayOn);  // lost to the other team
+  recorder.ObserveBall(truth(Side::kRight, 5, 2.0), PlayMode::kKickInLeft);  // not in play
+  recorder.ObserveBall(truth(Side::kRight, 6, 1.0), PlayMode::kPlayOn);  // the right team's pass
+  const nlohmann::json e = recorder.Events({"A", "B"});
+  EXPECT_EQ(e["passes"]["left"], 1);
+  EXPECT_EQ(e["passes"]["right"], 1);
+  EXPECT_EQ(e["ball"]["touches"], 5);
+}
+
 // Two robots in play come within the contact distance; one of them is on the ground a second later
 // (a fall after the contact), the other falls much later (not the contact's); a contact that goes on
 // is one contact.

@@ -49,20 +49,7 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
       }
     }
   }
-  if (truth.ball_in_world_m) {
-    if (last_ball_ && mode_ == PlayMode::kPlayOn) ball_travel_m_ += (*truth.ball_in_world_m - *last_ball_).head<2>().norm();
-    last_ball_ = truth.ball_in_world_m;
-    for (const wire::RobotTruth& r : truth.robots) {
-      if (!r.side) continue;
-      for (const std::string& part : settings_.touch_parts) {
-        auto it = r.parts.find(part);
-        if (it != r.parts.end() && (it->second.translation() - *truth.ball_in_world_m).norm() < settings_.touch_radius_m) {
-          if (!last_toucher_ || *last_toucher_ != std::pair{*r.side, r.unum}) ++touches_;
-          last_toucher_ = std::pair{*r.side, r.unum};
-        }
-      }
-    }
-  }
+  ObserveBall(truth, mode_);
   if (mode_ == PlayMode::kPlayOn) ObserveContacts(truth, h.game_time_s);
   if (h.score_left != score_[0] || h.score_right != score_[1]) {
     goals_.push_back(Goal{h.game_time_s, h.score_left != score_[0] ? Side::kLeft : Side::kRight, last_toucher_});
@@ -70,6 +57,26 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
   }
   // One foul per incident: a removal is recorded in every cycle it lasts (26 records).
   for (; fouls_seen_ < h.fouls.size(); ++fouls_seen_) fouls_.Add(h.fouls[fouls_seen_], h.game_time_s);
+}
+
+void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode) {
+  if (!truth.ball_in_world_m) return;
+  if (last_ball_ && mode == PlayMode::kPlayOn) ball_travel_m_ += (*truth.ball_in_world_m - *last_ball_).head<2>().norm();
+  last_ball_ = truth.ball_in_world_m;
+  for (const wire::RobotTruth& r : truth.robots) {
+    if (!r.side) continue;
+    for (const std::string& part : settings_.touch_parts) {
+      auto it = r.parts.find(part);
+      if (it == r.parts.end() || (it->second.translation() - *truth.ball_in_world_m).norm() >= settings_.touch_radius_m) continue;
+      const std::pair<Side, int> toucher{*r.side, r.unum};
+      if (!last_toucher_ || *last_toucher_ != toucher) {
+        ++touches_;
+        // A pass: the next player on the ball is a team-mate of the last (in play).
+        if (last_toucher_ && last_toucher_->first == *r.side && mode == PlayMode::kPlayOn) ++passes_[*r.side == Side::kLeft ? 0 : 1];
+      }
+      last_toucher_ = toucher;
+    }
+  }
 }
 
 void MatchRecorder::ObserveContacts(const wire::GroundTruth& truth, double t) {
@@ -134,6 +141,7 @@ nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_name
   for (const auto& [t, m] : modes_) modes.push_back({{"time", t}, {"mode", std::string(ToWireString(m))}});
   e["play_modes"] = modes;
   e["ball"] = {{"touches", touches_}, {"travelled_in_play_m", ball_travel_m_}};
+  e["passes"] = {{"left", passes_[0]}, {"right", passes_[1]}};
   e["contacts"] = {{"robot_contacts", robot_contacts_}, {"falls_after_contact", falls_after_contact_}, {"falls", falls_}};
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& [key, t] : tracks_) {

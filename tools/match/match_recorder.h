@@ -3,8 +3,8 @@
 // out, as the JSON of a match record. It knows nothing of processes or sockets, so the same code
 // records a game live in nomo-match and again, offline, from its monitor log.
 //
-// Events: play-mode changes, goals with the last toucher, ball touches and the ball's travel in
-// play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
+// Events: play-mode changes, goals with the last toucher, ball touches, passes (a touch followed by a
+// team-mate's next touch, in play) and the ball's travel in play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
 // first half from its kick-off on, and contacts between robots in play with the falls that followed.
 
 #include <array>
@@ -42,6 +42,8 @@ class MatchRecorder {
 
   // After each monitor message has been applied to `scene`.
   void Observe(const wire::MonitorScene& scene);
+  // The touches, passes and the ball's travel of one ground truth in play mode `mode` (Observe calls it).
+  void ObserveBall(const wire::GroundTruth& truth, PlayMode mode);
   // The contact and fall counting of one ground truth at game time `t` (Observe calls it in play).
   void ObserveContacts(const wire::GroundTruth& truth, double t);
 
@@ -79,6 +81,7 @@ class MatchRecorder {
   std::vector<Goal> goals_;
   std::optional<std::pair<Side, int>> last_toucher_;
   int touches_ = 0;
+  std::array<int, 2> passes_{0, 0};  // a touch followed by a team-mate's, in play: left, right
   double ball_travel_m_ = 0.0;
   std::optional<Eigen::Vector3d> last_ball_;
   std::size_t fouls_seen_ = 0;
