@@ -50,7 +50,7 @@ def games(files):
             fouls.append(", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if v) or "none")
         records = sum(x.get("records", 1) for x in r.get("fouls", []))
         print(f"| {f} | {r['teams']['left']} {r['score']['left']}:{r['score']['right']} {r['teams']['right']} | "
-              f"{fouls[0]} | {fouls[1]} | {records} | {r['cycles_per_s']:.0f} | {r['game_time_s']:.0f} |")
+              f"{fouls[0]} | {fouls[1]} | {records} | {r.get('cycles_per_s', 0):.0f} | {r['game_time_s']:.0f} |")
 
 
 def main():

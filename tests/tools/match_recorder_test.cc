@@ -37,8 +37,9 @@ TEST(MatchRecorderTest, RecordsTheRealServersMonitorTrace) {
   EXPECT_EQ(e["contacts"]["falls"], 0);
 }
 
-// Passes: a touch followed by a team-mate's next touch, in play; a touch by the other team is none,
-// nor the same player touching again, nor anything outside play.
+// Passes: a touch followed by a team-mate's next touch at least 1 m on, in play; a touch by the other
+// team is none, nor the same player touching again, nor a team-mate's touch in a scrum, nor anything
+// outside play.
 TEST(MatchRecorderTest, CountsAPassWhenATeamMateTouchesTheBallNext) {
   MatchRecorder recorder;
   const auto truth = [](Side side, int unum, double ball_x) {
@@ -57,10 +58,11 @@ TEST(MatchRecorderTest, CountsAPassWhenATeamMateTouchesTheBallNext) {
   recorder.ObserveBall(truth(Side::kRight, 4, 4.0), PlayMode::kPlayOn);  // lost to the other team
   recorder.ObserveBall(truth(Side::kRight, 5, 2.0), PlayMode::kKickInLeft);  // not in play
   recorder.ObserveBall(truth(Side::kRight, 6, 1.0), PlayMode::kPlayOn);  // the right team's pass
+  recorder.ObserveBall(truth(Side::kRight, 7, 1.3), PlayMode::kPlayOn);  // a scrum: 0.3 m on
   const nlohmann::json e = recorder.Events({"A", "B"});
   EXPECT_EQ(e["passes"]["left"], 1);
   EXPECT_EQ(e["passes"]["right"], 1);
-  EXPECT_EQ(e["ball"]["touches"], 5);
+  EXPECT_EQ(e["ball"]["touches"], 6);
 }
 
 // Two robots in play come within the contact distance; one of them is on the ground a second later

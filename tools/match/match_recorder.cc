@@ -16,6 +16,7 @@ Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
   ConfigTable r = (*doc)->Root().Table("recorder");
   s.touch_radius_m = r.Double("touch_radius_m", 0.01, 2.0, s.touch_radius_m);
   s.touch_parts = r.StringArray("touch_parts", s.touch_parts);
+  s.pass_min_m = r.Double("pass_min_m", 0.0, 50.0, s.pass_min_m);
   s.contact_distance_m = r.Double("contact_distance_m", 0.01, 2.0, s.contact_distance_m);
   s.fallen_torso_m = r.Double("fallen_torso_m", 0.01, 1.0, s.fallen_torso_m);
   s.fall_after_contact_s = r.Double("fall_after_contact_s", 0.0, 60.0, s.fall_after_contact_s);
@@ -69,12 +70,18 @@ void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode) {
       auto it = r.parts.find(part);
       if (it == r.parts.end() || (it->second.translation() - *truth.ball_in_world_m).norm() >= settings_.touch_radius_m) continue;
       const std::pair<Side, int> toucher{*r.side, r.unum};
+      const Eigen::Vector2d ball = truth.ball_in_world_m->head<2>();
       if (!last_toucher_ || *last_toucher_ != toucher) {
         ++touches_;
-        // A pass: the next player on the ball is a team-mate of the last (in play).
-        if (last_toucher_ && last_toucher_->first == *r.side && mode == PlayMode::kPlayOn) ++passes_[*r.side == Side::kLeft ? 0 : 1];
+        // A pass: the next player on the ball is a team-mate of the last, and the ball went some way
+        // between them (in a scrum team-mates touch it in turn without passing).
+        if (last_toucher_ && last_toucher_->first == *r.side && mode == PlayMode::kPlayOn &&
+            (ball - last_touch_ball_m_).norm() >= settings_.pass_min_m) {
+          ++passes_[*r.side == Side::kLeft ? 0 : 1];
+        }
       }
       last_toucher_ = toucher;
+      last_touch_ball_m_ = ball;
     }
   }
 }

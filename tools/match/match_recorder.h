@@ -4,7 +4,7 @@
 // records a game live in nomo-match and again, offline, from its monitor log.
 //
 // Events: play-mode changes, goals with the last toucher, ball touches, passes (a touch followed by a
-// team-mate's next touch, in play) and the ball's travel in play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
+// team-mate's next touch at least pass_min_m away, in play) and the ball's travel in play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
 // first half from its kick-off on, and contacts between robots in play with the falls that followed.
 
 #include <array>
@@ -30,6 +30,7 @@ namespace nomo::match {
 struct RecorderSettings {
   double touch_radius_m = 0.16;  // a body part's centre this close to the ball's is a touch
   std::vector<std::string> touch_parts = {"lfoot", "rfoot", "torso", "lshank", "rshank"};
+  double pass_min_m = 1.0;           // a pass: the ball this far from the passer's touch to the receiver's
   double contact_distance_m = 0.3;   // two robots' torso centres this close: a contact (in play)
   double fallen_torso_m = 0.25;      // a torso centre this low: the robot is on the ground
   double fall_after_contact_s = 2.0; // a fall this soon after a contact counts as the contact's
@@ -82,6 +83,7 @@ class MatchRecorder {
   std::optional<std::pair<Side, int>> last_toucher_;
   int touches_ = 0;
   std::array<int, 2> passes_{0, 0};  // a touch followed by a team-mate's, in play: left, right
+  Eigen::Vector2d last_touch_ball_m_ = Eigen::Vector2d::Zero();  // where the ball was at the last touch
   double ball_travel_m_ = 0.0;
   std::optional<Eigen::Vector3d> last_ball_;
   std::size_t fouls_seen_ = 0;
