@@ -9,6 +9,11 @@
 #include "nomo/core/config.h"
 
 namespace nomo {
+namespace {
+
+constexpr double kMinFirstReadingM_S2 = 1.0;
+
+}  // namespace
 
 const char* PostureName(Posture p) {
   switch (p) {
@@ -64,8 +69,8 @@ const Attitude& AttitudeFilter::Update(const std::optional<Eigen::Vector3d>& acc
   }
   if (have_accel) {
     const double n = accel->norm();
-    if (!a_.valid && n > 1.0) {
-      a_.up_in_torso = *accel / n;  // the first reading: believed outright
+    if (!a_.valid && n > kMinFirstReadingM_S2) {
+      a_.up_in_torso = *accel / n;  // the first reading: believed outright (a zero one says nothing)
     } else if (n > c.accel_min_m_s2 && n < c.accel_max_m_s2) {
       const bool still = have_gyro && gyro->norm() < c.static_rate_rad_s;
       const double rate = still ? c.static_correction_per_s : c.accel_correction_per_s;

@@ -1,6 +1,19 @@
 #include "nomo/simserver/lockstep_world.h"
 
+#include <Eigen/Geometry>
+
+#include "nomo/core/angles.h"
+
 namespace nomo::sim {
+
+Pose3 LyingPose(bool front, int k) {
+  constexpr double kDropHeightM = 0.25;
+  const double tilt_deg = (front ? -90.0 : 90.0) + 3.0 * (k % 5 - 2);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(DegToRad(tilt_deg), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(DegToRad(4.0 * (k % 3 - 1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return Pose3(R, Eigen::Vector3d(0, 0, kDropHeightM));
+}
 
 LockstepWorld::LockstepWorld(const RobotModel& model, double x, double y, double heading, const FieldGeometry* field) {
   if (field) sim_.AddFieldObjects(*field);

@@ -11,7 +11,9 @@ namespace {
 
 // The server's characters for a message, in code order: 0x21-0x7E without '(' and ')'.
 constexpr int kBase = 92;
-constexpr int kPositionX = 1600, kPositionY = 1100;  // cm either side
+constexpr double kPositionStepM = 0.01;
+constexpr int kPositionX = 1600, kPositionY = 1100;  // steps either side: +-16 m, +-11 m
+constexpr double kAgeStepS = 0.1;
 constexpr int kTeamSize = 11;
 
 char Digit(int v) {
@@ -40,14 +42,14 @@ int Quantize(double v, double step, int limit) { return std::clamp(static_cast<i
 std::string EncodeTeamMessage(const TeamMessage& m) {
   std::string out;
   Put(out, std::clamp(m.unum, 1, kTeamSize) - 1, 1);
-  Put(out, Quantize(m.position_in_team_m.x(), 0.01, kPositionX) + kPositionX, 2);
-  Put(out, Quantize(m.position_in_team_m.y(), 0.01, kPositionY) + kPositionY, 2);
+  Put(out, Quantize(m.position_in_team_m.x(), kPositionStepM, kPositionX) + kPositionX, 2);
+  Put(out, Quantize(m.position_in_team_m.y(), kPositionStepM, kPositionY) + kPositionY, 2);
   const double turn = NormalizeAngle(m.heading_in_team_rad) / kTwoPi;  // (-0.5, 0.5]
   Put(out, static_cast<int>(std::lround((turn < 0 ? turn + 1.0 : turn) * kBase)) % kBase, 1);
   Put(out, (m.fallen ? 1 : 0) + (m.ball_known ? 2 : 0), 1);
-  Put(out, Quantize(m.ball_in_team_m.x(), 0.01, kPositionX) + kPositionX, 2);
-  Put(out, Quantize(m.ball_in_team_m.y(), 0.01, kPositionY) + kPositionY, 2);
-  Put(out, std::clamp(static_cast<int>(std::lround(m.ball_age_s * 10.0)), 0, kBase - 1), 1);
+  Put(out, Quantize(m.ball_in_team_m.x(), kPositionStepM, kPositionX) + kPositionX, 2);
+  Put(out, Quantize(m.ball_in_team_m.y(), kPositionStepM, kPositionY) + kPositionY, 2);
+  Put(out, std::clamp(static_cast<int>(std::lround(m.ball_age_s / kAgeStepS)), 0, kBase - 1), 1);
   int sum = 0;
   for (char c : out) sum += Value(c);
   Put(out, sum % kBase, 1);
@@ -72,12 +74,12 @@ std::optional<TeamMessage> DecodeTeamMessage(std::string_view text) {
       std::abs(by) > kPositionY) {
     return std::nullopt;
   }
-  m.position_in_team_m = Eigen::Vector2d(0.01 * x, 0.01 * y);
+  m.position_in_team_m = kPositionStepM * Eigen::Vector2d(x, y);
   m.heading_in_team_rad = NormalizeAngle(kTwoPi * v[5] / kBase);
   m.fallen = (v[6] & 1) != 0;
   m.ball_known = (v[6] & 2) != 0;
-  m.ball_in_team_m = Eigen::Vector2d(0.01 * bx, 0.01 * by);
-  m.ball_age_s = 0.1 * v[11];
+  m.ball_in_team_m = kPositionStepM * Eigen::Vector2d(bx, by);
+  m.ball_age_s = kAgeStepS * v[11];
   return m;
 }
 

@@ -109,11 +109,7 @@ GetUpResult GetUp(int type, bool front, int k) {
   auto& mc = *controller;
   EXPECT_TRUE(mc->Limits().can_get_up);
   sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
-  const double tilt = (front ? -90.0 : 90.0) + 3.0 * (k % 5 - 2);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            Eigen::AngleAxisd(DegToRad(tilt), Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                            Eigen::AngleAxisd(DegToRad(4.0 * (k % 3 - 1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
-  world.robot().Place(Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
+  world.robot().Place(sim::LyingPose(front, k));
   AttitudeFilter imu;
   PerJoint<double> v;
   LocomotionRequest stand;

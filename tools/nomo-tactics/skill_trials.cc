@@ -157,11 +157,7 @@ Result<GetUpTrial> RunGetUpTrial(const std::string& config_dir, const RobotModel
   if (!made) return made.error();
   Rig rig = std::move(made).value();
   sim::LockstepWorld world(model, 0.0, 0.0, 0.0);
-  const double tilt = (front ? -90.0 : 90.0) + 3.0 * (k % 5 - 2);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            Eigen::AngleAxisd(DegToRad(tilt), Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                            Eigen::AngleAxisd(DegToRad(4.0 * (k % 3 - 1)), Eigen::Vector3d::UnitY()).toRotationMatrix();
-  world.robot().Place(Pose3(R, Eigen::Vector3d(0, 0, 0.25)));
+  world.robot().Place(sim::LyingPose(front, k));
   for (int n = 0; n < 50; ++n) rig.Step(world, LocomotionRequest{});  // drop and settle
   LocomotionRequest getup;
   getup.motion = LocomotionRequest::Motion::kGetUp;

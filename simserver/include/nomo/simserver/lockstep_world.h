@@ -21,6 +21,11 @@
 
 namespace nomo::sim {
 
+// The torso pose of a robot about to fall flat for a get-up trial: face down (front) or on its back,
+// 0.25 m up, varied by `variant` k: heading 0.7 k rad, tilt 3 deg steps within +-6 deg, roll
+// -4/0/+4 deg. The get-up acceptance test and the 2D calibration use the same falls.
+Pose3 LyingPose(bool front, int variant);
+
 class LockstepWorld {
  public:
   // The robot stands (zero pose, soles 15 mm above the ground) at (x, y) facing world heading
