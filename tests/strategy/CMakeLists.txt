@@ -3,6 +3,7 @@ nomo_add_test(nomo_strategy_test
   SOURCES
     decision_test.cc
     decision_on_field2d_test.cc
+    formation_test.cc
     player_test.cc
     role_assignment_test.cc
     team_message_test.cc
