@@ -77,6 +77,6 @@ nomo_add_executable(nomo-getup-search SOURCES getup-search/main.cc DEPS nomo::ge
 target_compile_definitions(nomo-getup-search PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-getup-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill_trials.cc DEPS nomo::field2d nomo::simserver nomo::locomotion nomo::agent CLI11::CLI11 nlohmann_json::nlohmann_json)
+nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill_trials.cc DEPS nomo::field2d nomo::simserver nomo::locomotion nomo::strategy nomo::agent CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(nomo-tactics PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-tactics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

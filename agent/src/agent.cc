@@ -1,6 +1,7 @@
 #include "nomo/agent/agent.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "nomo/core/sim_clock.h"
 
@@ -20,6 +21,15 @@ Result<std::unique_ptr<Agent>> Agent::Create(const AgentOptions& o) {
   auto field = LoadFieldGeometry(o.config_dir + "/field.toml");
   if (!field) return field.error();
   a->field_ = *field;
+  auto formations = strategy::LoadFormationSet(o.config_dir + "/formations", a->field_);
+  if (!formations) return formations.error();
+  a->formations_ = *formations;
+  auto set_plays = strategy::LoadSetPlays(o.config_dir + "/setplays.toml");
+  if (!set_plays) return set_plays.error();
+  a->set_plays_ = *set_plays;
+  auto model2d = field2d::LoadField2dModel(o.config_dir + "/field2d.toml");
+  if (!model2d) return model2d.error();
+  a->model2d_ = *model2d;
   auto imu = LoadAttitudeConfig(o.config_dir + "/imu.toml");
   if (!imu) return imu.error();
   a->attitude_ = AttitudeFilter(*imu);
@@ -43,8 +53,22 @@ const Actions& Agent::Step(const Perception& p) {
 
   const Attitude& attitude = attitude_.Update(p, dt);
   const WorldState& w = world_model_->Update(p, attitude, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s});
-  const strategy::PlayerContext context{{field_, team_, motion_->Limits(), options_.strategy}, options_.behavior, motion_status_};
+  const strategy::DecisionContext decision{field_, team_, motion_->Limits(), options_.strategy};
+  const strategy::TeamContext team_play{decision, formations_, set_plays_, model2d_, model_.type};
+  const strategy::PlayerContext context{decision, options_.behavior, motion_status_, &team_play};
   intent_ = strategy::PlayerIntent(w, context, memory_);
+  if (w.game.play_mode == PlayMode::kPlayOn) {
+    const std::int64_t cycle = std::llround(p.server_time_s / kCycleSeconds);
+    const auto extend = [cycle](CycleRuns& runs) {
+      if (!runs.empty() && runs.back().second + 1 >= cycle) {
+        runs.back().second = std::max(runs.back().second, cycle);
+      } else {
+        runs.emplace_back(cycle, cycle);
+      }
+    };
+    extend(play_on_cycles_);
+    if (intent_.plays_ball) extend(ball_role_cycles_);
+  }
   if (intent_.beam_in_team) {
     const Pose2& b = *intent_.beam_in_team;
     actions_.beam = BeamRequest{b.x(), b.y(), b.heading()};

@@ -30,6 +30,7 @@ Intent WithBall(Intent::Kind kind, const Eigen::Vector2d& target) {
   Intent i;
   i.kind = kind;
   i.ball_target_in_team_m = target;
+  i.plays_ball = true;
   return i;
 }
 

@@ -5,12 +5,13 @@
 namespace nomo::strategy {
 namespace {
 
-Intent ChallengeIntent(const WorldState& w, const PlayerContext& c) {
+Intent ChallengeIntent(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
   Intent i;
   const PlayMode mode = w.game.play_mode;
   const bool playing = !BeamAllowed(mode) && mode != PlayMode::kGameOver;
   switch (c.behavior) {
     case Behavior::kPlay:
+      if (c.decision.kind == StrategyKind::kPlay && c.team_play) return TeamDecide(w, *c.team_play, m.team);
       return Decide(w, c.decision);
     case Behavior::kStand:
       break;
@@ -56,7 +57,17 @@ std::optional<Pose2> Beam(const WorldState& w, const PlayerContext& c, PlayerMem
   const TeamConfig& team = c.decision.team;
   Pose2 target = KickOffPose(team, w.unum);
   const bool taker = c.behavior == Behavior::kKick || (c.behavior == Behavior::kPlay && w.unum == team.kickoff_taker);
-  if (taker) target = Pose2(-team.taker_behind_ball_m, -c.decision.limits.kick_spot_left_m, 0.0);
+  if (taker) {
+    // Facing the kick: the team strategy's kick-off set play, else straight at their goal. The beam
+    // must keep the robot 0.4 m behind the halfway line, so the set play's kick is a forward one.
+    Eigen::Vector2d dir(1.0, 0.0);
+    const bool team_play = c.behavior == Behavior::kPlay && c.decision.kind == StrategyKind::kPlay && c.team_play;
+    if (team_play && c.team_play->set_plays.kick_off.kick_to_m.norm() > 1e-6) dir = c.team_play->set_plays.kick_off.kick_to_m.normalized();
+    const Eigen::Vector2d n(-dir.y(), dir.x());
+    Eigen::Vector2d at = -dir * team.taker_behind_ball_m - n * c.decision.limits.kick_spot_left_m;
+    at.x() = std::min(at.x(), team.kickoff_beam_max_x_m);
+    target = Pose2(at, std::atan2(dir.y(), dir.x()));
+  }
   m.last_beam_s = w.server_time_s;
   ++m.beams;
   return target;
@@ -65,7 +76,7 @@ std::optional<Pose2> Beam(const WorldState& w, const PlayerContext& c, PlayerMem
 // In its turn, a playing robot that knows where it is tells the team where it is and where the ball
 // is (the chase baseline keeps quiet).
 std::optional<std::string> TeamSay(const WorldState& w, const PlayerContext& c) {
-  if (c.decision.kind != StrategyKind::kPlay || w.unum == 0 || !w.self.localized || w.self.lost) return std::nullopt;
+  if (c.decision.kind == StrategyKind::kChase || w.unum == 0 || !w.self.localized || w.self.lost) return std::nullopt;
   if (!SpeaksThisCycle(w.unum, w.server_time_s)) return std::nullopt;
   TeamMessage m;
   m.unum = w.unum;
@@ -90,14 +101,15 @@ Result<Behavior> ParseBehavior(const std::string& name) {
 
 Result<StrategyKind> ParseStrategy(const std::string& name) {
   if (name == "play") return StrategyKind::kPlay;
+  if (name == "simple") return StrategyKind::kSimple;
   if (name == "chase") return StrategyKind::kChase;
-  return Error{"unknown strategy \"" + name + "\" (play, chase)"};
+  return Error{"unknown strategy \"" + name + "\" (play, simple, chase)"};
 }
 
 Intent PlayerIntent(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
   const std::optional<Pose2> beam = Beam(w, c, m);
   m.last_mode = w.game.play_mode;
-  Intent i = ChallengeIntent(w, c);
+  Intent i = ChallengeIntent(w, c, m);
   if (HandsOff(w, c, m) && (i.kind == Intent::Kind::kKick || i.kind == Intent::Kind::kDribble)) i = Intent{};
   i.beam_in_team = beam;
   i.say = TeamSay(w, c);

@@ -26,7 +26,7 @@ TEST(DecisionOnField2dTest, TheNearestOfEachTeamGoesForTheBallTheOthersHoldTheir
   std::vector<Intent::Kind> kinds;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const WorldState w = field2d::ToWorldState(s, i, game);
-    kinds.push_back(Decide(w, DecisionContext{field, team, limits, StrategyKind::kPlay}).kind);
+    kinds.push_back(Decide(w, DecisionContext{field, team, limits, StrategyKind::kSimple}).kind);
   }
   EXPECT_TRUE(kinds[0] == Intent::Kind::kDribble || kinds[0] == Intent::Kind::kKick);
   EXPECT_EQ(kinds[1], Intent::Kind::kGoTo);

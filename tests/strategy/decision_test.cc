@@ -28,7 +28,7 @@ class DecisionTest : public testing::StrategyFixture {
     return w;
   }
 
-  DecisionContext Context(StrategyKind kind = StrategyKind::kPlay) const { return {field_, team_, limits_, kind}; }
+  DecisionContext Context(StrategyKind kind = StrategyKind::kSimple) const { return {field_, team_, limits_, kind}; }
 
 };
 
@@ -204,7 +204,7 @@ TEST_F(DecisionTest, PlayModesAreRespected) {
   EXPECT_EQ(other.kind, Intent::Kind::kGoTo);
   EXPECT_LE(other.target_in_team.x(), -0.3);
   // Their set pieces, for both strategies: keep the distance.
-  for (StrategyKind k : {StrategyKind::kPlay, StrategyKind::kChase}) {
+  for (StrategyKind k : {StrategyKind::kSimple, StrategyKind::kChase}) {
     for (PlayMode m : {PlayMode::kKickInRight, PlayMode::kCornerKickRight, PlayMode::kFreeKickRight, PlayMode::kKickOffRight}) {
       const Intent i = Decide(World(9, Pose2(4.5, 1.0, 0.0), {5.0, 1.0}, m), Context(k));
       ASSERT_EQ(i.kind, Intent::Kind::kGoTo) << static_cast<int>(m);

@@ -2,6 +2,8 @@
 // the challenge behaviours.
 #include "nomo/strategy/player.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "nomo/strategy/team_message.h"
@@ -29,7 +31,7 @@ class PlayerTest : public testing::StrategyFixture {
     return w;
   }
   PlayerContext Context(Behavior b = Behavior::kPlay, MotionStatus motion = {}) const {
-    return {{field_, team_, limits_, StrategyKind::kPlay}, b, motion};
+    return {{field_, team_, limits_, StrategyKind::kSimple}, b, motion};
   }
 
   PlayerMemory memory_;
@@ -53,13 +55,13 @@ TEST_F(PlayerTest, BeamsOnEnteringBeforeKickOffThenEveryRebeamInterval) {
 TEST_F(PlayerTest, TheKickOffTakerIsBeamedBehindTheBall) {
   const Intent i = PlayerIntent(World(team_.kickoff_taker, PlayMode::kBeforeKickOff, 1.0), Context(), memory_);
   ASSERT_TRUE(i.beam_in_team);
-  EXPECT_DOUBLE_EQ(i.beam_in_team->x(), -team_.taker_behind_ball_m);
+  EXPECT_DOUBLE_EQ(i.beam_in_team->x(), std::min(-team_.taker_behind_ball_m, team_.kickoff_beam_max_x_m));
   EXPECT_DOUBLE_EQ(i.beam_in_team->y(), -limits_.kick_spot_left_m);
   // The kick challenge lines up the same way whatever its number.
   PlayerMemory m;
   const Intent k = PlayerIntent(World(3, PlayMode::kBeforeKickOff, 1.0), Context(Behavior::kKick), m);
   ASSERT_TRUE(k.beam_in_team);
-  EXPECT_DOUBLE_EQ(k.beam_in_team->x(), -team_.taker_behind_ball_m);
+  EXPECT_DOUBLE_EQ(k.beam_in_team->x(), std::min(-team_.taker_behind_ball_m, team_.kickoff_beam_max_x_m));
 }
 
 TEST_F(PlayerTest, AfterItsKickOffKickTheTakerKeepsOffTheBallUntilSomeoneElseWasThere) {

@@ -51,7 +51,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
       ->check(CLI::Range(0, 4));
   app.add_option("--config", o.agent.config_dir, "config folder (team.toml, robots/, walk/, motions/)")->check(CLI::ExistingDirectory);
   app.add_flag("--sync", o.sync, "the server runs in sync mode: end every reply with (syn)");
-  app.add_option("--strategy", o.strategy, "play | chase (the baseline: everyone at the ball)");
+  app.add_option("--strategy", o.strategy, "play (the team strategy) | simple (a fixed formation, the fastest to the ball) | chase (the baseline: everyone at the ball)");
   app.add_option("--behavior", o.behavior, "play | stand | walk-forward | kick (single-skill challenges)");
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
@@ -162,6 +162,13 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
   return run;
 }
 
+// Cycle runs as a JSON array of [first, last].
+std::string Runs(const nomo::agent::Agent::CycleRuns& runs) {
+  std::string s = "[";
+  for (const auto& [a, b] : runs) s += (s.size() > 1 ? ", [" : "[") + std::to_string(a) + ", " + std::to_string(b) + "]";
+  return s + "]";
+}
+
 // The run's summary on stderr and, with --stats-file, as JSON.
 void Report(const nomo::agent::Agent& agent, const Options& o, const std::string& who, RunResult& run) {
   const double p50 = Percentile(run.think_ms, 0.5), p99 = Percentile(run.think_ms, 0.99);
@@ -173,10 +180,12 @@ void Report(const nomo::agent::Agent& agent, const Options& o, const std::string
   if (o.stats_file.empty()) return;
   if (std::FILE* f = std::fopen(o.stats_file.c_str(), "w")) {
     std::fprintf(f, "{\"team\": \"%s\", \"unum\": %d, \"type\": %d, \"cycles\": %lld, \"think_ms\": {\"p50\": %.4f, \"p99\": %.4f, \"max\": %.4f}, "
-                    "\"kicks\": %d, \"sprints\": %d, \"team_messages\": {\"heard\": %d, \"bad\": %d}, \"exit\": \"%s\"}\n",
+                    "\"kicks\": %d, \"sprints\": %d, \"team_messages\": {\"heard\": %d, \"bad\": %d}, \"exit\": \"%s\", "
+                    "\"play_on_cycles\": %s, \"ball_role_cycles\": %s}\n",
                  o.agent.team_name.c_str(), o.agent.unum, agent.robot_type(), static_cast<long long>(agent.cycles()), p50,
                  p99, max, agent.motion().kicks_started(), agent.motion().sprints_started(), agent.world_model().team_messages_heard(),
-                 agent.world_model().bad_team_messages(), run.exit_code == 0 ? "ok" : "error");
+                 agent.world_model().bad_team_messages(), run.exit_code == 0 ? "ok" : "error", Runs(agent.play_on_cycles()).c_str(),
+                 Runs(agent.ball_role_cycles()).c_str());
     std::fclose(f);
   }
 }

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -96,7 +97,7 @@ int RecordFromLog(const std::string& log, const std::string& out, const nomo::ma
 }
 
 struct TeamSpec {
-  std::string kind = "nomo";  // nomo | chase | cmd
+  std::string kind = "nomo";  // nomo | simple | chase | cmd
   std::string name;
   std::string command;        // kind == cmd: run as `sh -c "CMD HOST PORT NAME"`
 };
@@ -126,8 +127,8 @@ std::optional<int> ParseOptions(int argc, char** argv, MatchOptions& o) {
   app.add_option("--duration", o.duration_s, "game seconds, both halves together (default 600 = 2 x 300)")
       ->check(CLI::Range(2.0, 7200.0));
   app.add_option("--out", o.out, "folder for the match record, the monitor log and every process's log");
-  app.add_option("--left", o.left, "left team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
-  app.add_option("--right", o.right, "right team: nomo | chase")->check(CLI::IsMember({"nomo", "chase"}));
+  app.add_option("--left", o.left, "left team: nomo | simple (the fixed-formation strategy) | chase")->check(CLI::IsMember({"nomo", "simple", "chase"}));
+  app.add_option("--right", o.right, "right team: nomo | simple | chase")->check(CLI::IsMember({"nomo", "simple", "chase"}));
   app.add_option("--left-cmd", o.left_cmd, "left team start command, run as CMD HOST PORT TEAM (like start.sh)");
   app.add_option("--right-cmd", o.right_cmd, "right team start command");
   app.add_option("--left-name", o.left_name, "left team name");
@@ -161,7 +162,7 @@ std::array<TeamSpec, 2> MakeTeams(const MatchOptions& o) {
   teams[0] = {o.left_cmd.empty() ? o.left : "cmd", o.left_name, o.left_cmd};
   teams[1] = {o.right_cmd.empty() ? o.right : "cmd", o.right_name, o.right_cmd};
   for (TeamSpec& t : teams) {
-    if (t.name.empty()) t.name = t.kind == "chase" ? "NomoChase" : t.kind == "cmd" ? "Guest" : "NomoFC";
+    if (t.name.empty()) t.name = t.kind == "chase" ? "NomoChase" : t.kind == "simple" ? "NomoSimple" : t.kind == "cmd" ? "Guest" : "NomoFC";
   }
   if (teams[0].name == teams[1].name) teams[1].name += "2";
   return teams;
@@ -276,7 +277,7 @@ void SpawnAgent(const MatchOptions& o, const TeamSpec& team, const std::string& 
                                   std::to_string(server.agent_port), "--team", team.name, "--unum",
                                   std::to_string(unum), "--config", o.config_dir, "--stats-file", file + ".json"};
   if (!o.real_time && server.embedded) cmd.push_back("--sync");
-  if (team.kind == "chase") cmd.insert(cmd.end(), {"--strategy", "chase"});
+  if (team.kind == "chase" || team.kind == "simple") cmd.insert(cmd.end(), {"--strategy", team.kind});
   cmd.insert(cmd.end(), o.agent_args.begin(), o.agent_args.end());
   nomo::match::Child agent;
   agent.name = side_name + " " + std::to_string(unum);
@@ -445,6 +446,38 @@ AgentsReport CollectAgents(nomo::match::ProcessSupervisor& processes, bool game_
   return report;
 }
 
+// Per team, from the agents' statistics: the PlayOn cycles (any of its agents in PlayOn) and those in
+// which two or more of its agents held the ball role at once.
+nlohmann::json BallRoleAgreement(const std::vector<nlohmann::json>& agents) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const char* side : {"left", "right"}) {
+    std::map<std::int64_t, int> holders;
+    std::set<std::int64_t> play_on;
+    for (const auto& a : agents) {
+      if (a["side"] != side || !a.contains("stats")) continue;
+      const auto& st = a["stats"];
+      if (!st.contains("play_on_cycles") || !st.contains("ball_role_cycles")) continue;
+      for (const auto& run : st["play_on_cycles"]) {
+        for (std::int64_t c = run[0].get<std::int64_t>(); c <= run[1].get<std::int64_t>(); ++c) play_on.insert(c);
+      }
+      for (const auto& run : st["ball_role_cycles"]) {
+        for (std::int64_t c = run[0].get<std::int64_t>(); c <= run[1].get<std::int64_t>(); ++c) ++holders[c];
+      }
+    }
+    int two = 0, none = 0;
+    for (const std::int64_t c : play_on) {
+      const auto it = holders.find(c);
+      const int n = it == holders.end() ? 0 : it->second;
+      two += n >= 2;
+      none += n == 0;
+    }
+    const double n = static_cast<double>(play_on.size());
+    out[side] = {{"play_on_cycles", play_on.size()}, {"two_or_more", two}, {"nobody", none},
+                 {"two_or_more_fraction", n > 0 ? two / n : 0.0}};
+  }
+  return out;
+}
+
 // Writes match.json and prints the final score and the fouls.
 void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, const nomo::match::MatchRecorder& recorder,
                  const GameResult& game, const AgentsReport& report, const MonitorLink& monitor,
@@ -457,6 +490,7 @@ void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, co
   record.update(recorder.Events(names));
   record["players_per_team"] = o.players;
   record["agents"] = report.agents;
+  record["ball_role"] = BallRoleAgreement(report.agents);
   record["problems"] = report.problems;
   record["complete"] = game.game_over;
   record["interrupted"] = g_interrupted.load();

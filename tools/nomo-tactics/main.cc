@@ -23,6 +23,7 @@
 #include "nomo/locomotion/cpg_walk.h"
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/simserver/simulation.h"
+#include "nomo/strategy/formation.h"
 #include "skill_trials.h"
 
 namespace {
@@ -239,6 +240,42 @@ constexpr const char* kHeader =
     "# model's measured accuracy (docs/results/localisation.md), kept as found; [contacts] from nomo-match\n"
     "# records given with --matches (else kept as found).\n";
 
+// `formation`: a formation file's samples, triangles and the spots at the given ball positions, as JSON
+// (tools/plot_formation.py draws it).
+int PrintFormation(const std::string& config_dir, const std::string& file, const std::vector<std::string>& balls) {
+  auto field = nomo::LoadFieldGeometry(config_dir + "/field.toml");
+  if (!field) {
+    std::fprintf(stderr, "nomo-tactics formation: %s\n", field.error().message.c_str());
+    return 1;
+  }
+  auto f = nomo::strategy::LoadFormation(file, *field);
+  if (!f) {
+    std::fprintf(stderr, "nomo-tactics formation: %s\n", f.error().message.c_str());
+    return 1;
+  }
+  nlohmann::json out;
+  out["name"] = f->name();
+  out["spots"] = f->spot_names();
+  out["field"] = {{"length_m", field->length_m}, {"width_m", field->width_m}, {"goal_width_m", field->goal_width_m},
+                  {"penalty_length_m", field->penalty_length_m}, {"penalty_width_m", field->PenaltyAreaHalfWidth() * 2.0}};
+  const auto xy = [](const Eigen::Vector2d& p) { return nlohmann::json::array({p.x(), p.y()}); };
+  for (const auto& s : f->samples()) out["samples"].push_back({{"ball", xy(s.ball_m)}, {"mirrored", s.mirrored}});
+  for (const auto& t : f->triangles()) out["triangles"].push_back(t);
+  for (const std::string& b : balls) {
+    double x = 0.0, y = 0.0;
+    char rest = 0;
+    if (std::sscanf(b.c_str(), "%lf,%lf%c", &x, &y, &rest) != 2) {
+      std::fprintf(stderr, "nomo-tactics formation: --ball \"%s\": expected X,Y in metres (team frame)\n", b.c_str());
+      return 2;
+    }
+    nlohmann::json at = {{"ball", {x, y}}};
+    for (const Eigen::Vector2d& p : f->Spots({x, y})) at["spots"].push_back(xy(p));
+    out["at"].push_back(at);
+  }
+  std::printf("%s\n", out.dump(1).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -251,11 +288,18 @@ int main(int argc, char** argv) {
   calibrate->add_option("--out", out, "the data file to write (default: CONFIG/field2d.toml)");
   std::vector<std::string> matches;
   calibrate->add_option("--matches", matches, "nomo-match records (match.json) to measure the contact falls from")->check(CLI::ExistingFile);
+  auto* formation = app.add_subcommand("formation", "a formation's triangulation and its spots at chosen ball positions, as JSON");
+  std::string formation_file;
+  std::vector<std::string> balls;
+  formation->add_option("file", formation_file, "the formation (config/formations/*.toml)")->required()->check(CLI::ExistingFile);
+  formation->add_option("--ball", balls, "a ball position X,Y (team frame, m); repeatable");
+  formation->add_option("--config", config_dir, "config folder (field.toml)")->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  if (formation->parsed()) return PrintFormation(config_dir, formation_file, balls);
   if (out.empty()) out = config_dir + "/field2d.toml";
   auto m = Calibrate(config_dir, matches);
   if (!m) {

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "nomo/agent/skills.h"
 #include "nomo/agent/world_model.h"
@@ -13,10 +15,12 @@
 #include "nomo/core/error.h"
 #include "nomo/core/intent.h"
 #include "nomo/core/world_state.h"
+#include "nomo/field2d/model.h"
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/strategy/decision.h"
 #include "nomo/strategy/player.h"
 #include "nomo/strategy/team_config.h"
+#include "nomo/strategy/team_play.h"
 
 namespace nomo::agent {
 
@@ -54,6 +58,11 @@ class Agent {
   std::int64_t beams() const { return memory_.beams; }
   const MotionStatus& motion_status() const { return motion_status_; }
   const Attitude& attitude() const { return attitude_.attitude(); }
+  // The server cycles (server time / 20 ms) in PlayOn, and those in which this robot held the team's
+  // ball role, as runs [first, last] (the match record counts the cycles two team-mates held it).
+  using CycleRuns = std::vector<std::pair<std::int64_t, std::int64_t>>;
+  const CycleRuns& play_on_cycles() const { return play_on_cycles_; }
+  const CycleRuns& ball_role_cycles() const { return ball_role_cycles_; }
 
  private:
   Agent() = default;
@@ -62,6 +71,9 @@ class Agent {
   RobotModel model_;
   FieldGeometry field_;
   strategy::TeamConfig team_;
+  strategy::FormationSet formations_;
+  strategy::SetPlays set_plays_;
+  field2d::Field2dModel model2d_;
   AttitudeFilter attitude_;
   std::unique_ptr<WorldModel> world_model_;
   std::unique_ptr<loco::MotionController> motion_;
@@ -73,6 +85,7 @@ class Agent {
   MotionStatus motion_status_;
   double last_time_s_ = -1.0;
   std::int64_t cycles_ = 0;
+  CycleRuns play_on_cycles_, ball_role_cycles_;
 };
 
 }  // namespace nomo::agent

@@ -29,6 +29,9 @@ struct Intent {
   // Ask the referee for pass mode ((pass), rcssserver3d's rule): opponents are kept 1 m off a still
   // ball for up to 4 s, and the team cannot score for 10 s after it without a real pass.
   bool request_pass_mode = false;
+  // This robot holds the team's ball role (it plays the ball): for the match record's count of cycles
+  // in which two team-mates believe they do.
+  bool plays_ball = false;
   // Beam to this pose this cycle (before kick-off and in goal pauses only).
   std::optional<Pose2> beam_in_team;
   // Say this to the team this cycle (a team message, strategy/team_message.h).

@@ -16,8 +16,9 @@
 namespace nomo::strategy {
 
 enum class StrategyKind : std::uint8_t {
-  kPlay,   // formation, one player to the ball, goalie
-  kChase,  // the baseline: everyone runs at the ball and dribbles it towards the opponent goal
+  kPlay,    // the team strategy (team_play.h): formations from data, SCRAM roles, decisions by rollouts
+  kSimple,  // a fixed formation shifted with the ball, the fastest player to the ball, a goalie (Decide)
+  kChase,   // the baseline: everyone runs at the ball and dribbles it towards the opponent goal
 };
 
 struct DecisionContext {
@@ -27,6 +28,7 @@ struct DecisionContext {
   StrategyKind kind = StrategyKind::kPlay;
 };
 
+// The simple and the chase strategies (kPlay is team_play.h's TeamDecide; here it plays as kSimple).
 Intent Decide(const WorldState& world, const DecisionContext& context);
 
 // Where this player is beamed before a kick-off (team frame, facing the opponent goal).

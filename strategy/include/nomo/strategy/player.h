@@ -12,6 +12,7 @@
 #include "nomo/core/locomotion_request.h"
 #include "nomo/core/world_state.h"
 #include "nomo/strategy/decision.h"
+#include "nomo/strategy/team_play.h"
 
 namespace nomo::strategy {
 
@@ -19,12 +20,13 @@ namespace nomo::strategy {
 enum class Behavior : std::uint8_t { kPlay, kStand, kWalkForward, kKick };
 
 Result<Behavior> ParseBehavior(const std::string& name);                 // play|stand|walk-forward|kick
-Result<StrategyKind> ParseStrategy(const std::string& name);             // play|chase
+Result<StrategyKind> ParseStrategy(const std::string& name);             // play|simple|chase
 
 struct PlayerContext {
   DecisionContext decision;
   Behavior behavior = Behavior::kPlay;
   MotionStatus motion;  // what locomotion did last cycle
+  const TeamContext* team_play = nullptr;  // the team strategy's data (for StrategyKind::kPlay)
 };
 
 struct PlayerMemory {
@@ -32,6 +34,7 @@ struct PlayerMemory {
   double last_beam_s = -1e9;
   double hands_off_until_s = -1e9;
   int beams = 0;
+  TeamMemory team;
 };
 
 Intent PlayerIntent(const WorldState& world, const PlayerContext& context, PlayerMemory& memory);

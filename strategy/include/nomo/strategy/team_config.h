@@ -18,6 +18,55 @@ struct PlayerSlot {
   Eigen::Vector2d kickoff_m = Eigen::Vector2d::Zero();  // beam target before kick-offs
 };
 
+// The team strategy's thresholds (strategy/team_play.h), the [team_play] table.
+struct TeamPlayConfig {
+  // Possession: we attack while our first player to the ball is there no later than theirs plus
+  // this (a side changes only when the other is this much faster).
+  double possession_margin_s = 0.5;
+  // The SCRAM assignment's costs are times to reach (s); the supporter's weighs this much more.
+  double support_role_weight = 1.5;
+  double assignment_hysteresis_s = 0.8;
+  double fallen_penalty_s = 5.0;
+  double absent_cost_s = 60.0;  // a team-mate nobody has seen or heard of: it takes whatever is left
+  // The supporter stands this far from the ball, behind it (towards our goal) and to the side with
+  // more room.
+  double support_behind_m = 1.5;
+  double support_side_m = 1.8;
+  // Markers (when they have the ball): this many, each between its opponent and our goal, this far
+  // from it; only opponents in our half are marked.
+  int markers = 2;
+  double marker_gap_m = 0.8;
+  double mark_max_x_m = 0.0;
+  // A ball player that sees a team-mate (seen or heard within yield_max_age_s) within yield_at_ball_m
+  // of the ball and yield_margin_m nearer to it than itself leaves the ball to it.
+  double yield_at_ball_m = 0.6;
+  double yield_margin_m = 0.3;
+  double yield_max_age_s = 0.5;
+  // The goalie: on the line from the goal centre to the ball, this far out.
+  double goalie_out_m = 0.8;
+};
+// What the player at the ball weighs (strategy/ball_decision.h), the [ball_decision] table.
+struct BallDecisionConfig {
+  int shot_points = 3;                 // across the goal mouth, inside the posts
+  double shot_post_margin_m = 0.25;    // that far inside the posts
+  int dribble_directions = 7;          // spread over dribble_spread_rad either side of the goal's direction
+  double dribble_spread_rad = 1.4;
+  double dribble_horizon_s = 3.0;      // a dribble is judged where it takes the ball in this long
+  double dribble_speed_fraction = 0.7; // of the type's top speed
+  double lead_m = 1.0;                 // a led pass aims this far ahead of the receiver, towards their goal
+  double clear_max_x_m = -5.0;         // clearances are candidates with the ball behind this x
+  double kick_setup_s = 0.0;           // 0: the type's measured line-up time
+  double kick_safety_s = 1.0;          // an opponent this much later than the kick is off still counts as a threat
+  double rollout_horizon_s = 8.0;
+  double value_length_m = 6.0;         // the attack value falls off with the distance to their goal over this
+  double danger_length_m = 5.0;        // the danger of losing it near our goal, over this
+  double touch_line_margin_m = 0.6;    // a dribble ending closer to a line than this is as good as out
+  double pressure_time_s = 1.5;        // an opponent this close (in time) to where a dribble goes is a risk
+  // The last choice is kept unless another is better by keep_bonus (one within keep_within_m of its target).
+  double keep_bonus = 0.05;
+  double keep_within_m = 1.0;
+};
+
 struct TeamConfig {
   std::string name = "NomoFC";
   std::array<PlayerSlot, kMaxUniformNumber + 1> players{};  // index = uniform number (0 unused)
@@ -31,7 +80,8 @@ struct TeamConfig {
   Eigen::Vector2d kickoff_kick_target_m{5.0, -1.0};  // where the taker's one kick aims
   double kickoff_max_x_m = -0.3;  // at kick-offs the others hold their spots no further forward than this
   double touch_line_margin_m = 0.5;  // formation spots stay this far inside the touch lines
-  double taker_behind_ball_m = 0.5;  // the taker's beam spot, this far behind the ball
+  double taker_behind_ball_m = 0.5;  // the taker's beam spot, this far behind the ball ...
+  double kickoff_beam_max_x_m = -0.55;  // ... and no nearer the halfway line (a robot reaching over it is pushed back to -2.5)
   // After its kick-off kick the taker leaves the ball alone (the rules forbid a second touch before
   // another player's) for this long, or until another player has been within hands_off_release_m of it.
   double taker_hands_off_s = 20.0;
@@ -65,6 +115,8 @@ struct TeamConfig {
   double pass_mode_ball_reach_m = 0.45;
   double pass_mode_ball_speed_m_s = 0.04;
   double pass_mode_min_opponent_m = 1.05;
+  TeamPlayConfig play;
+  BallDecisionConfig ball;
 };
 
 // Every uniform number 1-11 must appear exactly once.

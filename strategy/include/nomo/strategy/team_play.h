@@ -1,0 +1,86 @@
+#pragma once
+// The team strategy, 2D-league style, as a function of one robot's world state (team frame):
+//
+// - the situation (our or their kick-off, attack or defence by who reaches the ball first, our or
+//   their set piece) picks a formation (config/formations/), whose spots follow the ball;
+// - the ten field players are matched each cycle to ten targets: the ball to the one who reaches it
+//   first (with hysteresis), and the other nine by the SCRAM assignment on time to reach to the
+//   supporter's spot beside the ball, markers on the opponents nearest our goal when they have the
+//   ball, and the formation's spots for the rest, with hysteresis; every team-mate computes it from its
+//   own beliefs (its sight and what the team says), so they agree as far as their beliefs do;
+// - the one who plays the ball takes the best of its candidate actions (ball_decision.h), or the set
+//   play of the mode (config/setplays.toml);
+// - the goalie keeps to the line between the ball and the goal centre and clears.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nomo/core/error.h"
+#include "nomo/core/intent.h"
+#include "nomo/core/world_state.h"
+#include "nomo/field2d/model.h"
+#include "nomo/strategy/ball_decision.h"
+#include "nomo/strategy/decision.h"
+#include "nomo/strategy/formation.h"
+
+namespace nomo::strategy {
+
+// A set play: where the taker kicks and where its receiver stands, relative to the ball (team
+// frame, for a ball on the left half: mirrored for the right), for one kind of set piece.
+struct SetPlay {
+  Eigen::Vector2d kick_to_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d receiver_at_m = Eigen::Vector2d::Zero();
+};
+struct SetPlays {
+  SetPlay kick_off, kick_in, corner_kick, goal_kick, free_kick;
+  double their_distance_m = 2.2;  // how far everyone keeps from the ball at their set pieces (the rule: 2 m)
+  // The taker kicks while the set piece is younger than this, then dribbles towards the kick's target
+  // instead: a touch starts play, and 15 s without one is a drop ball (a kick's walk and line-up take
+  // 7-16 s, config/field2d.toml).
+  double kick_within_s = 7.0;
+};
+Result<SetPlays> LoadSetPlays(const std::string& file);
+
+
+// What the team strategy remembers from cycle to cycle (the caller keeps it).
+struct TeamMemory {
+  int ball_player = 0;           // who played the ball last cycle (uniform number; 0: nobody)
+  std::vector<int> assignment;  // the last assignment of the other nine
+  bool attacking = false;
+  BallAction::Kind last_action = BallAction::Kind::kDribble;  // the ball player's last choice
+  Eigen::Vector2d last_target_m = Eigen::Vector2d::Constant(1e9);
+  PlayMode mode = PlayMode::kUnknown;  // the play mode, and since when
+  double mode_since_s = 0.0;
+};
+
+// The targets of the assignment and who took which, for tests, logs and the tactics lab.
+struct TeamPicture {
+  Situation situation = Situation::kDefence;
+  std::array<Eigen::Vector2d, kFormationSpots> targets{};  // 0: the ball, 1: support, then markers and spots
+  std::array<const char*, kFormationSpots> role_names{};
+  std::array<int, kFormationSpots> target_of{};  // per field player (uniform number - 2)
+  int my_target = -1;
+  bool plays_ball = false;  // this robot holds the ball role
+};
+
+struct TeamContext {
+  const DecisionContext& decision;
+  const FormationSet& formations;
+  const SetPlays& set_plays;
+  const field2d::Field2dModel& model;
+  int robot_type = 0;
+};
+
+// The situation of the moment for the team.
+Situation CurrentSituation(const WorldState& w, const TeamContext& c, bool was_attacking);
+
+// The assignment for the moment (every field player's target), from this robot's beliefs.
+TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memory);
+
+Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture = nullptr);
+
+}  // namespace nomo::strategy

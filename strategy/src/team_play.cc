@@ -1,0 +1,344 @@
+#include "nomo/strategy/team_play.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "nomo/core/angles.h"
+#include "nomo/core/config.h"
+#include "nomo/strategy/ball_decision.h"
+#include "nomo/strategy/role_assignment.h"
+
+namespace nomo::strategy {
+namespace {
+
+constexpr int kFieldPlayers = kFormationSpots;  // uniform numbers 2-11
+constexpr int kBallTarget = 0, kSupportTarget = 1;
+constexpr double kMirrorBeyondM = 1.0;  // a set play is mirrored for a ball this far right of the middle
+
+double HeadingTo(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  const Eigen::Vector2d d = to - from;
+  return d.squaredNorm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
+}
+
+Intent GoTo(const Eigen::Vector2d& spot, double heading) {
+  Intent i;
+  i.kind = Intent::Kind::kGoTo;
+  i.target_in_team = Pose2(spot, heading);
+  return i;
+}
+
+Intent WithBall(Intent::Kind kind, const Eigen::Vector2d& target) {
+  Intent i;
+  i.kind = kind;
+  i.ball_target_in_team_m = target;
+  i.plays_ball = true;
+  return i;
+}
+
+Eigen::Vector2d AwayFrom(const Eigen::Vector2d& spot, const Eigen::Vector2d& ball, double distance) {
+  const Eigen::Vector2d d = spot - ball;
+  if (d.norm() >= distance) return spot;
+  const Eigen::Vector2d dir = d.norm() > 1e-6 ? d.normalized() : Eigen::Vector2d(-1.0, 0.0);
+  return ball + dir * distance;
+}
+
+// Where each field player is believed to be (rows: uniform numbers 2-11); nullopt if nobody knows.
+struct FieldPlayer {
+  bool known = false;
+  Pose2 pose;
+  bool fallen = false;
+  int type = 0;
+};
+
+std::array<FieldPlayer, kFieldPlayers> FieldPlayers(const WorldState& w, const TeamContext& c) {
+  std::array<FieldPlayer, kFieldPlayers> out{};
+  const TeamConfig& team = c.decision.team;
+  for (int u = 2; u <= kMaxUniformNumber; ++u) out[static_cast<std::size_t>(u - 2)].type = team.players[static_cast<std::size_t>(u)].robot_type;
+  if (w.unum >= 2 && w.unum <= kMaxUniformNumber) {
+    FieldPlayer& me = out[static_cast<std::size_t>(w.unum - 2)];
+    me.known = true;
+    me.pose = w.self.pose_in_team;
+    me.fallen = w.self.fallen;
+    me.type = c.robot_type;
+  }
+  for (const PlayerState& p : w.teammates) {
+    if (p.unum < 2 || p.unum > kMaxUniformNumber || p.unum == w.unum || p.age_s > team.teammate_max_age_s) continue;
+    FieldPlayer& f = out[static_cast<std::size_t>(p.unum - 2)];
+    f.known = true;
+    f.pose = Pose2(p.position_in_team_m, p.heading_in_team_rad.value_or(0.0));
+    f.fallen = p.fallen;
+  }
+  return out;
+}
+
+// The assignment's cost: the walk at the type's top speed, without the turn, for every player alike
+// (a team-mate's heading is often unknown, and costs that use it for some players but not for others
+// make two team-mates each believe the other is slower).
+double TimeFor(const FieldPlayer& p, const TeamContext& c, const Eigen::Vector2d& point) {
+  const field2d::RobotTypeModel& type = field2d::TypeOf(c.model, p.type);
+  return (point - p.pose.translation()).norm() / std::max(type.max_forward_m_s, 0.05);
+}
+
+// A team-mate already at the ball, clearly nearer to it than we are: seen or heard just now, standing.
+bool TeamMateAtBall(const WorldState& w, const TeamPlayConfig& k) {
+  const double mine = (w.ball.position_in_team_m - w.self.pose_in_team.translation()).norm();
+  for (const PlayerState& p : w.teammates) {
+    if (p.age_s > k.yield_max_age_s || p.fallen || p.unum == kGoalieUniformNumber) continue;
+    const double theirs = (w.ball.position_in_team_m - p.position_in_team_m).norm();
+    if (theirs < k.yield_at_ball_m && theirs + k.yield_margin_m < mine) return true;
+  }
+  return false;
+}
+
+// The earliest an opponent reaches the ball (their types are unknown: type 0's walk).
+double TheirTimeToBall(const WorldState& w, const TeamContext& c) {
+  const field2d::RobotTypeModel& type = field2d::TypeOf(c.model, 0);
+  double best = std::numeric_limits<double>::infinity();
+  for (const PlayerState& o : w.opponents) {
+    if (o.age_s > c.decision.team.teammate_max_age_s) continue;
+    const Pose2 pose(o.position_in_team_m, o.heading_in_team_rad.value_or(HeadingTo(o.position_in_team_m, w.ball.position_in_team_m)));
+    best = std::min(best, TimeToReach(pose, w.ball.position_in_team_m, type.max_forward_m_s, type.max_turn_rad_s) + (o.fallen ? c.decision.team.play.fallen_penalty_s : 0.0));
+  }
+  return best;
+}
+
+// The set play of our set piece in `mode`, mirrored to the ball's side.
+const SetPlay& SetPlayFor(const SetPlays& plays, PlayMode mode) {
+  switch (mode) {
+    case PlayMode::kKickOffLeft: case PlayMode::kKickOffRight: return plays.kick_off;
+    case PlayMode::kKickInLeft: case PlayMode::kKickInRight: return plays.kick_in;
+    case PlayMode::kCornerKickLeft: case PlayMode::kCornerKickRight: return plays.corner_kick;
+    case PlayMode::kGoalKickLeft: case PlayMode::kGoalKickRight: return plays.goal_kick;
+    default: return plays.free_kick;
+  }
+}
+
+// Mirrored for a ball clearly on the right half only: near the middle (the kick-off, a goal kick) the
+// belief's noise would flip it from cycle to cycle.
+Eigen::Vector2d OnBallSide(const Eigen::Vector2d& ball, const Eigen::Vector2d& offset) {
+  return ball + Eigen::Vector2d(offset.x(), ball.y() >= -kMirrorBeyondM ? offset.y() : -offset.y());
+}
+
+// The supporter's spot: behind the ball and to the side with more room.
+Eigen::Vector2d SupportSpot(const Eigen::Vector2d& ball, const FieldGeometry& field, const TeamPlayConfig& k) {
+  const double side = ball.y() > 0.0 ? -1.0 : 1.0;  // towards the middle
+  Eigen::Vector2d s(ball.x() - k.support_behind_m, ball.y() + side * k.support_side_m);
+  s.x() = std::clamp(s.x(), -field.HalfLength() + field.penalty_length_m + 0.3, field.HalfLength() - 0.5);
+  return s;
+}
+
+Intent Goalie(const WorldState& w, const TeamContext& c) {
+  const DecisionContext& d = c.decision;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  const Eigen::Vector2d goal(-d.field.HalfLength(), 0.0);
+  const bool in_area = ball.x() < -d.field.HalfLength() + d.field.penalty_length_m && std::abs(ball.y()) < d.field.PenaltyAreaHalfWidth();
+  const double dist = (ball - w.self.pose_in_team.translation()).norm();
+  if (in_area && dist < d.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
+    return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? d.team.goalie_clear_y_m : -d.team.goalie_clear_y_m));
+  }
+  // On the line from the goal centre to the ball, goalie_out_m out, within the posts.
+  const Eigen::Vector2d to_ball = ball - goal;
+  Eigen::Vector2d spot = goal + (to_ball.norm() > 1e-6 ? to_ball.normalized() : Eigen::Vector2d(1.0, 0.0)) * c.decision.team.play.goalie_out_m;
+  const double y_max = d.field.goal_width_m * d.team.goalie_max_fraction;
+  spot.y() = std::clamp(spot.y(), -y_max, y_max);
+  spot.x() = std::max(spot.x(), goal.x() + 0.2);
+  Intent i = GoTo(spot, HeadingTo(spot, ball));
+  return i;
+}
+
+}  // namespace
+
+Situation CurrentSituation(const WorldState& w, const TeamContext& c, bool was_attacking) {
+  const PlayMode mode = w.game.play_mode;
+  if (IsOurKickOff(mode, w.side)) return Situation::kOurKickOff;
+  if (IsOurKickOff(mode, Opponent(w.side))) return Situation::kTheirKickOff;
+  if (IsOurSetPiece(mode, w.side)) return Situation::kOurSetPiece;
+  if (IsTheirSetPiece(mode, w.side)) return Situation::kTheirSetPiece;
+  double ours = std::numeric_limits<double>::infinity();
+  for (const FieldPlayer& p : FieldPlayers(w, c)) {
+    if (p.known) ours = std::min(ours, TimeFor(p, c, w.ball.position_in_team_m) + (p.fallen ? c.decision.team.play.fallen_penalty_s : 0.0));
+  }
+  const double theirs = TheirTimeToBall(w, c);
+  const double m = c.decision.team.play.possession_margin_s;
+  const bool attack = was_attacking ? !(theirs + m < ours) : ours + m < theirs;
+  return attack ? Situation::kAttack : Situation::kDefence;
+}
+
+TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memory) {
+  TeamPicture pic;
+  const FieldGeometry& field = c.decision.field;
+  const TeamPlayConfig& k = c.decision.team.play;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  pic.situation = CurrentSituation(w, c, memory.attacking);
+  memory.attacking = pic.situation == Situation::kAttack;
+  const Formation& formation = c.formations.Get(pic.situation);
+  const FormationSpots spots = formation.Spots(ball);
+
+  // The targets: the ball, the support (the set play's receiver at our set pieces), markers in
+  // defence, and the formation's spots nearest to them dropped to make room.
+  std::vector<Eigen::Vector2d> special = {ball};
+  std::vector<const char*> names = {"ball"};
+  const bool ours_to_take = pic.situation == Situation::kOurKickOff || pic.situation == Situation::kOurSetPiece;
+  if (ours_to_take) {
+    special.push_back(OnBallSide(ball, SetPlayFor(c.set_plays, w.game.play_mode).receiver_at_m));
+    names.push_back("receiver");
+  } else {
+    special.push_back(SupportSpot(ball, field, k));
+    names.push_back("support");
+  }
+  if (pic.situation == Situation::kDefence) {
+    // Mark the opponents nearest our goal, other than the one at the ball, in our half.
+    std::vector<std::pair<double, Eigen::Vector2d>> threats;
+    for (const PlayerState& o : w.opponents) {
+      if (o.age_s > c.decision.team.teammate_max_age_s || o.position_in_team_m.x() > k.mark_max_x_m) continue;
+      if ((o.position_in_team_m - ball).norm() < 1.5) continue;
+      const Eigen::Vector2d goal(-field.HalfLength(), 0.0);
+      threats.emplace_back((o.position_in_team_m - goal).norm(), o.position_in_team_m + (goal - o.position_in_team_m).normalized() * k.marker_gap_m);
+    }
+    std::sort(threats.begin(), threats.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (int i = 0; i < k.markers && i < static_cast<int>(threats.size()); ++i) {
+      special.push_back(threats[static_cast<std::size_t>(i)].second);
+      names.push_back("marker");
+    }
+  }
+  std::array<bool, kFormationSpots> dropped{};
+  for (const Eigen::Vector2d& s : special) {
+    int best = -1;
+    for (int i = 0; i < kFormationSpots; ++i) {
+      if (!dropped[static_cast<std::size_t>(i)] && (best < 0 || (spots[static_cast<std::size_t>(i)] - s).norm() < (spots[static_cast<std::size_t>(best)] - s).norm())) best = i;
+    }
+    dropped[static_cast<std::size_t>(best)] = true;
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < special.size(); ++i, ++n) {
+    pic.targets[n] = special[i];
+    pic.role_names[n] = names[i];
+  }
+  for (int i = 0; i < kFormationSpots; ++i) {
+    if (dropped[static_cast<std::size_t>(i)]) continue;
+    Eigen::Vector2d s = spots[static_cast<std::size_t>(i)];
+    if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) s = AwayFrom(s, ball, c.set_plays.their_distance_m);
+    pic.targets[n] = s;
+    pic.role_names[n] = formation.spot_names()[static_cast<std::size_t>(i)].c_str();
+    ++n;
+  }
+  if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) {
+    pic.targets[kBallTarget] = AwayFrom(pic.targets[kBallTarget] + Eigen::Vector2d(-0.1, 0.0), ball, c.set_plays.their_distance_m);
+    pic.role_names[kBallTarget] = "wall";
+  }
+
+  // The ball player first: the one who reaches the ball first (the last one keeps it unless another
+  // is chase_hysteresis_s sooner; at our kick-off the taker, beamed at the ball). Then the SCRAM
+  // assignment of the other nine to the other targets, the support's cost weighted.
+  const auto players = FieldPlayers(w, c);
+  const TeamConfig& team = c.decision.team;
+  int ball_row = -1;
+  if (pic.situation == Situation::kOurKickOff) {
+    ball_row = team.kickoff_taker - 2;
+  } else {
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < kFieldPlayers; ++r) {
+      const FieldPlayer& p = players[static_cast<std::size_t>(r)];
+      if (!p.known) continue;
+      double t = TimeFor(p, c, ball) + (p.fallen ? k.fallen_penalty_s : 0.0) + team.chase_tie_break_s_per_unum * (r + 2);
+      if (r + 2 == memory.ball_player) t -= team.chase_hysteresis_s;
+      if (t < best) {
+        best = t;
+        ball_row = r;
+      }
+    }
+  }
+  memory.ball_player = ball_row + 2;
+  Eigen::MatrixXd cost(kFieldPlayers - 1, kFieldPlayers - 1);
+  std::array<int, kFieldPlayers - 1> row_player{};
+  for (int r = 0, i = 0; r < kFieldPlayers; ++r) {
+    if (r != ball_row) row_player[static_cast<std::size_t>(i++)] = r;
+  }
+  if (ball_row < 0) row_player[kFieldPlayers - 2] = kFieldPlayers - 1;  // nobody known: rows 0-8
+  for (int i = 0; i < kFieldPlayers - 1; ++i) {
+    const FieldPlayer& p = players[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])];
+    for (int t = 0; t < kFieldPlayers - 1; ++t) {
+      const double weight = t + 1 == kSupportTarget ? k.support_role_weight : 1.0;
+      cost(i, t) = p.known ? weight * (TimeFor(p, c, pic.targets[static_cast<std::size_t>(t + 1)]) + (p.fallen ? k.fallen_penalty_s : 0.0)) : k.absent_cost_s;
+    }
+  }
+  const Assignment a = AssignRolesWithHysteresis(cost, memory.assignment, k.assignment_hysteresis_s);
+  memory.assignment = a.target_of;
+  pic.target_of.fill(-1);
+  if (ball_row >= 0) pic.target_of[static_cast<std::size_t>(ball_row)] = kBallTarget;
+  for (int i = 0; i < kFieldPlayers - 1; ++i) pic.target_of[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])] = a.target_of[static_cast<std::size_t>(i)] + 1;
+  if (w.unum >= 2 && w.unum <= kMaxUniformNumber) pic.my_target = pic.target_of[static_cast<std::size_t>(w.unum - 2)];
+  const int forced = pic.situation == Situation::kOurKickOff ? team.kickoff_taker : 0;
+  pic.plays_ball = pic.my_target == kBallTarget && pic.situation != Situation::kTheirSetPiece && pic.situation != Situation::kTheirKickOff;
+  // Beliefs differ between team-mates: one who sees another already at the ball leaves it to it and
+  // supports instead.
+  if (pic.plays_ball && forced == 0 && TeamMateAtBall(w, k)) {
+    pic.plays_ball = false;
+    pic.my_target = kSupportTarget;
+  }
+  return pic;
+}
+
+Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture) {
+  const DecisionContext& d = c.decision;
+  const PlayMode mode = w.game.play_mode;
+  if (mode == PlayMode::kGameOver || BeamAllowed(mode) || w.self.lost || !w.ball.known) {
+    Intent i;  // stand; scan for landmarks and the ball when lost
+    i.watch_ball = !(w.self.lost || !w.ball.known);
+    return i;
+  }
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  if (mode != memory.mode) {
+    memory.mode = mode;
+    memory.mode_since_s = w.server_time_s;
+  }
+  if (w.unum == kGoalieUniformNumber) return Goalie(w, c);
+  const TeamPicture pic = Picture(w, c, memory);
+  if (picture) *picture = pic;
+  if (pic.my_target < 0) return Intent{};
+  if (!pic.plays_ball) {
+    const Eigen::Vector2d spot = pic.targets[static_cast<std::size_t>(pic.my_target)];
+    return GoTo(spot, HeadingTo(spot, ball));
+  }
+  if (pic.situation == Situation::kOurKickOff || pic.situation == Situation::kOurSetPiece) {
+    // The kick-off's taker is beamed lined up and may not touch the ball twice: it kicks. Other set
+    // pieces: kick while there is time, then a touch towards the target starts play.
+    const bool kick = pic.situation == Situation::kOurKickOff || w.server_time_s - memory.mode_since_s < c.set_plays.kick_within_s;
+    return WithBall(kick ? Intent::Kind::kKick : Intent::Kind::kDribble, OnBallSide(ball, SetPlayFor(c.set_plays, mode).kick_to_m));
+  }
+  std::vector<BallAction> actions = ScoreBallActions(w, d.field, d.team, c.model, c.robot_type);
+  // Keep to the last choice unless another is clearly better: a dribble's direction that changes
+  // every cycle goes nowhere.
+  for (BallAction& a : actions) {
+    if (a.kind == memory.last_action && (a.target_m - memory.last_target_m).norm() < d.team.ball.keep_within_m) a.value += d.team.ball.keep_bonus;
+  }
+  const BallAction& best = *std::max_element(actions.begin(), actions.end(), [](const BallAction& x, const BallAction& y) { return x.value < y.value; });
+  memory.last_action = best.kind;
+  memory.last_target_m = best.target_m;
+  Intent i = WithBall(best.kind == BallAction::Kind::kDribble ? Intent::Kind::kDribble : Intent::Kind::kKick, best.target_m);
+  return i;
+}
+
+Result<SetPlays> LoadSetPlays(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable root = (*doc)->Root();
+  SetPlays s;
+  const auto read = [&](const char* name, SetPlay& p) {
+    ConfigTable t = root.Table(name);
+    p.kick_to_m = t.Vector2("kick_to_m", -30.0, 30.0);
+    p.receiver_at_m = t.Vector2("receiver_at_m", -30.0, 30.0);
+  };
+  read("kick_off", s.kick_off);
+  read("kick_in", s.kick_in);
+  read("corner_kick", s.corner_kick);
+  read("goal_kick", s.goal_kick);
+  read("free_kick", s.free_kick);
+  s.their_distance_m = root.Double("their_distance_m", 2.0, 10.0, s.their_distance_m);
+  s.kick_within_s = root.Double("kick_within_s", 0.0, 15.0, s.kick_within_s);
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return s;
+}
+
+}  // namespace nomo::strategy
