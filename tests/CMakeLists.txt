@@ -75,6 +75,8 @@ endif()
 if(NOMO_BUILD_TESTS)
   # The shipped 2D model is what the calibration measures today (re-run `nomo-tactics calibrate` after
   # a change of the walk, the ball or the physics).
+  add_test(NAME tools.nomo_tactics_formation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_tactics_formation_test.sh
+           $<TARGET_FILE:nomo-tactics> ${CMAKE_SOURCE_DIR})
   add_test(NAME tools.field2d_model_is_current
            COMMAND bash -c "$<TARGET_FILE:nomo-tactics> calibrate --config ${CMAKE_SOURCE_DIR}/config --out ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml > /dev/null 2>&1 && diff ${CMAKE_SOURCE_DIR}/config/field2d.toml ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml")
 endif()

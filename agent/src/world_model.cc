@@ -287,6 +287,8 @@ void WorldModel::MergeTeam(double time_s) {
   for (const auto& [unum, h] : heard_) {
     const double age = time_s - h.time_s + kCycleSeconds;  // said last cycle
     auto seen = std::find_if(state_.teammates.begin(), state_.teammates.end(), [&](const PlayerState& p) { return p.unum == unum; });
+    const double claim_age = h.message.plays_ball ? age : 1e9;
+    if (seen != state_.teammates.end()) seen->ball_claim_age_s = claim_age;
     if (seen == state_.teammates.end() || seen->age_s > age) {
       PlayerState p;
       p.unum = unum;
@@ -295,6 +297,7 @@ void WorldModel::MergeTeam(double time_s) {
       p.heading_in_team_rad = h.message.heading_in_team_rad;
       p.fallen = h.message.fallen;
       p.age_s = age;
+      p.ball_claim_age_s = claim_age;
       if (seen == state_.teammates.end()) {
         state_.teammates.push_back(p);
       } else {

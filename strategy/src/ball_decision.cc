@@ -168,7 +168,11 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
     const double t_mid = OpponentTime(now, model, 0.5 * (ball + end)) - 0.5 * c.dribble_horizon_s;
     const double t_end = OpponentTime(now, model, end) - c.dribble_horizon_s;
     const double keep = std::clamp(0.5 + std::min(t_mid, t_end) / (2.0 * c.pressure_time_s), 0.0, 1.0);
-    const double value = keep * PositionValue(end, field, c) + (1.0 - keep) * (-0.1 - Danger(ball, field, c));
+    // Walking round the ball first costs time: the angle between the approach (from where the player
+    // stands) and the dribble's direction.
+    const Eigen::Vector2d approach = ball - w.self.pose_in_team.translation();
+    const double around = approach.norm() > 1e-6 ? std::abs(AngleDifference(std::atan2(approach.y(), approach.x()), a)) : 0.0;
+    const double value = keep * PositionValue(end, field, c) + (1.0 - keep) * (-0.1 - Danger(ball, field, c)) - c.reposition_per_rad * around;
     out.push_back({BallAction::Kind::kDribble, end, 0, value, keep >= 0.5});
   }
   if (out.empty()) out.push_back({BallAction::Kind::kDribble, Eigen::Vector2d(field.HalfLength(), 0.0), 0, -1.0, false});

@@ -75,7 +75,7 @@ std::optional<Pose2> Beam(const WorldState& w, const PlayerContext& c, PlayerMem
 
 // In its turn, a playing robot that knows where it is tells the team where it is and where the ball
 // is (the chase baseline keeps quiet).
-std::optional<std::string> TeamSay(const WorldState& w, const PlayerContext& c) {
+std::optional<std::string> TeamSay(const WorldState& w, const PlayerContext& c, bool plays_ball) {
   if (c.decision.kind == StrategyKind::kChase || w.unum == 0 || !w.self.localized || w.self.lost) return std::nullopt;
   if (!SpeaksThisCycle(w.unum, w.server_time_s)) return std::nullopt;
   TeamMessage m;
@@ -83,6 +83,7 @@ std::optional<std::string> TeamSay(const WorldState& w, const PlayerContext& c) 
   m.position_in_team_m = w.self.pose_in_team.translation();
   m.heading_in_team_rad = w.self.pose_in_team.heading();
   m.fallen = w.self.fallen;
+  m.plays_ball = plays_ball;
   m.ball_known = w.ball.known;
   m.ball_in_team_m = w.ball.position_in_team_m;
   m.ball_age_s = w.ball.age_s;
@@ -112,7 +113,7 @@ Intent PlayerIntent(const WorldState& w, const PlayerContext& c, PlayerMemory& m
   Intent i = ChallengeIntent(w, c, m);
   if (HandsOff(w, c, m) && (i.kind == Intent::Kind::kKick || i.kind == Intent::Kind::kDribble)) i = Intent{};
   i.beam_in_team = beam;
-  i.say = TeamSay(w, c);
+  i.say = TeamSay(w, c, i.plays_ball);
   return i;
 }
 

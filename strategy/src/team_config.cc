@@ -52,9 +52,14 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   k.support_role_weight = tp.Double("support_role_weight", 0.1, 100.0, k.support_role_weight);
   k.assignment_hysteresis_s = tp.Double("assignment_hysteresis_s", 0.0, 60.0, k.assignment_hysteresis_s);
   k.fallen_penalty_s = tp.Double("fallen_penalty_s", 0.0, 60.0, k.fallen_penalty_s);
+  k.stale_penalty_per_s = tp.Double("stale_penalty_per_s", 0.0, 10.0, k.stale_penalty_per_s);
+  k.ball_hysteresis_s = tp.Double("ball_hysteresis_s", 0.0, 30.0, k.ball_hysteresis_s);
+  k.claim_max_age_s = tp.Double("claim_max_age_s", 0.0, 10.0, k.claim_max_age_s);
   k.absent_cost_s = tp.Double("absent_cost_s", 1.0, 1000.0, k.absent_cost_s);
   k.support_behind_m = tp.Double("support_behind_m", -10.0, 10.0, k.support_behind_m);
   k.support_side_m = tp.Double("support_side_m", 0.0, 10.0, k.support_side_m);
+  k.lurk_ahead_m = tp.Double("lurk_ahead_m", 0.0, 10.0, k.lurk_ahead_m);
+  k.lurk_side_m = tp.Double("lurk_side_m", 0.0, 10.0, k.lurk_side_m);
   k.markers = static_cast<int>(tp.Int("markers", 0, 8, k.markers));
   k.marker_gap_m = tp.Double("marker_gap_m", 0.0, 5.0, k.marker_gap_m);
   k.mark_max_x_m = tp.Double("mark_max_x_m", -15.0, 15.0, k.mark_max_x_m);
@@ -80,7 +85,8 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   b.touch_line_margin_m = bd.Double("touch_line_margin_m", 0.0, 5.0, b.touch_line_margin_m);
   b.pressure_time_s = bd.Double("pressure_time_s", 0.05, 30.0, b.pressure_time_s);
   b.keep_bonus = bd.Double("keep_bonus", 0.0, 10.0, b.keep_bonus);
-  b.keep_within_m = bd.Double("keep_within_m", 0.0, 30.0, b.keep_within_m);
+  b.keep_within_rad = bd.Double("keep_within_deg", 0.0, 180.0, b.keep_within_rad * 180.0 / 3.14159265358979323846) * 3.14159265358979323846 / 180.0;
+  b.reposition_per_rad = bd.Double("reposition_per_rad", 0.0, 10.0, b.reposition_per_rad);
   std::array<bool, kMaxUniformNumber + 1> seen{};
   for (ConfigTable p : root.TableArray("player")) {
     const int unum = static_cast<int>(p.Int("unum", 1, kMaxUniformNumber, 1));

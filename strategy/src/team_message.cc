@@ -46,7 +46,7 @@ std::string EncodeTeamMessage(const TeamMessage& m) {
   Put(out, Quantize(m.position_in_team_m.y(), kPositionStepM, kPositionY) + kPositionY, 2);
   const double turn = NormalizeAngle(m.heading_in_team_rad) / kTwoPi;  // (-0.5, 0.5]
   Put(out, static_cast<int>(std::lround((turn < 0 ? turn + 1.0 : turn) * kBase)) % kBase, 1);
-  Put(out, (m.fallen ? 1 : 0) + (m.ball_known ? 2 : 0), 1);
+  Put(out, (m.fallen ? 1 : 0) + (m.ball_known ? 2 : 0) + (m.plays_ball ? 4 : 0), 1);
   Put(out, Quantize(m.ball_in_team_m.x(), kPositionStepM, kPositionX) + kPositionX, 2);
   Put(out, Quantize(m.ball_in_team_m.y(), kPositionStepM, kPositionY) + kPositionY, 2);
   Put(out, std::clamp(static_cast<int>(std::lround(m.ball_age_s / kAgeStepS)), 0, kBase - 1), 1);
@@ -70,7 +70,7 @@ std::optional<TeamMessage> DecodeTeamMessage(std::string_view text) {
   TeamMessage m;
   m.unum = v[0] + 1;
   const int x = two(1) - kPositionX, y = two(3) - kPositionY, bx = two(7) - kPositionX, by = two(9) - kPositionY;
-  if (m.unum > kTeamSize || v[6] > 3 || std::abs(x) > kPositionX || std::abs(y) > kPositionY || std::abs(bx) > kPositionX ||
+  if (m.unum > kTeamSize || v[6] > 7 || std::abs(x) > kPositionX || std::abs(y) > kPositionY || std::abs(bx) > kPositionX ||
       std::abs(by) > kPositionY) {
     return std::nullopt;
   }
@@ -78,6 +78,7 @@ std::optional<TeamMessage> DecodeTeamMessage(std::string_view text) {
   m.heading_in_team_rad = NormalizeAngle(kTwoPi * v[5] / kBase);
   m.fallen = (v[6] & 1) != 0;
   m.ball_known = (v[6] & 2) != 0;
+  m.plays_ball = (v[6] & 4) != 0;
   m.ball_in_team_m = kPositionStepM * Eigen::Vector2d(bx, by);
   m.ball_age_s = kAgeStepS * v[11];
   return m;

@@ -49,6 +49,8 @@ struct FieldPlayer {
   Pose2 pose;
   bool fallen = false;
   int type = 0;
+  double age_s = 0.0;  // of the belief (0 for ourselves)
+  bool claims_ball = false;  // played the ball last (we did, or it said so just now)
 };
 
 std::array<FieldPlayer, kFieldPlayers> FieldPlayers(const WorldState& w, const TeamContext& c) {
@@ -62,12 +64,15 @@ std::array<FieldPlayer, kFieldPlayers> FieldPlayers(const WorldState& w, const T
     me.fallen = w.self.fallen;
     me.type = c.robot_type;
   }
+
   for (const PlayerState& p : w.teammates) {
     if (p.unum < 2 || p.unum > kMaxUniformNumber || p.unum == w.unum || p.age_s > team.teammate_max_age_s) continue;
     FieldPlayer& f = out[static_cast<std::size_t>(p.unum - 2)];
     f.known = true;
     f.pose = Pose2(p.position_in_team_m, p.heading_in_team_rad.value_or(0.0));
     f.fallen = p.fallen;
+    f.age_s = p.age_s;
+    f.claims_ball = p.ball_claim_age_s <= c.decision.team.play.claim_max_age_s;
   }
   return out;
 }
@@ -187,6 +192,13 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     special.push_back(SupportSpot(ball, field, k));
     names.push_back("support");
   }
+  if ((pic.situation == Situation::kAttack || pic.situation == Situation::kDefence) && k.lurk_ahead_m > 0.0) {
+    // Ahead of the ball, where a ball squeezed out of a scramble towards their goal goes.
+    const double side = ball.y() > 0.0 ? -1.0 : 1.0;
+    Eigen::Vector2d s(std::min(ball.x() + k.lurk_ahead_m, field.HalfLength() - field.penalty_length_m - 0.3), ball.y() + side * k.lurk_side_m);
+    special.push_back(s);
+    names.push_back("lurker");
+  }
   if (pic.situation == Situation::kDefence) {
     // Mark the opponents nearest our goal, other than the one at the ball, in our half.
     std::vector<std::pair<double, Eigen::Vector2d>> threats;
@@ -228,8 +240,9 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     pic.role_names[kBallTarget] = "wall";
   }
 
-  // The ball player first: the one who reaches the ball first (the last one keeps it unless another
-  // is chase_hysteresis_s sooner; at our kick-off the taker, beamed at the ball). Then the SCRAM
+  // The ball player first: the one who reaches the ball first; whoever played it last (by our own
+  // memory for ourselves, by what team-mates said for them: the same for every one of us) keeps it
+  // unless another is ball_hysteresis_s sooner; at our kick-off the taker, beamed at the ball. Then the SCRAM
   // assignment of the other nine to the other targets, the support's cost weighted.
   const auto players = FieldPlayers(w, c);
   const TeamConfig& team = c.decision.team;
@@ -241,8 +254,10 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     for (int r = 0; r < kFieldPlayers; ++r) {
       const FieldPlayer& p = players[static_cast<std::size_t>(r)];
       if (!p.known) continue;
-      double t = TimeFor(p, c, ball) + (p.fallen ? k.fallen_penalty_s : 0.0) + team.chase_tie_break_s_per_unum * (r + 2);
-      if (r + 2 == memory.ball_player) t -= team.chase_hysteresis_s;
+      // An old belief counts slower: where it was may not be where it is.
+      double t = TimeFor(p, c, ball) + (p.fallen ? k.fallen_penalty_s : 0.0) + team.chase_tie_break_s_per_unum * (r + 2) + k.stale_penalty_per_s * p.age_s;
+      const bool was_it = r + 2 == w.unum ? memory.ball_player == w.unum : p.claims_ball;
+      if (was_it) t -= k.ball_hysteresis_s;
       if (t < best) {
         best = t;
         ball_row = r;
@@ -276,6 +291,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   if (pic.plays_ball && forced == 0 && TeamMateAtBall(w, k)) {
     pic.plays_ball = false;
     pic.my_target = kSupportTarget;
+    memory.ball_player = 0;
   }
   return pic;
 }
@@ -311,7 +327,10 @@ Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory,
   // Keep to the last choice unless another is clearly better: a dribble's direction that changes
   // every cycle goes nowhere.
   for (BallAction& a : actions) {
-    if (a.kind == memory.last_action && (a.target_m - memory.last_target_m).norm() < d.team.ball.keep_within_m) a.value += d.team.ball.keep_bonus;
+    // The same kind, aimed within keep_within_deg of the last aim (seen from the ball).
+    const Eigen::Vector2d now = a.target_m - ball, last = memory.last_target_m - ball;
+    const double apart = std::abs(AngleDifference(std::atan2(now.y(), now.x()), std::atan2(last.y(), last.x())));
+    if (a.kind == memory.last_action && apart < d.team.ball.keep_within_rad) a.value += d.team.ball.keep_bonus;
   }
   const BallAction& best = *std::max_element(actions.begin(), actions.end(), [](const BallAction& x, const BallAction& y) { return x.value < y.value; });
   memory.last_action = best.kind;

@@ -12,5 +12,5 @@ nomo_add_test(nomo_strategy_test
 endif()
 
 if(NOMO_BUILD_BENCHMARKS)
-  nomo_add_benchmark(nomo-bench-strategy SOURCES strategy_bench.cc DEPS nomo::strategy)
+  nomo_add_benchmark(nomo-bench-strategy SOURCES strategy_bench.cc DEPS nomo::strategy nomo::field2d)
 endif()

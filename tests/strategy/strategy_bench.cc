@@ -1,5 +1,8 @@
 // nomo-bench-strategy: what the team's decisions cost. One SCRAM role assignment of 10 players to 10
-// spots (times to reach as costs), with its p99.
+// spots (times to reach as costs), with its p99; and one full decision of the player at the ball
+// (situation, formation, the assignment, every candidate with its field2d rollout), with its p99, on
+// states where the opponents are far enough from the ball for every kick to be a candidate (the
+// most expensive case: a rollout per shot, pass and clearance).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -7,7 +10,9 @@
 #include <vector>
 
 #include "nomo/core/rng.h"
+#include "nomo/field2d/world_state.h"
 #include "nomo/strategy/role_assignment.h"
+#include "nomo/strategy/team_play.h"
 
 namespace {
 
@@ -31,6 +36,55 @@ void AssignTenByTen(benchmark::State& state) {
   state.counters["p99_us"] = us[us.size() * 99 / 100];
 }
 BENCHMARK(AssignTenByTen);
+
+void FullDecisionOfTheBallPlayer(benchmark::State& state) {
+  using namespace nomo;
+  const std::string dir = NOMO_CONFIG_DIR;
+  const FieldGeometry field = *LoadFieldGeometry(dir + "/field.toml");
+  const strategy::TeamConfig team = *strategy::LoadTeamConfig(dir + "/team.toml");
+  const strategy::FormationSet formations = *strategy::LoadFormationSet(dir + "/formations", field);
+  const strategy::SetPlays plays = *strategy::LoadSetPlays(dir + "/setplays.toml");
+  const field2d::Field2dModel model = *field2d::LoadField2dModel(dir + "/field2d.toml");
+  LocomotionLimits limits;
+  limits.max_forward_m_s = 0.6;
+  limits.max_turn_rad_s = 1.5;
+  const strategy::DecisionContext d{field, team, limits, strategy::StrategyKind::kPlay};
+  Rng rng(11);
+  GameState game;
+  game.play_mode = PlayMode::kPlayOn;
+  std::vector<WorldState> worlds;
+  while (worlds.size() < 256) {
+    field2d::State2d s;
+    s.ball.position_m = Eigen::Vector2d(rng.Uniform(-10.0, 10.0), rng.Uniform(-7.0, 7.0));
+    // Number 9 at the ball, the other team-mates around it (several within a kick), the opponents
+    // 8 m or more away.
+    s.robots.push_back({Side::kLeft, 9, 0, Pose2(s.ball.position_m - Eigen::Vector2d(0.3, 0.0), 0.0)});
+    for (int u = 1; u <= 11; ++u) {
+      if (u == 9) continue;
+      const double r = u <= 5 ? rng.Uniform(1.2, 3.5) : rng.Uniform(3.0, 9.0), a = rng.Uniform(-3.14, 3.14);
+      s.robots.push_back({Side::kLeft, u, team.players[static_cast<std::size_t>(u)].robot_type,
+                          Pose2(s.ball.position_m + r * Eigen::Vector2d(std::cos(a), std::sin(a)), 0.0)});
+    }
+    for (int u = 1; u <= 11; ++u) {
+      const double r = rng.Uniform(8.0, 14.0), a = rng.Uniform(-3.14, 3.14);
+      s.robots.push_back({Side::kRight, u, 0, Pose2(s.ball.position_m + r * Eigen::Vector2d(std::cos(a), std::sin(a)), 3.14)});
+    }
+    worlds.push_back(field2d::ToWorldState(s, 0, game));
+  }
+  const strategy::TeamContext c{d, formations, plays, model, 0};
+  std::vector<double> us;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    strategy::TeamMemory memory;
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(strategy::TeamDecide(worlds[i++ % worlds.size()], c, memory));
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+}
+BENCHMARK(FullDecisionOfTheBallPlayer);
 
 }  // namespace
 

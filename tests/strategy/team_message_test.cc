@@ -17,6 +17,7 @@ TEST(TeamMessageTest, RoundTripWithinItsSteps) {
     m.position_in_team_m = Eigen::Vector2d(rng.Uniform(-15.9, 15.9), rng.Uniform(-10.9, 10.9));
     m.heading_in_team_rad = rng.Uniform(-kPi, kPi);
     m.fallen = i % 3 == 0;
+    m.plays_ball = i % 5 == 1;
     m.ball_known = i % 2 == 0;
     m.ball_in_team_m = Eigen::Vector2d(rng.Uniform(-15.9, 15.9), rng.Uniform(-10.9, 10.9));
     m.ball_age_s = rng.Uniform(0.0, 9.0);
@@ -31,6 +32,7 @@ TEST(TeamMessageTest, RoundTripWithinItsSteps) {
     EXPECT_LE((d->position_in_team_m - m.position_in_team_m).cwiseAbs().maxCoeff(), 0.005 + 1e-9);
     EXPECT_LE(std::abs(AngleDifference(d->heading_in_team_rad, m.heading_in_team_rad)), kPi / 92 + 1e-9);
     EXPECT_EQ(d->fallen, m.fallen);
+    EXPECT_EQ(d->plays_ball, m.plays_ball);
     EXPECT_EQ(d->ball_known, m.ball_known);
     EXPECT_LE((d->ball_in_team_m - m.ball_in_team_m).cwiseAbs().maxCoeff(), 0.005 + 1e-9);
     EXPECT_NEAR(d->ball_age_s, m.ball_age_s, 0.05 + 1e-9);

@@ -41,6 +41,8 @@ struct PlayerState {
   std::optional<double> heading_in_team_rad;  // when both arms or both feet were seen
   bool fallen = false;
   double age_s = 1e9;
+  // A team-mate that said it plays the ball (team messages): how long ago (1e9: it did not).
+  double ball_claim_age_s = 1e9;
 };
 
 struct WorldState {

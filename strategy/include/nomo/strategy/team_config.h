@@ -27,11 +27,18 @@ struct TeamPlayConfig {
   double support_role_weight = 1.5;
   double assignment_hysteresis_s = 0.8;
   double fallen_penalty_s = 5.0;
+  double stale_penalty_per_s = 0.0;
+  double ball_hysteresis_s = 0.8;  // who played the ball last keeps it unless another is this much sooner
+  double claim_max_age_s = 0.5;  // a team-mate's "I play the ball" counts this long (each speaks every 0.44 s)  // a team-mate's time to the ball counts this much more per second of its belief's age
   double absent_cost_s = 60.0;  // a team-mate nobody has seen or heard of: it takes whatever is left
   // The supporter stands this far from the ball, behind it (towards our goal) and to the side with
   // more room.
   double support_behind_m = 1.5;
   double support_side_m = 1.8;
+  // In play, one more waits ahead of the ball (towards their goal) and to the side, for a ball that
+  // comes out of a scramble (0: none).
+  double lurk_ahead_m = 2.0;
+  double lurk_side_m = 1.2;
   // Markers (when they have the ball): this many, each between its opponent and our goal, this far
   // from it; only opponents in our half are marked.
   int markers = 2;
@@ -58,13 +65,17 @@ struct BallDecisionConfig {
   double kick_setup_s = 0.0;           // 0: the type's measured line-up time
   double kick_safety_s = 1.0;          // an opponent this much later than the kick is off still counts as a threat
   double rollout_horizon_s = 8.0;
-  double value_length_m = 6.0;         // the attack value falls off with the distance to their goal over this
+  double value_length_m = 15.0;        // the attack value falls off with the distance to their goal over this
   double danger_length_m = 5.0;        // the danger of losing it near our goal, over this
   double touch_line_margin_m = 0.6;    // a dribble ending closer to a line than this is as good as out
   double pressure_time_s = 1.5;        // an opponent this close (in time) to where a dribble goes is a risk
-  // The last choice is kept unless another is better by keep_bonus (one within keep_within_m of its target).
-  double keep_bonus = 0.05;
-  double keep_within_m = 1.0;
+  // The last choice is kept unless another is better by keep_bonus (the same kind, aimed within
+  // keep_within_rad of it).
+  double keep_bonus = 0.02;
+  double keep_within_rad = 0.35;
+  // A dribble away from where the player stands costs the walk around the ball: this much value per
+  // radian between its approach and the dribble's direction.
+  double reposition_per_rad = 0.02;
 };
 
 struct TeamConfig {

@@ -21,6 +21,7 @@ struct TeamMessage {
   Eigen::Vector2d position_in_team_m = Eigen::Vector2d::Zero();  // within +-16 x +-11 m, 1 cm steps
   double heading_in_team_rad = 0.0;                              // 92 steps of a turn (3.9 deg)
   bool fallen = false;
+  bool plays_ball = false;  // it holds the team's ball role
   bool ball_known = false;
   Eigen::Vector2d ball_in_team_m = Eigen::Vector2d::Zero();
   double ball_age_s = 0.0;  // 0-9.1 s in 0.1 s steps (older: 9.1)
