@@ -236,7 +236,9 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     ++n;
   }
   if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) {
-    pic.targets[kBallTarget] = AwayFrom(pic.targets[kBallTarget] + Eigen::Vector2d(-0.1, 0.0), ball, c.set_plays.their_distance_m);
+    // Every target the legal distance off the ball; the ball's becomes the wall between it and our goal.
+    pic.targets[kBallTarget] += Eigen::Vector2d(-0.1, 0.0);
+    for (Eigen::Vector2d& t : pic.targets) t = AwayFrom(t, ball, c.set_plays.their_distance_m);
     pic.role_names[kBallTarget] = "wall";
   }
 
