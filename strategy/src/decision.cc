@@ -4,42 +4,19 @@
 #include <cmath>
 
 #include "nomo/core/angles.h"
+#include "intents.h"
 
 namespace nomo::strategy {
 
 namespace {
 
+using detail::AwayFromBall;
+using detail::GoTo;
+using detail::HeadingTo;
+using detail::WithBall;
+
 bool Mine(PlayMode left_mode, PlayMode right_mode, PlayMode mode, Side side) {
   return mode == (side == Side::kLeft ? left_mode : right_mode);
-}
-
-double HeadingTo(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-  const Eigen::Vector2d d = to - from;
-  return d.squaredNorm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
-}
-
-Intent GoTo(const Eigen::Vector2d& spot, double heading, bool watch_ball = true) {
-  Intent i;
-  i.kind = Intent::Kind::kGoTo;
-  i.target_in_team = Pose2(spot, heading);
-  i.watch_ball = watch_ball;
-  return i;
-}
-
-Intent WithBall(Intent::Kind kind, const Eigen::Vector2d& target) {
-  Intent i;
-  i.kind = kind;
-  i.ball_target_in_team_m = target;
-  i.plays_ball = true;
-  return i;
-}
-
-// Keeps `spot` at least `distance` from the ball (the opponents' set pieces).
-Eigen::Vector2d AwayFromBall(const Eigen::Vector2d& spot, const Eigen::Vector2d& ball, double distance) {
-  const Eigen::Vector2d d = spot - ball;
-  if (d.norm() >= distance) return spot;
-  const Eigen::Vector2d dir = d.norm() > 1e-6 ? d.normalized() : Eigen::Vector2d(-1.0, 0.0);
-  return ball + dir * distance;
 }
 
 // Whether we are the team-mate who reaches the ball first, from what we see of the others.

@@ -8,40 +8,19 @@
 #include "nomo/core/config.h"
 #include "nomo/strategy/ball_decision.h"
 #include "nomo/strategy/role_assignment.h"
+#include "intents.h"
 
 namespace nomo::strategy {
 namespace {
 
+using detail::AwayFromBall;
+using detail::GoTo;
+using detail::HeadingTo;
+using detail::WithBall;
+
 constexpr int kFieldPlayers = kFormationSpots;  // uniform numbers 2-11
 constexpr int kBallTarget = 0, kSupportTarget = 1;
 constexpr double kMirrorBeyondM = 1.0;  // a set play is mirrored for a ball this far right of the middle
-
-double HeadingTo(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-  const Eigen::Vector2d d = to - from;
-  return d.squaredNorm() > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
-}
-
-Intent GoTo(const Eigen::Vector2d& spot, double heading) {
-  Intent i;
-  i.kind = Intent::Kind::kGoTo;
-  i.target_in_team = Pose2(spot, heading);
-  return i;
-}
-
-Intent WithBall(Intent::Kind kind, const Eigen::Vector2d& target) {
-  Intent i;
-  i.kind = kind;
-  i.ball_target_in_team_m = target;
-  i.plays_ball = true;
-  return i;
-}
-
-Eigen::Vector2d AwayFrom(const Eigen::Vector2d& spot, const Eigen::Vector2d& ball, double distance) {
-  const Eigen::Vector2d d = spot - ball;
-  if (d.norm() >= distance) return spot;
-  const Eigen::Vector2d dir = d.norm() > 1e-6 ? d.normalized() : Eigen::Vector2d(-1.0, 0.0);
-  return ball + dir * distance;
-}
 
 // Where each field player is believed to be (rows: uniform numbers 2-11); nullopt if nobody knows.
 struct FieldPlayer {
@@ -230,7 +209,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   for (int i = 0; i < kFormationSpots; ++i) {
     if (dropped[static_cast<std::size_t>(i)]) continue;
     Eigen::Vector2d s = spots[static_cast<std::size_t>(i)];
-    if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) s = AwayFrom(s, ball, c.set_plays.their_distance_m);
+    if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) s = AwayFromBall(s, ball, c.set_plays.their_distance_m);
     pic.targets[n] = s;
     pic.role_names[n] = formation.spot_names()[static_cast<std::size_t>(i)].c_str();
     ++n;
@@ -238,7 +217,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) {
     // Every target the legal distance off the ball; the ball's becomes the wall between it and our goal.
     pic.targets[kBallTarget] += Eigen::Vector2d(-0.1, 0.0);
-    for (Eigen::Vector2d& t : pic.targets) t = AwayFrom(t, ball, c.set_plays.their_distance_m);
+    for (Eigen::Vector2d& t : pic.targets) t = AwayFromBall(t, ball, c.set_plays.their_distance_m);
     pic.role_names[kBallTarget] = "wall";
   }
 

@@ -29,6 +29,12 @@ for m in ("BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "GameOver"
 assert r["ball"]["touches"] > 0 and r["ball"]["travelled_in_play_m"] > 1.0, r["ball"]
 assert sum(a["stats"]["kicks"] for a in r["agents"]) >= 1, "nobody kicked"
 assert r["game_time_s"] >= 60.0 - 0.05
+# The ball-role count: every chase player plays the ball (two or more nearly always); the team
+# strategy gives it to one.
+roles = r["ball_role"]
+assert roles["left"]["play_on_cycles"] > 1000 and roles["right"]["play_on_cycles"] > 1000, roles
+assert roles["right"]["two_or_more_fraction"] > 0.5, roles
+assert roles["left"]["two_or_more_fraction"] < 0.2, roles
 print("3v3: score %d:%d, %d touches, ball %.1f m, %.0f cycles/s, %.0f s wall"
       % (r["score"]["left"], r["score"]["right"], r["ball"]["touches"], r["ball"]["travelled_in_play_m"], r["cycles_per_s"], r["wall_time_s"]))
 PY
