@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 
 namespace nomo::match {
 namespace {
@@ -52,17 +53,49 @@ TEST(MatchRecorderTest, CountsAPassWhenATeamMateTouchesTheBallNext) {
     g.robots.push_back(r);
     return g;
   };
-  recorder.ObserveBall(truth(Side::kLeft, 7, 0.0), PlayMode::kPlayOn);
-  recorder.ObserveBall(truth(Side::kLeft, 7, 0.1), PlayMode::kPlayOn);   // the same player again
-  recorder.ObserveBall(truth(Side::kLeft, 9, 3.0), PlayMode::kPlayOn);   // a pass to 9
-  recorder.ObserveBall(truth(Side::kRight, 4, 4.0), PlayMode::kPlayOn);  // lost to the other team
-  recorder.ObserveBall(truth(Side::kRight, 5, 2.0), PlayMode::kKickInLeft);  // not in play
-  recorder.ObserveBall(truth(Side::kRight, 6, 1.0), PlayMode::kPlayOn);  // the right team's pass
-  recorder.ObserveBall(truth(Side::kRight, 7, 1.3), PlayMode::kPlayOn);  // a scrum: 0.3 m on
+  recorder.ObserveBall(truth(Side::kLeft, 7, 0.0), PlayMode::kPlayOn, 0.02);
+  recorder.ObserveBall(truth(Side::kLeft, 7, 0.1), PlayMode::kPlayOn, 0.04);   // the same player again
+  recorder.ObserveBall(truth(Side::kLeft, 9, 3.0), PlayMode::kPlayOn, 0.06);   // a pass to 9
+  recorder.ObserveBall(truth(Side::kRight, 4, 4.0), PlayMode::kPlayOn, 0.08);  // lost to the other team
+  recorder.ObserveBall(truth(Side::kRight, 5, 2.0), PlayMode::kKickInLeft, 0.10);  // not in play
+  recorder.ObserveBall(truth(Side::kRight, 6, 1.0), PlayMode::kPlayOn, 0.12);  // the right team's pass
+  recorder.ObserveBall(truth(Side::kRight, 7, 1.3), PlayMode::kPlayOn, 0.14);  // a scrum: 0.3 m on
   const nlohmann::json e = recorder.Events({"A", "B"});
   EXPECT_EQ(e["passes"]["left"], 1);
   EXPECT_EQ(e["passes"]["right"], 1);
   EXPECT_EQ(e["ball"]["touches"], 6);
+}
+
+// A shot: after a touch near the other goal the ball rolls into the goal mouth at speed, counted once;
+// not a ball still at the foot, nor one rolling wide, nor one too slow.
+TEST(MatchRecorderTest, CountsAShotOncePerTouch) {
+  auto settings = LoadRecorderSettings(std::string(NOMO_CONFIG_DIR) + "/match.toml");
+  ASSERT_TRUE(settings.ok()) << settings.error().message;
+  MatchRecorder recorder(*settings);
+  const auto truth = [](std::optional<Side> side, double x, double y) {
+    wire::GroundTruth g;
+    g.ball_in_world_m = Eigen::Vector3d(x, y, 0.042);
+    if (side) {
+      wire::RobotTruth r;
+      r.side = *side;
+      r.unum = 9;
+      r.parts["rfoot"] = Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x - 0.1, y, 0.02));
+      g.robots.push_back(r);
+    }
+    return g;
+  };
+  const PlayMode on = PlayMode::kPlayOn;
+  recorder.ObserveBall(truth(Side::kLeft, 12.0, 0.2), on, 0.0);   // the left team's kick
+  recorder.ObserveBall(truth(std::nullopt, 12.2, 0.2), on, 0.1);  // still at the foot
+  recorder.ObserveBall(truth(std::nullopt, 12.6, 0.2), on, 0.5);  // free, 1 m/s at the goal: a shot
+  recorder.ObserveBall(truth(std::nullopt, 13.0, 0.2), on, 0.9);  // the same shot
+  recorder.ObserveBall(truth(Side::kRight, -12.0, 0.0), on, 1.0); // the right team's kick ...
+  recorder.ObserveBall(truth(std::nullopt, -12.6, 1.5), on, 1.4); // ... wide of the posts
+  recorder.ObserveBall(truth(Side::kRight, -12.0, 0.0), on, 2.0); // again, at the goal, but slowly:
+  for (int i = 1; i <= 8; ++i) recorder.ObserveBall(truth(std::nullopt, -12.0 - 0.1 * i, 0.0), on, 2.0 + 0.4 * i);  // 0.25 m/s
+  const nlohmann::json e = recorder.Events({"A", "B"});
+  EXPECT_EQ(e["shots"]["left"], 1);
+  EXPECT_EQ(e["shots"]["right"], 0);
 }
 
 // Two robots in play come within the contact distance; one of them is on the ground a second later

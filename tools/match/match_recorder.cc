@@ -1,6 +1,9 @@
 #include "match/match_recorder.h"
 
+#include <filesystem>
+
 #include "nomo/core/config.h"
+#include "nomo/core/field.h"
 
 namespace nomo::match {
 namespace {
@@ -17,10 +20,19 @@ Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
   s.touch_radius_m = r.Double("touch_radius_m", 0.01, 2.0, s.touch_radius_m);
   s.touch_parts = r.StringArray("touch_parts", s.touch_parts);
   s.pass_min_m = r.Double("pass_min_m", 0.0, 50.0, s.pass_min_m);
+  s.shot_range_m = r.Double("shot_range_m", 0.0, 50.0, s.shot_range_m);
+  s.shot_min_speed_m_s = r.Double("shot_min_speed_m_s", 0.0, 50.0, s.shot_min_speed_m_s);
+  s.shot_post_margin_m = r.Double("shot_post_margin_m", 0.0, 5.0, s.shot_post_margin_m);
+  s.shot_free_m = r.Double("shot_free_m", 0.0, 10.0, s.shot_free_m);
   s.contact_distance_m = r.Double("contact_distance_m", 0.01, 2.0, s.contact_distance_m);
   s.fallen_torso_m = r.Double("fallen_torso_m", 0.01, 1.0, s.fallen_torso_m);
   s.fall_after_contact_s = r.Double("fall_after_contact_s", 0.0, 60.0, s.fall_after_contact_s);
   if (auto st = (*doc)->Finish(); !st) return st.error();
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  auto field = LoadFieldGeometry((dir.empty() ? std::string(".") : dir) + "/field.toml");
+  if (!field) return field.error();
+  s.goal_line_x_m = field->HalfLength();
+  s.goal_half_width_m = field->goal_width_m / 2.0;
   return s;
 }
 
@@ -50,7 +62,7 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
       }
     }
   }
-  ObserveBall(truth, mode_);
+  ObserveBall(truth, mode_, h.game_time_s);
   if (mode_ == PlayMode::kPlayOn) ObserveContacts(truth, h.game_time_s);
   if (h.score_left != score_[0] || h.score_right != score_[1]) {
     goals_.push_back(Goal{h.game_time_s, h.score_left != score_[0] ? Side::kLeft : Side::kRight, last_toucher_});
@@ -60,10 +72,28 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
   for (; fouls_seen_ < h.fouls.size(); ++fouls_seen_) fouls_.Add(h.fouls[fouls_seen_], h.game_time_s);
 }
 
-void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode) {
+void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode, double t) {
   if (!truth.ball_in_world_m) return;
   if (last_ball_ && mode == PlayMode::kPlayOn) ball_travel_m_ += (*truth.ball_in_world_m - *last_ball_).head<2>().norm();
+  // A shot by the last toucher's team: its velocity since the last observation takes it into the
+  // other team's goal (the left team shoots at x = +15).
+  const double dt = t - last_ball_s_;
+  if (last_ball_ && last_toucher_ && !shot_counted_ && mode == PlayMode::kPlayOn && dt > 1e-6 && dt < 0.5) {
+    const Eigen::Vector2d p = truth.ball_in_world_m->head<2>();
+    const Eigen::Vector2d v = (p - last_ball_->head<2>()) / dt;
+    const double line = last_toucher_->first == Side::kLeft ? settings_.goal_line_x_m : -settings_.goal_line_x_m;
+    const double towards = (line - p.x()) * v.x();  // > 0: moving towards that line
+    const bool free = (p - last_touch_ball_m_).norm() >= settings_.shot_free_m;
+    if (free && towards > 0.0 && std::abs(line - p.x()) < settings_.shot_range_m && v.norm() >= settings_.shot_min_speed_m_s) {
+      const double y_at_line = p.y() + v.y() * (line - p.x()) / v.x();
+      if (std::abs(y_at_line) < settings_.goal_half_width_m + settings_.shot_post_margin_m) {
+        ++shots_[last_toucher_->first == Side::kLeft ? 0 : 1];
+        shot_counted_ = true;
+      }
+    }
+  }
   last_ball_ = truth.ball_in_world_m;
+  last_ball_s_ = t;
   for (const wire::RobotTruth& r : truth.robots) {
     if (!r.side) continue;
     for (const std::string& part : settings_.touch_parts) {
@@ -71,6 +101,7 @@ void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode) {
       if (it == r.parts.end() || (it->second.translation() - *truth.ball_in_world_m).norm() >= settings_.touch_radius_m) continue;
       const std::pair<Side, int> toucher{*r.side, r.unum};
       const Eigen::Vector2d ball = truth.ball_in_world_m->head<2>();
+      shot_counted_ = false;  // a new touch may make a new shot
       if (!last_toucher_ || *last_toucher_ != toucher) {
         ++touches_;
         // A pass: the next player on the ball is a team-mate of the last, and the ball went some way
@@ -149,6 +180,7 @@ nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_name
   e["play_modes"] = modes;
   e["ball"] = {{"touches", touches_}, {"travelled_in_play_m", ball_travel_m_}};
   e["passes"] = {{"left", passes_[0]}, {"right", passes_[1]}};
+  e["shots"] = {{"left", shots_[0]}, {"right", shots_[1]}};
   e["contacts"] = {{"robot_contacts", robot_contacts_}, {"falls_after_contact", falls_after_contact_}, {"falls", falls_}};
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& [key, t] : tracks_) {

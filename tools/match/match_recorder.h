@@ -4,7 +4,7 @@
 // records a game live in nomo-match and again, offline, from its monitor log.
 //
 // Events: play-mode changes, goals with the last toucher, ball touches, passes (a touch followed by a
-// team-mate's next touch at least pass_min_m away, in play) and the ball's travel in play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
+// team-mate's next touch at least pass_min_m away, in play), shots (RecorderSettings) and the ball's travel in play, fouls counted per incident (wire::FoulIncidents), each robot's ground-truth travel in the
 // first half from its kick-off on, and contacts between robots in play with the falls that followed.
 
 #include <array>
@@ -31,10 +31,21 @@ struct RecorderSettings {
   double touch_radius_m = 0.16;  // a body part's centre this close to the ball's is a touch
   std::vector<std::string> touch_parts = {"lfoot", "rfoot", "torso", "lshank", "rshank"};
   double pass_min_m = 1.0;           // a pass: the ball this far from the passer's touch to the receiver's
+  // A shot: after a touch, in play, the ball within shot_range_m of the other team's goal line rolls
+  // towards it at shot_min_speed_m_s or more on a line that crosses it between the posts (widened by
+  // shot_post_margin_m); one per touch.
+  double shot_range_m = 8.0;
+  double shot_min_speed_m_s = 0.5;
+  double shot_post_margin_m = 0.3;
+  double shot_free_m = 0.5;   // and it has rolled this far from the touch (not a dribbler's push)
+  // The goals, from config/field.toml beside match.toml.
+  double goal_line_x_m = 15.0;
+  double goal_half_width_m = 1.05;
   double contact_distance_m = 0.3;   // two robots' torso centres this close: a contact (in play)
   double fallen_torso_m = 0.25;      // a torso centre this low: the robot is on the ground
   double fall_after_contact_s = 2.0; // a fall this soon after a contact counts as the contact's
 };
+// `file`'s [recorder] table, and the goals from field.toml in the same folder.
 Result<RecorderSettings> LoadRecorderSettings(const std::string& file);
 
 class MatchRecorder {
@@ -43,8 +54,9 @@ class MatchRecorder {
 
   // After each monitor message has been applied to `scene`.
   void Observe(const wire::MonitorScene& scene);
-  // The touches, passes and the ball's travel of one ground truth in play mode `mode` (Observe calls it).
-  void ObserveBall(const wire::GroundTruth& truth, PlayMode mode);
+  // The touches, passes, shots and the ball's travel of one ground truth at game time `t` in play
+  // mode `mode` (Observe calls it).
+  void ObserveBall(const wire::GroundTruth& truth, PlayMode mode, double t);
   // The contact and fall counting of one ground truth at game time `t` (Observe calls it in play).
   void ObserveContacts(const wire::GroundTruth& truth, double t);
 
@@ -83,6 +95,9 @@ class MatchRecorder {
   std::optional<std::pair<Side, int>> last_toucher_;
   int touches_ = 0;
   std::array<int, 2> passes_{0, 0};  // a touch followed by a team-mate's, in play: left, right
+  std::array<int, 2> shots_{0, 0};
+  bool shot_counted_ = false;        // for the last touch
+  double last_ball_s_ = -1.0;        // the game time of last_ball_
   Eigen::Vector2d last_touch_ball_m_ = Eigen::Vector2d::Zero();  // where the ball was at the last touch
   double ball_travel_m_ = 0.0;
   std::optional<Eigen::Vector3d> last_ball_;
