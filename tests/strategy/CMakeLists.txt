@@ -4,6 +4,7 @@ nomo_add_test(nomo_strategy_test
     decision_test.cc
     decision_on_field2d_test.cc
     formation_test.cc
+    path_planner_test.cc
     team_play_test.cc
     player_test.cc
     role_assignment_test.cc
