@@ -66,8 +66,64 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   c.head_track_min_torso_m = t.Double("head_track_min_torso_m", 0.0, 1.0, c.head_track_min_torso_m);
   c.head_above_torso_m = t.Double("head_above_torso_m", 0.0, 0.5, c.head_above_torso_m);
   c.head_scan_pitch_rad = DegToRad(t.Double("head_scan_pitch_deg", -45.0, 45.0, RadToDeg(c.head_scan_pitch_rad)));
+  ConfigTable path = (*doc)->Root().Table("path");
+  PathConfig& k = c.path;
+  k.enabled = path.Bool("enabled", k.enabled);
+  k.min_distance_m = path.Double("min_distance_m", 0.0, 30.0, k.min_distance_m);
+  k.lookahead_m = path.Double("lookahead_m", 0.05, 10.0, k.lookahead_m);
+  k.robot_radius_m = path.Double("robot_radius_m", 0.0, 1.0, k.robot_radius_m);
+  k.margin_m = path.Double("margin_m", 0.0, 2.0, k.margin_m);
+  k.teammate_margin_m = path.Double("teammate_margin_m", -0.5, 2.0, k.teammate_margin_m);
+  k.ball_margin_m = path.Double("ball_margin_m", 0.0, 2.0, k.ball_margin_m);
+  k.max_age_s = path.Double("max_age_s", 0.0, 10.0, k.max_age_s);
+  k.goal_tolerance_m = path.Double("goal_tolerance_m", 0.0, 10.0, k.goal_tolerance_m);
+  k.max_iterations = static_cast<int>(path.Int("max_iterations", 1, 1000000, k.max_iterations));
+  k.max_time_s = path.Double("max_time_s", 0.0001, 1.0, k.max_time_s);
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return c;
+}
+
+Pose2 Skills::Around(const WorldState& w, const Pose2& target, bool ball_in_way) {
+  const PathConfig& k = config_.path;
+  const Eigen::Vector2d me = w.self.pose_in_team.translation();
+  if (!k.enabled || (target.translation() - me).norm() < k.min_distance_m) return target;
+  strategy::PlanRequest r;
+  r.start_m = me;
+  r.goal_m = target.translation();
+  r.robot_radius_m = k.robot_radius_m;
+  r.speed_m_s = std::max(limits_.max_forward_m_s, 0.1);
+  r.max_iterations = k.max_iterations;
+  r.max_time_s = k.max_time_s;
+  for (const auto* players : {&w.opponents, &w.teammates}) {
+    for (const PlayerState& p : *players) {
+      if (p.age_s > k.max_age_s) continue;
+      strategy::PathObstacle o;
+      o.position_m = p.position_in_team_m;
+      o.velocity_m_s = p.velocity_in_team_m_s;
+      o.radius_m = k.robot_radius_m;
+      o.margin_m = p.teammate ? k.teammate_margin_m : k.margin_m;
+      r.obstacles.push_back(o);
+    }
+  }
+  if (ball_in_way && w.ball.known) {
+    strategy::PathObstacle b;
+    b.position_m = w.ball.position_in_team_m;
+    b.radius_m = 0.042;
+    b.margin_m = k.ball_margin_m;
+    r.obstacles.push_back(b);
+  }
+  const strategy::PlannedPath& p = path_.Update(r);
+  if (p.waypoints.size() < 2 || p.status == strategy::PlanStatus::kStraight || p.status == strategy::PlanStatus::kNoPath) return target;
+  // The next point at least lookahead_m on; the last one keeps the target's heading.
+  for (std::size_t i = 1; i < p.waypoints.size(); ++i) {
+    if (i + 1 == p.waypoints.size()) return Pose2(p.waypoints[i], target.heading());
+    if ((p.waypoints[i] - me).norm() >= k.lookahead_m) {
+      // Walk at it, not up to it and stop: a point as far as the go-to walks at speed, in its direction.
+      const Eigen::Vector2d d = p.waypoints[i] - me;
+      return Pose2(me + d.normalized() * std::max(d.norm(), config_.far_m + 0.1), std::atan2(d.y(), d.x()));
+    }
+  }
+  return target;
 }
 
 void Skills::GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r) {
@@ -128,10 +184,10 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
     r.forward_m_s = std::max(r.forward_m_s, config_.dribble_min_speed_fraction * limits_.max_forward_m_s);
     return;
   }
-  // Get behind it, around the ball if we are in front of it.
+  // Get behind it, around the ball if we are in front of it (and round the robots in the way).
   Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
   if (along > -config_.around_from_m) approach += n * (across >= 0 ? config_.around_ball_m : -config_.around_ball_m);
-  GoTo(me, Pose2(approach, heading), 1.0, r);
+  GoTo(me, Around(w, Pose2(approach, heading), false), 1.0, r);
 }
 
 Skills::LineUp Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& target, double t, LocomotionRequest& r) {
@@ -173,7 +229,7 @@ Skills::LineUp Skills::LineUpKick(const WorldState& w, const Eigen::Vector2d& ta
     // ball pushed on the way rolls off the spot and the line-up starts again.
     Eigen::Vector2d approach = ball - g * config_.behind_ball_m;
     if (along > -config_.around_from_m) approach += n * (rel.dot(n) >= 0 ? config_.around_ball_m : -config_.around_ball_m);
-    GoTo(me, Pose2(approach, heading), 1.0, r);
+    GoTo(me, Around(w, Pose2(approach, heading), false), 1.0, r);
     if (far) return LineUp::kApproaching;
   }
   // Close: fine omnidirectional steps onto the spot, slowly.
@@ -226,7 +282,7 @@ LocomotionRequest Skills::Execute(const Intent& intent, const WorldState& w, dou
       r.forward_m_s = limits_.max_forward_m_s * intent.speed_fraction;
       break;
     case Intent::Kind::kGoTo:
-      GoTo(w.self.pose_in_team, intent.target_in_team, intent.speed_fraction, r);
+      GoTo(w.self.pose_in_team, Around(w, intent.target_in_team, true), intent.speed_fraction, r);
       break;
     case Intent::Kind::kDribble:
       Dribble(w, intent.ball_target_in_team_m, r);

@@ -200,5 +200,33 @@ TEST(SkillConfig, TheShippedFileLoadsAndBadValuesNameThePlace) {
   EXPECT_NE(bad.error().message.find("fast"), std::string::npos) << bad.error().message;
 }
 
+// A robot standing on the straight line to a go-to's target: the go-to turns off the line to pass it
+// (to the side with more room), and back towards the target once past; with path planning off it
+// walks straight at it.
+TEST(SkillsTest, AGoToWalksRoundAnOpponentInTheWay) {
+  WorldState w = World(Pose2(0.0, 0.0, 0.0), Eigen::Vector2d(20.0, 0.0));
+  PlayerState o;
+  o.position_in_team_m = Eigen::Vector2d(1.5, 0.05);
+  o.age_s = 0.0;
+  w.opponents.push_back(o);
+  const Intent go = GoTo(4.0, 0.0, 0.0);
+  Skills planned(Limits());
+  const LocomotionRequest a = planned.Execute(go, w, 0.0);
+  EXPECT_LT(a.turn_rad_s, -0.05);  // to the right: the opponent stands a little to the left
+  SkillConfig straight_config;
+  straight_config.path.enabled = false;
+  Skills straight(Limits(), straight_config);
+  const LocomotionRequest b = straight.Execute(go, w, 0.0);
+  EXPECT_NEAR(b.turn_rad_s, 0.0, 1e-9);
+  // Level with it and past it, on the right: heading back to the target (a left turn).
+  w.self.pose_in_team = Pose2(2.2, -0.7, 0.0);
+  const LocomotionRequest c = planned.Execute(go, w, 0.1);
+  EXPECT_GT(c.turn_rad_s, 0.05);
+  // The shipped skills file turns it on.
+  auto shipped = LoadSkillConfig(std::string(NOMO_CONFIG_DIR) + "/skills.toml");
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  EXPECT_TRUE(shipped->path.enabled);
+}
+
 }  // namespace
 }  // namespace nomo::agent

@@ -10,10 +10,29 @@
 #include "nomo/core/intent.h"
 #include "nomo/core/locomotion_request.h"
 #include "nomo/core/world_state.h"
+#include "nomo/strategy/path_planner.h"
 
 namespace nomo::agent {
 
 // config/skills.toml; defaults = that file.
+// Walking round robots ([path] of skills.toml): a go-to (and the walk to the ball before a dribble or a
+// kick) farther than min_distance_m plans a path (strategy/path_planner.h) round the robots seen
+// within max_age_s (opponents margin_m off, team-mates teammate_margin_m, the ball ball_margin_m) and
+// heads for the path's next point beyond lookahead_m.
+struct PathConfig {
+  bool enabled = true;
+  double min_distance_m = 0.6;
+  double lookahead_m = 0.5;
+  double robot_radius_m = 0.2;
+  double margin_m = 0.15;
+  double teammate_margin_m = 0.05;
+  double ball_margin_m = 0.1;
+  double max_age_s = 1.0;
+  double goal_tolerance_m = 0.3;  // a target moved less than this keeps the path
+  int max_iterations = 2000;
+  double max_time_s = 0.002;
+};
+
 struct SkillConfig {
   double far_m = 0.6;                 // GoTo: beyond this, turn towards the target and walk
   double far_turn_gain_per_s = 1.5;   // ... turn rate per radian of bearing
@@ -69,19 +88,25 @@ struct SkillConfig {
   double head_above_torso_m = 0.1;
   double head_track_min_range_m = 0.1;  // the ball's distance is taken as at least this for the pitch
   double head_scan_pitch_rad = -0.25;  // the pitch while scanning for landmarks
+  PathConfig path;
 };
+
 
 Result<SkillConfig> LoadSkillConfig(const std::string& file);
 
 class Skills {
  public:
-  explicit Skills(const LocomotionLimits& limits, const SkillConfig& config = {}) : limits_(limits), config_(config) {}
+  explicit Skills(const LocomotionLimits& limits, const SkillConfig& config = {})
+      : limits_(limits), config_(config), path_(config.path.goal_tolerance_m) {}
 
   // `time_s`: the perception's time (for timers and the head scan); `kick_busy`: a kick is running.
   LocomotionRequest Execute(const Intent& intent, const WorldState& world, double time_s);
 
  private:
   void GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r);
+  // The go-to's target, or on a path round the robots in the way a point ahead on it (the target's
+  // heading kept for the last leg); `ball_in_way`: the ball is one more obstacle.
+  Pose2 Around(const WorldState& w, const Pose2& target, bool ball_in_way);
   void Dribble(const WorldState& w, const Eigen::Vector2d& target, LocomotionRequest& r);
   // Where the line-up stands: still on the way to the ball, in the fine steps onto the kick spot, or
   // kicking (the request is the kick).
@@ -91,6 +116,7 @@ class Skills {
 
   LocomotionLimits limits_;
   SkillConfig config_;
+  strategy::PathKeeper path_;
   double lineup_started_s_ = -1.0;
   double in_window_since_s_ = -1.0;  // the ball has been in the kick's window since
   double dribble_until_s_ = -1.0;
