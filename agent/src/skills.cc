@@ -79,6 +79,9 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   k.goal_tolerance_m = path.Double("goal_tolerance_m", 0.0, 10.0, k.goal_tolerance_m);
   k.max_iterations = static_cast<int>(path.Int("max_iterations", 1, 1000000, k.max_iterations));
   k.max_time_s = path.Double("max_time_s", 0.0001, 1.0, k.max_time_s);
+  k.min_velocity_m_s = path.Double("min_velocity_m_s", 0.0, 5.0, k.min_velocity_m_s);
+  k.attempts = static_cast<int>(path.Int("attempts", 1, 20, k.attempts));
+  k.review_every = static_cast<int>(path.Int("review_every", 1, 1000, k.review_every));
   if (auto st = (*doc)->Finish(); !st) return st.error();
   return c;
 }
@@ -94,12 +97,14 @@ Pose2 Skills::Around(const WorldState& w, const Pose2& target, bool ball_in_way)
   r.speed_m_s = std::max(limits_.max_forward_m_s, 0.1);
   r.max_iterations = k.max_iterations;
   r.max_time_s = k.max_time_s;
+  r.attempts = k.attempts;
   for (const auto* players : {&w.opponents, &w.teammates}) {
     for (const PlayerState& p : *players) {
       if (p.age_s > k.max_age_s) continue;
       strategy::PathObstacle o;
       o.position_m = p.position_in_team_m;
-      o.velocity_m_s = p.velocity_in_team_m_s;
+      // A tracked velocity this small is the track's noise: a standing robot.
+      if (p.velocity_in_team_m_s.norm() >= k.min_velocity_m_s) o.velocity_m_s = p.velocity_in_team_m_s;
       o.radius_m = k.robot_radius_m;
       o.margin_m = p.teammate ? k.teammate_margin_m : k.margin_m;
       r.obstacles.push_back(o);

@@ -18,6 +18,7 @@ Pose3 LyingPose(bool front, int k) {
 LockstepWorld::LockstepWorld(const RobotModel& model, double x, double y, double heading, const FieldGeometry* field) {
   if (field) sim_.AddFieldObjects(*field);
   robot_ = &sim_.AddRobot(model);
+  robot_id_ = sim_.robots().rbegin()->first;
   // The model's forward axis is +y: a world heading of 0 (+x) is a rotation by -90 deg.
   robot_->Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(heading - 1.5707963267948966, Eigen::Vector3d::UnitZ())),
                       Eigen::Vector3d(x, y, model.LowestPointBelowTorsoM() + 0.015)));
@@ -26,6 +27,16 @@ LockstepWorld::LockstepWorld(const RobotModel& model, double x, double y, double
 }
 
 void LockstepWorld::Act(const PerJoint<double>& v) { current_ = v; }
+
+SimRobot& LockstepWorld::AddStandingRobot(const RobotModel& model, double x, double y, double heading, const std::string& team, int unum) {
+  SimRobot& r = sim_.AddRobot(model);
+  const int id = sim_.robots().rbegin()->first;
+  r.Place(Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(heading - 1.5707963267948966, Eigen::Vector3d::UnitZ())),
+                Eigen::Vector3d(x, y, model.LowestPointBelowTorsoM() + 0.015)));
+  standing_.push_back({id, &r, team, unum});
+  robot_ = sim_.Robot(robot_id_);  // adding may move the map's nodes, never the robots
+  return r;
+}
 
 void LockstepWorld::SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings) {
   self_collision_enabled_ = enabled;
@@ -40,8 +51,14 @@ void LockstepWorld::Step() {
     if (pending_.present[i]) robot_->SetJointVelocity(id, self_collision_enabled_ && self_collision_.Frozen(id, t) ? 0.0 : pending_.value[i]);
   }
   pending_ = current_;
+  for (const Standing& st : standing_) {
+    for (std::size_t i = 0; i < kJointCount; ++i) st.robot->SetJointVelocity(static_cast<JointId>(i), 0.0);
+  }
   sim_.Step();
-  if (!sim_.recovered().empty()) robot_ = sim_.Robot(sim_.robots().begin()->first);
+  if (!sim_.recovered().empty()) {
+    robot_ = sim_.Robot(robot_id_);
+    for (Standing& st : standing_) st.robot = sim_.Robot(st.id);
+  }
   if (self_collision_enabled_ && self_collision_.Update(*robot_, sim_.clock().seconds(), self_collision_settings_)) ++self_collision_fouls_;
   Sense();
 }
@@ -61,7 +78,16 @@ void LockstepWorld::Sense() {
   if (vision_ && perceptions_++ % 3 == 0) {
     p.vision.emplace();
     const Pose3 head = robot_->BodyPose(robot_->model().BodyIndex("head"));
-    vision_->See(head, *vision_field_, sim_.ball().Position(), {}, *vision_rng_, *p.vision);
+    std::vector<VisibleRobot> others;
+    static const std::array<const char*, kSeenBodyPartCount> kParts = {"head", "rlowerarm", "llowerarm", "rfoot", "lfoot"};
+    for (const Standing& st : standing_) {
+      VisibleRobot v;
+      v.team = st.team;
+      v.unum = st.unum;
+      for (std::size_t k = 0; k < kSeenBodyPartCount; ++k) v.parts_in_world_m[k] = st.robot->BodyPose(st.robot->model().BodyIndex(kParts[k])).translation();
+      others.push_back(std::move(v));
+    }
+    vision_->See(head, *vision_field_, sim_.ball().Position(), others, *vision_rng_, *p.vision);
   }
   wire_.clear();
   wire::FormatPerception(p, robot_->model(), wire_);

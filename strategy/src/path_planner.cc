@@ -164,7 +164,29 @@ bool PathIsFree(const PlanRequest& r, const std::vector<Eigen::Vector2d>& path) 
   return !path.empty() && (path.size() > 1 || PointIsFree(r, path.front()));
 }
 
+namespace {
+PlannedPath PlanOnce(const PlanRequest& request, PlannerCache* cache);
+}  // namespace
+
 PlannedPath PlanPath(const PlanRequest& request, PlannerCache* cache) {
+  PlannedPath best = PlanOnce(request, cache);
+  if (best.status == PlanStatus::kStraight || request.planner != PlannerKind::kRRTConnect) return best;
+  int iterations = best.iterations;
+  for (int a = 1; a < request.attempts; ++a) {
+    PlanRequest r = request;
+    r.seed = request.seed + static_cast<std::uint64_t>(a);
+    PlannedPath p = PlanOnce(r, cache);
+    iterations += p.iterations;
+    const bool better = best.status == PlanStatus::kNoPath ? p.status != PlanStatus::kNoPath : p.status != PlanStatus::kNoPath && p.length_m < best.length_m;
+    if (better) best = std::move(p);
+  }
+  best.iterations = iterations;
+  return best;
+}
+
+namespace {
+
+PlannedPath PlanOnce(const PlanRequest& request, PlannerCache* cache) {
   PlannedPath out;
   PlanRequest r = request;
   std::vector<Eigen::Vector2d> lead;  // out of an obstacle we stand in, first
@@ -255,6 +277,8 @@ PlannedPath PlanPath(const PlanRequest& request, PlannerCache* cache) {
   return finish(Shortcut(r, path), PlanStatus::kPlanned);
 }
 
+}  // namespace
+
 const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
   if (valid_ && path_.waypoints.size() >= 2 && (path_.waypoints.back() - request.goal_m).norm() < goal_tolerance_m_ &&
       path_.status != PlanStatus::kNoPath) {
@@ -276,13 +300,27 @@ const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
     kept.insert(kept.end(), rest.begin() + static_cast<std::ptrdiff_t>(best) + 1, rest.end());
     kept.back() = request.goal_m;
     if (PathIsFree(request, kept)) {
-      path_.waypoints = std::move(kept);
-      path_.length_m = 0.0;
-      for (std::size_t i = 1; i < path_.waypoints.size(); ++i) path_.length_m += (path_.waypoints[i] - path_.waypoints[i - 1]).norm();
-      ++reuses_;
+      double length = 0.0;
+      for (std::size_t i = 1; i < kept.size(); ++i) length += (kept[i] - kept[i - 1]).norm();
+      bool keep = true;
+      if (++since_review_ >= review_every_) {
+        since_review_ = 0;
+        PlannedPath fresh = PlanPath(request);
+        ++plans_;
+        if (fresh.status != PlanStatus::kNoPath && fresh.length_m < length * (1.0 - switch_margin_)) {
+          path_ = std::move(fresh);
+          keep = false;
+        }
+      }
+      if (keep) {
+        path_.waypoints = std::move(kept);
+        path_.length_m = length;
+        ++reuses_;
+      }
       return path_;
     }
   }
+  since_review_ = 0;
   path_ = PlanPath(request);
   valid_ = true;
   ++plans_;

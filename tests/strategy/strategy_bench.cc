@@ -11,6 +11,7 @@
 
 #include "nomo/core/rng.h"
 #include "nomo/field2d/world_state.h"
+#include "nomo/strategy/path_planner.h"
 #include "nomo/strategy/role_assignment.h"
 #include "nomo/strategy/team_play.h"
 
@@ -85,6 +86,60 @@ void FullDecisionOfTheBallPlayer(benchmark::State& state) {
   state.counters["p99_us"] = us[us.size() * 99 / 100];
 }
 BENCHMARK(FullDecisionOfTheBallPlayer);
+
+// Path planning with 11 opponents standing on the field, between random starts and goals that are free
+// and joined by a free path, for each planner: the time of one plan (the straight-line check
+// included), the share solved and the path's length over the straight line's.
+std::vector<nomo::strategy::PlanRequest> PlanningSituations() {
+  using namespace nomo::strategy;
+  nomo::Rng rng(3);
+  std::vector<PlanRequest> out;
+  while (out.size() < 512) {
+    PlanRequest r;
+    r.start_m = Eigen::Vector2d(rng.Uniform(-14.0, 14.0), rng.Uniform(-9.5, 9.5));
+    r.goal_m = Eigen::Vector2d(rng.Uniform(-14.0, 14.0), rng.Uniform(-9.5, 9.5));
+    for (int k = 0; k < 11; ++k) {
+      PathObstacle o;
+      // Opponents between the two, where they are in the way.
+      o.position_m = r.start_m + rng.Uniform(0.1, 0.9) * (r.goal_m - r.start_m) + Eigen::Vector2d(rng.Normal(0.0, 1.0), rng.Normal(0.0, 1.0));
+      r.obstacles.push_back(o);
+    }
+    r.seed = out.size() + 1;
+    if (PointIsFree(r, r.start_m) && PointIsFree(r, r.goal_m)) out.push_back(r);
+  }
+  return out;
+}
+
+void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterations) {
+  using namespace nomo::strategy;
+  const std::vector<PlanRequest> situations = PlanningSituations();
+  PlannerCache cache;
+  std::vector<double> us;
+  std::size_t i = 0;
+  int solved = 0, detours = 0;
+  double ratio = 0.0;
+  for (auto _ : state) {
+    PlanRequest r = situations[i++ % situations.size()];
+    r.planner = kind;
+    r.max_iterations = iterations;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlannedPath p = PlanPath(r, &cache);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (p.status == PlanStatus::kPlanned) {
+      ++detours;
+      ratio += p.length_m / (r.goal_m - r.start_m).norm();
+    }
+    solved += p.status == PlanStatus::kPlanned || p.status == PlanStatus::kStraight;
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["solved"] = static_cast<double>(solved) / static_cast<double>(us.size());
+  state.counters["detour_length"] = detours > 0 ? ratio / detours : 0.0;
+}
+BENCHMARK_CAPTURE(Plan, rrt_connect, nomo::strategy::PlannerKind::kRRTConnect, 4000);
+BENCHMARK_CAPTURE(Plan, rrt_star_500, nomo::strategy::PlannerKind::kRRTStar, 500);
+BENCHMARK_CAPTURE(Plan, lazy_prm_star_kept, nomo::strategy::PlannerKind::kLazyPRMStar, 500);
 
 }  // namespace
 

@@ -31,6 +31,9 @@ struct PathConfig {
   double goal_tolerance_m = 0.3;  // a target moved less than this keeps the path
   int max_iterations = 2000;
   double max_time_s = 0.002;
+  double min_velocity_m_s = 0.2;  // a robot tracked slower than this stands (the rest is the track's noise)
+  int attempts = 3;               // plans from this many seeds, the shortest kept
+  int review_every = 10;          // a kept path is compared with a fresh plan this often (cycles)
 };
 
 struct SkillConfig {
@@ -97,7 +100,7 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file);
 class Skills {
  public:
   explicit Skills(const LocomotionLimits& limits, const SkillConfig& config = {})
-      : limits_(limits), config_(config), path_(config.path.goal_tolerance_m) {}
+      : limits_(limits), config_(config), path_(config.path.goal_tolerance_m, config.path.review_every) {}
 
   // `time_s`: the perception's time (for timers and the head scan); `kick_busy`: a kick is running.
   LocomotionRequest Execute(const Intent& intent, const WorldState& world, double time_s);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nomo/core/action.h"
 #include "nomo/core/perception.h"
@@ -41,6 +42,16 @@ class LockstepWorld {
 
   // From now on every third perception carries vision (the real noise model, seeded), as on the server.
   void EnableVision(const FieldGeometry& field, std::uint64_t seed);
+  // Another robot, standing where it is put with its joints held (scenarios: robots in the way), seen
+  // by the camera as number `unum` of `team`.
+  SimRobot& AddStandingRobot(const RobotModel& model, double x_m, double y_m, double heading_rad, const std::string& team, int unum);
+  struct Standing {
+    int id;            // the simulation's robot id
+    SimRobot* robot;   // (renewed if the simulation rebuilds it)
+    std::string team;
+    int unum;
+  };
+  const std::vector<Standing>& standing() const { return standing_; }
 
   // The self-collision rule's settings (default: the server's); `enabled` false turns it off.
   void SetSelfCollisionRule(bool enabled, const SelfCollisionSettings& settings = {});
@@ -56,6 +67,8 @@ class LockstepWorld {
 
   Simulation sim_;
   SimRobot* robot_;
+  int robot_id_ = 0;
+  std::vector<Standing> standing_;
   PerJoint<double> pending_;  // the reply to the previous perception
   PerJoint<double> current_;  // the reply to the current perception
   Perception perception_;

@@ -47,6 +47,7 @@ struct PlanRequest {
   int max_iterations = 4000;        // the planner's budget: iterations ...
   double max_time_s = 0.01;         // ... and time, whichever ends first
   std::uint64_t seed = 1;
+  int attempts = 3;                 // RRT-Connect runs from this many seeds (seed, seed + 1, ...): the shortest is kept
   PlannerKind planner = PlannerKind::kRRTConnect;
 };
 
@@ -85,17 +86,23 @@ class PlannerCache {
 PlannedPath PlanPath(const PlanRequest& request, PlannerCache* cache = nullptr);
 
 // A path kept from cycle to cycle: reused while it stays free and leads to (near) the same goal, the
-// waypoints already passed dropped; planned anew otherwise.
+// waypoints already passed dropped; planned anew otherwise. Every `review_every` updates a fresh plan
+// is made too, and taken if it is shorter than what is left of the kept one by more than
+// `switch_margin` (so a long first detour does not stick, and two near-equal ways do not flicker).
 class PathKeeper {
  public:
   // `goal_tolerance_m`: a goal moved less than this keeps the path (its last point moves with it).
-  explicit PathKeeper(double goal_tolerance_m = 0.3) : goal_tolerance_m_(goal_tolerance_m) {}
+  explicit PathKeeper(double goal_tolerance_m = 0.3, int review_every = 10, double switch_margin = 0.1)
+      : goal_tolerance_m_(goal_tolerance_m), review_every_(review_every), switch_margin_(switch_margin) {}
   const PlannedPath& Update(const PlanRequest& request);
   int plans() const { return plans_; }
   int reuses() const { return reuses_; }
 
  private:
   double goal_tolerance_m_;
+  int review_every_;
+  double switch_margin_;  // a fraction of the kept path's length
+  int since_review_ = 0;
   PlannedPath path_;
   bool valid_ = false;
   int plans_ = 0, reuses_ = 0;
