@@ -110,7 +110,7 @@ std::vector<nomo::strategy::PlanRequest> PlanningSituations() {
   return out;
 }
 
-void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterations) {
+void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterations, int attempts) {
   using namespace nomo::strategy;
   const std::vector<PlanRequest> situations = PlanningSituations();
   PlannerCache cache;
@@ -122,6 +122,7 @@ void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterati
     PlanRequest r = situations[i++ % situations.size()];
     r.planner = kind;
     r.max_iterations = iterations;
+    r.attempts = attempts;
     const auto t0 = std::chrono::steady_clock::now();
     const PlannedPath p = PlanPath(r, &cache);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
@@ -137,9 +138,11 @@ void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterati
   state.counters["solved"] = static_cast<double>(solved) / static_cast<double>(us.size());
   state.counters["detour_length"] = detours > 0 ? ratio / detours : 0.0;
 }
-BENCHMARK_CAPTURE(Plan, rrt_connect, nomo::strategy::PlannerKind::kRRTConnect, 4000);
-BENCHMARK_CAPTURE(Plan, rrt_star_500, nomo::strategy::PlannerKind::kRRTStar, 500);
-BENCHMARK_CAPTURE(Plan, lazy_prm_star_kept, nomo::strategy::PlannerKind::kLazyPRMStar, 500);
+BENCHMARK_CAPTURE(Plan, rrt_connect_1, nomo::strategy::PlannerKind::kRRTConnect, 4000, 1);
+BENCHMARK_CAPTURE(Plan, rrt_connect_best_of_3, nomo::strategy::PlannerKind::kRRTConnect, 4000, 3);
+BENCHMARK_CAPTURE(Plan, rrt_star_500, nomo::strategy::PlannerKind::kRRTStar, 500, 1);
+BENCHMARK_CAPTURE(Plan, rrt_star_2000, nomo::strategy::PlannerKind::kRRTStar, 2000, 1);
+BENCHMARK_CAPTURE(Plan, lazy_prm_star_kept, nomo::strategy::PlannerKind::kLazyPRMStar, 500, 1);
 
 }  // namespace
 
