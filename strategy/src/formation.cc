@@ -208,7 +208,7 @@ Result<Formation> LoadFormation(const std::string& file, const FieldGeometry& fi
     for (std::size_t k = 0; k < spot_names.size() && k < static_cast<std::size_t>(kFormationSpots); ++k) s.spots[k] = t.Vector2(spot_names[k]);
     if (mirror && s.ball_m.y() < 0.0) t.Fail("ball", "with mirror = true the samples are the left half's (y >= 0); the right half is their mirror image");
     samples.push_back(s);
-    if (mirror && s.ball_m.y() > kSamePlaceM / 2) {
+    if (mirror && s.ball_m.y() > kSamePlaceM / 2 && spot_names.size() == static_cast<std::size_t>(kFormationSpots)) {
       FormationSample m = s;
       m.mirrored = true;
       m.ball_m.y() = -s.ball_m.y();

@@ -201,7 +201,8 @@ PlannedPath PlanOnce(const PlanRequest& request, PlannerCache* cache) {
     if (out.status != PlanStatus::kStartBlocked) out.status = PlanStatus::kGoalBlocked;
   }
   const auto finish = [&](std::vector<Eigen::Vector2d> path, PlanStatus fallback) {
-    if (out.status != PlanStatus::kStartBlocked && out.status != PlanStatus::kGoalBlocked) out.status = fallback;
+    // No plan is no plan, whatever was blocked; else a blocked start or goal says so.
+    if (fallback == PlanStatus::kNoPath || (out.status != PlanStatus::kStartBlocked && out.status != PlanStatus::kGoalBlocked)) out.status = fallback;
     lead.insert(lead.end(), path.begin(), path.end());
     out.waypoints = std::move(lead);
     out.length_m = Length(out.waypoints);
@@ -280,8 +281,7 @@ PlannedPath PlanOnce(const PlanRequest& request, PlannerCache* cache) {
 }  // namespace
 
 const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
-  if (valid_ && path_.waypoints.size() >= 2 && (path_.waypoints.back() - request.goal_m).norm() < goal_tolerance_m_ &&
-      path_.status != PlanStatus::kNoPath) {
+  if (valid_ && path_.waypoints.size() >= 2 && (goal_m_ - request.goal_m).norm() < goal_tolerance_m_ && path_.status != PlanStatus::kNoPath) {
     // Drop the waypoints we have passed (the nearest segment's start), start from where we are.
     std::vector<Eigen::Vector2d> rest = path_.waypoints;
     std::size_t best = 0;
@@ -298,7 +298,8 @@ const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
     }
     std::vector<Eigen::Vector2d> kept = {request.start_m};
     kept.insert(kept.end(), rest.begin() + static_cast<std::ptrdiff_t>(best) + 1, rest.end());
-    kept.back() = request.goal_m;
+    // The end follows the goal, unless it was moved out of an obstacle (then it stays where it was put).
+    if (path_.status != PlanStatus::kGoalBlocked) kept.back() = request.goal_m;
     if (PathIsFree(request, kept)) {
       double length = 0.0;
       for (std::size_t i = 1; i < kept.size(); ++i) length += (kept[i] - kept[i - 1]).norm();
@@ -322,6 +323,7 @@ const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
   }
   since_review_ = 0;
   path_ = PlanPath(request);
+  goal_m_ = request.goal_m;
   valid_ = true;
   ++plans_;
   return path_;

@@ -19,7 +19,7 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   c.kick_range_m = s.Double("kick_range_m", 0.0, 30.0, c.kick_range_m);
   c.goalie_clear_distance_m = s.Double("goalie_clear_distance_m", 0.0, 30.0, c.goalie_clear_distance_m);
   c.set_piece_distance_m = s.Double("set_piece_distance_m", 0.0, 10.0, c.set_piece_distance_m);
-  c.kickoff_taker = static_cast<int>(s.Int("kickoff_taker", 1, kMaxUniformNumber, c.kickoff_taker));
+  c.kickoff_taker = static_cast<int>(s.Int("kickoff_taker", 2, kMaxUniformNumber, c.kickoff_taker));  // a field player
   c.kickoff_kick_target_m = s.Vector2("kickoff_kick_target_m", -15.0, 15.0);
   c.kickoff_max_x_m = s.Double("kickoff_max_x_m", -15.0, 0.0, c.kickoff_max_x_m);
   c.touch_line_margin_m = s.Double("touch_line_margin_m", 0.0, 5.0, c.touch_line_margin_m);
@@ -55,7 +55,6 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   k.stale_penalty_per_s = tp.Double("stale_penalty_per_s", 0.0, 10.0, k.stale_penalty_per_s);
   k.ball_hysteresis_s = tp.Double("ball_hysteresis_s", 0.0, 30.0, k.ball_hysteresis_s);
   k.claim_max_age_s = tp.Double("claim_max_age_s", 0.0, 10.0, k.claim_max_age_s);
-  k.absent_cost_s = tp.Double("absent_cost_s", 1.0, 1000.0, k.absent_cost_s);
   k.support_behind_m = tp.Double("support_behind_m", -10.0, 10.0, k.support_behind_m);
   k.support_side_m = tp.Double("support_side_m", 0.0, 10.0, k.support_side_m);
   k.lurk_ahead_m = tp.Double("lurk_ahead_m", 0.0, 10.0, k.lurk_ahead_m);

@@ -20,7 +20,8 @@ using detail::WithBall;
 
 constexpr int kFieldPlayers = kFormationSpots;  // uniform numbers 2-11
 constexpr int kBallTarget = 0, kSupportTarget = 1;
-constexpr double kMirrorBeyondM = 1.0;  // a set play is mirrored for a ball this far right of the middle
+constexpr double kMirrorBeyondM = 1.0;
+constexpr int kSpecialKey = 100;  // the identities of the ball, support, lurker and marker targets: 100 + rank  // a set play is mirrored for a ball this far right of the middle
 
 // Where each field player is believed to be (rows: uniform numbers 2-11); nullopt if nobody knows.
 struct FieldPlayer {
@@ -188,7 +189,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
       threats.emplace_back((o.position_in_team_m - goal).norm(), o.position_in_team_m + (goal - o.position_in_team_m).normalized() * k.marker_gap_m);
     }
     std::sort(threats.begin(), threats.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (int i = 0; i < k.markers && i < static_cast<int>(threats.size()); ++i) {
+    for (int i = 0; i < k.markers && i < static_cast<int>(threats.size()) && special.size() < static_cast<std::size_t>(kFormationSpots); ++i) {
       special.push_back(threats[static_cast<std::size_t>(i)].second);
       names.push_back("marker");
     }
@@ -201,10 +202,14 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     }
     dropped[static_cast<std::size_t>(best)] = true;
   }
+  // Each target's identity from cycle to cycle (for the hysteresis): a spot's index, or its role and
+  // its rank among the role's targets.
+  std::array<int, kFormationSpots> key{};
   std::size_t n = 0;
   for (std::size_t i = 0; i < special.size(); ++i, ++n) {
     pic.targets[n] = special[i];
     pic.role_names[n] = names[i];
+    key[n] = kSpecialKey + static_cast<int>(i);
   }
   for (int i = 0; i < kFormationSpots; ++i) {
     if (dropped[static_cast<std::size_t>(i)]) continue;
@@ -212,6 +217,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) s = AwayFromBall(s, ball, c.set_plays.their_distance_m);
     pic.targets[n] = s;
     pic.role_names[n] = formation.spot_names()[static_cast<std::size_t>(i)].c_str();
+    key[n] = i;
     ++n;
   }
   if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) {
@@ -228,8 +234,9 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   const auto players = FieldPlayers(w, c);
   const TeamConfig& team = c.decision.team;
   int ball_row = -1;
-  if (pic.situation == Situation::kOurKickOff) {
-    ball_row = team.kickoff_taker - 2;
+  const int taker_row = team.kickoff_taker - 2;
+  if (pic.situation == Situation::kOurKickOff && taker_row >= 0 && taker_row < kFieldPlayers && players[static_cast<std::size_t>(taker_row)].known) {
+    ball_row = taker_row;
   } else {
     double best = std::numeric_limits<double>::infinity();
     for (int r = 0; r < kFieldPlayers; ++r) {
@@ -245,27 +252,57 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
       }
     }
   }
+  if (ball_row < 0) ball_row = 0;  // nobody known (not from TeamDecide: we know ourselves)
   memory.ball_player = ball_row + 2;
   Eigen::MatrixXd cost(kFieldPlayers - 1, kFieldPlayers - 1);
   std::array<int, kFieldPlayers - 1> row_player{};
   for (int r = 0, i = 0; r < kFieldPlayers; ++r) {
     if (r != ball_row) row_player[static_cast<std::size_t>(i++)] = r;
   }
-  if (ball_row < 0) row_player[kFieldPlayers - 2] = kFieldPlayers - 1;  // nobody known: rows 0-8
+  // A team-mate nobody knows of costs nothing anywhere: it takes what is left, and the longest walk
+  // (the assignment's first criterion, and the hysteresis's) is the known players' alone.
   for (int i = 0; i < kFieldPlayers - 1; ++i) {
     const FieldPlayer& p = players[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])];
     for (int t = 0; t < kFieldPlayers - 1; ++t) {
       const double weight = t + 1 == kSupportTarget ? k.support_role_weight : 1.0;
-      cost(i, t) = p.known ? weight * (TimeFor(p, c, pic.targets[static_cast<std::size_t>(t + 1)]) + (p.fallen ? k.fallen_penalty_s : 0.0)) : k.absent_cost_s;
+      cost(i, t) = p.known ? weight * (TimeFor(p, c, pic.targets[static_cast<std::size_t>(t + 1)]) + (p.fallen ? k.fallen_penalty_s : 0.0)) : 0.0;
     }
   }
-  const Assignment a = AssignRolesWithHysteresis(cost, memory.assignment, k.assignment_hysteresis_s);
-  memory.assignment = a.target_of;
+  // The last assignment in this cycle's rows and columns: each player's last target by its identity.
+  std::vector<int> previous(static_cast<std::size_t>(kFieldPlayers - 1), -1);
+  for (int i = 0; i < kFieldPlayers - 1; ++i) {
+    const int last = memory.target_key[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])];
+    for (int t = 0; t < kFieldPlayers - 1; ++t) {
+      if (key[static_cast<std::size_t>(t + 1)] == last) previous[static_cast<std::size_t>(i)] = t;
+    }
+  }
+  // Who has no target among this cycle's (the old ball player, one whose marker is gone) takes the
+  // free ones in order, so that the last assignment is a whole one to compare with.
+  std::vector<char> taken(static_cast<std::size_t>(kFieldPlayers - 1), 0);
+  for (const int t : previous) {
+    if (t >= 0) taken[static_cast<std::size_t>(t)] = 1;
+  }
+  for (int& t : previous) {
+    if (t >= 0) continue;
+    for (int f = 0; f < kFieldPlayers - 1; ++f) {
+      if (!taken[static_cast<std::size_t>(f)]) {
+        t = f;
+        taken[static_cast<std::size_t>(f)] = 1;
+        break;
+      }
+    }
+  }
+  const Assignment a = AssignRolesWithHysteresis(cost, previous, k.assignment_hysteresis_s);
+  memory.target_key.fill(-1);
+  memory.target_key[static_cast<std::size_t>(ball_row)] = key[kBallTarget];
+  for (int i = 0; i < kFieldPlayers - 1; ++i) {
+    memory.target_key[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])] = key[static_cast<std::size_t>(a.target_of[static_cast<std::size_t>(i)] + 1)];
+  }
   pic.target_of.fill(-1);
-  if (ball_row >= 0) pic.target_of[static_cast<std::size_t>(ball_row)] = kBallTarget;
+  pic.target_of[static_cast<std::size_t>(ball_row)] = kBallTarget;
   for (int i = 0; i < kFieldPlayers - 1; ++i) pic.target_of[static_cast<std::size_t>(row_player[static_cast<std::size_t>(i)])] = a.target_of[static_cast<std::size_t>(i)] + 1;
   if (w.unum >= 2 && w.unum <= kMaxUniformNumber) pic.my_target = pic.target_of[static_cast<std::size_t>(w.unum - 2)];
-  const int forced = pic.situation == Situation::kOurKickOff ? team.kickoff_taker : 0;
+  const int forced = pic.situation == Situation::kOurKickOff && ball_row == taker_row ? team.kickoff_taker : 0;
   pic.plays_ball = pic.my_target == kBallTarget && pic.situation != Situation::kTheirSetPiece && pic.situation != Situation::kTheirKickOff;
   // Beliefs differ between team-mates: one who sees another already at the ball leaves it to it and
   // supports instead.
@@ -280,16 +317,16 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
 Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture) {
   const DecisionContext& d = c.decision;
   const PlayMode mode = w.game.play_mode;
+  if (mode != memory.mode) {
+    memory.mode = mode;
+    memory.mode_since_s = w.server_time_s;
+  }
   if (mode == PlayMode::kGameOver || BeamAllowed(mode) || w.self.lost || !w.ball.known) {
     Intent i;  // stand; scan for landmarks and the ball when lost
     i.watch_ball = !(w.self.lost || !w.ball.known);
     return i;
   }
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
-  if (mode != memory.mode) {
-    memory.mode = mode;
-    memory.mode_since_s = w.server_time_s;
-  }
   if (w.unum == kGoalieUniformNumber) return Goalie(w, c);
   const TeamPicture pic = Picture(w, c, memory);
   if (picture) *picture = pic;

@@ -160,5 +160,17 @@ TEST(PathPlannerTest, AKeptPathIsReusedUntilSomethingStepsOntoIt) {
   EXPECT_TRUE(PathIsFree(r, fresh.waypoints) || fresh.status == PlanStatus::kStartBlocked);
 }
 
+// A blocked start and then no plan in the budget: no path, not the blocked start's status with a
+// straight line through the robots.
+TEST(PathPlannerTest, NoPlanAfterABlockedStartIsNoPath) {
+  std::vector<PathObstacle> ring;
+  for (int k = 0; k < 24; ++k) ring.push_back(Robot(4 + 1.5 * std::cos(k * 0.2618), 1.5 * std::sin(k * 0.2618)));
+  ring.push_back(Robot(-4.0, 0.0));
+  PlanRequest r = Request({-4.1, 0}, {4, 0}, ring);  // we stand in a robot, the goal is walled in
+  r.max_iterations = 300;
+  const PlannedPath p = PlanPath(r);
+  EXPECT_EQ(p.status, PlanStatus::kNoPath) << PlanStatusName(p.status);
+}
+
 }  // namespace
 }  // namespace nomo::strategy

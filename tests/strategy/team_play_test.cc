@@ -240,5 +240,50 @@ TEST_F(TeamPlayTest, AKickIsNeverChosenBeyondTheRobotsReach) {
   }
 }
 
+// A team-mate nobody knows of takes what is left, and does not freeze the others' roles: a player
+// moved next to another spot takes it over.
+TEST_F(TeamPlayTest, AnUnknownTeamMateDoesNotFreezeTheRoles) {
+  field2d::State2d s = Team({-3.0, 2.0});
+  s.robots.erase(s.robots.begin() + 4);  // number 5 is unknown to everyone
+  TeamMemory memory;
+  TeamPicture first, later;
+  (void)Decide(s, 5, PlayMode::kPlayOn, &first, &memory);  // number 7's view (index 5 after the erase)
+  EXPECT_EQ(first.target_of[7 - 2], 0);                    // it plays the ball
+  // Number 11 walks far over to number 8's spot; the two swap.
+  const int spot8 = first.target_of[8 - 2];
+  const Eigen::Vector2d to = first.targets[static_cast<std::size_t>(spot8)];
+  for (auto& r : s.robots) {
+    if (r.unum == 11) r.pose = Pose2(to + Eigen::Vector2d(0.1, 0.0), 0.0);
+  }
+  (void)Decide(s, 5, PlayMode::kPlayOn, &later, &memory);
+  EXPECT_EQ(later.target_of[11 - 2], spot8);
+}
+
+TEST_F(TeamPlayTest, ManyMarkersAndOpponentsDoNotOverrunTheTargets) {
+  TeamConfig team = team_;
+  team.play.markers = 8;
+  std::vector<Eigen::Vector2d> opponents = {{-0.6, 0.0}};
+  for (int k = 0; k < 9; ++k) opponents.emplace_back(-12.0 + k, -4.0 + k);
+  const field2d::State2d s = Team({-1.0, 0.0}, opponents);
+  GameState game;
+  game.play_mode = PlayMode::kPlayOn;
+  const WorldState w = field2d::ToWorldState(s, 3, game);
+  const DecisionContext d{field_, team, limits_, StrategyKind::kPlay};
+  const TeamContext c{d, formations_, set_plays_, model_, 2};
+  TeamMemory memory;
+  const TeamPicture pic = Picture(w, c, memory);
+  std::set<int> targets(pic.target_of.begin(), pic.target_of.end());
+  EXPECT_EQ(targets.size(), 10u);
+  for (const Eigen::Vector2d& t : pic.targets) EXPECT_TRUE(t.allFinite());
+}
+
+TEST_F(TeamPlayTest, AnAbsentKickOffTakerIsReplaced) {
+  field2d::State2d s = Team({0.0, 0.0});
+  s.robots.erase(s.robots.begin() + (team_.kickoff_taker - 1));  // the taker is gone
+  int ball_players = 0;
+  for (std::size_t i = 1; i < s.robots.size(); ++i) ball_players += Decide(s, i, PlayMode::kKickOffLeft).plays_ball;
+  EXPECT_EQ(ball_players, 1);
+}
+
 }  // namespace
 }  // namespace nomo::strategy

@@ -82,9 +82,10 @@ void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode, d
     const Eigen::Vector2d p = truth.ball_in_world_m->head<2>();
     const Eigen::Vector2d v = (p - last_ball_->head<2>()) / dt;
     const double line = last_toucher_->first == Side::kLeft ? settings_.goal_line_x_m : -settings_.goal_line_x_m;
-    const double towards = (line - p.x()) * v.x();  // > 0: moving towards that line
+    const double towards = (line - p.x()) * v.x();  // > 0: moving towards that line (from the field's side)
+    const bool in_field = std::abs(p.x()) < settings_.goal_line_x_m;
     const bool free = (p - last_touch_ball_m_).norm() >= settings_.shot_free_m;
-    if (free && towards > 0.0 && std::abs(line - p.x()) < settings_.shot_range_m && v.norm() >= settings_.shot_min_speed_m_s) {
+    if (free && in_field && towards > 0.0 && std::abs(line - p.x()) < settings_.shot_range_m && v.norm() >= settings_.shot_min_speed_m_s) {
       const double y_at_line = p.y() + v.y() * (line - p.x()) / v.x();
       if (std::abs(y_at_line) < settings_.goal_half_width_m + settings_.shot_post_margin_m) {
         ++shots_[last_toucher_->first == Side::kLeft ? 0 : 1];

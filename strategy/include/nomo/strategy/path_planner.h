@@ -104,6 +104,7 @@ class PathKeeper {
   double switch_margin_;  // a fraction of the kept path's length
   int since_review_ = 0;
   PlannedPath path_;
+  Eigen::Vector2d goal_m_ = Eigen::Vector2d::Zero();  // the goal the kept path was planned for
   bool valid_ = false;
   int plans_ = 0, reuses_ = 0;
 };

@@ -30,7 +30,6 @@ struct TeamPlayConfig {
   double stale_penalty_per_s = 0.0;
   double ball_hysteresis_s = 0.8;  // who played the ball last keeps it unless another is this much sooner
   double claim_max_age_s = 0.5;  // a team-mate's "I play the ball" counts this long (each speaks every 0.44 s)  // a team-mate's time to the ball counts this much more per second of its belief's age
-  double absent_cost_s = 60.0;  // a team-mate nobody has seen or heard of: it takes whatever is left
   // The supporter stands this far from the ball, behind it (towards our goal) and to the side with
   // more room.
   double support_behind_m = 1.5;

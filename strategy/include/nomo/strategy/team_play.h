@@ -48,8 +48,10 @@ Result<SetPlays> LoadSetPlays(const std::string& file);
 
 // What the team strategy remembers from cycle to cycle (the caller keeps it).
 struct TeamMemory {
-  int ball_player = 0;           // who played the ball last cycle (uniform number; 0: nobody)
-  std::vector<int> assignment;  // the last assignment of the other nine
+  int ball_player = 0;  // who played the ball last cycle (uniform number; 0: nobody)
+  // The last assignment: each field player's (uniform number - 2) target by its identity (a spot's
+  // index, or 100 + the rank of a ball, support, lurker or marker target), -1 for none.
+  std::array<int, kFormationSpots> target_key{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
   bool attacking = false;
   BallAction::Kind last_action = BallAction::Kind::kDribble;  // the ball player's last choice
   Eigen::Vector2d last_target_m = Eigen::Vector2d::Constant(1e9);
