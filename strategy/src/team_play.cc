@@ -65,6 +65,21 @@ double TimeFor(const FieldPlayer& p, const TeamContext& c, const Eigen::Vector2d
   return (point - p.pose.translation()).norm() / std::max(type.max_forward_m_s, 0.05);
 }
 
+// The ball in our penalty area within the goalie's clearing distance of it (as the goalie decides to
+// clear, seen or heard of just now): the goalie's to play.
+bool GoalieHasIt(const WorldState& w, const DecisionContext& d) {
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  const bool in_area = ball.x() < -d.field.HalfLength() + d.field.penalty_length_m && std::abs(ball.y()) < d.field.PenaltyAreaHalfWidth();
+  if (!in_area) return false;
+  for (const PlayerState& p : w.teammates) {
+    if (p.unum == kGoalieUniformNumber && !p.fallen && p.age_s <= d.team.play.yield_max_age_s &&
+        (p.position_in_team_m - ball).norm() < d.team.goalie_clear_distance_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // A team-mate already at the ball, clearly nearer to it than we are: seen or heard just now, standing.
 bool TeamMateAtBall(const WorldState& w, const TeamPlayConfig& k) {
   const double mine = (w.ball.position_in_team_m - w.self.pose_in_team.translation()).norm();
@@ -305,8 +320,8 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   const int forced = pic.situation == Situation::kOurKickOff && ball_row == taker_row ? team.kickoff_taker : 0;
   pic.plays_ball = pic.my_target == kBallTarget && pic.situation != Situation::kTheirSetPiece && pic.situation != Situation::kTheirKickOff;
   // Beliefs differ between team-mates: one who sees another already at the ball leaves it to it and
-  // supports instead.
-  if (pic.plays_ball && forced == 0 && TeamMateAtBall(w, k)) {
+  // supports instead; so does one who sees the goalie about to clear it from our area.
+  if (pic.plays_ball && forced == 0 && (TeamMateAtBall(w, k) || GoalieHasIt(w, c.decision))) {
     pic.plays_ball = false;
     pic.my_target = kSupportTarget;
     memory.ball_player = 0;

@@ -285,5 +285,17 @@ TEST_F(TeamPlayTest, AnAbsentKickOffTakerIsReplaced) {
   EXPECT_EQ(ball_players, 1);
 }
 
+// The ball in our area next to the goalie: the goalie clears it, and no field player goes for it too.
+TEST_F(TeamPlayTest, TheGoalieClearsAloneInItsArea) {
+  field2d::State2d s = Team({-14.0, 1.0});
+  s.robots[0].pose = Pose2(-14.2, 0.2, 0.0);  // the goalie, 0.8 m from the ball
+  int field_players = 0;
+  for (std::size_t i = 1; i < 11; ++i) field_players += Decide(s, i, PlayMode::kPlayOn).plays_ball;
+  EXPECT_EQ(field_players, 0);
+  const Intent g = Decide(s, 0, PlayMode::kPlayOn);
+  EXPECT_TRUE(g.plays_ball);
+  EXPECT_EQ(g.kind, Intent::Kind::kKick);
+}
+
 }  // namespace
 }  // namespace nomo::strategy
