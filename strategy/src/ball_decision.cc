@@ -116,6 +116,33 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
   if (can_kick) {
     field2d::State2d s = now;
     AdvanceOpponents(s, model, setup_s);
+    // The receiver's shot after a pass: its type's kick from where the ball stops, aimed at the goal's
+    // centre, with its direction spread, after the ball's roll and the receiver's own line-up.
+    const auto ChainShot = [&](const field2d::State2d& before, const field2d::RolloutResult& pass, int receiver_unum) {
+      field2d::State2d after = before;
+      after.ball.position_m = pass.ball_end_m;
+      after.ball.velocity_m_s.setZero();
+      int type = 0;
+      for (auto it = after.robots.begin(); it != after.robots.end(); ++it) {
+        if (it->side == Side::kLeft && it->unum == receiver_unum) {
+          type = it->type;
+          after.robots.erase(it);  // it kicks: not one of those who reach the ball
+          break;
+        }
+      }
+      const field2d::RobotTypeModel& kicker = field2d::TypeOf(model, type);
+      AdvanceOpponents(after, model, pass.ball_end_s + (c.kick_setup_s > 0.0 ? c.kick_setup_s : kicker.kick_lineup_s));
+      const Eigen::Vector2d from = pass.ball_end_m, goal(field.HalfLength(), 0.0);
+      if (OpponentTime(after, model, from) < c.kick_safety_s) return -1.0;  // they are there first
+      const double dir = std::atan2(goal.y() - from.y(), goal.x() - from.x());
+      const double lo = std::atan2(-field.goal_width_m / 2.0 - from.y(), goal.x() - from.x());
+      const double hi = std::atan2(field.goal_width_m / 2.0 - from.y(), goal.x() - from.x());
+      const double sd = std::max(kicker.kick_direction_sd_rad, 1e-3);
+      const double on_target = Phi((hi - dir) / sd) - Phi((lo - dir) / sd);
+      const field2d::RolloutResult shot = judge.Kick(after, type, dir);
+      const double v = judge.Outcome(after, shot, nullptr);
+      return on_target * v + (1.0 - on_target) * std::min(v, 0.0);
+    };
     const auto add_kick = [&](BallAction::Kind kind, const Eigen::Vector2d& aim, double on_target) {
       const Eigen::Vector2d d = aim - ball;
       if (d.norm() < 1e-6) return;
@@ -124,6 +151,9 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
       const field2d::RolloutResult r = judge.Kick(s, robot_type, dir);
       double value = judge.Outcome(s, r, &receiver);
       if (kind == BallAction::Kind::kShot) value = on_target * value + (1.0 - on_target) * std::min(value, 0.0);
+      // A pass that reaches a team-mate is worth at least the shot it then has (a two-step chain): its
+      // kick at the goal's centre from where the ball ends, the opponents closer by then.
+      if (kind == BallAction::Kind::kPass && receiver != 0 && !r.goal_for) value = std::max(value, c.chain_discount * ChainShot(s, r, receiver));
       // Safe: a goal, or the ball to one of ours (or to nobody, for a clearance).
       const bool safe = r.goal_for ? *r.goal_for == Side::kLeft : !r.out && (receiver != 0 || (kind == BallAction::Kind::kClear && !r.first_robot));
       out.push_back({kind, aim, receiver, value, safe});

@@ -75,6 +75,7 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   b.dribble_horizon_s = bd.Double("dribble_horizon_s", 0.1, 30.0, b.dribble_horizon_s);
   b.dribble_speed_fraction = bd.Double("dribble_speed_fraction", 0.05, 1.0, b.dribble_speed_fraction);
   b.lead_m = bd.Double("lead_m", 0.0, 5.0, b.lead_m);
+  b.chain_discount = bd.Double("chain_discount", 0.0, 1.0, b.chain_discount);
   b.clear_max_x_m = bd.Double("clear_max_x_m", -15.0, 15.0, b.clear_max_x_m);
   b.kick_setup_s = bd.Double("kick_setup_s", 0.0, 60.0, b.kick_setup_s);
   b.kick_safety_s = bd.Double("kick_safety_s", 0.0, 30.0, b.kick_safety_s);

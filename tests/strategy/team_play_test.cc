@@ -297,5 +297,34 @@ TEST_F(TeamPlayTest, TheGoalieClearsAloneInItsArea) {
   EXPECT_EQ(g.kind, Intent::Kind::kKick);
 }
 
+// Pass then shot: out of shooting range, with a free team-mate within a kick of the ball and in range
+// of an open goal, the pass (for the shot it sets up) beats every dribble.
+TEST_F(TeamPlayTest, APassThatSetsUpAShotIsChosen) {
+  field2d::State2d s;
+  const double reach = field2d::TypeOf(model_, 0).kick_distance_m;
+  // The ball a kick and a half from the goal, off to the side; the team-mate a kick away, within a
+  // kick of the goal mouth.
+  s.ball.position_m = Eigen::Vector2d(15.0 - 1.6 * reach, 1.5);
+  s.robots.push_back({Side::kLeft, 9, 0, Pose2(s.ball.position_m - Eigen::Vector2d(0.3, 0.0), 0.0)});
+  s.robots.push_back({Side::kLeft, 10, 0, Pose2(15.0 - 0.75 * reach, 0.3, kPi)});
+  s.robots.push_back({Side::kRight, 5, 0, Pose2(-10.0, 0.0, kPi)});
+  const std::vector<BallAction> a = Actions(s, 0);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a.front().kind, BallAction::Kind::kPass) << BallActionName(a.front().kind) << " " << a.front().value;
+  EXPECT_EQ(a.front().receiver_unum, 10);
+  EXPECT_GT(a.front().value, 0.5);
+  // Without the chain the same pass is worth only where it ends, less than the shot it sets up.
+  TeamConfig no_chain = team_;
+  no_chain.ball.chain_discount = 0.0;
+  GameState game;
+  game.play_mode = PlayMode::kPlayOn;
+  const std::vector<BallAction> b = ScoreBallActions(field2d::ToWorldState(s, 0, game), field_, no_chain, model_, 0);
+  double best_pass = -1e9;
+  for (const BallAction& x : b) {
+    if (x.kind == BallAction::Kind::kPass) best_pass = std::max(best_pass, x.value);
+  }
+  EXPECT_LT(best_pass, a.front().value - 0.005);
+}
+
 }  // namespace
 }  // namespace nomo::strategy

@@ -3,7 +3,7 @@
 // (to each team-mate's feet and led ahead of it), dribbles (in several directions) and clearances,
 // each scored by a field2d rollout (who reaches the ball first, where it ends) and a value of the field
 // position, and the best taken. A pass is also worth the shot its receiver would have from there (a
-// two-step chain). A kick is only a candidate as far as the robot's measured kick can send the ball,
+// two-step chain: a second rollout, the receiver's kick at the goal from where the pass ends). A kick is only a candidate as far as the robot's measured kick can send the ball,
 // and only when no opponent reaches the ball before the kick would be off (its measured line-up).
 
 #include <cstdint>

@@ -60,6 +60,7 @@ struct BallDecisionConfig {
   double dribble_horizon_s = 3.0;      // a dribble is judged where it takes the ball in this long
   double dribble_speed_fraction = 0.7; // of the type's top speed
   double lead_m = 1.0;                 // a led pass aims this far ahead of the receiver, towards their goal
+  double chain_discount = 0.9;         // a pass is worth at least this times the receiver's shot from where it ends
   double clear_max_x_m = -5.0;         // clearances are candidates with the ball behind this x
   double kick_setup_s = 0.0;           // 0: the type's measured line-up time
   double kick_safety_s = 1.0;          // an opponent this much later than the kick is off still counts as a threat
