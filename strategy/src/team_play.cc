@@ -21,7 +21,12 @@ using detail::WithBall;
 constexpr int kFieldPlayers = kFormationSpots;  // uniform numbers 2-11
 constexpr int kBallTarget = 0, kSupportTarget = 1;
 constexpr double kMirrorBeyondM = 1.0;
-constexpr int kSpecialKey = 100;  // the identities of the ball, support, lurker and marker targets: 100 + rank  // a set play is mirrored for a ball this far right of the middle
+constexpr int kSpecialKey = 100;
+// The goalie clears from at least this far on the goal's side of the ball; its spot keeps this gap to
+// a ball near the goal and stays at least this far out.
+constexpr double kGoalieBehindBallM = 0.1;
+constexpr double kGoalieBallGapM = 0.35;
+constexpr double kGoalieMinOutM = 0.15;  // the identities of the ball, support, lurker and marker targets: 100 + rank  // a set play is mirrored for a ball this far right of the middle
 
 // Where each field player is believed to be (rows: uniform numbers 2-11); nullopt if nobody knows.
 struct FieldPlayer {
@@ -133,13 +138,19 @@ Intent Goalie(const WorldState& w, const TeamContext& c) {
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   const Eigen::Vector2d goal(-d.field.HalfLength(), 0.0);
   const bool in_area = ball.x() < -d.field.HalfLength() + d.field.penalty_length_m && std::abs(ball.y()) < d.field.PenaltyAreaHalfWidth();
-  const double dist = (ball - w.self.pose_in_team.translation()).norm();
-  if (in_area && dist < d.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
+  const Eigen::Vector2d me = w.self.pose_in_team.translation();
+  const double dist = (ball - me).norm();
+  // Clear from the goal's side of the ball only: walking round a ball between us and the goal line
+  // pushes it in. Until then, the spot below (between the ball and the goal) is walked to round it.
+  const bool goal_side = me.x() < ball.x() - kGoalieBehindBallM;
+  if (in_area && goal_side && dist < d.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
     return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? d.team.goalie_clear_y_m : -d.team.goalie_clear_y_m));
   }
-  // On the line from the goal centre to the ball, goalie_out_m out, within the posts.
+  // On the line from the goal centre to the ball, goalie_out_m out (nearer for a ball nearer than
+  // that: always between it and the goal), within the posts.
   const Eigen::Vector2d to_ball = ball - goal;
-  Eigen::Vector2d spot = goal + (to_ball.norm() > 1e-6 ? to_ball.normalized() : Eigen::Vector2d(1.0, 0.0)) * c.decision.team.play.goalie_out_m;
+  const double out = std::clamp(to_ball.norm() - kGoalieBallGapM, kGoalieMinOutM, c.decision.team.play.goalie_out_m);
+  Eigen::Vector2d spot = goal + (to_ball.norm() > 1e-6 ? to_ball.normalized() : Eigen::Vector2d(1.0, 0.0)) * out;
   const double y_max = d.field.goal_width_m * d.team.goalie_max_fraction;
   spot.y() = std::clamp(spot.y(), -y_max, y_max);
   spot.x() = std::max(spot.x(), goal.x() + 0.2);

@@ -326,5 +326,16 @@ TEST_F(TeamPlayTest, APassThatSetsUpAShotIsChosen) {
   EXPECT_LT(best_pass, a.front().value - 0.005);
 }
 
+// A ball between the goalie and its goal line: the goalie does not kick it from there (walking round
+// it would push it in) but goes between it and the goal first.
+TEST_F(TeamPlayTest, TheGoalieGetsBetweenTheBallAndTheGoalBeforeClearing) {
+  field2d::State2d s = Team({-14.5, 0.3});
+  s.robots[0].pose = Pose2(-13.6, 0.3, kPi);  // out in front of the ball
+  const Intent g = Decide(s, 0, PlayMode::kPlayOn);
+  ASSERT_EQ(g.kind, Intent::Kind::kGoTo);
+  EXPECT_LT(g.target_in_team.x(), -14.5);  // nearer the goal line than the ball
+  EXPECT_GT(g.target_in_team.x(), -15.0);
+}
+
 }  // namespace
 }  // namespace nomo::strategy
