@@ -146,11 +146,18 @@ Intent Goalie(const WorldState& w, const TeamContext& c) {
   if (in_area && goal_side && dist < d.team.goalie_clear_distance_m && w.game.play_mode == PlayMode::kPlayOn) {
     return WithBall(Intent::Kind::kKick, Eigen::Vector2d(0.0, ball.y() >= 0 ? d.team.goalie_clear_y_m : -d.team.goalie_clear_y_m));
   }
-  // On the line from the goal centre to the ball, goalie_out_m out (nearer for a ball nearer than
-  // that: always between it and the goal), within the posts.
+  // On its line goalie_line_offset_m in front of the goal, where the line from the goal centre to the
+  // ball crosses it (a goalie further back, in the goal mouth, is where a touch scores for them); for
+  // a ball nearer the goal line than that, between the ball and the goal centre.
   const Eigen::Vector2d to_ball = ball - goal;
-  const double out = std::clamp(to_ball.norm() - kGoalieBallGapM, kGoalieMinOutM, c.decision.team.play.goalie_out_m);
-  Eigen::Vector2d spot = goal + (to_ball.norm() > 1e-6 ? to_ball.normalized() : Eigen::Vector2d(1.0, 0.0)) * out;
+  const double line_x = goal.x() + d.team.goalie_line_offset_m;
+  Eigen::Vector2d spot;
+  if (ball.x() > line_x + kGoalieBallGapM) {
+    spot = Eigen::Vector2d(line_x, ball.y() * (line_x - goal.x()) / (ball.x() - goal.x()));
+  } else {
+    const double out = std::clamp(to_ball.norm() - kGoalieBallGapM, kGoalieMinOutM, c.decision.team.play.goalie_out_m);
+    spot = goal + (to_ball.norm() > 1e-6 ? to_ball.normalized() : Eigen::Vector2d(1.0, 0.0)) * out;
+  }
   const double y_max = d.field.goal_width_m * d.team.goalie_max_fraction;
   spot.y() = std::clamp(spot.y(), -y_max, y_max);
   spot.x() = std::max(spot.x(), goal.x() + 0.2);

@@ -171,13 +171,17 @@ TEST_F(TeamPlayTest, InDefenceMarkersCoverTheOpponentsNearestOurGoal) {
 }
 
 TEST_F(TeamPlayTest, TheGoalieKeepsToTheLineFromTheGoalToTheBall) {
-  const field2d::State2d s = Team({-8.0, 6.0});
-  const Intent g = Decide(s, 0, PlayMode::kPlayOn);
-  ASSERT_EQ(g.kind, Intent::Kind::kGoTo);
-  const Eigen::Vector2d goal(-15.0, 0.0), spot = g.target_in_team.translation();
-  const Eigen::Vector2d a = (spot - goal).normalized(), b = (s.ball.position_m - goal).normalized();
-  EXPECT_GT(a.dot(b), 0.95);
-  EXPECT_LT(std::abs(spot.y()), field_.goal_width_m / 2.0);
+  for (const Eigen::Vector2d& ball : {Eigen::Vector2d(-8.0, 6.0), Eigen::Vector2d(-13.0, -4.0), Eigen::Vector2d(0.0, 0.0)}) {
+    const field2d::State2d s = Team(ball);
+    const Intent g = Decide(s, 0, PlayMode::kPlayOn);
+    ASSERT_EQ(g.kind, Intent::Kind::kGoTo);
+    const Eigen::Vector2d goal(-15.0, 0.0), spot = g.target_in_team.translation();
+    // On its line in front of the goal (never back in the goal mouth), towards the ball, inside the posts.
+    EXPECT_NEAR(spot.x(), goal.x() + team_.goalie_line_offset_m, 1e-9);
+    const Eigen::Vector2d a = (spot - goal).normalized(), b = (s.ball.position_m - goal).normalized();
+    EXPECT_GT(a.dot(b), std::abs(spot.y()) < field_.goal_width_m * team_.goalie_max_fraction - 1e-6 ? 0.999 : 0.5);
+    EXPECT_LT(std::abs(spot.y()), field_.goal_width_m / 2.0);
+  }
 }
 
 TEST_F(TeamPlayTest, AnOpenGoalIsShotAt) {
