@@ -139,6 +139,7 @@ void Plan(benchmark::State& state, nomo::strategy::PlannerKind kind, int iterati
   state.counters["detour_length"] = detours > 0 ? ratio / detours : 0.0;
 }
 BENCHMARK_CAPTURE(Plan, rrt_connect_1, nomo::strategy::PlannerKind::kRRTConnect, 4000, 1);
+BENCHMARK_CAPTURE(Plan, rrt_connect_best_of_2, nomo::strategy::PlannerKind::kRRTConnect, 4000, 2);
 BENCHMARK_CAPTURE(Plan, rrt_connect_best_of_3, nomo::strategy::PlannerKind::kRRTConnect, 4000, 3);
 BENCHMARK_CAPTURE(Plan, rrt_star_500, nomo::strategy::PlannerKind::kRRTStar, 500, 1);
 BENCHMARK_CAPTURE(Plan, rrt_star_2000, nomo::strategy::PlannerKind::kRRTStar, 2000, 1);
