@@ -14,6 +14,10 @@ namespace {
 // A point in the robot's ground frame: x forward, y to the left.
 Eigen::Vector2d InRobot(const Pose2& me, const Eigen::Vector2d& p) { return me.Inverse() * p; }
 
+// A path's intermediate point is walked at from at least this beyond the go-to's far distance (so the
+// go-to walks at speed towards it rather than arriving and stopping).
+constexpr double kCarrotBeyondFarM = 0.1;
+
 }  // namespace
 
 Result<SkillConfig> LoadSkillConfig(const std::string& file) {
@@ -125,7 +129,7 @@ Pose2 Skills::Around(const WorldState& w, const Pose2& target, bool ball_in_way)
     if ((p.waypoints[i] - me).norm() >= k.lookahead_m) {
       // Walk at it, not up to it and stop: a point as far as the go-to walks at speed, in its direction.
       const Eigen::Vector2d d = p.waypoints[i] - me;
-      return Pose2(me + d.normalized() * std::max(d.norm(), config_.far_m + 0.1), std::atan2(d.y(), d.x()));
+      return Pose2(me + d.normalized() * std::max(d.norm(), config_.far_m + kCarrotBeyondFarM), std::atan2(d.y(), d.x()));
     }
   }
   return target;

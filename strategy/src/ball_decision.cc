@@ -9,12 +9,20 @@
 namespace nomo::strategy {
 namespace {
 
+// The values of outcomes that are not a position: losing the ball costs kLossValue more than the
+// danger where it goes; a ball nobody reaches is worth kLooseBallShare of its position.
+constexpr double kLossValue = 0.1;
+constexpr double kLooseBallShare = 0.5;
+// Clearances aim this far, upfield and kClearSpreadRad to either side.
+constexpr double kClearAimM = 5.0;
+constexpr double kClearSpreadRad = 0.8;
+
 // The normal distribution's cumulative probability.
 double Phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
 // The world of the decision in the team frame (we are the left team there): the team-mates of their
 // types and the opponents, without the kicker (it stands in its kick while the ball rolls).
-field2d::State2d TeamFrameState(const WorldState& w, const TeamConfig& team, double max_age_s) {
+field2d::State2d TeamFrameState(const WorldState& w, const TeamConfig& team, const field2d::Field2dModel& model, double max_age_s) {
   field2d::State2d s;
   s.time_s = w.server_time_s;
   s.ball.position_m = w.ball.position_in_team_m;
@@ -28,8 +36,8 @@ field2d::State2d TeamFrameState(const WorldState& w, const TeamConfig& team, dou
     if (p.age_s > max_age_s) continue;
     const Eigen::Vector2d to_ball = s.ball.position_m - p.position_in_team_m;
     field2d::Robot2d r{Side::kRight, p.unum, 0, Pose2(p.position_in_team_m, p.heading_in_team_rad.value_or(std::atan2(to_ball.y(), to_ball.x())))};
-    // A fallen opponent gets up first (type 0's measured get-up).
-    r.fallen_s = p.fallen ? 1.0 : 0.0;
+    // A fallen opponent gets up first (type 0's measured get-up: their types are unknown).
+    r.fallen_s = p.fallen ? field2d::TypeOf(model, 0).getup_s : 0.0;
     s.robots.push_back(r);
   }
   return s;
@@ -70,13 +78,13 @@ struct Judge {
   // The value of a kick's outcome: a goal, the ball out, or the ball to whoever is there first.
   double Outcome(const field2d::State2d& s, const field2d::RolloutResult& r, int* receiver) const {
     if (r.goal_for) return *r.goal_for == Side::kLeft ? 1.0 : -1.0;
-    if (r.out) return -0.1 - Danger(r.ball_end_m, field, config);
+    if (r.out) return -kLossValue - Danger(r.ball_end_m, field, config);
     if (r.first_robot && s.robots[static_cast<std::size_t>(*r.first_robot)].side == Side::kLeft) {
       if (receiver) *receiver = s.robots[static_cast<std::size_t>(*r.first_robot)].unum;
       return PositionValue(r.ball_end_m, field, config);
     }
-    if (!r.first_robot) return 0.5 * PositionValue(r.ball_end_m, field, config);  // nobody near: a loose ball
-    return -0.1 - Danger(r.ball_end_m, field, config);
+    if (!r.first_robot) return kLooseBallShare * PositionValue(r.ball_end_m, field, config);  // nobody near: a loose ball
+    return -kLossValue - Danger(r.ball_end_m, field, config);
   }
 
   field2d::RolloutResult Kick(const field2d::State2d& s, int type, double direction_rad) const {
@@ -108,7 +116,7 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
   const field2d::RobotTypeModel& me = field2d::TypeOf(model, robot_type);
   const Judge judge{field, model, c};
-  const field2d::State2d now = TeamFrameState(w, team, team.teammate_max_age_s);
+  const field2d::State2d now = TeamFrameState(w, team, model, team.teammate_max_age_s);
 
   // Kicks: only when the kick is off before an opponent is at the ball.
   const double setup_s = c.kick_setup_s > 0.0 ? c.kick_setup_s : me.kick_lineup_s;
@@ -180,7 +188,7 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
     }
     // Clearances from our end: upfield, and towards either touch line.
     if (ball.x() < c.clear_max_x_m) {
-      for (const double a : {-0.8, 0.0, 0.8}) add_kick(BallAction::Kind::kClear, ball + 5.0 * Eigen::Vector2d(std::cos(a), std::sin(a)), 1.0);
+      for (const double a : {-kClearSpreadRad, 0.0, kClearSpreadRad}) add_kick(BallAction::Kind::kClear, ball + kClearAimM * Eigen::Vector2d(std::cos(a), std::sin(a)), 1.0);
     }
   }
 
@@ -202,7 +210,7 @@ std::vector<BallAction> ScoreBallActions(const WorldState& w, const FieldGeometr
     // stands) and the dribble's direction.
     const Eigen::Vector2d approach = ball - w.self.pose_in_team.translation();
     const double around = approach.norm() > 1e-6 ? std::abs(AngleDifference(std::atan2(approach.y(), approach.x()), a)) : 0.0;
-    const double value = keep * PositionValue(end, field, c) + (1.0 - keep) * (-0.1 - Danger(ball, field, c)) - c.reposition_per_rad * around;
+    const double value = keep * PositionValue(end, field, c) + (1.0 - keep) * (-kLossValue - Danger(ball, field, c)) - c.reposition_per_rad * around;
     out.push_back({BallAction::Kind::kDribble, end, 0, value, keep >= 0.5});
   }
   if (out.empty()) out.push_back({BallAction::Kind::kDribble, Eigen::Vector2d(field.HalfLength(), 0.0), 0, -1.0, false});

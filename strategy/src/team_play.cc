@@ -25,6 +25,15 @@ constexpr int kSpecialKey = 100;
 // The goalie clears from at least this far on the goal's side of the ball; its spot keeps this gap to
 // a ball near the goal and stays at least this far out.
 constexpr double kGoalieBehindBallM = 0.1;
+constexpr double kGoalieMinFromLineM = 0.2;  // and never nearer its goal line than this
+// Support and lurker spots stay this far outside our penalty area and this far inside their goal line.
+constexpr double kOutsideAreaM = 0.3;
+constexpr double kInsideGoalLineM = 0.5;
+// An opponent this near the ball is the ball player's to face, not a marker's.
+constexpr double kMarkNotNearBallM = 1.5;
+// At their set pieces the ball's target (the wall) stands this far towards our goal before the
+// legal distance is applied.
+constexpr double kWallBackM = 0.1;
 constexpr double kGoalieBallGapM = 0.35;
 constexpr double kGoalieMinOutM = 0.15;  // the identities of the ball, support, lurker and marker targets: 100 + rank  // a set play is mirrored for a ball this far right of the middle
 
@@ -129,7 +138,7 @@ Eigen::Vector2d OnBallSide(const Eigen::Vector2d& ball, const Eigen::Vector2d& o
 Eigen::Vector2d SupportSpot(const Eigen::Vector2d& ball, const FieldGeometry& field, const TeamPlayConfig& k) {
   const double side = ball.y() > 0.0 ? -1.0 : 1.0;  // towards the middle
   Eigen::Vector2d s(ball.x() - k.support_behind_m, ball.y() + side * k.support_side_m);
-  s.x() = std::clamp(s.x(), -field.HalfLength() + field.penalty_length_m + 0.3, field.HalfLength() - 0.5);
+  s.x() = std::clamp(s.x(), -field.HalfLength() + field.penalty_length_m + kOutsideAreaM, field.HalfLength() - kInsideGoalLineM);
   return s;
 }
 
@@ -160,7 +169,7 @@ Intent Goalie(const WorldState& w, const TeamContext& c) {
   }
   const double y_max = d.field.goal_width_m * d.team.goalie_max_fraction;
   spot.y() = std::clamp(spot.y(), -y_max, y_max);
-  spot.x() = std::max(spot.x(), goal.x() + 0.2);
+  spot.x() = std::max(spot.x(), goal.x() + kGoalieMinFromLineM);
   Intent i = GoTo(spot, HeadingTo(spot, ball));
   return i;
 }
@@ -208,7 +217,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   if ((pic.situation == Situation::kAttack || pic.situation == Situation::kDefence) && k.lurk_ahead_m > 0.0) {
     // Ahead of the ball, where a ball squeezed out of a scramble towards their goal goes.
     const double side = ball.y() > 0.0 ? -1.0 : 1.0;
-    Eigen::Vector2d s(std::min(ball.x() + k.lurk_ahead_m, field.HalfLength() - field.penalty_length_m - 0.3), ball.y() + side * k.lurk_side_m);
+    Eigen::Vector2d s(std::min(ball.x() + k.lurk_ahead_m, field.HalfLength() - field.penalty_length_m - kOutsideAreaM), ball.y() + side * k.lurk_side_m);
     special.push_back(s);
     names.push_back("lurker");
   }
@@ -217,7 +226,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     std::vector<std::pair<double, Eigen::Vector2d>> threats;
     for (const PlayerState& o : w.opponents) {
       if (o.age_s > c.decision.team.teammate_max_age_s || o.position_in_team_m.x() > k.mark_max_x_m) continue;
-      if ((o.position_in_team_m - ball).norm() < 1.5) continue;
+      if ((o.position_in_team_m - ball).norm() < kMarkNotNearBallM) continue;
       const Eigen::Vector2d goal(-field.HalfLength(), 0.0);
       threats.emplace_back((o.position_in_team_m - goal).norm(), o.position_in_team_m + (goal - o.position_in_team_m).normalized() * k.marker_gap_m);
     }
@@ -255,7 +264,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   }
   if (pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff) {
     // Every target the legal distance off the ball; the ball's becomes the wall between it and our goal.
-    pic.targets[kBallTarget] += Eigen::Vector2d(-0.1, 0.0);
+    pic.targets[kBallTarget] += Eigen::Vector2d(-kWallBackM, 0.0);
     for (Eigen::Vector2d& t : pic.targets) t = AwayFromBall(t, ball, c.set_plays.their_distance_m);
     pic.role_names[kBallTarget] = "wall";
   }
