@@ -280,6 +280,14 @@ PlannedPath PlanOnce(const PlanRequest& request, PlannerCache* cache) {
 
 }  // namespace
 
+PlannedPath PathKeeper::PlanOneSeed(const PlanRequest& request) {
+  PlanRequest r = request;
+  r.attempts = 1;
+  r.seed = next_seed_++;
+  ++plans_;
+  return PlanPath(r);
+}
+
 const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
   if (valid_ && path_.waypoints.size() >= 2 && (goal_m_ - request.goal_m).norm() < goal_tolerance_m_ && path_.status != PlanStatus::kNoPath) {
     // Drop the waypoints we have passed (the nearest segment's start), start from where we are.
@@ -304,10 +312,19 @@ const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
       double length = 0.0;
       for (std::size_t i = 1; i < kept.size(); ++i) length += (kept[i] - kept[i - 1]).norm();
       bool keep = true;
-      if (++since_review_ >= review_every_) {
+      // A straight path cannot get shorter: no more seeds for it.
+      const bool straight = path_.status == PlanStatus::kStraight;
+      if (!straight && seeds_left_ > 0) {
+        // The goal's remaining seeds, one a cycle: any shorter path is taken.
+        --seeds_left_;
+        PlannedPath fresh = PlanOneSeed(request);
+        if (fresh.status != PlanStatus::kNoPath && fresh.length_m < length) {
+          path_ = std::move(fresh);
+          keep = false;
+        }
+      } else if (!straight && ++since_review_ >= review_every_) {
         since_review_ = 0;
-        PlannedPath fresh = PlanPath(request);
-        ++plans_;
+        PlannedPath fresh = PlanOneSeed(request);
         if (fresh.status != PlanStatus::kNoPath && fresh.length_m < length * (1.0 - switch_margin_)) {
           path_ = std::move(fresh);
           keep = false;
@@ -322,10 +339,12 @@ const PlannedPath& PathKeeper::Update(const PlanRequest& request) {
     }
   }
   since_review_ = 0;
-  path_ = PlanPath(request);
+  // The seeds go on from the last plan's (a goal with no path in one seed's budget gets another).
+  if (!valid_) next_seed_ = request.seed;
+  seeds_left_ = std::max(request.attempts, 1) - 1;
+  path_ = PlanOneSeed(request);
   goal_m_ = request.goal_m;
   valid_ = true;
-  ++plans_;
   return path_;
 }
 

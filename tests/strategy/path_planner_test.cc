@@ -144,6 +144,7 @@ TEST(PathPlannerTest, EveryRandomSituationWithAFreePathIsSolved) {
 TEST(PathPlannerTest, AKeptPathIsReusedUntilSomethingStepsOntoIt) {
   PathKeeper keeper;
   PlanRequest r = Request({-3, 0}, {3, 0}, {Robot(0, -0.6), Robot(0, 0), Robot(0, 0.6)});
+  r.attempts = 1;  // no more seeds tried in the cycles after the plan
   const std::vector<Eigen::Vector2d> first = keeper.Update(r).waypoints;
   EXPECT_EQ(keeper.plans(), 1);
   // Walking along it a little: the same path, from where we are.
@@ -158,6 +159,32 @@ TEST(PathPlannerTest, AKeptPathIsReusedUntilSomethingStepsOntoIt) {
   const PlannedPath& fresh = keeper.Update(r);
   EXPECT_EQ(keeper.plans(), 2);
   EXPECT_TRUE(PathIsFree(r, fresh.waypoints) || fresh.status == PlanStatus::kStartBlocked);
+}
+
+// The best of three seeds, one seed a cycle: each update runs the planner at most once, and after
+// three the kept path is as short as the best of the three planned at once.
+TEST(PathPlannerTest, AKeeperTriesOneSeedACycleAndKeepsTheShortest) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    PlanRequest r = Request({-5, jitter(rng)}, {5, jitter(rng)});
+    for (int k = 0; k < 7; ++k) r.obstacles.push_back(Robot(-2.0 + 0.6 * k + jitter(rng), 2.0 * jitter(rng)));
+    r.seed = static_cast<std::uint64_t>(trial + 1);
+    r.max_time_s = 1.0;
+    if (!PointIsFree(r, r.start_m) || !PointIsFree(r, r.goal_m)) continue;
+    const PlannedPath at_once = PlanPath(r);
+    if (at_once.status != PlanStatus::kPlanned) continue;
+    PathKeeper keeper(0.3, 1000);
+    for (int cycle = 1; cycle <= 3; ++cycle) {
+      keeper.Update(r);
+      EXPECT_EQ(keeper.plans(), cycle);
+    }
+    EXPECT_NEAR(keeper.Update(r).length_m, at_once.length_m, 1e-9) << "trial " << trial;
+    EXPECT_EQ(keeper.plans(), 3);  // the seeds are used up; the review is 1000 cycles off
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
 }
 
 // A blocked start and then no plan in the budget: no path, not the blocked start's status with a

@@ -145,6 +145,49 @@ BENCHMARK_CAPTURE(Plan, rrt_star_500, nomo::strategy::PlannerKind::kRRTStar, 500
 BENCHMARK_CAPTURE(Plan, rrt_star_2000, nomo::strategy::PlannerKind::kRRTStar, 2000, 1);
 BENCHMARK_CAPTURE(Plan, lazy_prm_star_kept, nomo::strategy::PlannerKind::kLazyPRMStar, 500, 1);
 
+// The planner as the skills run it: a PathKeeper walked along its path at 0.5 m/s (1 cm a cycle) for
+// 2 s in each situation, the skills' settings (best of three seeds, one a cycle; a review every 10
+// cycles). The time of every cycle's update, the straight-line checks and reuses included, and the
+// kept path's length after the walk over the straight line's from where it started.
+void PlanAsPlayed(benchmark::State& state) {
+  using namespace nomo::strategy;
+  const std::vector<PlanRequest> situations = PlanningSituations();
+  std::vector<double> us;
+  std::size_t i = 0;
+  int planner_runs = 0, cycles = 0, detours = 0;
+  double ratio = 0.0;
+  for (auto _ : state) {
+    PlanRequest r = situations[i++ % situations.size()];
+    r.max_iterations = 2000;
+    r.max_time_s = 0.002;
+    r.attempts = 3;
+    PathKeeper keeper(0.3, 10);
+    const Eigen::Vector2d start = r.start_m;
+    PlanStatus status = PlanStatus::kStraight;
+    for (int c = 0; c < 100; ++c) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const PlannedPath& p = keeper.Update(r);
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (c == 3) status = p.status;
+      if (c == 3 && p.status == PlanStatus::kPlanned) {
+        ++detours;
+        ratio += p.length_m / (r.goal_m - start).norm();
+      }
+      if (p.waypoints.size() >= 2) r.start_m += 0.01 * (p.waypoints[1] - p.waypoints[0]).normalized();
+    }
+    benchmark::DoNotOptimize(status);
+    planner_runs += keeper.plans();
+    cycles += 100;
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["max_us"] = us.back();
+  state.counters["runs_per_cycle"] = static_cast<double>(planner_runs) / cycles;
+  state.counters["detour_length"] = detours > 0 ? ratio / detours : 0.0;
+}
+BENCHMARK(PlanAsPlayed)->Iterations(512);
+
 }  // namespace
 
 BENCHMARK_MAIN();

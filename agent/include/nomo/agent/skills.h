@@ -32,7 +32,7 @@ struct PathConfig {
   int max_iterations = 2000;
   double max_time_s = 0.002;
   double min_velocity_m_s = 0.2;  // a robot tracked slower than this stands (the rest is the track's noise)
-  int attempts = 3;               // plans from this many seeds, the shortest kept
+  int attempts = 3;               // seeds tried for a new path, one a cycle, the shortest kept
   int review_every = 10;          // a kept path is compared with a fresh plan this often (cycles)
 };
 

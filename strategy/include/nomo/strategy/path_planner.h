@@ -86,23 +86,29 @@ class PlannerCache {
 PlannedPath PlanPath(const PlanRequest& request, PlannerCache* cache = nullptr);
 
 // A path kept from cycle to cycle: reused while it stays free and leads to (near) the same goal, the
-// waypoints already passed dropped; planned anew otherwise. Every `review_every` updates a fresh plan
-// is made too, and taken if it is shorter than what is left of the kept one by more than
-// `switch_margin` (so a long first detour does not stick, and two near-equal ways do not flicker).
+// waypoints already passed dropped; planned anew otherwise. A cycle runs at most one RRT-Connect tree
+// (one seed): a new plan is one seed's, and the request's other `attempts - 1` seeds are tried in the
+// cycles after it, the shortest path kept, so the best of `attempts` costs one seed's time per cycle.
+// After that, every `review_every` updates one more seed is tried and its path taken if it is shorter
+// than what is left of the kept one by more than `switch_margin` (so a long first detour does not stick,
+// and two near-equal ways do not flicker).
 class PathKeeper {
  public:
   // `goal_tolerance_m`: a goal moved less than this keeps the path (its last point moves with it).
   explicit PathKeeper(double goal_tolerance_m = 0.3, int review_every = 10, double switch_margin = 0.1)
       : goal_tolerance_m_(goal_tolerance_m), review_every_(review_every), switch_margin_(switch_margin) {}
   const PlannedPath& Update(const PlanRequest& request);
-  int plans() const { return plans_; }
+  int plans() const { return plans_; }  // planner runs (one seed each; straight lines included)
   int reuses() const { return reuses_; }
 
  private:
+  PlannedPath PlanOneSeed(const PlanRequest& request);
   double goal_tolerance_m_;
   int review_every_;
   double switch_margin_;  // a fraction of the kept path's length
   int since_review_ = 0;
+  int seeds_left_ = 0;             // of the request's attempts, not yet tried for this goal
+  std::uint64_t next_seed_ = 0;    // the seed the next run uses
   PlannedPath path_;
   Eigen::Vector2d goal_m_ = Eigen::Vector2d::Zero();  // the goal the kept path was planned for
   bool valid_ = false;
