@@ -48,7 +48,7 @@ set(NOMO_WITH_MPI ${NOMO_WITH_MPI} PARENT_SCOPE)
 target_compile_definitions(nomo-gait-tune PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-gait-tune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-nomo_add_executable(nomo-agent SOURCES nomo-agent/main.cc DEPS nomo::agent nomo::simserver_client CLI11::CLI11)
+nomo_add_executable(nomo-agent SOURCES nomo-agent/main.cc DEPS nomo::agent nomo::bus nomo::simserver_client CLI11::CLI11)
 target_compile_definitions(nomo-agent PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -61,10 +61,17 @@ target_include_directories(nomo_match_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(nomo_match_recorder PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json)
 nomo_target_options(nomo_match_recorder)
 
-nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::match_recorder nomo::simserver_client CLI11::CLI11 nlohmann_json::nlohmann_json)
+nomo_add_executable(nomo-match SOURCES nomo-match/main.cc DEPS nomo::match_recorder nomo::simserver_client nomo::bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(nomo-match PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_dependencies(nomo-match nomo-sim nomo-agent)
+add_dependencies(nomo-match nomo-sim nomo-agent nomo-coach)
+
+# The bus's tools: nomo-bus (proxy, echo, record, replay) and the coach.
+nomo_add_executable(nomo-bus SOURCES nomo-bus/main.cc DEPS nomo::bus CLI11::CLI11)
+set_target_properties(nomo-bus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+nomo_add_executable(nomo-coach SOURCES nomo-coach/main.cc DEPS nomo::coach CLI11::CLI11)
+target_compile_definitions(nomo-coach PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-coach PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # The get-up search's motion encoding (a unit-box point <-> a keyframe motion).
 add_library(nomo_getup_encoding STATIC getup_search/motion_encoding.cc)

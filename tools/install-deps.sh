@@ -23,8 +23,24 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# The reference MCAP reader for the bus's recording test (npm, from its lock file): Node.js and npm
+# from Debian unless the machine has them.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
+
+npm_test_deps() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/bus/mcap_reference"
+  if [ ! -d "$dir/node_modules/@mcap/core" ]; then
+    echo "install-deps: npm ci in $dir"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  npm_test_deps
   exit 0
 fi
 
@@ -43,4 +59,5 @@ echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_test_deps
 echo "install-deps: done"

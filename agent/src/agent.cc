@@ -55,7 +55,11 @@ const Actions& Agent::Step(const Perception& p) {
   const WorldState& w = world_model_->Update(p, attitude, Odometry{motion_status_.forward_m_s, motion_status_.side_m_s});
   const strategy::DecisionContext decision{field_, team_, motion_->Limits(), options_.strategy};
   const strategy::TeamContext team_play{decision, formations_, set_plays_, model2d_, model_.type};
-  const strategy::PlayerContext context{decision, options_.behavior, motion_status_, &team_play};
+  const double plan_age_s = coach_plan_ ? p.server_time_s - coach_plan_->time_s : 1e9;
+  // A plan from the future is a coach of another game (or a clock gone wrong): not followed.
+  follows_plan_ = plan_age_s >= -kCycleSeconds && plan_age_s <= team_.play.plan_max_age_s && w.unum >= 1 &&
+                  coach_plan_->target_m[static_cast<std::size_t>(w.unum)].has_value();
+  const strategy::PlayerContext context{decision, options_.behavior, motion_status_, &team_play, follows_plan_ ? &*coach_plan_ : nullptr};
   intent_ = strategy::PlayerIntent(w, context, memory_);
   if (w.game.play_mode == PlayMode::kPlayOn) {
     const std::int64_t cycle = std::llround(p.server_time_s / kCycleSeconds);

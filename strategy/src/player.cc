@@ -11,7 +11,7 @@ Intent ChallengeIntent(const WorldState& w, const PlayerContext& c, PlayerMemory
   const bool playing = !BeamAllowed(mode) && mode != PlayMode::kGameOver;
   switch (c.behavior) {
     case Behavior::kPlay:
-      if (c.decision.kind == StrategyKind::kPlay && c.team_play) return TeamDecide(w, *c.team_play, m.team);
+      if (c.decision.kind == StrategyKind::kPlay && c.team_play) return TeamDecide(w, *c.team_play, m.team, nullptr, c.plan);
       return Decide(w, c.decision);
     case Behavior::kStand:
       break;

@@ -54,6 +54,7 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   k.fallen_penalty_s = tp.Double("fallen_penalty_s", 0.0, 60.0, k.fallen_penalty_s);
   k.stale_penalty_per_s = tp.Double("stale_penalty_per_s", 0.0, 10.0, k.stale_penalty_per_s);
   k.ball_hysteresis_s = tp.Double("ball_hysteresis_s", 0.0, 30.0, k.ball_hysteresis_s);
+  k.plan_max_age_s = tp.Double("plan_max_age_s", 0.0, 10.0, k.plan_max_age_s);
   k.claim_max_age_s = tp.Double("claim_max_age_s", 0.0, 10.0, k.claim_max_age_s);
   k.support_behind_m = tp.Double("support_behind_m", -10.0, 10.0, k.support_behind_m);
   k.support_side_m = tp.Double("support_side_m", 0.0, 10.0, k.support_side_m);

@@ -356,7 +356,34 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   return pic;
 }
 
-Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture) {
+std::optional<Situation> SituationOfName(const std::string& name) {
+  for (int s = 0; s <= static_cast<int>(Situation::kTheirSetPiece); ++s) {
+    if (name == SituationName(static_cast<Situation>(s))) return static_cast<Situation>(s);
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// The picture a coach's plan gives this robot: its own target, and whether it plays the ball.
+TeamPicture PlanPicture(const WorldState& w, const TeamContext& c, const CoachPlan& plan, TeamMemory& memory) {
+  TeamPicture pic;
+  pic.situation = SituationOfName(plan.situation).value_or(CurrentSituation(w, c, memory.attacking));
+  memory.attacking = pic.situation == Situation::kAttack;
+  const bool theirs = pic.situation == Situation::kTheirSetPiece || pic.situation == Situation::kTheirKickOff;
+  pic.plays_ball = plan.ball_player == w.unum && !theirs;
+  pic.my_target = pic.plays_ball ? kBallTarget : kSupportTarget;
+  pic.targets[static_cast<std::size_t>(kBallTarget)] = w.ball.position_in_team_m;
+  pic.targets[static_cast<std::size_t>(kSupportTarget)] = *plan.target_m[static_cast<std::size_t>(w.unum)];
+  pic.role_names[static_cast<std::size_t>(pic.my_target)] = plan.role[static_cast<std::size_t>(w.unum)].c_str();
+  // Back on its own, this robot goes on from the plan's ball player.
+  memory.ball_player = plan.ball_player;
+  return pic;
+}
+
+}  // namespace
+
+Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture, const CoachPlan* plan) {
   const DecisionContext& d = c.decision;
   const PlayMode mode = w.game.play_mode;
   if (mode != memory.mode) {
@@ -369,9 +396,14 @@ Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory,
     return i;
   }
   const Eigen::Vector2d ball = w.ball.position_in_team_m;
-  if (w.unum == kGoalieUniformNumber) return Goalie(w, c);
-  const TeamPicture pic = Picture(w, c, memory);
+  if (w.unum == kGoalieUniformNumber) {
+    memory.role = "goalie";
+    return Goalie(w, c);
+  }
+  const bool planned = plan && w.unum >= 1 && w.unum <= kMaxUniformNumber && plan->target_m[static_cast<std::size_t>(w.unum)];
+  const TeamPicture pic = planned ? PlanPicture(w, c, *plan, memory) : Picture(w, c, memory);
   if (picture) *picture = pic;
+  memory.role = pic.my_target >= 0 && pic.role_names[static_cast<std::size_t>(pic.my_target)] ? pic.role_names[static_cast<std::size_t>(pic.my_target)] : "";
   if (pic.my_target < 0) return Intent{};
   if (!pic.plays_ball) {
     const Eigen::Vector2d spot = pic.targets[static_cast<std::size_t>(pic.my_target)];
@@ -397,6 +429,16 @@ Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory,
   memory.last_target_m = best.target_m;
   Intent i = WithBall(best.kind == BallAction::Kind::kDribble ? Intent::Kind::kDribble : Intent::Kind::kKick, best.target_m);
   return i;
+}
+
+Result<TeamData> LoadTeamData(const std::string& config_dir, const FieldGeometry& field) {
+  auto formations = LoadFormationSet(config_dir + "/formations", field);
+  if (!formations) return formations.error();
+  auto plays = LoadSetPlays(config_dir + "/setplays.toml");
+  if (!plays) return plays.error();
+  auto model = field2d::LoadField2dModel(config_dir + "/field2d.toml");
+  if (!model) return model.error();
+  return TeamData{*formations, *plays, *model};
 }
 
 Result<SetPlays> LoadSetPlays(const std::string& file) {

@@ -5,6 +5,7 @@ nomo_add_test(nomo_integration_test
     agent_pipeline_test.cc
     localizer_test.cc
     motion_acceptance_test.cc
+    coach_fallback_test.cc
     path_scenario_test.cc
     sprint_test.cc
     team_start_test.cc

@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 
 #include "nomo/agent/agent.h"
+#include "nomo/bus/bus.h"
+#include "nomo/bus/convert.h"
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/tcp_connection.h"
 
@@ -37,6 +39,7 @@ struct Options {
   std::string strategy = "play", behavior = "play", stats_file;
   int connect_attempts = 20;
   int trace_every = 0;
+  std::string bus;  // the team's bus endpoint ("": no bus, the team plays on `say` alone)
 };
 
 // The exit code when the program ends here (--help, bad arguments), nullopt to go on.
@@ -56,6 +59,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
   app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
+  app.add_option("--bus", o.bus, "the team's bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH): publish beliefs, follow the coach's plan");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -116,6 +120,35 @@ void TraceCycle(const nomo::agent::Agent& agent, const nomo::Perception& p) {
                static_cast<int>(r.motion), r.forward_m_s, r.side_m_s, r.turn_rad_s);
 }
 
+// The agent on its team's bus: its belief out every cycle, the coach's latest plan in (latest value
+// only). Off without --bus.
+struct BusLink {
+  std::unique_ptr<nomo::bus::Publisher> publisher;
+  std::unique_ptr<nomo::bus::Subscriber> plans;
+  std::string topic;
+};
+
+std::optional<BusLink> ConnectBus(const Options& o, const std::string& who) {
+  BusLink link;
+  auto pub = nomo::bus::Publisher::Connect(o.bus, o.agent.team_name + "/" + std::to_string(o.agent.unum));
+  if (!pub) {
+    std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), pub.error().message.c_str());
+    return std::nullopt;
+  }
+  nomo::bus::SubscriberOptions so;
+  so.prefixes = {nomo::bus::PlanTopic(o.agent.team_name)};
+  so.conflate = true;
+  auto sub = nomo::bus::Subscriber::Connect(o.bus, so);
+  if (!sub) {
+    std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), sub.error().message.c_str());
+    return std::nullopt;
+  }
+  link.publisher = std::move(pub).value();
+  link.plans = std::move(sub).value();
+  link.topic = nomo::bus::BeliefTopic(o.agent.team_name, o.agent.unum);
+  return link;
+}
+
 // How a run ended, and the agent's think time of every cycle.
 struct RunResult {
   std::vector<double> think_ms;
@@ -124,7 +157,8 @@ struct RunResult {
 };
 
 // The per-cycle pipeline until SIGINT/SIGTERM, the server closes the connection, or a receive or send fails.
-RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace_every, const std::string& who) {
+RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace_every, const std::string& who, BusLink* bus,
+               const std::string& team) {
   RunResult run;
   run.think_ms.reserve(40000);
   bool was_lost = false;
@@ -145,7 +179,16 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
     }
     const nomo::Perception* p = got.perception;
     const auto t0 = std::chrono::steady_clock::now();
+    if (bus) {
+      while (std::optional<nomo::bus::Received> r = bus->plans->Receive(0, p->server_time_s)) {
+        agent.SetCoachPlan(nomo::bus::PlanFromMessage(static_cast<const nomo::bus::TeamPlan&>(*r->message)));
+      }
+    }
     const nomo::Actions& actions = agent.Step(*p);
+    if (bus) {
+      nomo::bus::AgentBelief b = nomo::bus::MakeBelief(agent.world(), agent.intent(), team, agent.robot_type(), agent.role(), agent.follows_plan());
+      bus->publisher->Publish(bus->topic, b, p->server_time_s);
+    }
     run.think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const bool lost = agent.world().self.lost;
     if (lost != was_lost && agent.cycles() > 50) {
@@ -203,7 +246,16 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   const std::unique_ptr<nomo::wire::AgentLink> link = Connect(options, agent->model(), who);
   if (!link) return 1;
-  RunResult run = Play(*agent, *link, options.trace_every, who);
+  std::optional<BusLink> bus;
+  if (!options.bus.empty()) {
+    bus = ConnectBus(options, who);
+    if (!bus) return 2;
+  }
+  RunResult run = Play(*agent, *link, options.trace_every, who, bus ? &*bus : nullptr, options.agent.team_name);
+  if (bus) {
+    std::fprintf(stderr, "nomo-agent %s: bus: %s; plans: %s\n", who.c_str(), nomo::bus::CountersText(bus->publisher->counters()).c_str(),
+                 nomo::bus::CountersText(bus->plans->counters()).c_str());
+  }
   Report(*agent, options, who, run);
   return run.exit_code;
 }

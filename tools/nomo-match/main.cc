@@ -26,6 +26,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "nomo/bus/bus.h"
+#include "nomo/bus/recording.h"
 #include <nlohmann/json.hpp>
 
 #include "nomo/core/play_mode.h"
@@ -100,6 +103,8 @@ struct TeamSpec {
   std::string kind = "nomo";  // nomo | simple | chase | cmd
   std::string name;
   std::string command;        // kind == cmd: run as `sh -c "CMD HOST PORT NAME"`
+  std::string bus;            // the team's bus endpoint ("": none)
+  bool coach = false;         // a nomo-coach on it
 };
 
 struct MatchOptions {
@@ -118,6 +123,9 @@ struct MatchOptions {
   double connect_timeout_s = 20.0;
   std::vector<std::string> agent_args;
   std::string from_log;
+  bool coach = false;      // a coach for every NomoFC team ...
+  std::string coach_only;  // ... or for this side's only
+  bool record_bus = false;
 };
 
 // The exit code when the program ends here (--help, bad arguments), nullopt to go on.
@@ -142,6 +150,9 @@ std::optional<int> ParseOptions(int argc, char** argv, MatchOptions& o) {
   app.add_option("--seed", o.seed, "nomo-sim seed");
   app.add_option("--physics-threads", o.physics_threads, "nomo-sim physics threads")->check(CLI::Range(1, 64));
   app.add_flag("--real-time", o.real_time, "run nomo-sim at 50 Hz instead of sync mode (as fast as the agents allow)");
+  app.add_flag("--coach", o.coach, "run a nomo-coach for every NomoFC team (its agents follow the plan on their team's bus)");
+  app.add_option("--coach-only", o.coach_only, "a coach for this side only")->check(CLI::IsMember({"left", "right"}));
+  app.add_flag("--record-bus", o.record_bus, "record every NomoFC team's bus to OUT/bus.mcap (MCAP, Protobuf schemas embedded)");
   app.add_option("--agent-arg", o.agent_args, "an extra argument for every nomo-agent (repeatable)")->allow_extra_args(false);
   app.add_option("--connect-timeout", o.connect_timeout_s, "seconds to wait for each agent to appear")
       ->check(CLI::Range(1.0, 600.0));
@@ -159,14 +170,84 @@ std::optional<int> ParseOptions(int argc, char** argv, MatchOptions& o) {
 // The teams by --left/--right (or their start commands), named by kind unless named, never both alike.
 std::array<TeamSpec, 2> MakeTeams(const MatchOptions& o) {
   std::array<TeamSpec, 2> teams;
-  teams[0] = {o.left_cmd.empty() ? o.left : "cmd", o.left_name, o.left_cmd};
-  teams[1] = {o.right_cmd.empty() ? o.right : "cmd", o.right_name, o.right_cmd};
+  teams[0] = {o.left_cmd.empty() ? o.left : "cmd", o.left_name, o.left_cmd, "", false};
+  teams[1] = {o.right_cmd.empty() ? o.right : "cmd", o.right_name, o.right_cmd, "", false};
   for (TeamSpec& t : teams) {
     if (t.name.empty()) t.name = t.kind == "chase" ? "NomoChase" : t.kind == "simple" ? "NomoSimple" : t.kind == "cmd" ? "Guest" : "NomoFC";
   }
   if (teams[0].name == teams[1].name) teams[1].name += "2";
+  // A bus for a NomoFC team with a coach or a recorder: in /tmp, named by this process (two matches
+  // on one machine never share one).
+  for (int s = 0; s < 2; ++s) {
+    TeamSpec& t = teams[static_cast<std::size_t>(s)];
+    if (t.kind != "nomo") continue;
+    const char* side = s == 0 ? "left" : "right";
+    t.coach = o.coach || o.coach_only == side;
+    if (t.coach || o.record_bus) t.bus = "ipc:///tmp/nomo-bus-" + std::to_string(getpid()) + "-" + side;
+  }
   return teams;
 }
+
+// --record-bus: every message of the teams' buses into one MCAP file, on its own thread.
+class BusRecorder {
+ public:
+  static nomo::Result<std::unique_ptr<BusRecorder>> Start(const std::array<TeamSpec, 2>& teams, const std::string& path) {
+    std::unique_ptr<BusRecorder> r(new BusRecorder());
+    for (const TeamSpec& t : teams) {
+      if (t.bus.empty()) continue;
+      nomo::bus::SubscriberOptions so;
+      so.check_time = false;
+      so.high_water_mark = 100000;
+      auto sub = nomo::bus::Subscriber::Connect(t.bus, so);
+      if (!sub) return sub.error();
+      r->subscribers_.push_back(std::move(sub).value());
+    }
+    auto rec = nomo::bus::Recorder::Open(path);
+    if (!rec) return rec.error();
+    r->recorder_ = std::move(rec).value();
+    r->path_ = path;
+    r->thread_ = std::thread([p = r.get()] { p->Run(); });
+    return r;
+  }
+  ~BusRecorder() { Stop(); }
+
+  // Stops, closes the file; what was recorded, for the match record.
+  nlohmann::json Stop() {
+    if (thread_.joinable()) {
+      // What is still on its way arrives within moments.
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      stop_ = true;
+      thread_.join();
+      if (auto st = recorder_->Close(); !st && error_.empty()) error_ = st.error().message;
+    }
+    nlohmann::json j = {{"file", path_}, {"messages", recorder_ ? recorder_->messages() : 0}};
+    std::uint64_t dropped = 0;
+    for (const auto& s : subscribers_) dropped += s->counters().dropped();
+    j["dropped"] = dropped;
+    if (!error_.empty()) j["error"] = error_;
+    return j;
+  }
+
+ private:
+  BusRecorder() = default;
+  void Run() {
+    while (!stop_) {
+      bool any = false;
+      for (auto& s : subscribers_) {
+        while (std::optional<nomo::bus::Received> m = s->Receive(0)) {
+          any = true;
+          if (auto st = recorder_->Record(*m); !st && error_.empty()) error_ = st.error().message;
+        }
+      }
+      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  std::vector<std::unique_ptr<nomo::bus::Subscriber>> subscribers_;
+  std::unique_ptr<nomo::bus::Recorder> recorder_;
+  std::string path_, error_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 void InstallSignalHandlers() {
   struct sigaction sa{};
@@ -278,6 +359,7 @@ void SpawnAgent(const MatchOptions& o, const TeamSpec& team, const std::string& 
                                   std::to_string(unum), "--config", o.config_dir, "--stats-file", file + ".json"};
   if (!o.real_time && server.embedded) cmd.push_back("--sync");
   if (team.kind == "chase" || team.kind == "simple") cmd.insert(cmd.end(), {"--strategy", team.kind});
+  if (!team.bus.empty()) cmd.insert(cmd.end(), {"--bus", team.bus});
   cmd.insert(cmd.end(), o.agent_args.begin(), o.agent_args.end());
   nomo::match::Child agent;
   agent.name = side_name + " " + std::to_string(unum);
@@ -297,6 +379,13 @@ bool StartTeam(const MatchOptions& o, const TeamSpec& team, nomo::Side side, con
     child.side = side_name;
     const std::string command = team.command + " " + server.host + " " + std::to_string(server.agent_port) + " " + team.name;
     processes.Spawn({"/bin/sh", "-c", command}, o.out + "/logs/" + side_name + "_team.log", child);
+  }
+  if (team.coach) {
+    nomo::match::Child coach;
+    coach.name = side_name + " coach";
+    coach.side = side_name;
+    processes.Spawn({o.bin_dir + "/nomo-coach", "--team", team.name, "--bus", team.bus, "--config", o.config_dir},
+                    o.out + "/logs/" + side_name + "_coach.log", coach);
   }
   // A smaller team fields the goalie and the forwards first.
   static const int kOrder[] = {1, 10, 11, 7, 9, 8, 4, 2, 3, 5, 6};
@@ -481,7 +570,7 @@ nlohmann::json BallRoleAgreement(const std::vector<nlohmann::json>& agents) {
 // Writes match.json and prints the final score and the fouls.
 void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, const nomo::match::MatchRecorder& recorder,
                  const GameResult& game, const AgentsReport& report, const MonitorLink& monitor,
-                 Clock::time_point wall_start) {
+                 Clock::time_point wall_start, const nlohmann::json& bus_record) {
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double game_time = monitor.scene().header().game_time_s;
   const std::array<std::string, 2> names{teams[0].name, teams[1].name};
@@ -498,6 +587,10 @@ void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, co
   record["cycles_per_s"] = game.cycles_per_s;
   record["monitor_log"] = o.out + "/monitor.log";
   record["monitor_messages"] = monitor.messages();
+  if (!bus_record.is_null()) record["bus"] = bus_record;
+  for (const TeamSpec& t : teams) {
+    if (t.coach) record["coached"].push_back(t.name);
+  }
   std::ofstream(o.out + "/match.json") << record.dump(2) << '\n';
   std::printf("nomo-match: final score %s %d:%d %s (%s, %.0f s game time in %.0f s wall, %.0f cycles/s, %d problem%s); record %s/match.json\n",
               names[0].c_str(), recorder.score_left(), recorder.score_right(), names[1].c_str(),
@@ -522,6 +615,27 @@ int main(int argc, char** argv) {
   const std::array<TeamSpec, 2> teams = MakeTeams(options);
   InstallSignalHandlers();
 
+  // The teams' buses: their proxies here, and the recorder of them all.
+  std::vector<std::unique_ptr<nomo::bus::Proxy>> proxies;
+  for (const TeamSpec& t : teams) {
+    if (t.bus.empty()) continue;
+    auto proxy = nomo::bus::Proxy::Start(t.bus);
+    if (!proxy) {
+      std::fprintf(stderr, "nomo-match: %s\n", proxy.error().message.c_str());
+      return 2;
+    }
+    proxies.push_back(std::move(proxy).value());
+  }
+  std::unique_ptr<BusRecorder> bus_recorder;
+  if (options.record_bus) {
+    auto r = BusRecorder::Start(teams, options.out + "/bus.mcap");
+    if (!r) {
+      std::fprintf(stderr, "nomo-match: %s\n", r.error().message.c_str());
+      return 2;
+    }
+    bus_recorder = std::move(r).value();
+  }
+
   nomo::match::ProcessSupervisor processes;
   const std::optional<Server> server = StartServer(options, processes);
   if (!server) return 2;
@@ -535,7 +649,9 @@ int main(int argc, char** argv) {
   if (!failed_start) game = PlayGame(options, teams, server->embedded, processes, *monitor, recorder);
   processes.Reap(monitor->scene().header().game_time_s);
   const AgentsReport report = CollectAgents(processes, game.game_over, options.out);
-  WriteRecord(options, teams, recorder, game, report, *monitor, wall_start);
+  nlohmann::json bus_record;
+  if (bus_recorder) bus_record = bus_recorder->Stop();
+  WriteRecord(options, teams, recorder, game, report, *monitor, wall_start, bus_record);
   if (g_interrupted) return 130;
   return game.game_over && report.problems == 0 && !failed_start ? 0 : 1;
 }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "nomo/agent/skills.h"
 #include "nomo/agent/world_model.h"
 #include "nomo/core/action.h"
+#include "nomo/core/coach_plan.h"
 #include "nomo/core/error.h"
 #include "nomo/core/intent.h"
 #include "nomo/core/world_state.h"
@@ -46,6 +48,12 @@ class Agent {
   // odometry from locomotion's status, strategy its motion state. Scene and init are the caller's
   // (AgentLink::CreateRobot, which consumes the first perception).
   const Actions& Step(const Perception& perception);
+
+  // A coach's plan (from the bus): followed in the cycles while it is fresh (team.toml
+  // [team_play] plan_max_age_s), the agent's own decisions otherwise.
+  void SetCoachPlan(const CoachPlan& plan) { coach_plan_ = plan; }
+  bool follows_plan() const { return follows_plan_; }  // this cycle's decision followed one
+  const std::string& role() const { return memory_.team.role; }
 
   const WorldState& world() const { return world_model_->state(); }
   const WorldModel& world_model() const { return *world_model_; }
@@ -83,6 +91,8 @@ class Agent {
   Actions actions_;
   strategy::PlayerMemory memory_;
   MotionStatus motion_status_;
+  std::optional<CoachPlan> coach_plan_;
+  bool follows_plan_ = false;
   double last_time_s_ = -1.0;
   std::int64_t cycles_ = 0;
   CycleRuns play_on_cycles_, ball_role_cycles_;

@@ -27,6 +27,7 @@ struct PlayerContext {
   Behavior behavior = Behavior::kPlay;
   MotionStatus motion;  // what locomotion did last cycle
   const TeamContext* team_play = nullptr;  // the team strategy's data (for StrategyKind::kPlay)
+  const CoachPlan* plan = nullptr;         // a fresh coach's plan to follow, if there is one
 };
 
 struct PlayerMemory {

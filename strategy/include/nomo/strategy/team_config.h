@@ -26,6 +26,9 @@ struct TeamPlayConfig {
   // The SCRAM assignment's costs are times to reach (s); the supporter's weighs this much more.
   double support_role_weight = 1.5;
   double assignment_hysteresis_s = 0.8;
+  // A coach's plan (over the bus) is followed while it is at most this old (simulation time); the
+  // player decides for itself otherwise.
+  double plan_max_age_s = 0.3;
   double fallen_penalty_s = 5.0;
   double stale_penalty_per_s = 0.0;
   double ball_hysteresis_s = 0.8;  // who played the ball last keeps it unless another is this much sooner

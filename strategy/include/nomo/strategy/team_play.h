@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "nomo/core/coach_plan.h"
 #include "nomo/core/error.h"
 #include "nomo/core/intent.h"
 #include "nomo/core/world_state.h"
@@ -46,6 +47,14 @@ struct SetPlays {
 Result<SetPlays> LoadSetPlays(const std::string& file);
 
 
+// The team strategy's data in a config folder: formations/, setplays.toml and field2d.toml.
+struct TeamData {
+  FormationSet formations;
+  SetPlays set_plays;
+  field2d::Field2dModel model;
+};
+Result<TeamData> LoadTeamData(const std::string& config_dir, const FieldGeometry& field);
+
 // What the team strategy remembers from cycle to cycle (the caller keeps it).
 struct TeamMemory {
   int ball_player = 0;  // who played the ball last cycle (uniform number; 0: nobody)
@@ -57,6 +66,7 @@ struct TeamMemory {
   Eigen::Vector2d last_target_m = Eigen::Vector2d::Constant(1e9);
   PlayMode mode = PlayMode::kUnknown;  // the play mode, and since when
   double mode_since_s = 0.0;
+  std::string role;  // this robot's role of the last decision ("goalie", "ball", a spot's name, ...)
 };
 
 // The targets of the assignment and who took which, for tests, logs and the tactics lab.
@@ -83,6 +93,13 @@ Situation CurrentSituation(const WorldState& w, const TeamContext& c, bool was_a
 // The assignment for the moment (every field player's target), from this robot's beliefs.
 TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memory);
 
-Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture = nullptr);
+// The situation of a name (SituationName's); nullopt for another.
+std::optional<Situation> SituationOfName(const std::string& name);
+
+// This robot's decision. With a coach's plan (fresh: the caller checks its age) that has a target for
+// this robot, the plan's says who plays the ball and where the others go; the ball player still
+// chooses its action with the ball itself. Without one, its own picture.
+Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture = nullptr,
+                  const CoachPlan* plan = nullptr);
 
 }  // namespace nomo::strategy

@@ -1,0 +1,65 @@
+#pragma once
+// The coach: fuses its team's beliefs (the agents' own poses; the ball and the opponents from every
+// agent, weighted by their uncertainty and age) into one team belief, and makes the team's plan from
+// it with the same strategy library the agents run (situation, formation, the ball player and the SCRAM
+// assignment of the others). Plain data in and out: nomo-coach owns the bus.
+//
+// Only agents whose belief is fresh count; the targets of one that is gone go to those still there,
+// the more important first (the ball, the support, the markers, then the formation's spots).
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "nomo/bus/messages.pb.h"
+#include "nomo/core/error.h"
+#include "nomo/core/field.h"
+#include "nomo/core/world_state.h"
+#include "nomo/strategy/team_config.h"
+#include "nomo/strategy/team_play.h"
+
+namespace nomo::coach {
+
+struct CoachConfig {
+  double belief_max_age_s = 0.5;     // an agent whose last belief is older is gone
+  double ball_max_age_s = 2.0;       // a ball an agent saw longer ago does not count
+  double opponent_max_age_s = 1.5;   // nor does an opponent
+  double opponent_merge_m = 0.6;     // two sightings this near (and not of two known numbers) are one robot
+  double ball_speed_uncertainty_m_s = 0.5;  // a belief's ball grows this uncertain per second of age
+};
+
+// The fused belief of the team at one moment.
+struct TeamBelief {
+  double time_s = 0.0;
+  int agents = 0;  // with a fresh belief
+  std::array<bool, kMaxUniformNumber + 1> present{};
+  WorldState world;  // seen from the lowest-numbered field player present (its team-mates: the others)
+};
+
+class Coach {
+ public:
+  static Result<std::unique_ptr<Coach>> Create(const std::string& config_dir, std::string team, const CoachConfig& config = {});
+
+  // Keeps the newest belief of each agent (an older one than what it has is ignored).
+  void OnBelief(const bus::AgentBelief& belief);
+  // The team belief at `now_s`; nullopt when no field player is fresh.
+  std::optional<TeamBelief> Fuse(double now_s) const;
+  // The plan at `now_s` (the header is the publisher's); nullopt when no field player is fresh.
+  std::optional<bus::TeamPlan> Plan(double now_s);
+  const std::string& team() const { return team_; }
+  double latest_time_s() const { return latest_s_; }
+
+ private:
+  Coach() = default;
+  std::string team_;
+  CoachConfig config_;
+  FieldGeometry field_;
+  strategy::TeamConfig team_config_;
+  strategy::TeamData data_;
+  strategy::TeamMemory memory_;
+  std::array<std::optional<bus::AgentBelief>, kMaxUniformNumber + 1> beliefs_;
+  double latest_s_ = -1e9;
+};
+
+}  // namespace nomo::coach
