@@ -47,6 +47,32 @@ struct FieldPlayer {
   bool claims_ball = false;  // played the ball last (we did, or it said so just now)
 };
 
+// The play mode and since when; the end of our kick-off starts the taker's keeping off the ball.
+void TrackMode(const WorldState& w, TeamMemory& m) {
+  const PlayMode mode = w.game.play_mode;
+  if (mode == m.mode) return;
+  if (IsOurKickOff(m.mode, w.side)) m.taker_hands_off_since_s = w.server_time_s;
+  m.mode = mode;
+  m.mode_since_s = w.server_time_s;
+}
+
+// Whether our kick-off's taker still keeps off the ball (the rule: no second touch before another
+// player's): for taker_hands_off_s, or until someone else has been at the ball, as this robot sees it
+// (the taker itself keeps the same rule in player.cc).
+bool TakerKeepsOff(const WorldState& w, const TeamConfig& team, TeamMemory& m) {
+  if (w.server_time_s - m.taker_hands_off_since_s >= team.taker_hands_off_s) return false;
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  bool someone_else = w.unum != team.kickoff_taker && (w.self.pose_in_team.translation() - ball).norm() < team.hands_off_release_m;
+  for (const auto* players : {&w.teammates, &w.opponents}) {
+    for (const PlayerState& p : *players) {
+      if (p.teammate && p.unum == team.kickoff_taker) continue;
+      someone_else |= p.age_s < team.hands_off_seen_max_age_s && (p.position_in_team_m - ball).norm() < team.hands_off_release_m;
+    }
+  }
+  if (someone_else) m.taker_hands_off_since_s = -1e9;
+  return !someone_else;
+}
+
 std::array<FieldPlayer, kFieldPlayers> FieldPlayers(const WorldState& w, const TeamContext& c) {
   std::array<FieldPlayer, kFieldPlayers> out{};
   const TeamConfig& team = c.decision.team;
@@ -193,6 +219,7 @@ Situation CurrentSituation(const WorldState& w, const TeamContext& c, bool was_a
 }
 
 TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memory) {
+  TrackMode(w, memory);
   TeamPicture pic;
   const FieldGeometry& field = c.decision.field;
   const TeamPlayConfig& k = c.decision.team.play;
@@ -281,9 +308,10 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
     ball_row = taker_row;
   } else {
     double best = std::numeric_limits<double>::infinity();
+    const bool taker_off = TakerKeepsOff(w, team, memory);
     for (int r = 0; r < kFieldPlayers; ++r) {
       const FieldPlayer& p = players[static_cast<std::size_t>(r)];
-      if (!p.known) continue;
+      if (!p.known || (taker_off && r == taker_row)) continue;
       // An old belief counts slower: where it was may not be where it is.
       double t = TimeFor(p, c, ball) + (p.fallen ? k.fallen_penalty_s : 0.0) + team.chase_tie_break_s_per_unum * (r + 2) + k.stale_penalty_per_s * p.age_s;
       const bool was_it = r + 2 == w.unum ? memory.ball_player == w.unum : p.claims_ball;
@@ -385,11 +413,8 @@ TeamPicture PlanPicture(const WorldState& w, const TeamContext& c, const CoachPl
 
 Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture, const CoachPlan* plan) {
   const DecisionContext& d = c.decision;
+  TrackMode(w, memory);
   const PlayMode mode = w.game.play_mode;
-  if (mode != memory.mode) {
-    memory.mode = mode;
-    memory.mode_since_s = w.server_time_s;
-  }
   if (mode == PlayMode::kGameOver || BeamAllowed(mode) || w.self.lost || !w.ball.known) {
     Intent i;  // stand; scan for landmarks and the ball when lost
     i.watch_ball = !(w.self.lost || !w.ball.known);

@@ -66,6 +66,9 @@ struct TeamMemory {
   Eigen::Vector2d last_target_m = Eigen::Vector2d::Constant(1e9);
   PlayMode mode = PlayMode::kUnknown;  // the play mode, and since when
   double mode_since_s = 0.0;
+  // Our kick-off's taker may not touch the ball again before another player: since when it keeps off
+  // (the kick-off's end), -1e9 once someone else has been at the ball or the time is up.
+  double taker_hands_off_since_s = -1e9;
   std::string role;  // this robot's role of the last decision ("goalie", "ball", a spot's name, ...)
 };
 
