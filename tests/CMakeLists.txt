@@ -82,3 +82,8 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.field2d_model_is_current
            COMMAND bash -c "$<TARGET_FILE:nomo-tactics> calibrate --config ${CMAKE_SOURCE_DIR}/config --out ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml > /dev/null 2>&1 && diff ${CMAKE_SOURCE_DIR}/config/field2d.toml ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml")
 endif()
+
+if(NOMO_BUILD_TESTS)
+  add_test(NAME tools.nomo_bus_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_bus_cli_test.sh
+           $<TARGET_FILE:nomo-bus> $<TARGET_FILE:nomo-coach> $<TARGET_FILE:nomo_mcap_sample> ${CMAKE_SOURCE_DIR}/config)
+endif()

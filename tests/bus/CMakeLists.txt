@@ -15,3 +15,7 @@ add_test(NAME bus.mcap_reference_reader
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reference/check.sh $<TARGET_FILE:nomo_mcap_sample>
                  ${CMAKE_CURRENT_BINARY_DIR}/mcap_reference)
 endif()
+
+if(NOMO_BUILD_BENCHMARKS)
+  nomo_add_benchmark(nomo-bench-bus SOURCES bus_bench.cc DEPS nomo::bus)
+endif()

@@ -154,10 +154,12 @@ int BusRecording(const std::string& mcap_path) {
     }
     if (cycle % 5 == 0) {
       nomo::bus::TeamPlan p;
+      p.mutable_header()->set_schema_version(nomo::bus::kSchemaVersion);
       p.mutable_header()->set_sim_time_s(t);
       p.set_ball_player(static_cast<std::uint32_t>(cycle % 10 + 2));
       if (auto st = (*rec)->Record(nomo::bus::PlanTopic("NomoFC"), nomo::bus::Kind::kPlan, p.SerializeAsString(), t); !st) return 1;
       nomo::bus::GroundTruth g;
+      g.mutable_header()->set_schema_version(nomo::bus::kSchemaVersion);
       g.mutable_header()->set_sim_time_s(t);
       g.mutable_ball_m()->set_x(0.001 * cycle);
       if (auto st = (*rec)->Record(nomo::bus::TruthTopic(), nomo::bus::Kind::kTruth, g.SerializeAsString(), t); !st) return 1;

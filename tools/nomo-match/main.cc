@@ -236,6 +236,10 @@ class BusRecorder {
       for (auto& s : subscribers_) {
         while (std::optional<nomo::bus::Received> m = s->Receive(0)) {
           any = true;
+          if (m->kind == nomo::bus::Kind::kBelief) {
+            const auto& b = static_cast<const nomo::bus::AgentBelief&>(*m->message);
+            server_minus_game_s_ = m->header.sim_time_s() - b.game_time_s();
+          }
           if (auto st = recorder_->Record(*m); !st && error_.empty()) error_ = st.error().message;
         }
       }
@@ -247,6 +251,62 @@ class BusRecorder {
   std::string path_, error_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
+
+ public:
+  // The agents' clock (the server's time) less the game time, from their latest belief: the ground
+  // truth, read from the monitor's game time, is stamped on the agents' clock with it.
+  std::atomic<double> server_minus_game_s_{0.0};
+};
+
+// --record-bus: the simulator's truth (ball, every robot's torso) from the monitor stream on each
+// team's bus, every monitor message, stamped on the agents' clock.
+class TruthPublisher {
+ public:
+  TruthPublisher(const std::array<TeamSpec, 2>& teams, const BusRecorder* clock) : clock_(clock) {
+    for (const TeamSpec& t : teams) {
+      if (t.bus.empty()) continue;
+      if (auto p = nomo::bus::Publisher::Connect(t.bus, "match")) publishers_.push_back(std::move(p).value());
+    }
+  }
+  void Publish(const nomo::wire::MonitorScene& scene) {
+    if (publishers_.empty() || !scene.has_scene()) return;
+    const nomo::wire::MonitorHeader& h = scene.header();
+    nomo::bus::GroundTruth m;
+    m.set_game_time_s(h.game_time_s);
+    m.set_play_mode(std::string(nomo::ToWireString(h.play_mode)));
+    m.set_team_left(h.team_left);
+    m.set_team_right(h.team_right);
+    m.set_score_left(static_cast<std::uint32_t>(h.score_left));
+    m.set_score_right(static_cast<std::uint32_t>(h.score_right));
+    const nomo::wire::GroundTruth truth = scene.Truth();
+    if (truth.ball_in_world_m) {
+      m.mutable_ball_m()->set_x(truth.ball_in_world_m->x());
+      m.mutable_ball_m()->set_y(truth.ball_in_world_m->y());
+      m.mutable_ball_m()->set_z(truth.ball_in_world_m->z());
+    }
+    for (const nomo::wire::RobotTruth& r : truth.robots) {
+      const auto torso = r.parts.find("torso");
+      if (!r.side || torso == r.parts.end()) continue;
+      nomo::bus::RobotTruth* out = m.add_robots();
+      out->set_side(std::string(nomo::ToWireString(*r.side)));
+      out->set_team(*r.side == nomo::Side::kLeft ? h.team_left : h.team_right);
+      out->set_unum(static_cast<std::uint32_t>(r.unum));
+      out->set_robot_type(static_cast<std::uint32_t>(r.robot_type));
+      const Eigen::Vector3d p = torso->second.translation();
+      out->mutable_torso_m()->set_x(p.x());
+      out->mutable_torso_m()->set_y(p.y());
+      out->mutable_torso_m()->set_z(p.z());
+      const Eigen::Matrix3d rot = torso->second.rotation().toRotationMatrix();
+      out->set_heading_rad(std::atan2(rot(1, 0), rot(0, 0)));
+      out->set_fallen(rot(2, 2) < 0.5);  // the torso's up axis more than 60 degrees from the vertical
+    }
+    const double t = h.game_time_s + (clock_ ? clock_->server_minus_game_s_.load() : 0.0);
+    for (auto& p : publishers_) p->Publish(nomo::bus::TruthTopic(), m, t);
+  }
+
+ private:
+  const BusRecorder* clock_;
+  std::vector<std::unique_ptr<nomo::bus::Publisher>> publishers_;
 };
 
 void InstallSignalHandlers() {
@@ -458,7 +518,7 @@ struct GameResult {
 // interrupt, or the server goes away).
 GameResult PlayGame(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, bool embedded,
                     nomo::match::ProcessSupervisor& processes, MonitorLink& monitor,
-                    nomo::match::MatchRecorder& recorder) {
+                    nomo::match::MatchRecorder& recorder, TruthPublisher* truth) {
   nomo::PlayMode mode = nomo::PlayMode::kUnknown;
   bool kicked_off_half[3] = {false, false, false};
   std::int64_t messages_in_bko = 0;
@@ -472,6 +532,7 @@ GameResult PlayGame(const MatchOptions& o, const std::array<TeamSpec, 2>& teams,
     const nomo::wire::MonitorHeader& h = monitor.scene().header();
     processes.Reap(h.game_time_s);
     recorder.Observe(monitor.scene());
+    if (truth) truth->Publish(monitor.scene());
     if (h.play_mode != mode) {
       mode = h.play_mode;
       messages_in_bko = 0;
@@ -646,7 +707,9 @@ int main(int argc, char** argv) {
 
   nomo::match::MatchRecorder recorder(*recorder_settings);
   GameResult game;
-  if (!failed_start) game = PlayGame(options, teams, server->embedded, processes, *monitor, recorder);
+  std::unique_ptr<TruthPublisher> truth;
+  if (bus_recorder) truth = std::make_unique<TruthPublisher>(teams, bus_recorder.get());
+  if (!failed_start) game = PlayGame(options, teams, server->embedded, processes, *monitor, recorder, truth.get());
   processes.Reap(monitor->scene().header().game_time_s);
   const AgentsReport report = CollectAgents(processes, game.game_over, options.out);
   nlohmann::json bus_record;
