@@ -68,6 +68,7 @@ add_dependencies(nomo-match nomo-sim nomo-agent nomo-coach)
 
 # The bus's tools: nomo-bus (proxy, echo, record, replay) and the coach.
 nomo_add_executable(nomo-bus SOURCES nomo-bus/main.cc DEPS nomo::bus CLI11::CLI11)
+target_compile_definitions(nomo-bus PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-bus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 nomo_add_executable(nomo-coach SOURCES nomo-coach/main.cc DEPS nomo::coach CLI11::CLI11)
 target_compile_definitions(nomo-coach PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "nomo/core/config.h"
+
 namespace nomo::bus {
 
 namespace {
@@ -75,6 +77,24 @@ Result<Endpoints> ParseEndpoint(const std::string& endpoint) {
     }
   }
   return bad("expected tcp://HOST:PORT, ipc://PATH or inproc://NAME");
+}
+
+Result<std::string> TeamEndpoint(const std::string& file, const std::string& team) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable root = (*doc)->Root();
+  std::string endpoint = root.String("default");
+  if (root.Has("teams")) {
+    ConfigTable teams = root.Table("teams");
+    for (const std::string& name : teams.Keys()) {
+      const std::string e = teams.String(name);
+      if (name == team) endpoint = e;
+    }
+  }
+  for (std::size_t at = endpoint.find("{team}"); at != std::string::npos; at = endpoint.find("{team}")) endpoint.replace(at, 6, team);
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  if (auto e = ParseEndpoint(endpoint); !e) return Error{file + ": team \"" + team + "\": " + e.error().message};
+  return endpoint;
 }
 
 std::string CountersText(const Counters& c) {

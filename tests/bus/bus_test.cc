@@ -1,6 +1,7 @@
 #include "nomo/bus/bus.h"
 
 #include <chrono>
+#include <fstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -175,6 +176,27 @@ TEST(BusTest, AProxyOnATakenEndpointIsAnErrorNamingIt) {
   auto second = Proxy::Start(Endpoint("taken"));
   ASSERT_FALSE(second);
   EXPECT_NE(second.error().message.find("inproc://bus-test-taken"), std::string::npos) << second.error().message;
+}
+
+}  // namespace
+}  // namespace nomo::bus
+
+namespace nomo::bus {
+namespace {
+
+TEST(BusTest, ATeamsEndpointComesFromTheConfig) {
+  auto own = TeamEndpoint(std::string(NOMO_CONFIG_DIR) + "/bus.toml", "NomoFC");
+  ASSERT_TRUE(own) << own.error().message;
+  EXPECT_EQ(*own, "ipc:///tmp/nomo-bus-NomoFC");
+  auto other = TeamEndpoint(std::string(NOMO_CONFIG_DIR) + "/bus.toml", "Guests");
+  ASSERT_TRUE(other);
+  EXPECT_EQ(*other, "ipc:///tmp/nomo-bus-Guests");
+  const std::string bad = ::testing::TempDir() + "/bad_bus.toml";
+  std::ofstream(bad) << "default = \"ipc:///tmp/x\"\n[teams]\nNomoFC = \"udp://nowhere\"\n";
+  auto e = TeamEndpoint(bad, "NomoFC");
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("bad_bus.toml"), std::string::npos) << e.error().message;
+  EXPECT_NE(e.error().message.find("udp://nowhere"), std::string::npos) << e.error().message;
 }
 
 }  // namespace

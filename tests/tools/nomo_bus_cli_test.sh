@@ -18,7 +18,8 @@ if "$bus" --bus "$endpoint" replay /no/such.mcap 2>/dev/null; then echo "missing
 echo "not an mcap file" > "$out/bad.mcap"
 if "$bus" --bus "$endpoint" replay "$out/bad.mcap" 2>"$out/err"; then echo "bad recording accepted" >&2; exit 1; fi
 grep -q "bad.mcap" "$out/err"
-if "$coach" --team NomoFC 2>/dev/null; then echo "coach without --bus accepted" >&2; exit 1; fi
+if "$coach" --team NomoFC --bus udp://nowhere 2>"$out/err"; then echo "coach on a bad endpoint accepted" >&2; exit 1; fi
+grep -q "udp://nowhere" "$out/err"
 if "$coach" --team NomoFC --bus "$endpoint" --config "$out" 2>"$out/err"; then echo "coach with no config accepted" >&2; exit 1; fi
 grep -q "$out" "$out/err"
 

@@ -59,7 +59,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
   app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
-  app.add_option("--bus", o.bus, "the team's bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH): publish beliefs, follow the coach's plan");
+  app.add_option("--bus", o.bus, "the team's bus (tcp://127.0.0.1:PORT, ipc://PATH, or \"config\": the team's in CONFIG/bus.toml): publish beliefs, follow the coach's plan");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -128,8 +128,16 @@ struct BusLink {
   std::string topic;
 };
 
-std::optional<BusLink> ConnectBus(const Options& o, const std::string& who) {
+std::optional<BusLink> ConnectBus(Options o, const std::string& who) {
   BusLink link;
+  if (o.bus == "config") {
+    auto e = nomo::bus::TeamEndpoint(o.agent.config_dir + "/bus.toml", o.agent.team_name);
+    if (!e) {
+      std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), e.error().message.c_str());
+      return std::nullopt;
+    }
+    o.bus = *e;
+  }
   auto pub = nomo::bus::Publisher::Connect(o.bus, o.agent.team_name + "/" + std::to_string(o.agent.unum));
   if (!pub) {
     std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), pub.error().message.c_str());

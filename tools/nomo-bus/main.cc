@@ -148,8 +148,10 @@ int Replay(const std::string& endpoint, const std::string& file, double rate) {
 int main(int argc, char** argv) {
   CLI::App app{"nomo-bus: the NomoFC message bus's proxy, echo, recorder and replay"};
   app.require_subcommand(1);
-  std::string endpoint = "ipc:///tmp/nomo-bus-NomoFC";
-  app.add_option("--bus", endpoint, "the bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH)")->capture_default_str();
+  std::string endpoint, team = "NomoFC", config_dir = NOMO_DEFAULT_CONFIG_DIR;
+  app.add_option("--bus", endpoint, "the bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH; default: --team's in CONFIG/bus.toml)");
+  app.add_option("--team", team, "the team whose bus it is, from CONFIG/bus.toml")->capture_default_str();
+  app.add_option("--config", config_dir, "config folder (bus.toml)")->check(CLI::ExistingDirectory);
 
   CLI::App* proxy = app.add_subcommand("proxy", "run the bus's meeting point (binds both of the endpoint's sockets)");
   CLI::App* echo = app.add_subcommand("echo", "print messages as text (or JSON lines)");
@@ -176,6 +178,14 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (endpoint.empty()) {
+    auto e = nomo::bus::TeamEndpoint(config_dir + "/bus.toml", team);
+    if (!e) {
+      std::fprintf(stderr, "nomo-bus: %s\n", e.error().message.c_str());
+      return 2;
+    }
+    endpoint = *e;
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

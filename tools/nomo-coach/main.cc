@@ -21,13 +21,21 @@ int main(int argc, char** argv) {
   std::string team = "NomoFC", endpoint, config_dir = NOMO_DEFAULT_CONFIG_DIR;
   double rate_hz = 10.0;
   app.add_option("--team", team, "the team's name (its agents' --team)");
-  app.add_option("--bus", endpoint, "the team's bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH)")->required();
+  app.add_option("--bus", endpoint, "the team's bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH; default: the team's in CONFIG/bus.toml)");
   app.add_option("--config", config_dir, "config folder (team.toml, formations/, setplays.toml, field2d.toml)")->check(CLI::ExistingDirectory);
   app.add_option("--rate-hz", rate_hz, "plans per second of simulation time")->check(CLI::Range(1.0, 50.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (endpoint.empty()) {
+    auto e = nomo::bus::TeamEndpoint(config_dir + "/bus.toml", team);
+    if (!e) {
+      std::fprintf(stderr, "nomo-coach: %s\n", e.error().message.c_str());
+      return 2;
+    }
+    endpoint = *e;
   }
   auto created = nomo::coach::Coach::Create(config_dir, team);
   if (!created) {

@@ -52,6 +52,10 @@ struct Endpoints {
 // tcp://HOST:PORT, ipc://PATH or inproc://NAME; an error naming the endpoint otherwise.
 Result<Endpoints> ParseEndpoint(const std::string& endpoint);
 
+// A team's endpoint from the buses' config file (config/bus.toml): its own, else the default with
+// {team} replaced by its name; checked with ParseEndpoint, errors naming the file and key.
+Result<std::string> TeamEndpoint(const std::string& file, const std::string& team);
+
 struct Counters {
   std::uint64_t published = 0;
   std::uint64_t publish_dropped = 0;  // the high-water mark was reached (a slow or absent reader)
