@@ -67,6 +67,9 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME tools.nomo_match COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_match_test.sh
            $<TARGET_FILE_DIR:nomo-match> ${CMAKE_SOURCE_DIR})
   set_tests_properties(tools.nomo_match PROPERTIES TIMEOUT 300)
+  add_test(NAME tools.nomo_match_coach COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_match_coach_test.sh
+           $<TARGET_FILE_DIR:nomo-match> ${CMAKE_SOURCE_DIR}/config)
+  set_tests_properties(tools.nomo_match_coach PROPERTIES TIMEOUT 300)
 endif()
 
 if(NOMO_BUILD_TESTS AND NOMO_WITH_MPI)

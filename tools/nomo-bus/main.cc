@@ -1,6 +1,6 @@
 // nomo-bus: the bus's command line. `proxy` runs a bus's meeting point; `echo` prints its messages;
 // `record` writes them to an MCAP file (Foxglove Studio and the mcap command line open it); `replay`
-// publishes a recording again with its timing.
+// publishes a recording again with its timing; `cat` prints a recording.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -39,6 +39,22 @@ int Proxy(const std::string& endpoint) {
   return 0;
 }
 
+// One message as a line: text ("TIME TOPIC fields") or a JSON object.
+void PrintMessage(const std::string& topic, double sim_time_s, const google::protobuf::Message& m, bool json) {
+  std::string text;
+  if (json) {
+    google::protobuf::util::JsonPrintOptions o;
+    o.preserve_proto_field_names = true;
+    (void)google::protobuf::util::MessageToJsonString(m, &text, o);
+    std::printf("{\"topic\": \"%s\", \"message\": %s}\n", topic.c_str(), text.c_str());
+  } else {
+    google::protobuf::TextFormat::Printer p;
+    p.SetSingleLineMode(true);
+    p.PrintToString(m, &text);
+    std::printf("%.3f %s %s\n", sim_time_s, topic.c_str(), text.c_str());
+  }
+}
+
 int Echo(const std::string& endpoint, const std::vector<std::string>& topics, bool json, long count, double duration_s) {
   nomo::bus::SubscriberOptions so;
   so.prefixes = topics.empty() ? std::vector<std::string>{""} : topics;
@@ -53,18 +69,7 @@ int Echo(const std::string& endpoint, const std::vector<std::string>& topics, bo
   while (!g_stop && (count <= 0 || printed < count) && !TimeUp(start, duration_s)) {
     const std::optional<nomo::bus::Received> r = (*sub)->Receive(50);
     if (!r) continue;
-    std::string text;
-    if (json) {
-      google::protobuf::util::JsonPrintOptions o;
-      o.preserve_proto_field_names = true;
-      (void)google::protobuf::util::MessageToJsonString(*r->message, &text, o);
-      std::printf("{\"topic\": \"%s\", \"message\": %s}\n", r->topic.c_str(), text.c_str());
-    } else {
-      google::protobuf::TextFormat::Printer p;
-      p.SetSingleLineMode(true);
-      p.PrintToString(*r->message, &text);
-      std::printf("%.3f %s %s\n", r->header.sim_time_s(), r->topic.c_str(), text.c_str());
-    }
+    PrintMessage(r->topic, r->header.sim_time_s(), *r->message, json);
     std::fflush(stdout);
     ++printed;
   }
@@ -104,6 +109,31 @@ int Record(const std::string& endpoint, const std::string& out, double duration_
   std::fprintf(stderr, "nomo-bus record: %llu messages to %s; %s\n", static_cast<unsigned long long>((*rec)->messages()), out.c_str(),
                nomo::bus::CountersText((*sub)->counters()).c_str());
   return code;
+}
+
+int Cat(const std::string& file, const std::vector<std::string>& topics, bool json) {
+  auto play = nomo::bus::Playback::Open(file);
+  if (!play) {
+    std::fprintf(stderr, "nomo-bus cat: %s\n", play.error().message.c_str());
+    return 1;
+  }
+  for (;;) {
+    auto m = (*play)->Next();
+    if (!m) {
+      std::fprintf(stderr, "nomo-bus cat: %s\n", m.error().message.c_str());
+      return 1;
+    }
+    if (!*m) return 0;
+    bool wanted = topics.empty();
+    for (const std::string& t : topics) wanted |= (*m)->topic.rfind(t, 0) == 0;
+    if (!wanted) continue;
+    std::unique_ptr<google::protobuf::Message> message = nomo::bus::NewMessage((*m)->kind);
+    if (!message->ParseFromString((*m)->payload)) {
+      std::fprintf(stderr, "nomo-bus cat: %s: a message on %s at %.3f s does not parse\n", file.c_str(), (*m)->topic.c_str(), (*m)->sim_time_s);
+      return 1;
+    }
+    PrintMessage((*m)->topic, (*m)->sim_time_s, *message, json);
+  }
 }
 
 int Replay(const std::string& endpoint, const std::string& file, double rate) {
@@ -164,6 +194,13 @@ int main(int argc, char** argv) {
   echo->add_option("--count", count, "stop after this many messages")->check(CLI::NonNegativeNumber);
   echo->add_option("--duration", duration_s, "stop after this many seconds")->check(CLI::NonNegativeNumber);
 
+  CLI::App* cat = app.add_subcommand("cat", "print a recording's messages (text, or JSON lines)");
+  std::string cat_file;
+  std::vector<std::string> cat_topics;
+  cat->add_option("file", cat_file, "the MCAP recording")->required()->check(CLI::ExistingFile);
+  cat->add_option("--topic", cat_topics, "only topics starting with this (repeatable)");
+  cat->add_flag("--json", json, "one JSON object per line");
+
   CLI::App* record = app.add_subcommand("record", "record every topic to an MCAP file");
   std::string out;
   record->add_option("--out", out, "the MCAP file to write")->required();
@@ -179,6 +216,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  if (cat->parsed()) return Cat(cat_file, cat_topics, json);
   if (endpoint.empty()) {
     auto e = nomo::bus::TeamEndpoint(config_dir + "/bus.toml", team);
     if (!e) {

@@ -297,7 +297,7 @@ class TruthPublisher {
       out->mutable_torso_m()->set_y(p.y());
       out->mutable_torso_m()->set_z(p.z());
       const Eigen::Matrix3d rot = torso->second.rotation().toRotationMatrix();
-      out->set_heading_rad(std::atan2(rot(1, 0), rot(0, 0)));
+      out->set_heading_rad(std::atan2(rot(1, 1), rot(0, 1)));  // the model's forward axis is its y
       out->set_fallen(rot(2, 2) < 0.5);  // the torso's up axis more than 60 degrees from the vertical
     }
     const double t = h.game_time_s + (clock_ ? clock_->server_minus_game_s_.load() : 0.0);
