@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nomo/bus/convert.h"
+#include "nomo/strategy/ball_decision.h"
 #include "nomo/strategy/formation.h"
 
 namespace nomo::coach {
@@ -53,7 +54,7 @@ void Coach::OnBelief(const bus::AgentBelief& b) {
   latest_s_ = std::max(latest_s_, b.header().sim_time_s());
 }
 
-std::optional<TeamBelief> Coach::Fuse(double now_s) const {
+std::optional<TeamBelief> Coach::Fuse(double now_s, int as_unum) const {
   TeamBelief out;
   out.time_s = now_s;
   std::vector<const bus::AgentBelief*> fresh;
@@ -66,7 +67,7 @@ std::optional<TeamBelief> Coach::Fuse(double now_s) const {
   out.agents = static_cast<int>(fresh.size());
   const bus::AgentBelief* self = nullptr;
   for (const bus::AgentBelief* b : fresh) {
-    if (b->unum() >= 2 && b->localized() && !b->lost()) {
+    if (b->unum() >= 2 && b->localized() && !b->lost() && (as_unum == 0 || static_cast<int>(b->unum()) == as_unum)) {
       self = b;
       break;
     }
@@ -194,6 +195,7 @@ std::optional<bus::TeamPlan> Coach::Plan(double now_s) {
     if (swap_row >= 0) std::swap(gone, pic.target_of[static_cast<std::size_t>(swap_row)]);
   }
   CoachPlan plan;
+  int set_play_receiver = 0;
   plan.time_s = now_s;
   plan.situation = strategy::SituationName(pic.situation);
   const bool theirs = pic.situation == strategy::Situation::kTheirSetPiece || pic.situation == strategy::Situation::kTheirKickOff;
@@ -206,11 +208,33 @@ std::optional<bus::TeamPlan> Coach::Plan(double now_s) {
     plan.role[static_cast<std::size_t>(u)] = name ? name : "";
     if (t == 0 && !theirs) plan.ball_player = u;
     // At our set pieces the ball player's pass goes to the set play's receiver.
-    if (name && std::string(name) == "receiver") plan.pass_target_m = pic.targets[static_cast<std::size_t>(t)];
+    if (name && std::string(name) == "receiver") {
+      plan.pass_target_m = pic.targets[static_cast<std::size_t>(t)];
+      set_play_receiver = u;
+    }
   }
-  // The ball player's pass target: the receiver of a set play, else none (the ball player's own
-  // rollouts choose its action).
+  // The ball player's best action, from its place with the team's belief (the same rollouts as the
+  // agent's); at our set pieces the set play's receiver, as above.
+  std::string action;
+  int receiver = 0;
+  if (plan.ball_player != 0 && !plan.pass_target_m) {
+    if (const std::optional<TeamBelief> seen = Fuse(now_s, plan.ball_player); seen && seen->world.ball.known) {
+      const int type = team_config_.players[static_cast<std::size_t>(plan.ball_player)].robot_type;
+      const std::vector<strategy::BallAction> actions = strategy::ScoreBallActions(seen->world, field_, team_config_, data_.model, type);
+      const auto best = std::max_element(actions.begin(), actions.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
+      if (best != actions.end()) {
+        plan.pass_target_m = best->target_m;
+        receiver = best->kind == strategy::BallAction::Kind::kPass ? best->receiver_unum : 0;
+        action = best->kind == strategy::BallAction::Kind::kShot   ? "shot"
+                 : best->kind == strategy::BallAction::Kind::kPass ? "pass"
+                 : best->kind == strategy::BallAction::Kind::kClear ? "clear"
+                                                                    : "dribble";
+      }
+    }
+  }
   bus::TeamPlan m = bus::PlanToMessage(plan, team_);
+  m.set_ball_action(action.empty() && plan.pass_target_m ? "pass" : action);
+  m.set_pass_receiver(static_cast<std::uint32_t>(std::max(set_play_receiver != 0 ? set_play_receiver : receiver, 0)));
   m.set_formation(plan.situation);
   if (pic.situation == strategy::Situation::kOurSetPiece || pic.situation == strategy::Situation::kOurKickOff) {
     m.set_set_play(std::string(ToWireString(w.game.play_mode)));

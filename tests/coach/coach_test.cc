@@ -108,6 +108,14 @@ TEST(CoachTest, ThePlanGivesEveryoneATargetAndAGonePlayersRoleToAnother) {
   EXPECT_EQ(plan->situation(), "attack");
   const int ball_player = static_cast<int>(plan->ball_player());
   EXPECT_EQ(ball_player, 10);  // at (0, 2), the nearest to (1, 2)
+  // Its best action, from its place with the team's view: somewhere to send the ball.
+  EXPECT_TRUE(plan->ball_action() == "shot" || plan->ball_action() == "pass" || plan->ball_action() == "dribble" ||
+              plan->ball_action() == "clear")
+      << plan->ball_action();
+  EXPECT_TRUE(plan->has_pass_target());
+  if (plan->ball_action() == "pass") {
+    EXPECT_NE(plan->pass_receiver(), 0u);
+  }
   // Ten minus the one gone: its role (the ball) goes to another, it gets no target.
   for (double t = 20.1; t < 21.0; t += 0.1) send_all(t, ball_player);
   plan = coach->Plan(20.9);

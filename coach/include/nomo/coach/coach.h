@@ -43,8 +43,9 @@ class Coach {
 
   // Keeps the newest belief of each agent (an older one than what it has is ignored).
   void OnBelief(const bus::AgentBelief& belief);
-  // The team belief at `now_s`; nullopt when no field player is fresh.
-  std::optional<TeamBelief> Fuse(double now_s) const;
+  // The team belief at `now_s`, seen from field player `as_unum` (0: the lowest-numbered one fresh);
+  // nullopt when that one (or every field player) is not fresh.
+  std::optional<TeamBelief> Fuse(double now_s, int as_unum = 0) const;
   // The plan at `now_s` (the header is the publisher's); nullopt when no field player is fresh.
   std::optional<bus::TeamPlan> Plan(double now_s);
   const std::string& team() const { return team_; }
