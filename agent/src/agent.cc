@@ -57,10 +57,11 @@ const Actions& Agent::Step(const Perception& p) {
   const strategy::TeamContext team_play{decision, formations_, set_plays_, model2d_, model_.type};
   const double plan_age_s = coach_plan_ ? p.server_time_s - coach_plan_->time_s : 1e9;
   // A plan from the future is a coach of another game (or a clock gone wrong): not followed.
-  follows_plan_ = plan_age_s >= -kCycleSeconds && plan_age_s <= team_.play.plan_max_age_s && w.unum >= 1 &&
-                  coach_plan_->target_m[static_cast<std::size_t>(w.unum)].has_value();
-  const strategy::PlayerContext context{decision, options_.behavior, motion_status_, &team_play, follows_plan_ ? &*coach_plan_ : nullptr};
+  const bool fresh = plan_age_s >= -kCycleSeconds && plan_age_s <= team_.play.plan_max_age_s;
+  const strategy::PlayerContext context{decision, options_.behavior, motion_status_, &team_play, fresh ? &*coach_plan_ : nullptr};
+  memory_.team.followed_plan = false;
   intent_ = strategy::PlayerIntent(w, context, memory_);
+  follows_plan_ = memory_.team.followed_plan;
   if (w.game.play_mode == PlayMode::kPlayOn) {
     const std::int64_t cycle = std::llround(p.server_time_s / kCycleSeconds);
     const auto extend = [cycle](CycleRuns& runs) {

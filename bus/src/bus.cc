@@ -1,7 +1,9 @@
 #include "nomo/bus/bus.h"
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <chrono>
 #include <cstring>
 
 #include "nomo/core/config.h"
@@ -233,22 +235,30 @@ std::optional<Received> Subscriber::Decode(const zmq::message_t& frame, double n
 }
 
 std::optional<Received> Subscriber::Receive(int timeout_ms, double now_s) {
+  // The timeout is a deadline: frames that are dropped do not restart it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(std::max(timeout_ms, 0));
   for (;;) {
     zmq::message_t frame;
     try {
       zmq::recv_result_t got = socket_.recv(frame, zmq::recv_flags::dontwait);
       if (!got) {
         if (timeout_ms == 0) return std::nullopt;
+        long wait_ms = -1;
+        if (timeout_ms > 0) {
+          wait_ms = static_cast<long>(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count());
+          if (wait_ms <= 0) return std::nullopt;
+        }
         zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-        if (zmq::poll(&item, 1, std::chrono::milliseconds(timeout_ms)) == 0) return std::nullopt;
+        if (zmq::poll(&item, 1, std::chrono::milliseconds(wait_ms)) == 0) return std::nullopt;
         got = socket_.recv(frame, zmq::recv_flags::dontwait);
-        if (!got) return std::nullopt;
+        if (!got) continue;
       }
     } catch (const zmq::error_t&) {
       return std::nullopt;  // interrupted or shutting down: nothing
     }
     // A multi-part message is not ours: its parts are read and dropped one by one.
     if (std::optional<Received> r = Decode(frame, now_s)) return r;
+    if (timeout_ms > 0 && std::chrono::steady_clock::now() >= deadline) return std::nullopt;
   }
 }
 

@@ -62,7 +62,8 @@ std::optional<TeamBelief> Coach::Fuse(double now_s, int as_unum) const {
     const auto& b = beliefs_[static_cast<std::size_t>(u)];
     if (!b || now_s - b->header().sim_time_s() > config_.belief_max_age_s) continue;
     fresh.push_back(&*b);
-    out.present[static_cast<std::size_t>(u)] = true;
+    // One that does not know where it is can take no target: absent for the plan.
+    out.present[static_cast<std::size_t>(u)] = b->localized() && !b->lost();
   }
   out.agents = static_cast<int>(fresh.size());
   const bus::AgentBelief* self = nullptr;
@@ -181,16 +182,24 @@ std::optional<bus::TeamPlan> Coach::Plan(double now_s) {
   const strategy::DecisionContext decision{field_, team_config_, LocomotionLimits{}, strategy::StrategyKind::kPlay};
   const strategy::TeamContext context{decision, data_.formations, data_.set_plays, data_.model, 0};
   strategy::TeamPicture pic = strategy::Picture(w, context, memory_);
-  // The targets of a player who is gone go to the present player with the least important target
-  // (the targets are in order: the ball, the support, the markers, the spots).
+  // The targets of a player who is gone (or lost) go to the nearest present player whose own target
+  // is less important (the targets are in order: the ball, the support, the markers, the spots).
+  std::array<Eigen::Vector2d, kFieldPlayers> at{};
+  for (int q = 0; q < kFieldPlayers; ++q) {
+    if (q + 2 == w.unum) at[static_cast<std::size_t>(q)] = w.self.pose_in_team.translation();
+  }
+  for (const PlayerState& p : w.teammates) {
+    if (p.unum >= 2 && p.unum <= kMaxUniformNumber) at[static_cast<std::size_t>(p.unum - 2)] = p.position_in_team_m;
+  }
   for (int r = 0; r < kFieldPlayers; ++r) {
     if (belief->present[static_cast<std::size_t>(r + 2)]) continue;
     int& gone = pic.target_of[static_cast<std::size_t>(r)];
+    if (gone < 0) continue;
+    const Eigen::Vector2d target = pic.targets[static_cast<std::size_t>(gone)];
     int swap_row = -1;
     for (int q = 0; q < kFieldPlayers; ++q) {
-      if (!belief->present[static_cast<std::size_t>(q + 2)]) continue;
-      const int t = pic.target_of[static_cast<std::size_t>(q)];
-      if (t > gone && (swap_row < 0 || t > pic.target_of[static_cast<std::size_t>(swap_row)])) swap_row = q;
+      if (!belief->present[static_cast<std::size_t>(q + 2)] || pic.target_of[static_cast<std::size_t>(q)] <= gone) continue;
+      if (swap_row < 0 || (at[static_cast<std::size_t>(q)] - target).norm() < (at[static_cast<std::size_t>(swap_row)] - target).norm()) swap_row = q;
     }
     if (swap_row >= 0) std::swap(gone, pic.target_of[static_cast<std::size_t>(swap_row)]);
   }

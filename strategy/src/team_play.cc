@@ -414,6 +414,7 @@ TeamPicture PlanPicture(const WorldState& w, const TeamContext& c, const CoachPl
 Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory, TeamPicture* picture, const CoachPlan* plan) {
   const DecisionContext& d = c.decision;
   TrackMode(w, memory);
+  memory.followed_plan = false;
   const PlayMode mode = w.game.play_mode;
   if (mode == PlayMode::kGameOver || BeamAllowed(mode) || w.self.lost || !w.ball.known) {
     Intent i;  // stand; scan for landmarks and the ball when lost
@@ -427,6 +428,7 @@ Intent TeamDecide(const WorldState& w, const TeamContext& c, TeamMemory& memory,
   }
   const bool planned = plan && w.unum >= 1 && w.unum <= kMaxUniformNumber && plan->target_m[static_cast<std::size_t>(w.unum)];
   const TeamPicture pic = planned ? PlanPicture(w, c, *plan, memory) : Picture(w, c, memory);
+  memory.followed_plan = planned;
   if (picture) *picture = pic;
   memory.role = pic.my_target >= 0 && pic.role_names[static_cast<std::size_t>(pic.my_target)] ? pic.role_names[static_cast<std::size_t>(pic.my_target)] : "";
   if (pic.my_target < 0) return Intent{};

@@ -46,12 +46,14 @@ int main(int argc, char** argv) {
   nomo::bus::SubscriberOptions so;
   so.prefixes = {nomo::bus::BeliefPrefix(team)};
   so.high_water_mark = 2000;
-  auto beliefs = nomo::bus::Subscriber::Connect(endpoint, so);
-  auto plans = nomo::bus::Publisher::Connect(endpoint, team + "/coach");
-  if (!beliefs || !plans) {
-    std::fprintf(stderr, "nomo-coach: %s\n", (!beliefs ? beliefs.error() : plans.error()).message.c_str());
+  auto subscribed = nomo::bus::Subscriber::Connect(endpoint, so);
+  auto publisher = nomo::bus::Publisher::Connect(endpoint, team + "/coach");
+  if (!subscribed || !publisher) {
+    std::fprintf(stderr, "nomo-coach: %s\n", (!subscribed ? subscribed.error() : publisher.error()).message.c_str());
     return 2;
   }
+  std::unique_ptr<nomo::bus::Subscriber> beliefs = std::move(subscribed).value();
+  std::unique_ptr<nomo::bus::Publisher> plans = std::move(publisher).value();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   double now = std::nan("");  // the newest belief's time: the coach's clock
@@ -59,8 +61,8 @@ int main(int argc, char** argv) {
   std::uint64_t published = 0, time_drops_seen = 0;
   int time_drops_in_row = 0;
   while (!g_stop) {
-    const std::optional<nomo::bus::Received> r = (*beliefs)->Receive(5, now);
-    const std::uint64_t drops = (*beliefs)->counters().dropped_time;
+    const std::optional<nomo::bus::Received> r = beliefs->Receive(5, now);
+    const std::uint64_t drops = beliefs->counters().dropped_time;
     if (drops > time_drops_seen) {
       time_drops_in_row += static_cast<int>(drops - time_drops_seen);
       time_drops_seen = drops;
@@ -77,15 +79,20 @@ int main(int argc, char** argv) {
     if (!r) continue;
     time_drops_in_row = 0;
     coach->OnBelief(static_cast<const nomo::bus::AgentBelief&>(*r->message));
+    // Everything that is waiting, then one plan at the newest time: a coach that fell behind (the
+    // game runs faster than real time in sync mode) catches up instead of planning on old beliefs.
+    while (std::optional<nomo::bus::Received> more = beliefs->Receive(0, now)) {
+      coach->OnBelief(static_cast<const nomo::bus::AgentBelief&>(*more->message));
+    }
     now = coach->latest_time_s();
     if (now - last_plan < 1.0 / rate_hz - 1e-9) continue;
     last_plan = now;
     if (std::optional<nomo::bus::TeamPlan> plan = coach->Plan(now)) {
-      (*plans)->Publish(nomo::bus::PlanTopic(team), *plan, now);
+      plans->Publish(nomo::bus::PlanTopic(team), *plan, now);
       ++published;
     }
   }
   std::fprintf(stderr, "nomo-coach %s: %llu plans; beliefs: %s\n", team.c_str(), static_cast<unsigned long long>(published),
-               nomo::bus::CountersText((*beliefs)->counters()).c_str());
+               nomo::bus::CountersText(beliefs->counters()).c_str());
   return 0;
 }

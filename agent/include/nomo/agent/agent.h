@@ -52,7 +52,7 @@ class Agent {
   // A coach's plan (from the bus): followed in the cycles while it is fresh (team.toml
   // [team_play] plan_max_age_s), the agent's own decisions otherwise.
   void SetCoachPlan(const CoachPlan& plan) { coach_plan_ = plan; }
-  bool follows_plan() const { return follows_plan_; }  // this cycle's decision followed one
+  bool follows_plan() const { return follows_plan_; }  // this cycle's decision was a plan's
   const std::string& role() const { return memory_.team.role; }
 
   const WorldState& world() const { return world_model_->state(); }

@@ -69,7 +69,8 @@ struct TeamMemory {
   // Our kick-off's taker may not touch the ball again before another player: since when it keeps off
   // (the kick-off's end), -1e9 once someone else has been at the ball or the time is up.
   double taker_hands_off_since_s = -1e9;
-  std::string role;  // this robot's role of the last decision ("goalie", "ball", a spot's name, ...)
+  std::string role;  // this robot's role of the last decision
+  bool followed_plan = false;  // the last decision was the coach's plan's ("goalie", "ball", a spot's name, ...)
 };
 
 // The targets of the assignment and who took which, for tests, logs and the tactics lab.
