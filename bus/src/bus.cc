@@ -6,6 +6,12 @@
 #include <chrono>
 #include <cstring>
 
+#include <pthread.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
 #include "nomo/core/config.h"
 
 namespace nomo::bus {
@@ -93,7 +99,7 @@ Result<std::string> TeamEndpoint(const std::string& file, const std::string& tea
       if (name == team) endpoint = e;
     }
   }
-  for (std::size_t at = endpoint.find("{team}"); at != std::string::npos; at = endpoint.find("{team}")) endpoint.replace(at, 6, team);
+  for (std::size_t at = endpoint.find("{team}"); at != std::string::npos; at = endpoint.find("{team}", at + team.size())) endpoint.replace(at, 6, team);
   if (auto st = (*doc)->Finish(); !st) return st.error();
   if (auto e = ParseEndpoint(endpoint); !e) return Error{file + ": team \"" + team + "\": " + e.error().message};
   return endpoint;
@@ -149,8 +155,7 @@ bool Publisher::PublishRaw(std::string_view topic, std::string_view payload) {
   if ((counters_.published + counters_.publish_dropped) % 64 == 0) {
     try {
       zmq::message_t subscription;
-      while (socket_.recv(subscription, zmq::recv_flags::dontwait)) {
-      }
+      while (socket_.recv(subscription, zmq::recv_flags::dontwait)) subscribed_ = true;
     } catch (const zmq::error_t&) {
     }
   }
@@ -170,6 +175,26 @@ bool Publisher::PublishRaw(std::string_view topic, std::string_view payload) {
   return false;
 }
 
+bool Publisher::WaitForSubscriber(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (!subscribed_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+    try {
+      if (zmq::poll(&item, 1, left) == 0) return false;
+      zmq::message_t subscription;
+      if (socket_.recv(subscription, zmq::recv_flags::dontwait) && subscription.size() > 0 &&
+          static_cast<const unsigned char*>(subscription.data())[0] == 1) {
+        subscribed_ = true;
+      }
+    } catch (const zmq::error_t&) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool Publisher::Publish(const std::string& topic, google::protobuf::Message& message, double sim_time_s) {
   Header* h = MutableHeader(message);
   NOMO_CHECK(h != nullptr);  // a bus message has its Header first: a caller's bug otherwise
@@ -187,6 +212,7 @@ Result<std::unique_ptr<Subscriber>> Subscriber::Connect(const std::string& endpo
     zmq::socket_t s(Context(), zmq::socket_type::sub);
     s.set(zmq::sockopt::rcvhwm, options.high_water_mark);
     s.set(zmq::sockopt::linger, 0);
+    s.set(zmq::sockopt::maxmsgsize, kMaxFrameBytes);
     if (options.conflate) s.set(zmq::sockopt::conflate, 1);
     for (const std::string& p : options.prefixes) s.set(zmq::sockopt::subscribe, p);
     s.connect(e->subscribe);
@@ -262,9 +288,30 @@ std::optional<Received> Subscriber::Receive(int timeout_ms, double now_s) {
   }
 }
 
+namespace {
+
+// Whether something already listens on an ipc:// path (binding would silently take it over).
+bool IpcInUse(const std::string& endpoint) {
+  const std::string path = endpoint.substr(6);
+  sockaddr_un addr{};
+  if (path.size() >= sizeof(addr.sun_path)) return false;
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  if (fd < 0) return false;
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+  const bool listening = ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0;
+  ::close(fd);
+  return listening;
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Proxy>> Proxy::Start(const std::string& endpoint) {
   auto e = ParseEndpoint(endpoint);
   if (!e) return e.error();
+  for (const std::string& side : {e->publish, e->subscribe}) {
+    if (side.rfind("ipc://", 0) == 0 && IpcInUse(side)) return Error{"bus endpoint \"" + endpoint + "\": " + side + " is in use by another proxy"};
+  }
   static std::atomic<int> next{0};
   std::unique_ptr<Proxy> p(new Proxy());
   p->endpoints_ = *e;
@@ -274,21 +321,38 @@ Result<std::unique_ptr<Proxy>> Proxy::Start(const std::string& endpoint) {
     auto backend = std::make_shared<zmq::socket_t>(Context(), zmq::socket_type::xpub);
     auto control = std::make_shared<zmq::socket_t>(Context(), zmq::socket_type::pair);
     for (zmq::socket_t* s : {frontend.get(), backend.get(), control.get()}) s->set(zmq::sockopt::linger, 0);
+    // Bounded both ways: a slow subscriber loses messages here (the proxy never blocks), and no
+    // frame larger than kMaxFrameBytes is taken in.
+    frontend->set(zmq::sockopt::rcvhwm, kProxyHighWaterMark);
+    frontend->set(zmq::sockopt::maxmsgsize, kMaxFrameBytes);
+    backend->set(zmq::sockopt::sndhwm, kProxyHighWaterMark);
     frontend->bind(e->publish);
     backend->bind(e->subscribe);
     control->bind(p->control_);
     p->control_socket_ = zmq::socket_t(Context(), zmq::socket_type::pair);
     p->control_socket_.set(zmq::sockopt::linger, 0);
     p->control_socket_.connect(p->control_);
-    p->thread_ = std::thread([frontend, backend, control] {
-      try {
-        zmq::proxy_steerable(zmq::socket_ref(*frontend), zmq::socket_ref(*backend), zmq::socket_ref(), zmq::socket_ref(*control));
-      } catch (const zmq::error_t&) {
+    // The proxy's thread takes no signals (they are the process's main thread's to handle): a signal
+    // there would end the proxy and with it the bus.
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &old);
+    auto finished = p->finished_;
+    p->thread_ = std::thread([frontend, backend, control, finished] {
+      for (;;) {
+        try {
+          zmq::proxy_steerable(zmq::socket_ref(*frontend), zmq::socket_ref(*backend), zmq::socket_ref(), zmq::socket_ref(*control));
+          break;  // terminated
+        } catch (const zmq::error_t& x) {
+          if (x.num() != EINTR) break;
+        }
       }
+      *finished = true;
       frontend->close();
       backend->close();
       control->close();
     });
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
   } catch (const zmq::error_t& x) {
     return Error{"bus endpoint \"" + endpoint + "\": cannot bind: " + x.what()};
   }
@@ -297,9 +361,11 @@ Result<std::unique_ptr<Proxy>> Proxy::Start(const std::string& endpoint) {
 
 Proxy::~Proxy() {
   if (thread_.joinable()) {
-    try {
-      control_socket_.send(zmq::str_buffer("TERMINATE"), zmq::send_flags::none);
-    } catch (const zmq::error_t&) {
+    if (!*finished_) {
+      try {
+        control_socket_.send(zmq::str_buffer("TERMINATE"), zmq::send_flags::dontwait);
+      } catch (const zmq::error_t&) {
+      }
     }
     thread_.join();
   }

@@ -1,5 +1,6 @@
 #include "nomo/bus/convert.h"
 
+#include <cmath>
 #include <string>
 
 namespace nomo::bus {
@@ -128,8 +129,10 @@ nomo::CoachPlan PlanFromMessage(const bus::TeamPlan& m) {
   p.situation = m.situation();
   p.ball_player = m.ball_player() <= kMaxUniformNumber ? static_cast<int>(m.ball_player()) : 0;
   if (m.has_pass_target()) p.pass_target_m = Get(m.pass_target_m());
+  if (p.pass_target_m && !p.pass_target_m->allFinite()) p.pass_target_m.reset();
   for (const PlanRole& r : m.roles()) {
     if (r.unum() < 1 || r.unum() > kMaxUniformNumber) continue;  // not a player: ignored
+    if (!std::isfinite(r.target_m().x()) || !std::isfinite(r.target_m().y())) continue;  // no target to walk to
     p.role[r.unum()] = r.role();
     p.target_m[r.unum()] = Get(r.target_m());
   }

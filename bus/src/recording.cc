@@ -15,7 +15,8 @@ void AddFile(const google::protobuf::FileDescriptor* f, std::set<std::string>& s
   f->CopyTo(set.add_file());
 }
 
-std::uint64_t Nanoseconds(double s) { return s > 0.0 && std::isfinite(s) ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
+// Simulation seconds as MCAP's nanoseconds; a time that is not one (negative, NaN, past 2^63 ns) is 0.
+std::uint64_t Nanoseconds(double s) { return s > 0.0 && s < 9.2e9 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
 
 }  // namespace
 

@@ -46,12 +46,43 @@ Result<std::unique_ptr<Coach>> Coach::Create(const std::string& config_dir, std:
   return c;
 }
 
+namespace {
+
+bool Finite(const bus::Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+// A belief whose numbers can be used: finite positions and times, no negative age (a sender's bug or
+// garbage that parsed must not turn the fused belief into NaN).
+bool Usable(const bus::AgentBelief& b) {
+  if (!std::isfinite(b.header().sim_time_s()) || !std::isfinite(b.x_m()) || !std::isfinite(b.y_m()) || !std::isfinite(b.heading_rad())) return false;
+  if (b.ball_known() && (!Finite(b.ball_m()) || !Finite(b.ball_velocity_m_s()) || !(b.ball_age_s() >= 0.0))) return false;
+  for (const double c : b.ball_covariance()) {
+    if (!std::isfinite(c)) return false;
+  }
+  for (const bus::SeenPlayer& p : b.players()) {
+    if (!Finite(p.position_m()) || !Finite(p.velocity_m_s()) || !(p.age_s() >= 0.0)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void Coach::OnBelief(const bus::AgentBelief& b) {
   if (b.unum() < 1 || b.unum() > kMaxUniformNumber || b.team() != team_) return;
+  if (!Usable(b)) {
+    ++unusable_;
+    return;
+  }
   std::optional<bus::AgentBelief>& slot = beliefs_[b.unum()];
   if (slot && slot->header().sim_time_s() > b.header().sim_time_s()) return;
   slot = b;
-  latest_s_ = std::max(latest_s_, b.header().sim_time_s());
+  // The coach's clock: the agents' median time, so that one agent far ahead (a replay onto a live
+  // bus, a stray process) cannot make every other belief look old.
+  std::vector<double> times;
+  for (const auto& held : beliefs_) {
+    if (held) times.push_back(held->header().sim_time_s());
+  }
+  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2), times.end());
+  latest_s_ = std::max(latest_s_, times[times.size() / 2]);
 }
 
 std::optional<TeamBelief> Coach::Fuse(double now_s, int as_unum) const {
@@ -60,7 +91,7 @@ std::optional<TeamBelief> Coach::Fuse(double now_s, int as_unum) const {
   std::vector<const bus::AgentBelief*> fresh;
   for (int u = 1; u <= kMaxUniformNumber; ++u) {
     const auto& b = beliefs_[static_cast<std::size_t>(u)];
-    if (!b || now_s - b->header().sim_time_s() > config_.belief_max_age_s) continue;
+    if (!b || std::abs(now_s - b->header().sim_time_s()) > config_.belief_max_age_s) continue;
     fresh.push_back(&*b);
     // One that does not know where it is can take no target: absent for the plan.
     out.present[static_cast<std::size_t>(u)] = b->localized() && !b->lost();

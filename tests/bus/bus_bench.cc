@@ -54,11 +54,38 @@ nomo::bus::AgentBelief TypicalBelief(int unum) {
   return b;
 }
 
-double Percentile(std::vector<double>& v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+// Latencies in 1 µs bins up to 100 ms (the last bin holds the rest), allocated up front so that the
+// measurement's own memory does not grow during the run.
+class Histogram {
+ public:
+  Histogram() : bins_(100001, 0) {}
+  void Add(double ms) {
+    bins_[static_cast<std::size_t>(std::clamp(ms * 1000.0, 0.0, 100000.0))]++;
+    ++count_;
+    max_ = std::max(max_, ms);
+  }
+  void Merge(const Histogram& o) {
+    for (std::size_t i = 0; i < bins_.size(); ++i) bins_[i] += o.bins_[i];
+    count_ += o.count_;
+    max_ = std::max(max_, o.max_);
+  }
+  double Percentile(double q) const {
+    const std::uint64_t want = static_cast<std::uint64_t>(q * static_cast<double>(count_));
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < bins_.size(); ++i) {
+      seen += bins_[i];
+      if (seen > want) return static_cast<double>(i) / 1000.0;
+    }
+    return max_;
+  }
+  std::uint64_t count() const { return count_; }
+  double max() const { return max_; }
+
+ private:
+  std::vector<std::uint64_t> bins_;
+  std::uint64_t count_ = 0;
+  double max_ = 0.0;
+};
 
 void BusLatency(benchmark::State& state, const char* transport) {
   const double run_s = static_cast<double>(state.range(0));
@@ -81,7 +108,7 @@ void BusLatency(benchmark::State& state, const char* transport) {
     }
     std::atomic<bool> stop{false};
     std::mutex mutex;
-    std::vector<double> belief_ms, plan_ms;
+    Histogram belief_ms, plan_ms;
     std::atomic<std::uint64_t> beliefs_sent{0}, plans_sent{0}, dropped{0};
     std::vector<std::thread> threads;
     // The coaches.
@@ -91,10 +118,10 @@ void BusLatency(benchmark::State& state, const char* transport) {
         so.prefixes = {nomo::bus::BeliefPrefix(teams[static_cast<std::size_t>(t)])};
         auto sub = std::move(nomo::bus::Subscriber::Connect(endpoints[static_cast<std::size_t>(t)], so)).value();
         auto pub = std::move(nomo::bus::Publisher::Connect(endpoints[static_cast<std::size_t>(t)], teams[static_cast<std::size_t>(t)] + "/coach")).value();
-        std::vector<double> mine;
+        Histogram mine;
         double next_plan = Now();
         while (!stop) {
-          if (auto r = sub->Receive(2, Now())) mine.push_back((Now() - r->header.sim_time_s()) * 1e3);
+          if (auto r = sub->Receive(2, Now())) mine.Add((Now() - r->header.sim_time_s()) * 1e3);
           if (Now() >= next_plan) {
             next_plan += 0.1;
             nomo::bus::TeamPlan plan;
@@ -105,7 +132,7 @@ void BusLatency(benchmark::State& state, const char* transport) {
         }
         dropped += sub->counters().dropped();
         std::lock_guard<std::mutex> lock(mutex);
-        belief_ms.insert(belief_ms.end(), mine.begin(), mine.end());
+        belief_ms.Merge(mine);
       });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the coaches' subscriptions first
@@ -121,14 +148,14 @@ void BusLatency(benchmark::State& state, const char* transport) {
           auto plans = std::move(nomo::bus::Subscriber::Connect(endpoints[static_cast<std::size_t>(t)], so)).value();
           nomo::bus::AgentBelief b = TypicalBelief(u);
           const std::string topic = nomo::bus::BeliefTopic(team, u);
-          std::vector<double> mine;
+          Histogram mine;
           auto next = Clock::now() + std::chrono::microseconds(900 * u);  // the agents' cycles are not in step
           while (!stop) {
             // Between cycles, waiting for the plan: a plan's latency is its arrival, not the next cycle.
             for (;;) {
               const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count();
               if (left <= 0) break;
-              if (auto r = plans->Receive(static_cast<int>(left), Now())) mine.push_back((Now() - r->header.sim_time_s()) * 1e3);
+              if (auto r = plans->Receive(static_cast<int>(left), Now())) mine.Add((Now() - r->header.sim_time_s()) * 1e3);
             }
             next += std::chrono::milliseconds(20);
             pub->Publish(topic, b, Now());
@@ -136,7 +163,7 @@ void BusLatency(benchmark::State& state, const char* transport) {
           }
           dropped += plans->counters().dropped() + pub->counters().publish_dropped;
           std::lock_guard<std::mutex> lock(mutex);
-          plan_ms.insert(plan_ms.end(), mine.begin(), mine.end());
+          plan_ms.Merge(mine);
         });
       }
     }
@@ -146,12 +173,12 @@ void BusLatency(benchmark::State& state, const char* transport) {
     const double mib_end = ResidentMiB();
     stop = true;
     for (std::thread& th : threads) th.join();
-    state.counters["belief_p50_ms"] = Percentile(belief_ms, 0.5);
-    state.counters["belief_p99_ms"] = Percentile(belief_ms, 0.99);
-    state.counters["belief_max_ms"] = belief_ms.empty() ? 0.0 : belief_ms.back();
-    state.counters["plan_p50_ms"] = Percentile(plan_ms, 0.5);
-    state.counters["plan_p99_ms"] = Percentile(plan_ms, 0.99);
-    state.counters["beliefs_received"] = static_cast<double>(belief_ms.size());
+    state.counters["belief_p50_ms"] = belief_ms.Percentile(0.5);
+    state.counters["belief_p99_ms"] = belief_ms.Percentile(0.99);
+    state.counters["belief_max_ms"] = belief_ms.max();
+    state.counters["plan_p50_ms"] = plan_ms.Percentile(0.5);
+    state.counters["plan_p99_ms"] = plan_ms.Percentile(0.99);
+    state.counters["beliefs_received"] = static_cast<double>(belief_ms.count());
     state.counters["beliefs_sent"] = static_cast<double>(beliefs_sent.load());
     state.counters["plans_sent"] = static_cast<double>(plans_sent.load());
     state.counters["dropped"] = static_cast<double>(dropped.load());

@@ -138,15 +138,18 @@ TEST(BusTest, ConflateKeepsOnlyTheLatestPlan) {
     p.set_agents_heard(static_cast<std::uint32_t>(i));
     (*pub)->Publish(PlanTopic("NomoFC"), p, 0.02 * i);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  auto r = (*sub)->Receive(0);
-  ASSERT_TRUE(r);
-  EXPECT_EQ(static_cast<const TeamPlan&>(*r->message).agents_heard(), 100u);
-  EXPECT_FALSE((*sub)->Receive(0));
+  // The newest arrives (the machine may be slow); nothing older is behind it.
+  std::uint32_t newest = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (newest != 100 && std::chrono::steady_clock::now() < deadline) {
+    if (auto r = (*sub)->Receive(50)) newest = static_cast<const TeamPlan&>(*r->message).agents_heard();
+  }
+  EXPECT_EQ(newest, 100u);
+  EXPECT_FALSE((*sub)->Receive(100));
 }
 
-// A reader that does not read: the publisher goes on at once, drops what does not fit and counts it,
-// and the reader finds a bounded queue, not everything.
+// A reader that does not read: the publisher goes on at once, and the reader finds a bounded queue,
+// not everything.
 TEST(BusTest, ASlowReaderNeverBlocksAPublisherNorGrowsTheQueue) {
   auto proxy = Proxy::Start(Endpoint("slow"));
   ASSERT_TRUE(proxy);
@@ -155,19 +158,48 @@ TEST(BusTest, ASlowReaderNeverBlocksAPublisherNorGrowsTheQueue) {
   ASSERT_TRUE(pub && sub);
   Settle(**pub, **sub, PlanTopic("NomoFC"));
   AgentBelief b;
-  b.mutable_players()->Reserve(20);
   for (int i = 0; i < 20; ++i) b.add_players()->set_unum(static_cast<std::uint32_t>(i % 11 + 1));
   const int sent = 200000;
   const Counters before = (*pub)->counters();  // the probes'
   for (int i = 0; i < sent; ++i) (*pub)->Publish(BeliefTopic("NomoFC", 3), b, 1.0);
   const Counters& pc = (*pub)->counters();
   EXPECT_EQ(pc.published + pc.publish_dropped - before.published - before.publish_dropped, static_cast<std::uint64_t>(sent));
-  EXPECT_GT(pc.publish_dropped, 0u);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   int got = 0;
   while ((*sub)->Receive(50, 1.0)) ++got;
   EXPECT_GT(got, 0);
-  EXPECT_LT(got, 5000);  // the high-water marks of the three queues on the way, not 200000
+  EXPECT_LT(got, 2 * kProxyHighWaterMark + 1000);  // the queues on the way, not 200000
+}
+
+// Nobody takes messages in (a proxy that hangs): the publisher's queue fills, and every message past
+// its high-water mark is dropped at once and counted.
+TEST(BusTest, APublisherCountsWhatItCannotHandOn) {
+  const std::string e = Endpoint("stuck");
+  auto endpoints = ParseEndpoint(e);
+  ASSERT_TRUE(endpoints);
+  zmq::socket_t stuck(Context(), zmq::socket_type::xsub);
+  stuck.set(zmq::sockopt::linger, 0);
+  stuck.set(zmq::sockopt::rcvhwm, 10);
+  stuck.bind(endpoints->publish);
+  auto pub = Publisher::Connect(e, "NomoFC/3", 100);
+  ASSERT_TRUE(pub);
+  const unsigned char subscribe_all[] = {1};
+  stuck.send(zmq::const_buffer(subscribe_all, 1), zmq::send_flags::none);  // then never reads
+  ASSERT_TRUE((*pub)->WaitForSubscriber(5000));
+  AgentBelief b;
+  for (int i = 0; i < 10000; ++i) (*pub)->Publish(BeliefTopic("NomoFC", 3), b, 1.0);
+  const Counters& c = (*pub)->counters();
+  EXPECT_EQ(c.published + c.publish_dropped, 10000u);
+  EXPECT_GT(c.publish_dropped, 9000u);  // about 100 + 10 (and the pipe's) went, the rest was dropped
+}
+
+TEST(BusTest, ASecondProxyOnAnIpcPathInUseIsRefused) {
+  const std::string e = "ipc://" + ::testing::TempDir() + "/bus-test-in-use";
+  auto first = Proxy::Start(e);
+  ASSERT_TRUE(first) << first.error().message;
+  auto second = Proxy::Start(e);
+  ASSERT_FALSE(second);
+  EXPECT_NE(second.error().message.find("in use"), std::string::npos) << second.error().message;
 }
 
 TEST(BusTest, AProxyOnATakenEndpointIsAnErrorNamingIt) {

@@ -2,6 +2,8 @@
 
 #include "nomo/bus/bus.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace nomo::coach {
@@ -135,10 +137,34 @@ TEST(CoachTest, NobodyFreshIsNoPlan) {
   coach->OnBelief(b);
   EXPECT_TRUE(coach->Plan(1.0));
   EXPECT_FALSE(coach->Plan(5.0));  // it went quiet
-  bus::AgentBelief other = Belief(5, 1.0, 0.0, 0.0);
+  bus::AgentBelief other = Belief(5, 5.0, 0.0, 0.0);
+  SeeBall(other, 1.0, 0.0, 0.01);
   other.set_team("Other");
   coach->OnBelief(other);  // not our team: ignored
   EXPECT_FALSE(coach->Plan(5.0));
+}
+
+TEST(CoachTest, ABeliefWithNumbersThatAreNoneIsDropped) {
+  auto coach = MakeCoach();
+  bus::AgentBelief good = Belief(5, 1.0, 0.0, 0.0);
+  SeeBall(good, 1.0, 0.0, 0.01);
+  coach->OnBelief(good);
+  bus::AgentBelief nan_ball = Belief(6, 1.0, 0.0, 0.0);
+  SeeBall(nan_ball, std::nan(""), 0.0, 0.01);
+  coach->OnBelief(nan_ball);
+  bus::AgentBelief negative_age = Belief(7, 1.0, 0.0, 0.0);
+  SeeOpponent(negative_age, 3, 1.0, 1.0);
+  negative_age.mutable_players(0)->set_age_s(-1.0);
+  coach->OnBelief(negative_age);
+  EXPECT_EQ(coach->unusable_beliefs(), 2u);
+  const auto fused = coach->Fuse(1.0);
+  ASSERT_TRUE(fused);
+  EXPECT_EQ(fused->agents, 1);
+  EXPECT_TRUE(fused->world.ball.position_in_team_m.allFinite());
+  // One agent far ahead does not move the coach's clock past the others'.
+  for (int u = 2; u <= 4; ++u) coach->OnBelief(Belief(u, 1.0, 0.0, 0.0));
+  coach->OnBelief(Belief(8, 4.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(coach->latest_time_s(), 1.0);
 }
 
 TEST(CoachTest, ABadConfigFolderIsAnError) {

@@ -6,7 +6,7 @@
 #   nomo_match_coach_test.sh BIN_DIR CONFIG_DIR
 set -euo pipefail
 bin_dir="$1"; config="$2"; out="$(mktemp -d)"
-trap 'pkill -f "$out" 2>/dev/null || true; rm -rf "$out"' EXIT
+trap 'pkill -f "$out" 2>/dev/null || true; [ -n "${KEEP:-}" ] || rm -rf "$out"' EXIT
 
 "$bin_dir/nomo-match" --players 4 --duration 50 --coach-only left --record-bus --out "$out/m" > "$out/m.txt" 2>&1 &
 match=$!
@@ -47,6 +47,10 @@ for line in open(sys.argv[1]):
 record = json.load(open(sys.argv[2]))
 assert record["bus"]["messages"] == sum(len(b) for b in beliefs.values()) + len(plans) + truth, record["bus"]
 assert "NomoFC" in record["coached"], record.get("coached")
+# The one problem of the game: the coach that was killed (it left before the end).
+problems = [a for a in record["agents"] if "problem" in a]
+assert [a["name"] for a in problems] == ["left coach"], problems
+assert record["complete"], "the game did not reach GameOver"
 assert truth > 1000, truth
 # The gap in the plans: the coach killed, then the second one.
 gaps = [(b - a, a, b) for a, b in zip(plans, plans[1:])]
@@ -64,7 +68,7 @@ for u in field:
     assert before and on > 0.8, (u, "not on the plan before the kill", on)
     alone = next(b[0] for b in bs if b[0] > killed and not b[1].get("follows_plan", False))
     assert alone - killed <= 0.5, (u, "still on the old plan", alone - killed)
-    after = [b for b in bs if alone <= b[0] <= alone + 2.0 and playing(b)]
+    after = [b for b in bs if b[0] >= alone and playing(b)][:100]  # its next 2 s of play (a kill may fall in a pause)
     assert after, (u, "no play after the kill")
     assert any(b[1].get("intent", "stand") != "stand" for b in after), (u, "stood still without its coach")
     again = [b for b in bs if restarted + 0.5 <= b[0] <= restarted + 5.0 and playing(b)]

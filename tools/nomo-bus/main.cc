@@ -147,9 +147,12 @@ int Replay(const std::string& endpoint, const std::string& file, double rate) {
     std::fprintf(stderr, "nomo-bus replay: %s\n", pub.error().message.c_str());
     return 1;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the proxy's subscriptions reach us first
+  // Nothing is sent until someone listens (what is published before is gone).
+  if (!(*pub)->WaitForSubscriber(10000)) std::fprintf(stderr, "nomo-bus replay: nobody subscribes to %s after 10 s; replaying anyway\n", endpoint.c_str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every subscriber's, not only the first
   const auto start = Clock::now();
-  double first_s = -1.0;
+  double first_s = -1.0, last_s = 0.0, shift_s = 0.0;
+  constexpr double kMaxGapS = 5.0;
   std::uint64_t n = 0;
   while (!g_stop) {
     auto m = (*play)->Next();
@@ -158,11 +161,15 @@ int Replay(const std::string& endpoint, const std::string& file, double rate) {
       return 1;
     }
     if (!*m) break;
-    if (first_s < 0.0) first_s = (*m)->sim_time_s;
+    if (first_s < 0.0) first_s = last_s = (*m)->sim_time_s;
     if (rate > 0.0) {
-      // Its place in the recording, at the rate; a message out of order goes at once.
-      const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(((*m)->sim_time_s - first_s) / rate));
-      std::this_thread::sleep_until(due);
+      // Its place in the recording, at the rate; a message out of order goes at once, and a gap of
+      // more than kMaxGapS in the recording is skipped (a pause of the game is not waited out).
+      const double gap = (*m)->sim_time_s - last_s;
+      if (gap > kMaxGapS) shift_s += gap - kMaxGapS;
+      last_s = std::max(last_s, (*m)->sim_time_s);
+      const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(((*m)->sim_time_s - first_s - shift_s) / rate));
+      while (!g_stop && Clock::now() < due) std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(100)));
     }
     (*pub)->PublishRaw((*m)->topic, (*m)->payload);
     ++n;

@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       ++published;
     }
   }
-  std::fprintf(stderr, "nomo-coach %s: %llu plans; beliefs: %s\n", team.c_str(), static_cast<unsigned long long>(published),
-               nomo::bus::CountersText(beliefs->counters()).c_str());
+  std::fprintf(stderr, "nomo-coach %s: %llu plans; beliefs: %s, %llu with unusable numbers\n", team.c_str(),
+               static_cast<unsigned long long>(published), nomo::bus::CountersText(beliefs->counters()).c_str(),
+               static_cast<unsigned long long>(coach->unusable_beliefs()));
   return 0;
 }

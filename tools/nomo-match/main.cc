@@ -240,6 +240,8 @@ class BusRecorder {
             const auto& b = static_cast<const nomo::bus::AgentBelief&>(*m->message);
             server_minus_game_s_ = m->header.sim_time_s() - b.game_time_s();
           }
+          // The truth goes out on every team's bus: recorded from the first one only.
+          if (m->kind == nomo::bus::Kind::kTruth && &s != &subscribers_.front()) continue;
           if (auto st = recorder_->Record(*m); !st && error_.empty()) error_ = st.error().message;
         }
       }
@@ -255,7 +257,7 @@ class BusRecorder {
  public:
   // The agents' clock (the server's time) less the game time, from their latest belief: the ground
   // truth, read from the monitor's game time, is stamped on the agents' clock with it.
-  std::atomic<double> server_minus_game_s_{0.0};
+  std::atomic<double> server_minus_game_s_{std::nan("")};  // NaN until a belief has come
 };
 
 // --record-bus: the simulator's truth (ball, every robot's torso) from the monitor stream on each
@@ -270,6 +272,8 @@ class TruthPublisher {
   }
   void Publish(const nomo::wire::MonitorScene& scene) {
     if (publishers_.empty() || !scene.has_scene()) return;
+    const double offset = clock_ ? clock_->server_minus_game_s_.load() : std::nan("");
+    if (std::isnan(offset)) return;  // no agent has told the clock yet
     const nomo::wire::MonitorHeader& h = scene.header();
     nomo::bus::GroundTruth m;
     m.set_game_time_s(h.game_time_s);
@@ -300,7 +304,7 @@ class TruthPublisher {
       out->set_heading_rad(std::atan2(rot(1, 1), rot(0, 1)));  // the model's forward axis is its y
       out->set_fallen(rot(2, 2) < 0.5);  // the torso's up axis more than 60 degrees from the vertical
     }
-    const double t = h.game_time_s + (clock_ ? clock_->server_minus_game_s_.load() : 0.0);
+    const double t = h.game_time_s + offset;
     for (auto& p : publishers_) p->Publish(nomo::bus::TruthTopic(), m, t);
   }
 

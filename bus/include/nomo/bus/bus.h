@@ -10,10 +10,13 @@
 // A message is one ZeroMQ frame, the topic, a zero byte, then the Protobuf bytes (one frame, so that
 // ZeroMQ's "latest value only" works on it). The topic names the type:
 //   /<team>/belief/<unum>  AgentBelief     /<team>/plan  TeamPlan     /truth  GroundTruth
-// Publishers never block: past the high-water mark a message is dropped and counted. Subscribers drop
-// and count a frame without a topic, bytes that do not parse, an unknown schema version and a time far
-// from the reader's.
+// Publishers never block: past their high-water mark (the proxy not taking messages in) a message is
+// dropped and counted; a message sent before any subscriber is there is gone, and the proxy drops what
+// a slow subscriber's queue cannot take (uncounted: ZeroMQ does not tell). Subscribers drop and count
+// a frame without a topic, bytes that do not parse, an unknown schema version and a time far from the
+// reader's.
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -33,6 +36,10 @@ namespace nomo::bus {
 
 // Raised when a reader of the old messages could not read the new ones.
 inline constexpr std::uint32_t kSchemaVersion = 1;
+// No bus message is near this; a larger frame is refused by the proxy and by subscribers.
+inline constexpr std::int64_t kMaxFrameBytes = 1 << 20;
+// The proxy's queues, in messages, towards each subscriber and from its publishers.
+inline constexpr int kProxyHighWaterMark = 10000;
 
 enum class Kind : std::uint8_t { kBelief, kPlan, kTruth };
 
@@ -57,8 +64,8 @@ Result<Endpoints> ParseEndpoint(const std::string& endpoint);
 Result<std::string> TeamEndpoint(const std::string& file, const std::string& team);
 
 struct Counters {
-  std::uint64_t published = 0;
-  std::uint64_t publish_dropped = 0;  // the high-water mark was reached (a slow or absent reader)
+  std::uint64_t published = 0;        // handed to ZeroMQ (sent on, or gone when nobody subscribes)
+  std::uint64_t publish_dropped = 0;  // the high-water mark was reached (the proxy not keeping up)
   std::uint64_t received = 0;         // accepted
   std::uint64_t dropped_malformed = 0;   // no topic, or a topic of no known type
   std::uint64_t dropped_unparsable = 0;  // the bytes are not the topic's message
@@ -80,6 +87,9 @@ class Publisher {
   bool Publish(const std::string& topic, google::protobuf::Message& message, double sim_time_s);
   // A frame as it is: replays (the header already filled) and tests (garbage).
   bool PublishRaw(std::string_view topic, std::string_view payload);
+  // Waits until a subscriber's subscription has reached us (through the proxy) or `timeout_ms` has
+  // passed; true when one has. What is published before that is gone.
+  bool WaitForSubscriber(int timeout_ms);
   const Counters& counters() const { return counters_; }
   const std::string& sender() const { return sender_; }
 
@@ -88,6 +98,7 @@ class Publisher {
   zmq::socket_t socket_;
   std::string sender_;
   std::uint64_t sequence_ = 0;
+  bool subscribed_ = false;
   Counters counters_;
 };
 
@@ -141,6 +152,7 @@ class Proxy {
   Proxy() = default;
   Endpoints endpoints_;
   std::string control_;
+  std::shared_ptr<std::atomic<bool>> finished_ = std::make_shared<std::atomic<bool>>(false);
   zmq::socket_t control_socket_;
   std::thread thread_;
 };

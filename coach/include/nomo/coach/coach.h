@@ -41,15 +41,17 @@ class Coach {
  public:
   static Result<std::unique_ptr<Coach>> Create(const std::string& config_dir, std::string team, const CoachConfig& config = {});
 
-  // Keeps the newest belief of each agent (an older one than what it has is ignored).
+  // Keeps the newest belief of each agent (an older one than what it has is ignored, one with a
+  // number that is not finite or a negative age is counted and dropped).
   void OnBelief(const bus::AgentBelief& belief);
+  std::uint64_t unusable_beliefs() const { return unusable_; }
   // The team belief at `now_s`, seen from field player `as_unum` (0: the lowest-numbered one fresh);
   // nullopt when that one (or every field player) is not fresh.
   std::optional<TeamBelief> Fuse(double now_s, int as_unum = 0) const;
   // The plan at `now_s` (the header is the publisher's); nullopt when no field player is fresh.
   std::optional<bus::TeamPlan> Plan(double now_s);
   const std::string& team() const { return team_; }
-  double latest_time_s() const { return latest_s_; }
+  double latest_time_s() const { return latest_s_; }  // the agents' median time, never going back
 
  private:
   Coach() = default;
@@ -61,6 +63,7 @@ class Coach {
   strategy::TeamMemory memory_;
   std::array<std::optional<bus::AgentBelief>, kMaxUniformNumber + 1> beliefs_;
   double latest_s_ = -1e9;
+  std::uint64_t unusable_ = 0;
 };
 
 }  // namespace nomo::coach
