@@ -61,7 +61,9 @@ assert len(field) == 3, beliefs.keys()
 for u in field:
     bs = beliefs[u]
     playing = lambda b: b[1].get("play_mode") == "PlayOn"
-    before = [b for b in bs if killed - 3.0 <= b[0] <= killed and playing(b)]
+    # A mode where the team plays (a plan does not beam anyone).
+    deciding = lambda b: b[1].get("play_mode") not in ("BeforeKickOff", "GameOver") and not b[1].get("play_mode", "").startswith("Goal")
+    before = [b for b in bs if killed - 3.0 <= b[0] <= killed and deciding(b)]
     # Mostly: in sync mode the game runs faster than real time, and a plan that reaches an agent late
     # (a loaded machine) is not followed.
     on = sum(b[1].get("follows_plan", False) for b in before) / max(len(before), 1)
@@ -71,7 +73,7 @@ for u in field:
     after = [b for b in bs if b[0] >= alone and playing(b)][:100]  # its next 2 s of play (a kill may fall in a pause)
     assert after, (u, "no play after the kill")
     assert any(b[1].get("intent", "stand") != "stand" for b in after), (u, "stood still without its coach")
-    again = [b for b in bs if restarted + 0.5 <= b[0] <= restarted + 5.0 and playing(b)]
+    again = [b for b in bs if b[0] >= restarted + 0.5 and deciding(b)][:250]  # its next 5 s
     on_again = sum(b[1].get("follows_plan", False) for b in again) / max(len(again), 1)
     assert again and on_again > 0.8, (u, "did not follow the new coach", on_again)
     print("player %d: %.0f %% on the plan before, alone after %.2f s, %.0f %% on the new plan" % (u, 100 * on, alone - killed, 100 * on_again))
