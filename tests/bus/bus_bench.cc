@@ -191,12 +191,13 @@ BENCHMARK_CAPTURE(BusLatency, tcp, "tcp")->Arg(10)->Arg(600)->Iterations(1)->Uni
 
 // One belief's encode + publish + receive + decode through a proxy, back to back (no pacing).
 void BeliefRoundTrip(benchmark::State& state) {
-  const std::string e = "ipc:///tmp/nomo-bench-round-trip-" + std::to_string(getpid());
+  static int run = 0;  // the framework calls this more than once: a path per call
+  const std::string e = "ipc:///tmp/nomo-bench-round-trip-" + std::to_string(getpid()) + "-" + std::to_string(run++);
   auto proxy = nomo::bus::Proxy::Start(e);
   auto pub = nomo::bus::Publisher::Connect(e, "NomoFC/7");
   auto sub = nomo::bus::Subscriber::Connect(e);
   if (!proxy || !pub || !sub) {
-    state.SkipWithError("cannot set up the bus");
+    state.SkipWithError((!proxy ? proxy.error() : !pub ? pub.error() : sub.error()).message.c_str());
     return;
   }
   nomo::bus::AgentBelief b = TypicalBelief(7);
