@@ -4,13 +4,14 @@
 // the coach's receive and from a plan's publish to an agent's receive (each message carries its send
 // time), and the process's resident memory at the start and the end of the run.
 //
-//   nomo-bench-bus                                    # 10 s runs over ipc:// and tcp://127.0.0.1
-//   nomo-bench-bus --benchmark_filter=/600            # the 10-minute run (memory flat)
+//   nomo-bench-bus                                                     # 10 s runs over ipc:// and tcp://127.0.0.1
+//   NOMO_BENCH_BUS_SECONDS=600 nomo-bench-bus --benchmark_filter=long  # the 10-minute run (memory flat)
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -186,8 +187,8 @@ void BusLatency(benchmark::State& state, const char* transport) {
     state.counters["rss_end_MiB"] = mib_end;
   }
 }
-BENCHMARK_CAPTURE(BusLatency, ipc, "ipc")->Arg(10)->Arg(600)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK_CAPTURE(BusLatency, tcp, "tcp")->Arg(10)->Arg(600)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_CAPTURE(BusLatency, ipc, "ipc")->Arg(10)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_CAPTURE(BusLatency, tcp, "tcp")->Arg(10)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 // One belief's encode + publish + receive + decode through a proxy, back to back (no pacing).
 void BeliefRoundTrip(benchmark::State& state) {
@@ -213,4 +214,19 @@ BENCHMARK(BeliefRoundTrip);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// NOMO_BENCH_BUS_SECONDS=600 adds a run of that length over ipc:// (memory flat over a long run);
+// `make bench` runs the 10 s ones only.
+int main(int argc, char** argv) {
+  if (const char* s = std::getenv("NOMO_BENCH_BUS_SECONDS")) {
+    const long seconds = std::strtol(s, nullptr, 10);
+    if (seconds > 0) {
+      benchmark::RegisterBenchmark("BusLatency/ipc/long", [](benchmark::State& st) { BusLatency(st, "ipc"); })
+          ->Arg(seconds)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -195,9 +195,16 @@ async function checkIndexed(path, bytes, expected) {
       for (const record of records) expectEqual(record.type, type, `${where} record type in the ${type} group`);
     }
 
+    // The indexed reader gives the messages in log-time order (through the message indexes), the file
+    // need not have them so (beliefs of several agents at one time, the truth a moment behind): both
+    // sides are compared in (log time, channel, sequence) order.
     const read = [];
     for await (const message of reader.readMessages({ validateCrcs: true })) read.push(message);
-    checkMessages(read, messages, where);
+    const key = (time, channel, sequence) => [BigInt(time), Number(channel), Number(sequence)];
+    const order = (a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : a[1] - b[1] || a[2] - b[2]);
+    read.sort((a, b) => order(key(a.logTime, a.channelId, a.sequence), key(b.logTime, b.channelId, b.sequence)));
+    const byTime = [...messages].sort((a, b) => order(key(a.log_time, a.channel_id, a.sequence), key(b.log_time, b.channel_id, b.sequence)));
+    checkMessages(read, byTime, where);
     return { chunks: reader.chunkIndexes.length, dataSectionCrc, dataEndOffset: reader.dataEndOffset };
   } finally {
     await handle.close();
