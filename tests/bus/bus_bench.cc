@@ -170,7 +170,14 @@ void BusLatency(benchmark::State& state, const char* transport) {
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));  // warmed up
     const double mib_start = ResidentMiB();
-    std::this_thread::sleep_for(std::chrono::duration<double>(run_s));
+    // The resident set every 10 % of the run: a leak grows steadily, a queue that fills once does not.
+    double mib_at_10pc = mib_start, mib_max = mib_start;
+    for (int k = 1; k <= 10; ++k) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(run_s / 10.0));
+      const double now = ResidentMiB();
+      if (k == 1) mib_at_10pc = now;
+      mib_max = std::max(mib_max, now);
+    }
     const double mib_end = ResidentMiB();
     stop = true;
     for (std::thread& th : threads) th.join();
@@ -185,6 +192,8 @@ void BusLatency(benchmark::State& state, const char* transport) {
     state.counters["dropped"] = static_cast<double>(dropped.load());
     state.counters["rss_start_MiB"] = mib_start;
     state.counters["rss_end_MiB"] = mib_end;
+    state.counters["rss_at_10pc_MiB"] = mib_at_10pc;
+    state.counters["rss_max_MiB"] = mib_max;
   }
 }
 BENCHMARK_CAPTURE(BusLatency, ipc, "ipc")->Arg(10)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
