@@ -404,6 +404,16 @@ TeamPicture PlanPicture(const WorldState& w, const TeamContext& c, const CoachPl
   pic.targets[static_cast<std::size_t>(kBallTarget)] = w.ball.position_in_team_m;
   pic.targets[static_cast<std::size_t>(kSupportTarget)] = *plan.target_m[static_cast<std::size_t>(w.unum)];
   pic.role_names[static_cast<std::size_t>(pic.my_target)] = plan.role[static_cast<std::size_t>(w.unum)].c_str();
+  // The plan's ball player keeps the rule its own picture has: one who sees a team-mate already at the
+  // ball, or the goalie about to clear it from our area, leaves it and supports (the coach's view is
+  // a moment old; the goalie decides alone). Not our kick-off's taker, lined up to kick.
+  const bool taker = pic.situation == Situation::kOurKickOff && w.unum == c.decision.team.kickoff_taker;
+  if (pic.plays_ball && !taker && (TeamMateAtBall(w, c.decision.team.play) || GoalieHasIt(w, c.decision))) {
+    pic.plays_ball = false;
+    pic.my_target = kSupportTarget;
+    pic.targets[static_cast<std::size_t>(kSupportTarget)] = SupportSpot(w.ball.position_in_team_m, c.decision.field, c.decision.team.play);
+    pic.role_names[static_cast<std::size_t>(kSupportTarget)] = "support";
+  }
   // Back on its own, this robot goes on from the plan's ball player.
   memory.ball_player = plan.ball_player;
   return pic;

@@ -301,6 +301,34 @@ TEST_F(TeamPlayTest, TheGoalieClearsAloneInItsArea) {
   EXPECT_EQ(g.kind, Intent::Kind::kKick);
 }
 
+// A coach's plan that makes a field player the ball player while the goalie is about to clear the
+// ball from our area: the field player leaves it to the goalie (its own view wins), and with the
+// ball in midfield it follows the plan and plays it.
+TEST_F(TeamPlayTest, APlansBallPlayerLeavesTheBallToTheGoalieAboutToClear) {
+  field2d::State2d s = Team({-14.0, 1.0});
+  s.robots[0].pose = Pose2(-14.2, 0.2, 0.0);  // the goalie, 0.8 m from the ball
+  const std::size_t me = 4;                      // number 5
+  CoachPlan plan;
+  plan.situation = "defence";
+  plan.ball_player = s.robots[me].unum;
+  plan.role[static_cast<std::size_t>(plan.ball_player)] = "ball";
+  plan.target_m[static_cast<std::size_t>(plan.ball_player)] = s.ball.position_m;
+  GameState game;
+  game.play_mode = PlayMode::kPlayOn;
+  const DecisionContext d{field_, team_, limits_, StrategyKind::kPlay};
+  const TeamContext c{d, formations_, set_plays_, model_, s.robots[me].type};
+  TeamMemory memory;
+  const Intent near_goalie = TeamDecide(field2d::ToWorldState(s, me, game), c, memory, nullptr, &plan);
+  EXPECT_FALSE(near_goalie.plays_ball);
+  EXPECT_TRUE(memory.followed_plan);
+  EXPECT_EQ(memory.role, "support");
+  s.ball.position_m = Eigen::Vector2d(0.0, 1.0);
+  plan.target_m[static_cast<std::size_t>(plan.ball_player)] = s.ball.position_m;
+  const Intent midfield = TeamDecide(field2d::ToWorldState(s, me, game), c, memory, nullptr, &plan);
+  EXPECT_TRUE(midfield.plays_ball);
+  EXPECT_EQ(memory.role, "ball");
+}
+
 // Pass then shot: out of shooting range, with a free team-mate within a kick of the ball and in range
 // of an open goal, the pass (for the shot it sets up) beats every dribble.
 TEST_F(TeamPlayTest, APassThatSetsUpAShotIsChosen) {
