@@ -150,20 +150,17 @@ Result<std::unique_ptr<Publisher>> Publisher::Connect(const std::string& endpoin
   }
 }
 
-bool Publisher::PublishRaw(std::string_view topic, std::string_view payload) {
+void Publisher::ReadSubscriptions() {
   // An XPUB socket hears its subscribers' subscriptions: read and let go, so they never pile up.
-  if ((counters_.published + counters_.publish_dropped) % 64 == 0) {
-    try {
-      zmq::message_t subscription;
-      while (socket_.recv(subscription, zmq::recv_flags::dontwait)) subscribed_ = true;
-    } catch (const zmq::error_t&) {
-    }
+  if ((counters_.published + counters_.publish_dropped) % 64 != 0) return;
+  try {
+    zmq::message_t subscription;
+    while (socket_.recv(subscription, zmq::recv_flags::dontwait)) subscribed_ = true;
+  } catch (const zmq::error_t&) {
   }
-  zmq::message_t frame(topic.size() + 1 + payload.size());
-  auto* bytes = static_cast<char*>(frame.data());
-  std::memcpy(bytes, topic.data(), topic.size());
-  bytes[topic.size()] = '\0';
-  if (!payload.empty()) std::memcpy(bytes + topic.size() + 1, payload.data(), payload.size());
+}
+
+bool Publisher::Send(zmq::message_t& frame) {
   try {
     if (socket_.send(frame, zmq::send_flags::dontwait)) {
       ++counters_.published;
@@ -173,6 +170,16 @@ bool Publisher::PublishRaw(std::string_view topic, std::string_view payload) {
   }
   ++counters_.publish_dropped;
   return false;
+}
+
+bool Publisher::PublishRaw(std::string_view topic, std::string_view payload) {
+  ReadSubscriptions();
+  zmq::message_t frame(topic.size() + 1 + payload.size());
+  auto* bytes = static_cast<char*>(frame.data());
+  std::memcpy(bytes, topic.data(), topic.size());
+  bytes[topic.size()] = '\0';
+  if (!payload.empty()) std::memcpy(bytes + topic.size() + 1, payload.data(), payload.size());
+  return Send(frame);
 }
 
 bool Publisher::WaitForSubscriber(int timeout_ms) {
@@ -202,7 +209,15 @@ bool Publisher::Publish(const std::string& topic, google::protobuf::Message& mes
   h->set_sim_time_s(sim_time_s);
   h->set_sender(sender_);
   h->set_sequence(++sequence_);
-  return PublishRaw(topic, message.SerializeAsString());
+  ReadSubscriptions();
+  // Serialized straight into the frame (one allocation a message, ZeroMQ's).
+  const std::size_t size = message.ByteSizeLong();
+  zmq::message_t frame(topic.size() + 1 + size);
+  auto* bytes = static_cast<char*>(frame.data());
+  std::memcpy(bytes, topic.data(), topic.size());
+  bytes[topic.size()] = '\0';
+  message.SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(bytes + topic.size() + 1));
+  return Send(frame);
 }
 
 Result<std::unique_ptr<Subscriber>> Subscriber::Connect(const std::string& endpoint, const SubscriberOptions& options) {

@@ -52,6 +52,13 @@ const char* IntentName(Intent::Kind kind) {
 AgentBelief MakeBelief(const WorldState& w, const Intent& intent, std::string_view team, int robot_type, std::string_view role,
                        bool follows_plan) {
   AgentBelief b;
+  FillBelief(w, intent, team, robot_type, role, follows_plan, b);
+  return b;
+}
+
+void FillBelief(const WorldState& w, const Intent& intent, std::string_view team, int robot_type, std::string_view role,
+                bool follows_plan, AgentBelief& b) {
+  b.Clear();
   b.set_team(std::string(team));
   b.set_unum(static_cast<std::uint32_t>(std::max(w.unum, 0)));
   b.set_robot_type(static_cast<std::uint32_t>(std::max(robot_type, 0)));
@@ -88,7 +95,6 @@ AgentBelief MakeBelief(const WorldState& w, const Intent& intent, std::string_vi
   Set(b.mutable_target_m(), intent.target_in_team.translation());
   Set(b.mutable_ball_target_m(), intent.ball_target_in_team_m);
   b.set_follows_plan(follows_plan);
-  return b;
 }
 
 WorldState BeliefToWorld(const AgentBelief& b) {

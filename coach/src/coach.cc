@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nomo/bus/convert.h"
+#include "nomo/core/config.h"
 #include "nomo/strategy/ball_decision.h"
 #include "nomo/strategy/formation.h"
 
@@ -16,7 +17,9 @@ constexpr int kFieldPlayers = strategy::kFormationSpots;
 
 // A sighting's weight: less for an old one and for one far from its observer (vision's noise grows
 // with distance), so that the nearest fresh view counts most.
-double SightingWeight(double age_s, double distance_m) { return 1.0 / (0.01 + 0.1 * age_s + 0.0025 * distance_m * distance_m); }
+double SightingWeight(const CoachConfig& k, double age_s, double distance_m) {
+  return 1.0 / (k.sighting_base + k.sighting_per_s * age_s + k.sighting_per_m2 * distance_m * distance_m);
+}
 
 struct Cluster {
   int unum = 0;
@@ -30,10 +33,31 @@ struct Cluster {
 
 }  // namespace
 
-Result<std::unique_ptr<Coach>> Coach::Create(const std::string& config_dir, std::string team, const CoachConfig& config) {
+Result<CoachConfig> LoadCoachConfig(const std::string& file) {
+  auto doc = ConfigDocument::Load(file);
+  if (!doc) return doc.error();
+  ConfigTable root = (*doc)->Root();
+  CoachConfig k;
+  k.rate_hz = root.Double("rate_hz", 1.0, 50.0, k.rate_hz);
+  k.belief_max_age_s = root.Double("belief_max_age_s", 0.02, 10.0, k.belief_max_age_s);
+  k.ball_max_age_s = root.Double("ball_max_age_s", 0.0, 30.0, k.ball_max_age_s);
+  k.opponent_max_age_s = root.Double("opponent_max_age_s", 0.0, 30.0, k.opponent_max_age_s);
+  k.opponent_merge_m = root.Double("opponent_merge_m", 0.0, 5.0, k.opponent_merge_m);
+  k.ball_speed_uncertainty_m_s = root.Double("ball_speed_uncertainty_m_s", 0.0, 20.0, k.ball_speed_uncertainty_m_s);
+  ConfigTable w = root.Table("sighting_weight");
+  k.sighting_base = w.Double("base", 1e-6, 100.0, k.sighting_base);
+  k.sighting_per_s = w.Double("per_s", 0.0, 100.0, k.sighting_per_s);
+  k.sighting_per_m2 = w.Double("per_m2", 0.0, 100.0, k.sighting_per_m2);
+  if (auto st = (*doc)->Finish(); !st) return st.error();
+  return k;
+}
+
+Result<std::unique_ptr<Coach>> Coach::Create(const std::string& config_dir, std::string team) {
   std::unique_ptr<Coach> c(new Coach());
   c->team_ = std::move(team);
-  c->config_ = config;
+  auto config = LoadCoachConfig(config_dir + "/coach.toml");
+  if (!config) return config.error();
+  c->config_ = *config;
   auto field = LoadFieldGeometry(config_dir + "/field.toml");
   if (!field) return field.error();
   c->field_ = *field;
@@ -169,7 +193,7 @@ std::optional<TeamBelief> Coach::Fuse(double now_s, int as_unum) const {
       const Eigen::Vector2d at(s.position_m().x(), s.position_m().y());
       const double age = s.age_s() + belief_age;
       sightings.push_back({static_cast<int>(std::min<std::uint32_t>(s.unum(), kMaxUniformNumber)), at,
-                           Eigen::Vector2d(s.velocity_m_s().x(), s.velocity_m_s().y()), SightingWeight(age, (at - observer).norm()), age, s.fallen()});
+                           Eigen::Vector2d(s.velocity_m_s().x(), s.velocity_m_s().y()), SightingWeight(config_, age, (at - observer).norm()), age, s.fallen()});
     }
   }
   std::sort(sightings.begin(), sightings.end(), [](const Sighting& a, const Sighting& b) { return a.weight > b.weight; });

@@ -35,15 +35,10 @@ bool HandsOff(const WorldState& w, const PlayerContext& c, PlayerMemory& m) {
   const TeamConfig& team = c.decision.team;
   if (c.motion.kicking && IsOurKickOff(w.game.play_mode, w.side)) m.hands_off_until_s = w.server_time_s + team.taker_hands_off_s;
   if (w.server_time_s >= m.hands_off_until_s) return false;
-  for (const auto* players : {&w.teammates, &w.opponents}) {
-    for (const PlayerState& o : *players) {
-      if (o.age_s < team.hands_off_seen_max_age_s && (o.position_in_team_m - w.ball.position_in_team_m).norm() < team.hands_off_release_m) {
-        m.hands_off_until_s = w.server_time_s;
-        return false;
-      }
-    }
-  }
-  return true;
+  // The taker is this robot: anyone else (a team-mate or an opponent) at the ball releases it.
+  if (!AnotherPlayerAtBall(w, team, w.unum)) return true;
+  m.hands_off_until_s = w.server_time_s;
+  return false;
 }
 
 // Beams on entering a mode that allows it, and again every rebeam_interval_s while it lasts (a robot

@@ -61,17 +61,11 @@ void TrackMode(const WorldState& w, TeamMemory& m) {
 // (the taker itself keeps the same rule in player.cc).
 bool TakerKeepsOff(const WorldState& w, const TeamConfig& team, TeamMemory& m) {
   if (w.server_time_s - m.taker_hands_off_since_s >= team.taker_hands_off_s) return false;
-  const Eigen::Vector2d ball = w.ball.position_in_team_m;
-  bool someone_else = w.unum != team.kickoff_taker && (w.self.pose_in_team.translation() - ball).norm() < team.hands_off_release_m;
-  for (const auto* players : {&w.teammates, &w.opponents}) {
-    for (const PlayerState& p : *players) {
-      if (p.teammate && p.unum == team.kickoff_taker) continue;
-      someone_else |= p.age_s < team.hands_off_seen_max_age_s && (p.position_in_team_m - ball).norm() < team.hands_off_release_m;
-    }
-  }
-  if (someone_else) m.taker_hands_off_since_s = -1e9;
-  return !someone_else;
+  if (!AnotherPlayerAtBall(w, team, team.kickoff_taker)) return true;
+  m.taker_hands_off_since_s = -1e9;
+  return false;
 }
+
 
 std::array<FieldPlayer, kFieldPlayers> FieldPlayers(const WorldState& w, const TeamContext& c) {
   std::array<FieldPlayer, kFieldPlayers> out{};
@@ -129,6 +123,13 @@ bool TeamMateAtBall(const WorldState& w, const TeamPlayConfig& k) {
     if (theirs < k.yield_at_ball_m && theirs + k.yield_margin_m < mine) return true;
   }
   return false;
+}
+
+// The ball player's own check on its role: one who sees a team-mate already at the ball, or the
+// goalie about to clear it from our area, leaves it and supports (beliefs differ between team-mates,
+// and a coach's view is a moment old).
+bool LeavesBallToAnother(const WorldState& w, const TeamContext& c) {
+  return TeamMateAtBall(w, c.decision.team.play) || GoalieHasIt(w, c.decision);
 }
 
 // The earliest an opponent reaches the ball (their types are unknown: type 0's walk).
@@ -374,14 +375,24 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   if (w.unum >= 2 && w.unum <= kMaxUniformNumber) pic.my_target = pic.target_of[static_cast<std::size_t>(w.unum - 2)];
   const int forced = pic.situation == Situation::kOurKickOff && ball_row == taker_row ? team.kickoff_taker : 0;
   pic.plays_ball = pic.my_target == kBallTarget && pic.situation != Situation::kTheirSetPiece && pic.situation != Situation::kTheirKickOff;
-  // Beliefs differ between team-mates: one who sees another already at the ball leaves it to it and
-  // supports instead; so does one who sees the goalie about to clear it from our area.
-  if (pic.plays_ball && forced == 0 && (TeamMateAtBall(w, k) || GoalieHasIt(w, c.decision))) {
+  if (pic.plays_ball && forced == 0 && LeavesBallToAnother(w, c)) {
     pic.plays_ball = false;
     pic.my_target = kSupportTarget;
     memory.ball_player = 0;
   }
   return pic;
+}
+
+bool AnotherPlayerAtBall(const WorldState& w, const TeamConfig& team, int taker) {
+  const Eigen::Vector2d ball = w.ball.position_in_team_m;
+  if (w.unum != taker && (w.self.pose_in_team.translation() - ball).norm() < team.hands_off_release_m) return true;
+  for (const auto* players : {&w.teammates, &w.opponents}) {
+    for (const PlayerState& p : *players) {
+      if (p.teammate && p.unum == taker) continue;
+      if (p.age_s < team.hands_off_seen_max_age_s && (p.position_in_team_m - ball).norm() < team.hands_off_release_m) return true;
+    }
+  }
+  return false;
 }
 
 std::optional<Situation> SituationOfName(const std::string& name) {
@@ -404,11 +415,9 @@ TeamPicture PlanPicture(const WorldState& w, const TeamContext& c, const CoachPl
   pic.targets[static_cast<std::size_t>(kBallTarget)] = w.ball.position_in_team_m;
   pic.targets[static_cast<std::size_t>(kSupportTarget)] = *plan.target_m[static_cast<std::size_t>(w.unum)];
   pic.role_names[static_cast<std::size_t>(pic.my_target)] = plan.role[static_cast<std::size_t>(w.unum)].c_str();
-  // The plan's ball player keeps the rule its own picture has: one who sees a team-mate already at the
-  // ball, or the goalie about to clear it from our area, leaves it and supports (the coach's view is
-  // a moment old; the goalie decides alone). Not our kick-off's taker, lined up to kick.
+  // The plan's ball player keeps its own picture's check (not our kick-off's taker, lined up to kick).
   const bool taker = pic.situation == Situation::kOurKickOff && w.unum == c.decision.team.kickoff_taker;
-  if (pic.plays_ball && !taker && (TeamMateAtBall(w, c.decision.team.play) || GoalieHasIt(w, c.decision))) {
+  if (pic.plays_ball && !taker && LeavesBallToAnother(w, c)) {
     pic.plays_ball = false;
     pic.my_target = kSupportTarget;
     pic.targets[static_cast<std::size_t>(kSupportTarget)] = SupportSpot(w.ball.position_in_team_m, c.decision.field, c.decision.team.play);

@@ -647,7 +647,7 @@ TEST_F(McapTest, WriterReportsMisuseAndBadPaths) {
 
 TEST_F(McapTest, WriteErrorsAreReportedWithThePath) {
   // /dev/full accepts the open and fails every write with ENOSPC.
-  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  ASSERT_TRUE(std::filesystem::exists("/dev/full")) << "Linux's /dev/full is the test's full disk";
   auto writer = Writer::Open("/dev/full");
   Status status = Ok{};
   if (writer.ok()) {

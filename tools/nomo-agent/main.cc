@@ -126,6 +126,7 @@ struct BusLink {
   std::unique_ptr<nomo::bus::Publisher> publisher;
   std::unique_ptr<nomo::bus::Subscriber> plans;
   std::string topic;
+  nomo::bus::AgentBelief belief;  // kept: each cycle's belief reuses its storage
 };
 
 std::optional<BusLink> ConnectBus(Options o, const std::string& who) {
@@ -194,8 +195,8 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
     }
     const nomo::Actions& actions = agent.Step(*p);
     if (bus) {
-      nomo::bus::AgentBelief b = nomo::bus::MakeBelief(agent.world(), agent.intent(), team, agent.robot_type(), agent.role(), agent.follows_plan());
-      bus->publisher->Publish(bus->topic, b, p->server_time_s);
+      nomo::bus::FillBelief(agent.world(), agent.intent(), team, agent.robot_type(), agent.role(), agent.follows_plan(), bus->belief);
+      bus->publisher->Publish(bus->topic, bus->belief, p->server_time_s);
     }
     run.think_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const bool lost = agent.world().self.lost;

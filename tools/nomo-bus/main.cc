@@ -80,7 +80,7 @@ int Echo(const std::string& endpoint, const std::vector<std::string>& topics, bo
 int Record(const std::string& endpoint, const std::string& out, double duration_s) {
   nomo::bus::SubscriberOptions so;
   so.check_time = false;
-  so.high_water_mark = 100000;  // a recorder would rather queue than lose
+  so.high_water_mark = nomo::bus::kRecorderHighWaterMark;
   auto sub = nomo::bus::Subscriber::Connect(endpoint, so);
   if (!sub) {
     std::fprintf(stderr, "nomo-bus record: %s\n", sub.error().message.c_str());
@@ -142,7 +142,7 @@ int Replay(const std::string& endpoint, const std::string& file, double rate) {
     std::fprintf(stderr, "nomo-bus replay: %s\n", play.error().message.c_str());
     return 1;
   }
-  auto pub = nomo::bus::Publisher::Connect(endpoint, "replay", 100000);
+  auto pub = nomo::bus::Publisher::Connect(endpoint, "replay", nomo::bus::kRecorderHighWaterMark);
   if (!pub) {
     std::fprintf(stderr, "nomo-bus replay: %s\n", pub.error().message.c_str());
     return 1;

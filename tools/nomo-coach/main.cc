@@ -12,6 +12,10 @@
 #include "nomo/coach/coach.h"
 
 namespace {
+// Beliefs queued at most: about 3.6 s of eleven agents at 50 Hz (the backlog is read before each plan).
+constexpr int kBeliefQueue = 2000;
+// This many beliefs in a row far from the coach's clock: a new game (or a bad clock): start over.
+constexpr int kStartOverAfterDrops = 200;
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 }  // namespace
@@ -19,11 +23,9 @@ void OnSignal(int) { g_stop = true; }
 int main(int argc, char** argv) {
   CLI::App app{"nomo-coach: fuses a team's beliefs from the bus and publishes its plan"};
   std::string team = "NomoFC", endpoint, config_dir = NOMO_DEFAULT_CONFIG_DIR;
-  double rate_hz = 10.0;
   app.add_option("--team", team, "the team's name (its agents' --team)");
   app.add_option("--bus", endpoint, "the team's bus endpoint (tcp://127.0.0.1:PORT, ipc://PATH; default: the team's in CONFIG/bus.toml)");
-  app.add_option("--config", config_dir, "config folder (team.toml, formations/, setplays.toml, field2d.toml)")->check(CLI::ExistingDirectory);
-  app.add_option("--rate-hz", rate_hz, "plans per second of simulation time")->check(CLI::Range(1.0, 50.0));
+  app.add_option("--config", config_dir, "config folder (coach.toml, team.toml, formations/, setplays.toml, field2d.toml, bus.toml)")->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<nomo::coach::Coach> coach = std::move(created).value();
   nomo::bus::SubscriberOptions so;
   so.prefixes = {nomo::bus::BeliefPrefix(team)};
-  so.high_water_mark = 2000;
+  so.high_water_mark = kBeliefQueue;
   auto subscribed = nomo::bus::Subscriber::Connect(endpoint, so);
   auto publisher = nomo::bus::Publisher::Connect(endpoint, team + "/coach");
   if (!subscribed || !publisher) {
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
       time_drops_in_row += static_cast<int>(drops - time_drops_seen);
       time_drops_seen = drops;
       // Every belief far from our clock: a new game started (or our clock was a bad message's). Start over.
-      if (time_drops_in_row > 200) {
+      if (time_drops_in_row > kStartOverAfterDrops) {
         std::fprintf(stderr, "nomo-coach %s: the agents' clock is far from ours: starting over\n", team.c_str());
         auto fresh = nomo::coach::Coach::Create(config_dir, team);
         if (fresh) coach = std::move(fresh).value();
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
       coach->OnBelief(static_cast<const nomo::bus::AgentBelief&>(*more->message));
     }
     now = coach->latest_time_s();
-    if (now - last_plan < 1.0 / rate_hz - 1e-9) continue;
+    if (now - last_plan < 1.0 / coach->config().rate_hz - 1e-9) continue;
     last_plan = now;
     if (std::optional<nomo::bus::TeamPlan> plan = coach->Plan(now)) {
       plans->Publish(nomo::bus::PlanTopic(team), *plan, now);

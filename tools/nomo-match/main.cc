@@ -197,7 +197,7 @@ class BusRecorder {
       if (t.bus.empty()) continue;
       nomo::bus::SubscriberOptions so;
       so.check_time = false;
-      so.high_water_mark = 100000;
+      so.high_water_mark = nomo::bus::kRecorderHighWaterMark;
       auto sub = nomo::bus::Subscriber::Connect(t.bus, so);
       if (!sub) return sub.error();
       r->subscribers_.push_back(std::move(sub).value());

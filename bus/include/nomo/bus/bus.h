@@ -40,6 +40,9 @@ inline constexpr std::uint32_t kSchemaVersion = 1;
 inline constexpr std::int64_t kMaxFrameBytes = 1 << 20;
 // The proxy's queues, in messages, towards each subscriber and from its publishers.
 inline constexpr int kProxyHighWaterMark = 10000;
+// A recorder's or a replay's queue, in messages: they would rather queue than lose (a whole match's
+// bus is about 600 messages a second).
+inline constexpr int kRecorderHighWaterMark = 100000;
 
 enum class Kind : std::uint8_t { kBelief, kPlan, kTruth };
 
@@ -95,6 +98,8 @@ class Publisher {
 
  private:
   Publisher(zmq::socket_t socket, std::string sender) : socket_(std::move(socket)), sender_(std::move(sender)) {}
+  void ReadSubscriptions();
+  bool Send(zmq::message_t& frame);
   zmq::socket_t socket_;
   std::string sender_;
   std::uint64_t sequence_ = 0;

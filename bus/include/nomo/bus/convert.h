@@ -12,7 +12,10 @@ namespace nomo::bus {
 
 const char* IntentName(Intent::Kind kind);  // "stand", "goto", "dribble", "kick", "walk"
 
-// One agent's belief message (the header is the publisher's to fill).
+// One agent's belief message (the header is the publisher's to fill), written over `out` so that a
+// message kept from cycle to cycle reuses its storage.
+void FillBelief(const WorldState& w, const Intent& intent, std::string_view team, int robot_type, std::string_view role,
+                bool follows_plan, AgentBelief& out);
 AgentBelief MakeBelief(const WorldState& w, const Intent& intent, std::string_view team, int robot_type, std::string_view role,
                        bool follows_plan);
 

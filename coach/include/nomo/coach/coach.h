@@ -21,13 +21,18 @@
 
 namespace nomo::coach {
 
+// config/coach.toml.
 struct CoachConfig {
+  double rate_hz = 10.0;             // plans per second of simulation time
   double belief_max_age_s = 0.5;     // an agent whose last belief is older is gone
   double ball_max_age_s = 2.0;       // a ball an agent saw longer ago does not count
   double opponent_max_age_s = 1.5;   // nor does an opponent
   double opponent_merge_m = 0.6;     // two sightings this near (and not of two known numbers) are one robot
   double ball_speed_uncertainty_m_s = 0.5;  // a belief's ball grows this uncertain per second of age
+  // An opponent sighting's weight: 1 / (base + per_s * age + per_m2 * distance^2).
+  double sighting_base = 0.01, sighting_per_s = 0.1, sighting_per_m2 = 0.0025;
 };
+Result<CoachConfig> LoadCoachConfig(const std::string& file);
 
 // The fused belief of the team at one moment.
 struct TeamBelief {
@@ -39,7 +44,8 @@ struct TeamBelief {
 
 class Coach {
  public:
-  static Result<std::unique_ptr<Coach>> Create(const std::string& config_dir, std::string team, const CoachConfig& config = {});
+  // The config folder's field.toml, team.toml, formations/, setplays.toml, field2d.toml and coach.toml.
+  static Result<std::unique_ptr<Coach>> Create(const std::string& config_dir, std::string team);
 
   // Keeps the newest belief of each agent (an older one than what it has is ignored, one with a
   // number that is not finite or a negative age is counted and dropped).
@@ -51,7 +57,8 @@ class Coach {
   // The plan at `now_s` (the header is the publisher's); nullopt when no field player is fresh.
   std::optional<bus::TeamPlan> Plan(double now_s);
   const std::string& team() const { return team_; }
-  double latest_time_s() const { return latest_s_; }  // the agents' median time, never going back
+  double latest_time_s() const { return latest_s_; }
+  const CoachConfig& config() const { return config_; }  // the agents' median time, never going back
 
  private:
   Coach() = default;

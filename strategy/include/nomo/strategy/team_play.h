@@ -97,6 +97,10 @@ Situation CurrentSituation(const WorldState& w, const TeamContext& c, bool was_a
 // The assignment for the moment (every field player's target), from this robot's beliefs.
 TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memory);
 
+// Whether a player other than `taker` (our kick-off's taker) has been at the ball, as this robot
+// sees it: the release of the taker's keeping off the ball (team.toml hands_off_*).
+bool AnotherPlayerAtBall(const WorldState& w, const TeamConfig& team, int taker);
+
 // The situation of a name (SituationName's); nullopt for another.
 std::optional<Situation> SituationOfName(const std::string& name);
 
