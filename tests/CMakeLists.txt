@@ -33,6 +33,7 @@ if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_soak_test SOURCES tools/soak_test.cc DEPS nomo::soak)
   nomo_add_test(nomo_match_recorder_test SOURCES tools/match_recorder_test.cc DEPS nomo::match_recorder)
   nomo_add_test(nomo_getup_encoding_test SOURCES tools/getup_encoding_test.cc DEPS nomo::getup_encoding)
+  nomo_add_test(nomo_tactics_lab_test SOURCES tools/tactics_lab_test.cc DEPS nomo::tactics_lab)
   add_test(NAME tools.nomo_getup_search_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/getup_search_cli_test.sh
            $<TARGET_FILE:nomo-getup-search> ${CMAKE_SOURCE_DIR}/config)
 endif()

@@ -85,6 +85,16 @@ nomo_add_executable(nomo-getup-search SOURCES getup-search/main.cc DEPS nomo::ge
 target_compile_definitions(nomo-getup-search PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-getup-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill_trials.cc DEPS nomo::field2d nomo::simserver nomo::locomotion nomo::strategy nomo::agent CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The tactics lab: whole 2D games of the real strategy, tournaments and tactic tuning.
+add_library(nomo_tactics_lab STATIC nomo-tactics/lab/team_spec.cc nomo-tactics/lab/game2d.cc nomo-tactics/lab/tournament.cc
+            nomo-tactics/lab/tuning.cc)
+add_library(nomo::tactics_lab ALIAS nomo_tactics_lab)
+target_include_directories(nomo_tactics_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/nomo-tactics)
+target_link_libraries(nomo_tactics_lab PUBLIC nomo::field2d nomo::strategy nomo::optim nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+nomo_target_options(nomo_tactics_lab)
+
+nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill_trials.cc nomo-tactics/lab_commands.cc
+                    DEPS nomo::tactics_lab nomo::field2d nomo::simserver nomo::locomotion nomo::strategy nomo::agent CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(nomo-tactics PRIVATE NOMO_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(nomo-tactics PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-tactics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -24,8 +24,10 @@ PlayMode For(Side s, PlayMode left, PlayMode right) { return s == Side::kLeft ? 
 
 }  // namespace
 
-Match2d::Match2d(const FieldGeometry& field, const Field2dModel& model, const Rules& rules, State2d kick_off)
+Match2d::Match2d(const FieldGeometry& field, const Field2dModel& model, const Rules& rules, State2d kick_off, std::uint64_t seed)
     : field_(field), rules_(rules), world_(field, model), kick_off_(std::move(kick_off)) {
+  world_.Seed(seed);
+  rng_.Seed(seed ^ 0x5bd1e995ULL);
   KickOff(Side::kLeft);
 }
 
@@ -46,7 +48,102 @@ void Match2d::KickOff(Side side) {
   s.time_s = world_.state().time_s;
   s.ball = Ball2d{};
   world_.Reset(s);
+  last_toucher_ = -1;
   Mode(For(side, PlayMode::kKickOffLeft, PlayMode::kKickOffRight));
+}
+
+void Match2d::Fouls(const State2d& s, const StepEvents& events) {
+  const std::size_t n = s.robots.size();
+  if (alone_.size() != n) {
+    alone_.assign(n, 1);
+    in_area_.assign(n, 0);
+    area_entry_.assign(n, 0);
+  }
+  const auto side_index = [](Side side) { return side == Side::kLeft ? 0 : 1; };
+  const auto sign = [](Side side) { return side == Side::kLeft ? -1.0 : 1.0; };  // towards the own goal
+  // Touch groups: union-find over the robots in contact.
+  std::vector<std::size_t> parent(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  const auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : events.robot_contacts) parent[find(static_cast<std::size_t>(a))] = find(static_cast<std::size_t>(b));
+  std::vector<std::vector<std::size_t>> groups(n);
+  for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
+  std::vector<char> moved(n, 0);
+  const int max_size = rules_.max_touch_group_size;
+  const bool left_first = rng_.Uniform01() < 0.5;
+  for (const Side side : left_first ? std::array{Side::kLeft, Side::kRight} : std::array{Side::kRight, Side::kLeft}) {
+    std::vector<std::size_t> team;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.robots[i].side == side) team.push_back(i);
+    }
+    for (std::size_t k = team.size(); k > 1; --k) std::swap(team[k - 1], team[rng_.NextU64() % k]);
+    for (const std::size_t me : team) {
+      if (moved[me] || !alone_[me]) continue;
+      std::vector<std::size_t> members;
+      for (const std::size_t m : groups[find(me)]) {
+        if (!moved[m]) members.push_back(m);
+      }
+      if (static_cast<int>(members.size()) <= max_size) continue;
+      for (std::size_t k = members.size(); k > 1; --k) std::swap(members[k - 1], members[rng_.NextU64() % k]);
+      int own = 0;
+      std::optional<std::size_t> last_teammate, last_opponent;
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const std::size_t m : members) {
+        centre += s.robots[m].pose.translation();
+        const bool mate = s.robots[m].side == side;
+        own += mate;
+        if (s.robots[m].unum != 1 || max_size < 2) (mate ? last_teammate : last_opponent) = m;
+      }
+      centre /= static_cast<double>(members.size());
+      const int counted = static_cast<int>(members.size());
+      std::optional<std::size_t> offender;
+      if (own >= counted - own) {
+        offender = s.robots[me].unum == 1 && max_size > 1 ? last_teammate : std::optional<std::size_t>(me);
+      } else {
+        offender = last_opponent;
+      }
+      if (!offender) continue;
+      const Eigen::Vector2d xy = s.robots[*offender].pose.translation();
+      const Eigen::Vector2d away = xy - centre;
+      const Eigen::Vector2d dir = away.norm() > 1e-9 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(-sign(s.robots[*offender].side), 0.0);
+      world_.MoveRobot(*offender, xy + dir * rules_.agent_radius_m);
+      moved[*offender] = 1;
+      ++result_.touching_fouls[side_index(s.robots[*offender].side)];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) alone_[i] = groups[find(i)].size() <= 1;
+  // Illegal defence.
+  const double area_x = field_.HalfLength() - field_.penalty_length_m, area_y = field_.PenaltyAreaHalfWidth();
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    std::vector<std::size_t> inside;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.robots[i].side != side) continue;
+      const Eigen::Vector2d p = s.robots[i].pose.translation();
+      const bool in = sign(side) * p.x() >= area_x && std::abs(p.y()) <= area_y;
+      if (in && !in_area_[i]) area_entry_[i] = ++area_entries_;
+      in_area_[i] = in;
+      if (in && !moved[i]) inside.push_back(i);
+    }
+    if (static_cast<int>(inside.size()) <= rules_.max_players_in_own_area) continue;
+    std::optional<std::size_t> latest;
+    for (const std::size_t i : inside) {
+      if (s.robots[i].unum != 1 && (!latest || area_entry_[i] > area_entry_[*latest])) latest = i;
+    }
+    if (!latest) continue;
+    Eigen::Vector2d xy = s.robots[*latest].pose.translation();
+    const double edge_x = sign(side) * area_x;
+    if (std::abs(xy.x() - edge_x) <= area_y - std::abs(xy.y())) {
+      xy.x() = edge_x - sign(side) * rules_.agent_radius_m;
+    } else {
+      xy.y() = (xy.y() > 0 ? 1.0 : -1.0) * (area_y + rules_.agent_radius_m);
+    }
+    world_.MoveRobot(*latest, xy);
+    in_area_[*latest] = 0;
+    ++result_.illegal_defence[side_index(side)];
+  }
 }
 
 void Match2d::KeepOpponentsOff(Side kicking, const Eigen::Vector2d& spot) {
@@ -95,6 +192,25 @@ Status Match2d::Step(const Policy& left, const Policy& right, double dt) {
   std::optional<Side> toucher;
   if (!events->ball_touched_by.empty()) toucher = before.robots[static_cast<std::size_t>(events->ball_touched_by.front())].side;
   if (toucher) last_touch_ = toucher;
+  for (const int i : events->ball_touched_by) {
+    const Robot2d& r = before.robots[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d at = before.ball.position_m;
+    ++result_.touches[r.side == Side::kLeft ? 0 : 1];
+    if (last_toucher_ >= 0 && last_toucher_ != i && static_cast<std::size_t>(last_toucher_) < before.robots.size() &&
+        before.robots[static_cast<std::size_t>(last_toucher_)].side == r.side && (at - last_touch_at_).norm() >= pass_min_m_) {
+      ++result_.passes[r.side == Side::kLeft ? 0 : 1];
+    }
+    last_toucher_ = i;
+    last_touch_at_ = at;
+  }
+  for (const int i : events->fell) ++result_.falls[before.robots[static_cast<std::size_t>(i)].side == Side::kLeft ? 0 : 1];
+  if (game_.play_mode == PlayMode::kPlayOn) {
+    for (const auto& pair : events->robot_contacts) {
+      if (std::find(contacts_.begin(), contacts_.end(), pair) == contacts_.end()) result_.robot_contacts += 2;
+    }
+  }
+  contacts_ = events->robot_contacts;
+  if (!paused) Fouls(world_.state(), *events);
 
   const PlayMode mode = game_.play_mode;
   const Eigen::Vector2d ball = world_.state().ball.position_m;

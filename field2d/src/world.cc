@@ -130,6 +130,15 @@ void World2d::Reset(const State2d& s) {
 
 void World2d::Seed(std::uint64_t seed) { impl_->rng.Seed(seed); }
 
+void World2d::MoveRobot(std::size_t index, const Eigen::Vector2d& position_m) {
+  Impl& w = *impl_;
+  if (index >= w.robots.size()) return;
+  b2Body* body = w.robots[index];
+  body->SetTransform(ToB2(position_m), body->GetAngle());
+  body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  body->SetAwake(true);
+}
+
 Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& commands) {
   Impl& w = *impl_;
   if (commands.size() != w.robots.size()) {
@@ -199,6 +208,7 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
       }
     }
   }
+  for (const auto& [i, j] : touching) events.robot_contacts.emplace_back(static_cast<int>(i), static_cast<int>(j));
   w.touching = std::move(touching);
   const LineCrossing crossed = CrossLines(field_, ball_before, FromB2(w.ball->GetPosition()));
   events.goal_for = crossed.goal_for;

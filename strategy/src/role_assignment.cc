@@ -113,7 +113,21 @@ Assignment AssignRoles(const Eigen::MatrixXd& cost) {
   std::vector<double> values(cost.data(), cost.data() + cost.size());
   std::sort(values.begin(), values.end());
   values.erase(std::unique(values.begin(), values.end()), values.end());
-  std::size_t lo = 0, hi = values.size() - 1;
+  // No perfect matching has a bottleneck below the dearest of the rows' (or columns') cheapest
+  // edges; it is mostly at or just above that bound, so gallop up from it, then bisect.
+  double bound = 0.0;
+  for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
+  for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
+  std::size_t lo = static_cast<std::size_t>(std::lower_bound(values.begin(), values.end(), bound) - values.begin());
+  std::size_t hi = values.size() - 1;
+  for (std::size_t step = 1; lo < hi; step *= 2) {
+    const std::size_t probe = std::min(hi, lo + step - 1);
+    if (PerfectMatching(cost, values[probe])) {
+      hi = probe;
+      break;
+    }
+    lo = probe + 1;
+  }
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
     if (PerfectMatching(cost, values[mid])) {

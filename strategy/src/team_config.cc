@@ -10,6 +10,10 @@ Result<TeamConfig> LoadTeamConfig(const std::string& file) {
   TeamConfig c;
   ConfigTable root = (*doc)->Root();
   c.name = root.String("name", c.name);
+  if (auto st = root.OptionalString("strategy_kind")) {
+    if (*st != "play" && *st != "simple" && *st != "chase") root.Fail("strategy_kind", "strategy_kind must be play, simple or chase, not \"" + *st + "\"");
+    c.strategy = *st;
+  }
   ConfigTable shift = root.Table("shift");
   c.shift_x = shift.Double("shift_x", 0.0, 1.0, c.shift_x);
   c.shift_y = shift.Double("shift_y", 0.0, 1.0, c.shift_y);

@@ -92,5 +92,69 @@ TEST_F(Match2dTest, OverTheTouchLineIsAKickInForTheOtherTeamWithItsOpponentsKept
   EXPECT_EQ(m.result().kick_ins, 1);
 }
 
+TEST_F(Match2dTest, AThirdRobotJoiningATouchGroupIsMovedAwayFromIt) {
+  // Two robots of the right team in contact, in play; a left robot walks into them.
+  State2d s;
+  s.ball.position_m = Eigen::Vector2d(5.0, 5.0);
+  s.robots.push_back(Robot2d{Side::kRight, 5, 0, Pose2(0.0, 0.0, kPi)});
+  s.robots.push_back(Robot2d{Side::kRight, 6, 0, Pose2(0.0, 0.299, kPi)});
+  s.robots.push_back(Robot2d{Side::kLeft, 7, 0, Pose2(-0.6, 0.15, 0.0)});
+  Match2d m(field_, model_, rules_, s);
+  m.SetState(s, PlayMode::kPlayOn);
+  const Policy walk_in = [](const State2d& st, const GameState&, std::vector<Command2d>& out) {
+    for (std::size_t i = 0; i < st.robots.size(); ++i) {
+      if (st.robots[i].side == Side::kLeft) out[i].forward_m_s = 0.5;
+    }
+  };
+  const Policy hold = [](const State2d&, const GameState&, std::vector<Command2d>&) {};
+  State2d before = m.state();
+  for (int k = 0; k < 100 && m.result().touching_fouls[0] + m.result().touching_fouls[1] == 0; ++k) {
+    before = m.state();
+    ASSERT_TRUE(m.Step(walk_in, hold).ok());
+  }
+  // The newcomer's team has a third of the group: the last opponent in it (a right robot) is moved,
+  // agent_radius_m (0.4 m) in one step, the newcomer and the other not.
+  EXPECT_EQ(m.result().touching_fouls[1], 1);
+  EXPECT_EQ(m.result().touching_fouls[0], 0);
+  const State2d after = m.state();
+  int moved = 0;
+  for (std::size_t i = 0; i < after.robots.size(); ++i) {
+    const double step = (after.robots[i].pose.translation() - before.robots[i].pose.translation()).norm();
+    if (step > 0.3) {
+      ++moved;
+      EXPECT_EQ(after.robots[i].side, Side::kRight);
+      EXPECT_NEAR(step, rules_.agent_radius_m, 0.05);
+    }
+  }
+  EXPECT_EQ(moved, 1);
+}
+
+TEST_F(Match2dTest, AFourthDefenderInTheOwnPenaltyAreaIsPutOutsideIt) {
+  State2d s;
+  s.ball.position_m = Eigen::Vector2d(0.0, 5.0);
+  // The goalie and two more inside the left team's area (x <= -13.2, |y| <= 3), a fourth walks in.
+  s.robots.push_back(Robot2d{Side::kLeft, 1, 0, Pose2(-14.5, 0.0, 0.0)});
+  s.robots.push_back(Robot2d{Side::kLeft, 2, 0, Pose2(-14.0, 2.0, 0.0)});
+  s.robots.push_back(Robot2d{Side::kLeft, 3, 0, Pose2(-14.0, -2.0, 0.0)});
+  s.robots.push_back(Robot2d{Side::kLeft, 4, 0, Pose2(-13.0, 0.5, kPi)});
+  s.robots.push_back(Robot2d{Side::kRight, 9, 0, Pose2(5.0, 0.0, kPi)});
+  Match2d m(field_, model_, rules_, s);
+  m.SetState(s, PlayMode::kPlayOn);
+  const Policy walk_in = [](const State2d& st, const GameState&, std::vector<Command2d>& out) {
+    for (std::size_t i = 0; i < st.robots.size(); ++i) {
+      if (st.robots[i].unum == 4 && st.robots[i].side == Side::kLeft) out[i].forward_m_s = 0.4;
+    }
+  };
+  const Policy hold = [](const State2d&, const GameState&, std::vector<Command2d>&) {};
+  for (int k = 0; k < 100 && m.result().illegal_defence[0] == 0; ++k) ASSERT_TRUE(m.Step(walk_in, hold).ok());
+  ASSERT_EQ(m.result().illegal_defence[0], 1);
+  EXPECT_EQ(m.result().illegal_defence[1], 0);
+  // Number 4 (the latest in) stands 0.4 m in front of the area's edge; the others are where they were.
+  const State2d after = m.state();
+  EXPECT_NEAR(after.robots[3].pose.translation().x(), -13.2 + 0.4, 1e-3);
+  EXPECT_NEAR(after.robots[1].pose.translation().x(), -14.0, 1e-3);
+  EXPECT_NEAR(after.robots[0].pose.translation().x(), -14.5, 1e-3);
+}
+
 }  // namespace
 }  // namespace nomo::field2d

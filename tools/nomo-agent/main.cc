@@ -17,6 +17,7 @@
 #include "nomo/bus/convert.h"
 #include "nomo/simserver_client/agent_link.h"
 #include "nomo/simserver_client/tcp_connection.h"
+#include "nomo/strategy/team_config.h"
 
 namespace {
 
@@ -36,7 +37,7 @@ struct Options {
   int port = 3100;
   nomo::agent::AgentOptions agent;
   bool sync = false;
-  std::string strategy = "play", behavior = "play", stats_file;
+  std::string strategy, behavior = "play", stats_file;  // strategy "": the team file's
   int connect_attempts = 20;
   int trace_every = 0;
   std::string bus;  // the team's bus endpoint ("": no bus, the team plays on `say` alone)
@@ -54,7 +55,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
       ->check(CLI::Range(0, 4));
   app.add_option("--config", o.agent.config_dir, "config folder (team.toml, robots/, walk/, motions/)")->check(CLI::ExistingDirectory);
   app.add_flag("--sync", o.sync, "the server runs in sync mode: end every reply with (syn)");
-  app.add_option("--strategy", o.strategy, "play (the team strategy) | simple (a fixed formation, the fastest to the ball) | chase (the baseline: everyone at the ball)");
+  app.add_option("--strategy", o.strategy, "play (the team strategy) | simple (a fixed formation, the fastest to the ball) | chase (the baseline: everyone at the ball); default: CONFIG/team.toml's strategy_kind");
   app.add_option("--behavior", o.behavior, "play | stand | walk-forward | kick (single-skill challenges)");
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
@@ -70,7 +71,16 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
 
 // The player by --strategy, --behavior and the config; nullptr (the reason on stderr) when one is bad.
 std::unique_ptr<nomo::agent::Agent> CreateAgent(const Options& o, const std::string& who) {
-  auto s = nomo::agent::ParseStrategy(o.strategy);
+  std::string name = o.strategy;
+  if (name.empty()) {
+    auto team = nomo::strategy::LoadTeamConfig(o.agent.config_dir + "/team.toml");
+    if (!team) {
+      std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), team.error().message.c_str());
+      return nullptr;
+    }
+    name = team->strategy;
+  }
+  auto s = nomo::agent::ParseStrategy(name);
   auto b = nomo::agent::ParseBehavior(o.behavior);
   if (!s || !b) {
     std::fprintf(stderr, "nomo-agent: %s\n", (!s ? s.error() : b.error()).message.c_str());

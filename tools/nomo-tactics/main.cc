@@ -1,4 +1,5 @@
-// nomo-tactics: the 2D tactics lab on field2d. So far one subcommand:
+// nomo-tactics: the 2D tactics lab on field2d. Subcommands: match, tournament and tune play the real
+// strategy in 2D (lab_commands.h); formation prints a formation's spots;
 //   nomo-tactics calibrate [--config DIR] [--out FILE] [--matches match.json ...]
 // measures the 2D field's dynamics in the embedded simulator (balls launched at 1-10 m/s; each robot
 // type's walk limits and footprint; its kick skill from 1 m and its get-ups) and writes
@@ -24,6 +25,7 @@
 #include "nomo/locomotion/motion_controller.h"
 #include "nomo/simserver/simulation.h"
 #include "nomo/strategy/formation.h"
+#include "lab_commands.h"
 #include "skill_trials.h"
 
 namespace {
@@ -294,12 +296,14 @@ int main(int argc, char** argv) {
   formation->add_option("file", formation_file, "the formation (config/formations/*.toml)")->required()->check(CLI::ExistingFile);
   formation->add_option("--ball", balls, "a ball position X,Y (team frame, m); repeatable");
   formation->add_option("--config", config_dir, "config folder (field.toml)")->check(CLI::ExistingDirectory);
+  nomo::tactics::LabCommands lab(app, NOMO_DEFAULT_CONFIG_DIR);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (formation->parsed()) return PrintFormation(config_dir, formation_file, balls);
+  if (const int code = lab.Run(); code >= 0) return code;
   if (out.empty()) out = config_dir + "/field2d.toml";
   auto m = Calibrate(config_dir, matches);
   if (!m) {

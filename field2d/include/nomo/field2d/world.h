@@ -59,6 +59,7 @@ struct StepEvents {
   bool ball_out = false;         // over a touch or goal line elsewhere
   std::vector<int> ball_touched_by;  // robot indices that touched or kicked the ball
   std::vector<int> fell;             // robot indices a new contact with another robot felled
+  std::vector<std::pair<int, int>> robot_contacts;  // robot index pairs (i < j) touching after the step
 };
 
 // The ball's centre moving from `before` to `after`: a goal if it crossed a goal line between the posts
@@ -80,6 +81,9 @@ class World2d {
 
   // Replaces the world's state (robots are created or removed to match).
   void Reset(const State2d& state);
+  // Puts robot `index` at `position_m` (the referee moving a player), still, keeping everything else:
+  // its heading, its fall, the contacts of the others.
+  void MoveRobot(std::size_t index, const Eigen::Vector2d& position_m);
   // The generator of the contact falls (seed 1 unless set).
   void Seed(std::uint64_t seed);
   // One step of `dt_s` with one command per robot (in state order). A non-finite command, or the

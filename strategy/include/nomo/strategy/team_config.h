@@ -83,6 +83,9 @@ struct BallDecisionConfig {
 
 struct TeamConfig {
   std::string name = "NomoFC";
+  // The strategy the team plays when no one says otherwise (nomo-agent's --strategy, the tactics
+  // lab's built-in names): play | simple | chase.
+  std::string strategy = "play";
   std::array<PlayerSlot, kMaxUniformNumber + 1> players{};  // index = uniform number (0 unused)
   double shift_x = 0.55, shift_y = 0.35;
   double min_x_m = -13.0;

@@ -1,0 +1,247 @@
+#include "lab_commands.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "lab/progress.h"
+#include "lab/tournament.h"
+#include "lab/tuning.h"
+
+namespace nomo::tactics {
+namespace {
+
+std::string Interval(double low, double high) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "[%+.2f, %+.2f]", low, high);
+  return buf;
+}
+
+void PrintSummary(const std::string& left, const std::string& right, const TournamentSummary& s) {
+  std::printf("%s against %s, %d games: %d won, %d drawn, %d lost; goals %d:%d (%.2f a game)\n", left.c_str(), right.c_str(), s.games,
+              s.wins, s.draws, s.losses, s.goals_for, s.goals_against, s.goals_per_game);
+  std::printf("mean goal difference %+.3f, 95 %% interval %s (percentile bootstrap), %s (Student's t)\n", s.mean_goal_difference,
+              Interval(s.bootstrap_low, s.bootstrap_high).c_str(), Interval(s.t_low, s.t_high).c_str());
+  if (s.games_needed > 0) {
+    std::printf("a difference of this size needs about %ld games to tell from 0 (5 %% two-sided, power 80 %%)\n", s.games_needed);
+  }
+  std::printf("passes a game %.2f : %.2f, kicks a game %.1f : %.1f; %.3f s a game on one core\n", s.passes_per_game_left,
+              s.passes_per_game_right, s.kicks_per_game_left, s.kicks_per_game_right, s.seconds_per_game);
+}
+
+}  // namespace
+
+LabCommands::LabCommands(CLI::App& app, const std::string& default_config_dir) : config_dir_(default_config_dir) {
+  const auto common = [&](CLI::App* c) {
+    c->add_option("--config", config_dir_, "config folder (field.toml, rules.toml, field2d.toml; what a team file does not bring)")
+        ->check(CLI::ExistingDirectory);
+    c->add_option("--decide-every", decide_every_s_, "seconds between a player's decisions (staggered; the skills act every 20 ms step)")
+        ->check(CLI::Range(0.02, 2.0));
+    c->add_flag("--no-noise", no_noise_, "decide on the exact 2D state instead of the world model's measured errors");
+  };
+  const char* team_help = "a team: nomo | simple | chase (the config's team with that strategy), a folder with team.toml, or a team.toml";
+  match_ = app.add_subcommand("match", "one full 2D game (2 x the rules' half time) of two teams; prints the score");
+  match_->add_option("--left", left_, team_help);
+  match_->add_option("--right", right_, team_help);
+  match_->add_option("--seed", seed_, "the game's seed (noise, kicks, falls)");
+  match_->add_option("--log", log_, "write the game as JSON lines (a frame every 0.1 s)");
+  common(match_);
+  tournament_ = app.add_subcommand("tournament", "N 2D games of two teams: wins, goals, the mean goal difference with its 95 % interval");
+  tournament_->add_option("--left", left_, team_help);
+  tournament_->add_option("--right", right_, team_help);
+  tournament_->add_option("--games", games_, "games (seeds --seed .. --seed + N - 1)")->check(CLI::Range(1, 1000000));
+  tournament_->add_option("--seed", seed_, "the first game's seed");
+  tournament_->add_option("--workers", workers_, "games at once (threads)")->check(CLI::Range(1, 256));
+  tournament_->add_option("--json", json_, "write the summary and every game as JSON");
+  tournament_->add_option("--plot", plot_, "draw the goal differences (PNG, python3-matplotlib; needs --json)");
+  tournament_->add_flag("--quiet", quiet_, "no progress bar");
+  common(tournament_);
+  tune_ = app.add_subcommand("tune", "CMA-ES over a team file's keys, fitness the mean goal difference of a 2D tournament");
+  tune_->add_option("--team", team_, team_help)->required();
+  tune_->add_option("--against", against_, team_help)->required();
+  tune_->add_option("--params", params_, "the keys and their ranges: table.key=LOW:HIGH,... (team.toml keys)")->required();
+  tune_->add_option("--out", out_, "the tuned team file to write")->required();
+  tune_->add_option("--games", tune_games_, "games per candidate")->check(CLI::Range(1, 100000));
+  tune_->add_option("--final-games", final_games_, "games of the start and of the tuned team on held-out seeds, at the end")
+      ->check(CLI::Range(1, 1000000));
+  tune_->add_option("--generations", generations_, "CMA-ES generations")->check(CLI::Range(1, 10000));
+  tune_->add_option("--population", population_, "candidates a generation (0: CMA-ES's default)")->check(CLI::Range(0, 1000));
+  tune_->add_option("--sigma", sigma_, "the first step size, in the unit box of the ranges")->check(CLI::Range(0.01, 1.0));
+  tune_->add_option("--seed", seed_, "the search's seed");
+  tune_->add_option("--workers", workers_, "games at once (threads)")->check(CLI::Range(1, 256));
+  tune_->add_option("--json", json_, "write the search's record as JSON");
+  tune_->add_flag("--quiet", quiet_, "no progress bar");
+  common(tune_);
+}
+
+int LabCommands::Run() {
+  if (match_->parsed()) return Match();
+  if (tournament_->parsed()) return Tournament();
+  if (tune_->parsed()) return Tune();
+  return -1;
+}
+
+int LabCommands::Match() {
+  auto world = LoadLabWorld(config_dir_);
+  if (!world) {
+    std::fprintf(stderr, "nomo-tactics match: %s\n", world.error().message.c_str());
+    return 2;
+  }
+  auto left = LoadTeam(left_, config_dir_, world->field);
+  auto right = LoadTeam(right_, config_dir_, world->field);
+  if (!left || !right) {
+    std::fprintf(stderr, "nomo-tactics match: %s\n", (!left ? left.error() : right.error()).message.c_str());
+    return 2;
+  }
+  LabOptions lab;
+  lab.decide_every_s = decide_every_s_;
+  lab.noise = !no_noise_;
+  std::unique_ptr<GameLog> log;
+  if (!log_.empty()) {
+    auto l = GameLog::Open(log_);
+    if (!l) {
+      std::fprintf(stderr, "nomo-tactics match: %s\n", l.error().message.c_str());
+      return 2;
+    }
+    log = std::move(l).value();
+  }
+  auto g = PlayGame(*world, *left, *right, seed_, lab, log.get());
+  if (log) {
+    if (auto st = log->Close(); !st) {
+      std::fprintf(stderr, "nomo-tactics match: %s %s\n", log_.c_str(), st.error().message.c_str());
+      return 1;
+    }
+  }
+  if (!g) {
+    std::fprintf(stderr, "nomo-tactics match: %s\n", g.error().message.c_str());
+    return 1;
+  }
+  const field2d::MatchResult& m = g->match;
+  std::printf("%s %d:%d %s (seed %llu; passes %d:%d, kicks %d:%d, falls %d:%d; %.3f s)\n", left_.c_str(), m.score_left, m.score_right,
+              right_.c_str(), static_cast<unsigned long long>(seed_), m.passes[0], m.passes[1], g->kicks[0], g->kicks[1], m.falls[0],
+              m.falls[1], g->seconds);
+  return 0;
+}
+
+int LabCommands::Tournament() {
+  auto world = LoadLabWorld(config_dir_);
+  if (!world) {
+    std::fprintf(stderr, "nomo-tactics tournament: %s\n", world.error().message.c_str());
+    return 2;
+  }
+  auto left = LoadTeam(left_, config_dir_, world->field);
+  auto right = LoadTeam(right_, config_dir_, world->field);
+  if (!left || !right) {
+    std::fprintf(stderr, "nomo-tactics tournament: %s\n", (!left ? left.error() : right.error()).message.c_str());
+    return 2;
+  }
+  if (!plot_.empty() && json_.empty()) {
+    std::fprintf(stderr, "nomo-tactics tournament: --plot needs --json (the plot is drawn from it)\n");
+    return 2;
+  }
+  TournamentOptions o;
+  o.games = games_;
+  o.first_seed = seed_;
+  o.workers = workers_;
+  o.lab.decide_every_s = decide_every_s_;
+  o.lab.noise = !no_noise_;
+  o.lab.log_every_steps = 0;
+  Progress bar("games", !quiet_);
+  o.progress = [&](int d, int t) { bar.Update(d, t); };
+  auto games = RunTournament(*world, *left, *right, o);
+  if (!games) {
+    std::fprintf(stderr, "nomo-tactics tournament: %s\n", games.error().message.c_str());
+    return 1;
+  }
+  const TournamentSummary s = Summarise(*games);
+  PrintSummary(left_, right_, s);
+  if (!json_.empty()) {
+    nlohmann::json j = {{"left", left_}, {"right", right_}, {"first_seed", seed_}, {"decide_every_s", decide_every_s_},
+                        {"noise", !no_noise_}, {"summary", ToJson(s)}};
+    for (const GameResult& g : *games) j["games"].push_back(ToJson(g));
+    std::ofstream f(json_);
+    f << j.dump(1) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "nomo-tactics tournament: %s: cannot write\n", json_.c_str());
+      return 1;
+    }
+  }
+  if (!plot_.empty()) {
+    const std::string cmd = "/usr/bin/python3 \"" NOMO_TOOLS_DIR "/plot_tournament.py\" \"" + json_ + "\" \"" + plot_ + "\"";
+    if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "nomo-tactics tournament: the plot failed (%s)\n", cmd.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+int LabCommands::Tune() {
+  auto world = LoadLabWorld(config_dir_);
+  if (!world) {
+    std::fprintf(stderr, "nomo-tactics tune: %s\n", world.error().message.c_str());
+    return 2;
+  }
+  auto team = LoadTeam(team_, config_dir_, world->field);
+  auto against = LoadTeam(against_, config_dir_, world->field);
+  if (!team || !against) {
+    std::fprintf(stderr, "nomo-tactics tune: %s\n", (!team ? team.error() : against.error()).message.c_str());
+    return 2;
+  }
+  std::ifstream in(team->team_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto keys = ParseTunedKeys(params_, text.str(), team->team_file);
+  if (!keys) {
+    std::fprintf(stderr, "nomo-tactics tune: %s\n", keys.error().message.c_str());
+    return 2;
+  }
+  TuneOptions o;
+  o.generations = generations_;
+  o.population = population_;
+  o.sigma = sigma_;
+  o.games = tune_games_;
+  o.final_games = final_games_;
+  o.seed = seed_;
+  o.workers = workers_;
+  o.lab.decide_every_s = decide_every_s_;
+  o.lab.noise = !no_noise_;
+  o.lab.log_every_steps = 0;
+  o.report = [](const std::string& line) { std::fprintf(stderr, "nomo-tactics tune: %s\n", line.c_str()); };
+  Progress bar("games", !quiet_);
+  o.progress = [&](int d, int t) { bar.Update(d, t); };
+  auto r = nomo::tactics::Tune(*world, team_, config_dir_, *against, *keys, text.str(), o);
+  if (!r) {
+    std::fprintf(stderr, "nomo-tactics tune: %s\n", r.error().message.c_str());
+    return 1;
+  }
+  std::ofstream f(out_);
+  f << r->tuned_text;
+  if (!f) {
+    std::fprintf(stderr, "nomo-tactics tune: %s: cannot write\n", out_.c_str());
+    return 1;
+  }
+  for (std::size_t i = 0; i < keys->size(); ++i) {
+    const TunedKey& k = (*keys)[i];
+    std::printf("%s%s%s: %g -> %g\n", k.table.c_str(), k.table.empty() ? "" : ".", k.key.c_str(), r->start[i], r->tuned[i]);
+  }
+  std::printf("held-out games, the start:\n");
+  PrintSummary(team_, against_, r->start_final);
+  std::printf("held-out games, the tuned team:\n");
+  PrintSummary(out_, against_, r->tuned_final);
+  std::printf("the tuned team against its start:\n");
+  PrintSummary(out_, team_, r->head_to_head);
+  std::printf("wrote %s\n", out_.c_str());
+  if (!json_.empty()) {
+    nlohmann::json j = {{"team", team_}, {"against", against_}, {"params", params_}, {"games_per_candidate", o.games},
+                        {"generations", generations_}, {"start", r->start}, {"tuned", r->tuned},
+                        {"generation_best", r->generation_best}, {"generation_mean", r->generation_mean},
+                        {"start_final", ToJson(r->start_final)}, {"tuned_final", ToJson(r->tuned_final)},
+                        {"head_to_head", ToJson(r->head_to_head)}};
+    std::ofstream jf(json_);
+    jf << j.dump(1) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace nomo::tactics
