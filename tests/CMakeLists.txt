@@ -40,6 +40,7 @@ endif()
 
 if(NOMO_BUILD_BENCHMARKS)
   nomo_add_benchmark(nomo-bench-gait-tune SOURCES tools/gait_tune_bench.cc DEPS nomo::gait_tune)
+  nomo_add_benchmark(nomo-bench-tactics SOURCES tools/tactics_bench.cc DEPS nomo::tactics_lab)
 endif()
 
 if(NOMO_BUILD_TESTS)
@@ -76,6 +77,8 @@ endif()
 if(NOMO_BUILD_TESTS AND NOMO_WITH_MPI)
   add_test(NAME tools.gait_tune_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gait_tune_mpi_test.sh $<TARGET_FILE:nomo-gait-tune>)
   set_tests_properties(tools.gait_tune_mpi PROPERTIES TIMEOUT 300)
+  add_test(NAME tools.nomo_tactics_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_tactics_mpi_test.sh $<TARGET_FILE:nomo-tactics>)
+  set_tests_properties(tools.nomo_tactics_mpi PROPERTIES TIMEOUT 300)
 endif()
 
 if(NOMO_BUILD_TESTS)
@@ -83,6 +86,9 @@ if(NOMO_BUILD_TESTS)
   # a change of the walk, the ball or the physics).
   add_test(NAME tools.nomo_tactics_formation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_tactics_formation_test.sh
            $<TARGET_FILE:nomo-tactics> ${CMAKE_SOURCE_DIR})
+  add_test(NAME tools.nomo_tactics_lab_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_tactics_lab_cli_test.sh
+           $<TARGET_FILE:nomo-tactics> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools.nomo_tactics_lab_cli PROPERTIES TIMEOUT 300)
   add_test(NAME tools.field2d_model_is_current
            COMMAND bash -c "$<TARGET_FILE:nomo-tactics> calibrate --config ${CMAKE_SOURCE_DIR}/config --out ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml > /dev/null 2>&1 && diff ${CMAKE_SOURCE_DIR}/config/field2d.toml ${CMAKE_CURRENT_BINARY_DIR}/field2d.toml")
 endif()

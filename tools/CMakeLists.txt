@@ -90,7 +90,7 @@ add_library(nomo_tactics_lab STATIC nomo-tactics/lab/team_spec.cc nomo-tactics/l
             nomo-tactics/lab/tuning.cc)
 add_library(nomo::tactics_lab ALIAS nomo_tactics_lab)
 target_include_directories(nomo_tactics_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/nomo-tactics)
-target_link_libraries(nomo_tactics_lab PUBLIC nomo::field2d nomo::strategy nomo::optim nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+target_link_libraries(nomo_tactics_lab PUBLIC nomo::field2d nomo::strategy nomo::optim nomo::gait_tune nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 nomo_target_options(nomo_tactics_lab)
 
 nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill_trials.cc nomo-tactics/lab_commands.cc
@@ -98,3 +98,7 @@ nomo_add_executable(nomo-tactics SOURCES nomo-tactics/main.cc nomo-tactics/skill
 target_compile_definitions(nomo-tactics PRIVATE NOMO_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(nomo-tactics PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-tactics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOMO_WITH_MPI)
+  target_link_libraries(nomo-tactics PRIVATE nomo_gait_tune_mpi)
+  target_compile_definitions(nomo-tactics PRIVATE NOMO_WITH_MPI)
+endif()

@@ -109,34 +109,37 @@ Assignment AssignRoles(const Eigen::MatrixXd& cost) {
   assert(cost.rows() == cost.cols());
   const auto n = static_cast<std::size_t>(cost.rows());
   if (n == 0) return {};
-  // The bottleneck: the smallest of the costs at which a perfect matching exists.
-  std::vector<double> values(cost.data(), cost.data() + cost.size());
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
-  // No perfect matching has a bottleneck below the dearest of the rows' (or columns') cheapest
-  // edges; it is mostly at or just above that bound, so gallop up from it, then bisect.
+  // The bottleneck: the smallest of the costs at which a perfect matching exists. No perfect matching
+  // has one below the dearest of the rows' (or columns') cheapest edges, and it is mostly that bound
+  // itself; else gallop up the sorted costs from it, then bisect.
   double bound = 0.0;
   for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
   for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
-  std::size_t lo = static_cast<std::size_t>(std::lower_bound(values.begin(), values.end(), bound) - values.begin());
-  std::size_t hi = values.size() - 1;
-  for (std::size_t step = 1; lo < hi; step *= 2) {
-    const std::size_t probe = std::min(hi, lo + step - 1);
-    if (PerfectMatching(cost, values[probe])) {
-      hi = probe;
-      break;
+  double bottleneck = bound;
+  if (!PerfectMatching(cost, bound)) {
+    std::vector<double> values(cost.data(), cost.data() + cost.size());
+    std::sort(values.begin(), values.end());
+    values.erase(std::unique(values.begin(), values.end()), values.end());
+    std::size_t lo = static_cast<std::size_t>(std::upper_bound(values.begin(), values.end(), bound) - values.begin());
+    std::size_t hi = values.size() - 1;
+    for (std::size_t step = 1; lo < hi; step *= 2) {
+      const std::size_t probe = std::min(hi, lo + step - 1);
+      if (PerfectMatching(cost, values[probe])) {
+        hi = probe;
+        break;
+      }
+      lo = probe + 1;
     }
-    lo = probe + 1;
-  }
-  while (lo < hi) {
-    const std::size_t mid = (lo + hi) / 2;
-    if (PerfectMatching(cost, values[mid])) {
-      hi = mid;
-    } else {
-      lo = mid + 1;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (PerfectMatching(cost, values[mid])) {
+        hi = mid;
+      } else {
+        lo = mid + 1;
+      }
     }
+    bottleneck = values[lo];
   }
-  const double bottleneck = values[lo];
   // Among those, the least sum of squares: an edge above the bottleneck costs more than any assignment
   // within it could. A tiny index term breaks exact ties, the same way on every team-mate.
   const double forbidden = 1.0 + static_cast<double>(n) * bottleneck * bottleneck * 4.0 + 1e6;

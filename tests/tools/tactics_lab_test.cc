@@ -193,6 +193,27 @@ TEST(TournamentSummaryTest, CountsAndIntervalsAreTheTextbooksOnes) {
   EXPECT_NEAR(StudentT975(1000), 1.962, 1e-3);
 }
 
+TEST(TournamentSummaryTest, ThePairedDifferenceIsSeedBySeed) {
+  std::vector<GameResult> a(4), b(4);
+  const int gd_a[] = {-1, 0, -2, 0}, gd_b[] = {0, 0, -1, 1};  // b better by 1, 0, 1, 1
+  for (std::size_t i = 0; i < 4; ++i) {
+    a[i].seed = b[i].seed = i + 1;
+    a[i].match.score_right = -gd_a[i];
+    b[i].match.score_left = std::max(gd_b[i], 0);
+    b[i].match.score_right = std::max(-gd_b[i], 0);
+  }
+  auto d = Paired(a, b);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->games, 4);
+  EXPECT_DOUBLE_EQ(d->mean, 0.75);
+  EXPECT_LE(d->bootstrap_low, 0.75);
+  EXPECT_GE(d->bootstrap_high, 0.75);
+  EXPECT_GE(d->bootstrap_low, 0.0);  // no resample can do worse than all zeros
+  b[2].seed = 99;
+  EXPECT_FALSE(Paired(a, b));
+  EXPECT_FALSE(Paired(a, std::vector<GameResult>(3)));
+}
+
 TEST(TuningTextTest, AKeyIsEditedInItsOwnTableOnlyAndTheCommentStays) {
   const std::string text =
       "name = \"T\"\n[strategy]\ntouch_line_margin_m = 0.5     # formation spots\n"

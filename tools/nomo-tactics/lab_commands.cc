@@ -4,6 +4,9 @@
 #include <fstream>
 #include <sstream>
 
+#ifdef NOMO_WITH_MPI
+#include "gait_tune/mpi_evaluator.h"
+#endif
 #include "lab/progress.h"
 #include "lab/tournament.h"
 #include "lab/tuning.h"
@@ -23,10 +26,13 @@ void PrintSummary(const std::string& left, const std::string& right, const Tourn
   std::printf("mean goal difference %+.3f, 95 %% interval %s (percentile bootstrap), %s (Student's t)\n", s.mean_goal_difference,
               Interval(s.bootstrap_low, s.bootstrap_high).c_str(), Interval(s.t_low, s.t_high).c_str());
   if (s.games_needed > 0) {
-    std::printf("a difference of this size needs about %ld games to tell from 0 (5 %% two-sided, power 80 %%)\n", s.games_needed);
+    std::printf("a difference of this size needs about %ld game%s to tell from 0 (5 %% two-sided, power 80 %%)\n", s.games_needed,
+                s.games_needed == 1 ? "" : "s");
   }
-  std::printf("passes a game %.2f : %.2f, kicks a game %.1f : %.1f; %.3f s a game on one core\n", s.passes_per_game_left,
-              s.passes_per_game_right, s.kicks_per_game_left, s.kicks_per_game_right, s.seconds_per_game);
+  std::printf("passes a game %.2f : %.2f, kicks a game %.1f : %.1f", s.passes_per_game_left, s.passes_per_game_right,
+              s.kicks_per_game_left, s.kicks_per_game_right);
+  if (s.seconds_per_game > 0.0) std::printf("; %.3f s a game on one core", s.seconds_per_game);  // (not timed on remote ranks)
+  std::printf("\n");
 }
 
 }  // namespace
@@ -38,6 +44,11 @@ LabCommands::LabCommands(CLI::App& app, const std::string& default_config_dir) :
     c->add_option("--decide-every", decide_every_s_, "seconds between a player's decisions (staggered; the skills act every 20 ms step)")
         ->check(CLI::Range(0.02, 2.0));
     c->add_flag("--no-noise", no_noise_, "decide on the exact 2D state instead of the world model's measured errors");
+  };
+  const auto mpi = [&](CLI::App* c) {
+    c->add_flag("--mpi", mpi_, "spread the games over the ranks of mpirun (every rank runs the same command line)");
+    c->add_option("--mpi-timeout", mpi_timeout_s_, "seconds a rank may take for one game before it counts as lost")
+        ->check(CLI::Range(1.0, 86400.0));
   };
   const char* team_help = "a team: nomo | simple | chase (the config's team with that strategy), a folder with team.toml, or a team.toml";
   match_ = app.add_subcommand("match", "one full 2D game (2 x the rules' half time) of two teams; prints the score");
@@ -56,6 +67,7 @@ LabCommands::LabCommands(CLI::App& app, const std::string& default_config_dir) :
   tournament_->add_option("--plot", plot_, "draw the goal differences (PNG, python3-matplotlib; needs --json)");
   tournament_->add_flag("--quiet", quiet_, "no progress bar");
   common(tournament_);
+  mpi(tournament_);
   tune_ = app.add_subcommand("tune", "CMA-ES over a team file's keys, fitness the mean goal difference of a 2D tournament");
   tune_->add_option("--team", team_, team_help)->required();
   tune_->add_option("--against", against_, team_help)->required();
@@ -74,12 +86,64 @@ LabCommands::LabCommands(CLI::App& app, const std::string& default_config_dir) :
   common(tune_);
 }
 
-int LabCommands::Run() {
+int LabCommands::Run(int& argc, char**& argv) {
   if (match_->parsed()) return Match();
-  if (tournament_->parsed()) return Tournament();
-  if (tune_->parsed()) return Tune();
-  return -1;
+  if (!tournament_->parsed() && !tune_->parsed()) return -1;
+  tune::GenerationEvaluator* remote = nullptr;
+  if (mpi_) {
+    if (const int code = StartMpi(argc, argv, remote); code >= 0) return code;
+  }
+  const int code = tournament_->parsed() ? Tournament(remote) : Tune();
+  return mpi_ ? StopMpi(code) : code;
 }
+
+#ifdef NOMO_WITH_MPI
+int LabCommands::StartMpi(int& argc, char**& argv, tune::GenerationEvaluator*& remote) {
+  auto session = std::make_shared<tune::MpiSession>(argc, argv);
+  mpi_session_ = session;
+  if (session->rank() == 0) {
+    mpi_evaluator_ = session->MakeEvaluator(mpi_timeout_s_);
+    remote = mpi_evaluator_.get();
+    std::fprintf(stderr, "nomo-tactics: %d MPI ranks\n", session->size());
+    return -1;
+  }
+  // Another rank: the same world and teams as rank 0; a game is a seed.
+  auto world = LoadLabWorld(config_dir_);
+  auto left = world ? LoadTeam(left_, config_dir_, world->field) : Result<TeamSpec>(world.error());
+  auto right = world ? LoadTeam(right_, config_dir_, world->field) : Result<TeamSpec>(world.error());
+  if (!left || !right) {
+    std::fprintf(stderr, "nomo-tactics (rank %d): %s\n", session->rank(), (!left ? left.error() : right.error()).message.c_str());
+    return 2;
+  }
+  LabOptions lab;
+  lab.decide_every_s = decide_every_s_;
+  lab.noise = !no_noise_;
+  lab.log_every_steps = 0;
+  if (!session->ServeAsWorker(GameFitness(*world, *left, *right, lab))) {
+    mpi_session_.reset();
+    std::fflush(nullptr);
+    std::_Exit(0);
+  }
+  return 0;
+}
+
+int LabCommands::StopMpi(int code) {
+  auto* session = static_cast<tune::MpiSession*>(mpi_session_.get());
+  if (!session || session->rank() != 0) return code;
+  for (const std::string& line : session->StopWorkers(mpi_timeout_s_)) std::fprintf(stderr, "nomo-tactics: MPI %s\n", line.c_str());
+  if (session->any_unresponsive()) {
+    std::fflush(nullptr);
+    session->Abort(3);
+  }
+  return code == 0 && session->any_lost() ? 3 : code;
+}
+#else
+int LabCommands::StartMpi(int&, char**&, tune::GenerationEvaluator*&) {
+  std::fprintf(stderr, "nomo-tactics: built without MPI (install openmpi-bin libopenmpi-dev libboost-mpi-dev and rebuild)\n");
+  return 2;
+}
+int LabCommands::StopMpi(int code) { return code; }
+#endif
 
 int LabCommands::Match() {
   auto world = LoadLabWorld(config_dir_);
@@ -123,7 +187,7 @@ int LabCommands::Match() {
   return 0;
 }
 
-int LabCommands::Tournament() {
+int LabCommands::Tournament(tune::GenerationEvaluator* remote) {
   auto world = LoadLabWorld(config_dir_);
   if (!world) {
     std::fprintf(stderr, "nomo-tactics tournament: %s\n", world.error().message.c_str());
@@ -146,6 +210,7 @@ int LabCommands::Tournament() {
   o.lab.decide_every_s = decide_every_s_;
   o.lab.noise = !no_noise_;
   o.lab.log_every_steps = 0;
+  o.remote = remote;
   Progress bar("games", !quiet_);
   o.progress = [&](int d, int t) { bar.Update(d, t); };
   auto games = RunTournament(*world, *left, *right, o);
@@ -229,6 +294,9 @@ int LabCommands::Tune() {
   PrintSummary(team_, against_, r->start_final);
   std::printf("held-out games, the tuned team:\n");
   PrintSummary(out_, against_, r->tuned_final);
+  std::printf("the tuned team's gain over its start against %s, seed by seed: %+.3f, 95 %% interval %s (percentile bootstrap), %s "
+              "(Student's t)\n", against_.c_str(), r->gain.mean, Interval(r->gain.bootstrap_low, r->gain.bootstrap_high).c_str(),
+              Interval(r->gain.t_low, r->gain.t_high).c_str());
   std::printf("the tuned team against its start:\n");
   PrintSummary(out_, team_, r->head_to_head);
   std::printf("wrote %s\n", out_.c_str());
@@ -237,7 +305,7 @@ int LabCommands::Tune() {
                         {"generations", generations_}, {"start", r->start}, {"tuned", r->tuned},
                         {"generation_best", r->generation_best}, {"generation_mean", r->generation_mean},
                         {"start_final", ToJson(r->start_final)}, {"tuned_final", ToJson(r->tuned_final)},
-                        {"head_to_head", ToJson(r->head_to_head)}};
+                        {"head_to_head", ToJson(r->head_to_head)}, {"gain", ToJson(r->gain)}};
     std::ofstream jf(json_);
     jf << j.dump(1) << "\n";
   }

@@ -4,7 +4,11 @@
 #include <cstdint>
 #include <string>
 
+#include <memory>
+
 #include <CLI/CLI.hpp>
+
+#include "gait_tune/gait_tuner.h"
 
 namespace nomo::tactics {
 
@@ -12,12 +16,17 @@ namespace nomo::tactics {
 class LabCommands {
  public:
   LabCommands(CLI::App& app, const std::string& default_config_dir);
-  int Run();
+  // argc and argv: for an Open MPI job (--mpi), which every rank runs with the same command line.
+  int Run(int& argc, char**& argv);
 
  private:
   int Match();
-  int Tournament();
+  int Tournament(tune::GenerationEvaluator* remote);
   int Tune();
+  // Under --mpi: runs the job's other ranks' side (every rank's own games) and returns its exit code,
+  // or sets `remote` for rank 0 and returns -1.
+  int StartMpi(int& argc, char**& argv, tune::GenerationEvaluator*& remote);
+  int StopMpi(int code);
 
   CLI::App* match_ = nullptr;
   CLI::App* tournament_ = nullptr;
@@ -27,6 +36,9 @@ class LabCommands {
   int games_ = 100, tune_games_ = 40, final_games_ = 200, workers_ = 1, generations_ = 10, population_ = 0;
   double decide_every_s_ = 0.1, sigma_ = 0.3;
   bool no_noise_ = false, quiet_ = false, mpi_ = false;
+  double mpi_timeout_s_ = 600.0;
+  std::shared_ptr<void> mpi_session_;  // the MpiSession of an --mpi run (its header stays in the .cc)
+  std::unique_ptr<tune::GenerationEvaluator> mpi_evaluator_;
 };
 
 }  // namespace nomo::tactics

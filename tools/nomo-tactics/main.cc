@@ -303,7 +303,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   if (formation->parsed()) return PrintFormation(config_dir, formation_file, balls);
-  if (const int code = lab.Run(); code >= 0) return code;
+  if (const int code = lab.Run(argc, argv); code >= 0) return code;
   if (out.empty()) out = config_dir + "/field2d.toml";
   auto m = Calibrate(config_dir, matches);
   if (!m) {

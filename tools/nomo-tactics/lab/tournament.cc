@@ -21,9 +21,60 @@ double StudentT975(int dof) {
   return z + (z * z * z + z) / (4.0 * d) + (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96.0 * d * d);
 }
 
+double EncodeGame(const GameResult& g) {
+  const auto byte = [](int v) { return static_cast<std::uint64_t>(std::clamp(v, 0, 255)); };
+  const std::uint64_t code = byte(g.match.score_left) | byte(g.match.score_right) << 8 | byte(g.match.passes[0]) << 16 |
+                             byte(g.match.passes[1]) << 24 | byte(g.kicks[0]) << 32 | byte(g.kicks[1]) << 40;
+  return static_cast<double>(code);  // 48 bits: exact in a double
+}
+
+GameResult DecodeGame(double code, std::uint64_t seed) {
+  const auto c = static_cast<std::uint64_t>(code);
+  const auto byte = [&](int k) { return static_cast<int>((c >> (8 * k)) & 0xff); };
+  GameResult g;
+  g.seed = seed;
+  g.match.score_left = byte(0);
+  g.match.score_right = byte(1);
+  g.match.passes = {byte(2), byte(3)};
+  g.kicks = {byte(4), byte(5)};
+  g.match.game_time_s = -1.0;  // not sent
+  return g;
+}
+
+tune::Fitness GameFitness(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, const LabOptions& lab) {
+  return [&world, &left, &right, lab](const Eigen::VectorXd& x, std::uint64_t) {
+    auto g = PlayGame(world, left, right, static_cast<std::uint64_t>(x[0]), lab);
+    return g ? EncodeGame(*g) : -1.0;
+  };
+}
+
+namespace {
+
+Result<std::vector<GameResult>> RunRemote(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, const TournamentOptions& o) {
+  std::vector<GameResult> results;
+  const tune::Fitness fitness = GameFitness(world, left, right, o.lab);
+  const int batch = std::max(1, o.remote_batch);
+  for (int first = 0; first < o.games; first += batch) {
+    const int n = std::min(batch, o.games - first);
+    Eigen::MatrixXd X(1, n);
+    for (int k = 0; k < n; ++k) X(0, k) = static_cast<double>(o.first_seed + static_cast<std::uint64_t>(first + k));
+    const std::vector<double> codes = o.remote->Evaluate(X, 0, fitness);
+    for (int k = 0; k < n; ++k) {
+      const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(first + k);
+      if (codes[static_cast<std::size_t>(k)] < 0.0) return Error{"tournament: the game of seed " + std::to_string(seed) + " failed"};
+      results.push_back(DecodeGame(codes[static_cast<std::size_t>(k)], seed));
+    }
+    if (o.progress) o.progress(first + n, o.games);
+  }
+  return results;
+}
+
+}  // namespace
+
 Result<std::vector<GameResult>> RunTournament(const LabWorld& world, const TeamSpec& left, const TeamSpec& right,
                                               const TournamentOptions& o) {
   if (o.games < 1) return Error{"tournament: --games must be at least 1"};
+  if (o.remote) return RunRemote(world, left, right, o);
   std::vector<GameResult> results(static_cast<std::size_t>(o.games));
   std::vector<std::string> errors;
   std::atomic<int> next{0};
@@ -106,6 +157,27 @@ TournamentSummary Summarise(const std::vector<GameResult>& games, std::uint64_t 
     s.games_needed = static_cast<long>(std::ceil(k * k));
   }
   return s;
+}
+
+Result<PairedDifference> Paired(const std::vector<GameResult>& a, const std::vector<GameResult>& b, std::uint64_t bootstrap_seed) {
+  if (a.size() != b.size() || a.empty()) return Error{"paired: the two tournaments must have the same games"};
+  // The per-seed differences as games whose score is the difference, so Summarise's statistics apply.
+  std::vector<GameResult> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].seed != b[i].seed) return Error{"paired: game " + std::to_string(i) + " has different seeds"};
+    const int gd = (b[i].match.score_left - b[i].match.score_right) - (a[i].match.score_left - a[i].match.score_right);
+    d[i].match.score_left = std::max(gd, 0);
+    d[i].match.score_right = std::max(-gd, 0);
+  }
+  const TournamentSummary s = Summarise(d, bootstrap_seed);
+  return PairedDifference{s.games, s.mean_goal_difference, s.bootstrap_low, s.bootstrap_high, s.t_low, s.t_high};
+}
+
+nlohmann::json ToJson(const PairedDifference& d) {
+  return {{"games", d.games},
+          {"mean", d.mean},
+          {"interval_95", {{"method", "percentile bootstrap, 10000 resamples"}, {"low", d.bootstrap_low}, {"high", d.bootstrap_high}}},
+          {"interval_95_t", {{"method", "Student's t"}, {"low", d.t_low}, {"high", d.t_high}}}};
 }
 
 nlohmann::json ToJson(const TournamentSummary& s) {

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gait_tune/gait_tuner.h"
 #include "lab/game2d.h"
 
 namespace nomo::tactics {
@@ -22,7 +23,18 @@ struct TournamentOptions {
   LabOptions lab;
   // Called from the thread that finished a game (serialised), with the games done so far.
   std::function<void(int done, int total)> progress;
+  // Elsewhere (the ranks of an Open MPI job, not owned): the games go out in rounds of `remote_batch`,
+  // each a seed, and come back as GameFitness's numbers (the scores, passes and kicks only).
+  tune::GenerationEvaluator* remote = nullptr;
+  int remote_batch = 16;
 };
+
+// One game as the number a remote rank returns (the scores, passes and kicks per side, each up to 255)
+// and back.
+double EncodeGame(const GameResult& g);
+GameResult DecodeGame(double code, std::uint64_t seed);
+// What a remote rank runs for a seed (the first coordinate of x): the game, encoded.
+tune::Fitness GameFitness(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, const LabOptions& lab);
 
 Result<std::vector<GameResult>> RunTournament(const LabWorld& world, const TeamSpec& left, const TeamSpec& right,
                                               const TournamentOptions& options);
@@ -43,6 +55,15 @@ struct TournamentSummary {
 };
 
 TournamentSummary Summarise(const std::vector<GameResult>& games, std::uint64_t bootstrap_seed = 1);
+
+// Two teams' games on the same seeds against the same opponent: the mean of the per-seed difference of
+// their goal differences (b - a) with its 95 % intervals (percentile bootstrap, Student's t).
+struct PairedDifference {
+  int games = 0;
+  double mean = 0.0, bootstrap_low = 0.0, bootstrap_high = 0.0, t_low = 0.0, t_high = 0.0;
+};
+Result<PairedDifference> Paired(const std::vector<GameResult>& a, const std::vector<GameResult>& b, std::uint64_t bootstrap_seed = 1);
+nlohmann::json ToJson(const PairedDifference& d);
 nlohmann::json ToJson(const TournamentSummary& s);
 nlohmann::json ToJson(const GameResult& g);
 

@@ -258,6 +258,9 @@ Result<TuneResult> Tune(const LabWorld& world, const std::string& team_name, con
   result.start_final = Summarise(*a);
   result.tuned_final = Summarise(*b);
   result.head_to_head = Summarise(*h);
+  auto gain = Paired(*a, *b);
+  if (!gain) return gain.error();
+  result.gain = *gain;
   return result;
 }
 

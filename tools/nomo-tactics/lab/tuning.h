@@ -49,6 +49,7 @@ struct TuneResult {
   std::string tuned_text;            // the team file with the tuned values
   TournamentSummary start_final, tuned_final;  // each against the opponent, on the held-out seeds
   TournamentSummary head_to_head;              // the tuned team (left) against its start, the same seeds
+  PairedDifference gain;                       // tuned minus start, seed by seed, against the opponent
   std::vector<double> generation_best;          // the best candidate's mean goal difference per generation
   std::vector<double> generation_mean;          // the mean candidate's
 };
