@@ -61,7 +61,37 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
   }
   const auto side_index = [](Side side) { return side == Side::kLeft ? 0 : 1; };
   const auto sign = [](Side side) { return side == Side::kLeft ? -1.0 : 1.0; };  // towards the own goal
-  // Touch groups: union-find over the robots in contact.
+  std::vector<char> moved(n, 0);
+  // Illegal defence first, as the 3D referee judges it.
+  const double area_x = field_.HalfLength() - field_.penalty_length_m, area_y = field_.PenaltyAreaHalfWidth();
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    std::vector<std::size_t> inside;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.robots[i].side != side) continue;
+      const bool in = field_.InPenaltyArea(side, s.robots[i].pose.translation());
+      if (in && !in_area_[i]) area_entry_[i] = ++area_entries_;
+      in_area_[i] = in;
+      if (in) inside.push_back(i);
+    }
+    if (static_cast<int>(inside.size()) <= rules_.max_players_in_own_area) continue;
+    std::optional<std::size_t> latest;
+    for (const std::size_t i : inside) {
+      if (s.robots[i].unum != 1 && (!latest || area_entry_[i] > area_entry_[*latest])) latest = i;
+    }
+    if (!latest) continue;
+    Eigen::Vector2d xy = s.robots[*latest].pose.translation();
+    const double edge_x = sign(side) * area_x;
+    if (std::abs(xy.x() - edge_x) <= area_y - std::abs(xy.y())) {
+      xy.x() = edge_x - sign(side) * rules_.agent_radius_m;
+    } else {
+      xy.y() = (xy.y() > 0 ? 1.0 : -1.0) * (area_y + rules_.agent_radius_m);
+    }
+    world_.MoveRobot(*latest, xy);
+    moved[*latest] = 1;
+    in_area_[*latest] = 0;
+    ++result_.illegal_defence[side_index(side)];
+  }
+  // Touch groups: union-find over the robots in contact (a robot just moved is out of its group).
   std::vector<std::size_t> parent(n);
   for (std::size_t i = 0; i < n; ++i) parent[i] = i;
   const auto find = [&](std::size_t x) {
@@ -71,21 +101,25 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
   for (const auto& [a, b] : events.robot_contacts) parent[find(static_cast<std::size_t>(a))] = find(static_cast<std::size_t>(b));
   std::vector<std::vector<std::size_t>> groups(n);
   for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
-  std::vector<char> moved(n, 0);
+  const auto members_of = [&](std::size_t i) {
+    std::vector<std::size_t> m;
+    for (const std::size_t k : groups[find(i)]) {
+      if (!moved[k]) m.push_back(k);
+    }
+    return m;
+  };
   const int max_size = rules_.max_touch_group_size;
-  const bool left_first = rng_.Uniform01() < 0.5;
-  for (const Side side : left_first ? std::array{Side::kLeft, Side::kRight} : std::array{Side::kRight, Side::kLeft}) {
+  // One pass over a team in shuffled order: a robot (alone the step before, unless `every`) in a group
+  // larger than allowed, or an opponent, is moved away from the group's centre.
+  const auto analyse = [&](Side side, bool every) {
     std::vector<std::size_t> team;
     for (std::size_t i = 0; i < n; ++i) {
       if (s.robots[i].side == side) team.push_back(i);
     }
     for (std::size_t k = team.size(); k > 1; --k) std::swap(team[k - 1], team[rng_.NextU64() % k]);
     for (const std::size_t me : team) {
-      if (moved[me] || !alone_[me]) continue;
-      std::vector<std::size_t> members;
-      for (const std::size_t m : groups[find(me)]) {
-        if (!moved[m]) members.push_back(m);
-      }
+      if (moved[me] || (!every && !alone_[me])) continue;
+      std::vector<std::size_t> members = members_of(me);
       if (static_cast<int>(members.size()) <= max_size) continue;
       for (std::size_t k = members.size(); k > 1; --k) std::swap(members[k - 1], members[rng_.NextU64() % k]);
       int own = 0;
@@ -108,42 +142,21 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
       if (!offender) continue;
       const Eigen::Vector2d xy = s.robots[*offender].pose.translation();
       const Eigen::Vector2d away = xy - centre;
-      const Eigen::Vector2d dir = away.norm() > 1e-9 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(-sign(s.robots[*offender].side), 0.0);
+      const Eigen::Vector2d dir = away.norm() > 1e-9 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(sign(s.robots[*offender].side), 0.0);
       world_.MoveRobot(*offender, xy + dir * rules_.agent_radius_m);
       moved[*offender] = 1;
       ++result_.touching_fouls[side_index(s.robots[*offender].side)];
     }
+  };
+  const bool left_first = rng_.Uniform01() < 0.5;
+  for (const Side side : left_first ? std::array{Side::kLeft, Side::kRight} : std::array{Side::kRight, Side::kLeft}) {
+    analyse(side, false);
+    // A group still too large (two pairs that merged: nobody was alone): every member is checked.
+    bool still_large = false;
+    for (std::size_t i = 0; i < n && !still_large; ++i) still_large = !moved[i] && static_cast<int>(members_of(i).size()) > max_size;
+    if (still_large) analyse(side, true);
   }
   for (std::size_t i = 0; i < n; ++i) alone_[i] = groups[find(i)].size() <= 1;
-  // Illegal defence.
-  const double area_x = field_.HalfLength() - field_.penalty_length_m, area_y = field_.PenaltyAreaHalfWidth();
-  for (const Side side : {Side::kLeft, Side::kRight}) {
-    std::vector<std::size_t> inside;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.robots[i].side != side) continue;
-      const Eigen::Vector2d p = s.robots[i].pose.translation();
-      const bool in = sign(side) * p.x() >= area_x && std::abs(p.y()) <= area_y;
-      if (in && !in_area_[i]) area_entry_[i] = ++area_entries_;
-      in_area_[i] = in;
-      if (in && !moved[i]) inside.push_back(i);
-    }
-    if (static_cast<int>(inside.size()) <= rules_.max_players_in_own_area) continue;
-    std::optional<std::size_t> latest;
-    for (const std::size_t i : inside) {
-      if (s.robots[i].unum != 1 && (!latest || area_entry_[i] > area_entry_[*latest])) latest = i;
-    }
-    if (!latest) continue;
-    Eigen::Vector2d xy = s.robots[*latest].pose.translation();
-    const double edge_x = sign(side) * area_x;
-    if (std::abs(xy.x() - edge_x) <= area_y - std::abs(xy.y())) {
-      xy.x() = edge_x - sign(side) * rules_.agent_radius_m;
-    } else {
-      xy.y() = (xy.y() > 0 ? 1.0 : -1.0) * (area_y + rules_.agent_radius_m);
-    }
-    world_.MoveRobot(*latest, xy);
-    in_area_[*latest] = 0;
-    ++result_.illegal_defence[side_index(side)];
-  }
 }
 
 void Match2d::KeepOpponentsOff(Side kicking, const Eigen::Vector2d& spot) {
@@ -210,7 +223,7 @@ Status Match2d::Step(const Policy& left, const Policy& right, double dt) {
     }
   }
   contacts_ = events->robot_contacts;
-  if (!paused) Fouls(world_.state(), *events);
+  if (!paused && !events->goal_for) Fouls(world_.state(), *events);  // a goal pauses play before the referee looks
 
   const PlayMode mode = game_.play_mode;
   const Eigen::Vector2d ball = world_.state().ball.position_m;

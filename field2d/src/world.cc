@@ -136,6 +136,7 @@ void World2d::MoveRobot(std::size_t index, const Eigen::Vector2d& position_m) {
   b2Body* body = w.robots[index];
   body->SetTransform(ToB2(position_m), body->GetAngle());
   body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  body->SetAngularVelocity(0.0f);
   body->SetAwake(true);
 }
 

@@ -112,7 +112,7 @@ Assignment AssignRoles(const Eigen::MatrixXd& cost) {
   // The bottleneck: the smallest of the costs at which a perfect matching exists. No perfect matching
   // has one below the dearest of the rows' (or columns') cheapest edges, and it is mostly that bound
   // itself; else gallop up the sorted costs from it, then bisect.
-  double bound = 0.0;
+  double bound = -std::numeric_limits<double>::infinity();
   for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
   for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
   double bottleneck = bound;

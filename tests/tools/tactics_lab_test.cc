@@ -249,6 +249,18 @@ TEST(TuningTextTest, TheParameterListIsCheckedAgainstTheFile) {
     auto k = ParseTunedKeys(bad, text, "team.toml");
     EXPECT_FALSE(k) << bad;
   }
+  // A key that is another's prefix is only itself (markers, marker_gap_m).
+  auto prefixed = ParseTunedKeys("team_play.marker_gap_m=0:2", text, "team.toml");
+  ASSERT_TRUE(prefixed);
+  EXPECT_DOUBLE_EQ((*prefixed)[0].start, 0.8);
+  auto edited = SetTomlNumber(text, "team_play", "markers", 4, true);
+  ASSERT_TRUE(edited);
+  EXPECT_NE(edited->find("\nmarkers = 4 "), std::string::npos);
+  EXPECT_NE(edited->find("\nmarker_gap_m = 0.8 "), std::string::npos);
+  // The file's value must lie in the range searched (else the start is not the file's team).
+  auto outside = ParseTunedKeys("team_play.lurk_ahead_m=3:4", text, "team.toml");
+  ASSERT_FALSE(outside);
+  EXPECT_NE(outside.error().message.find("outside the range"), std::string::npos) << outside.error().message;
   auto k = ParseTunedKeys("team_play.nothing=0:1", text, "team.toml");
   ASSERT_FALSE(k);
   EXPECT_NE(k.error().message.find("team_play.nothing"), std::string::npos) << k.error().message;

@@ -3,6 +3,10 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
+
+#include <spawn.h>
+#include <sys/wait.h>
 
 #ifdef NOMO_WITH_MPI
 #include "gait_tune/mpi_evaluator.h"
@@ -10,6 +14,8 @@
 #include "lab/progress.h"
 #include "lab/tournament.h"
 #include "lab/tuning.h"
+
+extern char** environ;
 
 namespace nomo::tactics {
 namespace {
@@ -73,11 +79,11 @@ LabCommands::LabCommands(CLI::App& app, const std::string& default_config_dir) :
   tune_->add_option("--against", against_, team_help)->required();
   tune_->add_option("--params", params_, "the keys and their ranges: table.key=LOW:HIGH,... (team.toml keys)")->required();
   tune_->add_option("--out", out_, "the tuned team file to write")->required();
-  tune_->add_option("--games", tune_games_, "games per candidate")->check(CLI::Range(1, 100000));
+  tune_->add_option("--games", tune_games_, "games per candidate")->check(CLI::Range(1, kMaxGamesPerCandidate));
   tune_->add_option("--final-games", final_games_, "games of the start and of the tuned team on held-out seeds, at the end")
       ->check(CLI::Range(1, 1000000));
-  tune_->add_option("--generations", generations_, "CMA-ES generations")->check(CLI::Range(1, 10000));
-  tune_->add_option("--population", population_, "candidates a generation (0: CMA-ES's default)")->check(CLI::Range(0, 1000));
+  tune_->add_option("--generations", generations_, "CMA-ES generations")->check(CLI::Range(1, kMaxGenerations));
+  tune_->add_option("--population", population_, "candidates a generation (0: CMA-ES's default; else at least 2)")->check(CLI::Range(0, 1000));
   tune_->add_option("--sigma", sigma_, "the first step size, in the unit box of the ranges")->check(CLI::Range(0.01, 1.0));
   tune_->add_option("--seed", seed_, "the search's seed");
   tune_->add_option("--workers", workers_, "games at once (threads)")->check(CLI::Range(1, 256));
@@ -232,9 +238,17 @@ int LabCommands::Tournament(tune::GenerationEvaluator* remote) {
     }
   }
   if (!plot_.empty()) {
-    const std::string cmd = "/usr/bin/python3 \"" NOMO_TOOLS_DIR "/plot_tournament.py\" \"" + json_ + "\" \"" + plot_ + "\"";
-    if (std::system(cmd.c_str()) != 0) {
-      std::fprintf(stderr, "nomo-tactics tournament: the plot failed (%s)\n", cmd.c_str());
+    // python3-matplotlib's plot of the JSON, run without a shell (the paths are passed as they are).
+    const std::string script = NOMO_TOOLS_DIR "/plot_tournament.py";
+    std::vector<std::string> args = {"/usr/bin/python3", script, json_, plot_};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    int status = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) != pid ||
+        !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::fprintf(stderr, "nomo-tactics tournament: the plot failed (%s %s %s)\n", script.c_str(), json_.c_str(), plot_.c_str());
       return 1;
     }
   }
@@ -261,6 +275,15 @@ int LabCommands::Tune() {
     std::fprintf(stderr, "nomo-tactics tune: %s\n", keys.error().message.c_str());
     return 2;
   }
+  // The files it will write, before hours of games.
+  for (const std::string& file : {out_, json_}) {
+    if (file.empty()) continue;
+    std::ofstream probe(file, std::ios::app);
+    if (!probe) {
+      std::fprintf(stderr, "nomo-tactics tune: %s: cannot write\n", file.c_str());
+      return 2;
+    }
+  }
   TuneOptions o;
   o.generations = generations_;
   o.population = population_;
@@ -272,6 +295,10 @@ int LabCommands::Tune() {
   o.lab.decide_every_s = decide_every_s_;
   o.lab.noise = !no_noise_;
   o.lab.log_every_steps = 0;
+  if (auto st = CheckTuneOptions(o); !st) {
+    std::fprintf(stderr, "nomo-tactics tune: %s\n", st.error().message.c_str());
+    return 2;
+  }
   o.report = [](const std::string& line) { std::fprintf(stderr, "nomo-tactics tune: %s\n", line.c_str()); };
   Progress bar("games", !quiet_);
   o.progress = [&](int d, int t) { bar.Update(d, t); };
@@ -308,6 +335,10 @@ int LabCommands::Tune() {
                         {"head_to_head", ToJson(r->head_to_head)}, {"gain", ToJson(r->gain)}};
     std::ofstream jf(json_);
     jf << j.dump(1) << "\n";
+    if (!jf) {
+      std::fprintf(stderr, "nomo-tactics tune: %s: cannot write\n", json_.c_str());
+      return 1;
+    }
   }
   return 0;
 }

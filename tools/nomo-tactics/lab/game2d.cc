@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
 #include "nomo/field2d/world_state.h"
@@ -92,7 +94,8 @@ class Team2d {
       Player& p = PlayerOf(r);
       const RobotTypeModel& t = field2d::TypeOf(world_.model, r.type);
       if (r.fallen_s > 0.0) {
-        p.phase = Phase::kFree;
+        p.phase = Phase::kFree;  // a fall ends a line-up or a kick motion
+        p.motion.kicking = false;
         p.motion.getting_up = true;
         continue;
       }
@@ -104,14 +107,14 @@ class Team2d {
         p.motion.kicking = false;
       }
       if (!p.decided || mode_changed || (step_ + r.unum) % decide_every_ == 0) {
-        WorldState w = options_.noise ? field2d::ToWorldState(s, i, g, world_.model.observation, rng_) : field2d::ToWorldState(s, i, g);
-        w.self.fallen = false;
-        for (PlayerState& m : w.teammates) m.fallen = FallenOf(s, side_, m.unum);
-        for (PlayerState& m : w.opponents) m.fallen = FallenOf(s, Opponent(side_), m.unum);
-        p.intent = Decide(r, w, p);
+        p.intent = Decide(r, View(s, i, g), p);
         p.decided = true;
       }
+      const bool was_kicking = p.motion.kicking;
       out[i] = Carry(s, r, t, p);
+      // The kick motion has started: the player sees itself kicking before the ball is off (in 3D
+      // the foot meets the ball some cycles in), which arms the kick-off taker's keeping off the ball.
+      if (p.motion.kicking && !was_kicking) (void)Decide(r, View(s, i, g), p);
     }
     ++step_;
   }
@@ -129,6 +132,15 @@ class Team2d {
     Phase phase = Phase::kFree;
     double phase_left_s = 0.0;
   };
+
+  // Robot `i`'s view of the state: noisy unless asked otherwise, with who is on the ground.
+  WorldState View(const State2d& s, std::size_t i, const GameState& g) {
+    WorldState w = options_.noise ? field2d::ToWorldState(s, i, g, world_.model.observation, rng_) : field2d::ToWorldState(s, i, g);
+    w.self.fallen = false;
+    for (PlayerState& m : w.teammates) m.fallen = FallenOf(s, side_, m.unum);
+    for (PlayerState& m : w.opponents) m.fallen = FallenOf(s, Opponent(side_), m.unum);
+    return w;
+  }
 
   static bool FallenOf(const State2d& s, Side side, int unum) {
     for (const Robot2d& r : s.robots) {
@@ -239,10 +251,13 @@ Result<std::unique_ptr<GameLog>> GameLog::Open(const std::string& file) {
 }
 
 void GameLog::Header(const FieldGeometry& field, const std::string& left, const std::string& right, std::uint64_t seed) {
-  std::fprintf(f_,
-               "{\"format\":\"nomo-tactics-log\",\"version\":1,\"field\":{\"length\":%.3f,\"width\":%.3f,\"goal_width\":%.3f},"
-               "\"left\":\"%s\",\"right\":\"%s\",\"seed\":%llu}\n",
-               field.length_m, field.width_m, field.goal_width_m, left.c_str(), right.c_str(), static_cast<unsigned long long>(seed));
+  const nlohmann::json h = {{"format", "nomo-tactics-log"},
+                            {"version", 1},
+                            {"field", {{"length", field.length_m}, {"width", field.width_m}, {"goal_width", field.goal_width_m}}},
+                            {"left", left},
+                            {"right", right},
+                            {"seed", seed}};
+  std::fprintf(f_, "%s\n", h.dump().c_str());
 }
 
 void GameLog::Frame(const State2d& s, const GameState& g) {

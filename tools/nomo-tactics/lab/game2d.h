@@ -24,7 +24,7 @@ struct LabOptions {
   // Each player decides this often (staggered over the team); the skill layer acts every step.
   double decide_every_s = 0.1;
   bool noise = true;  // decide on the observation model's noisy view (false: the exact 2D state)
-  double pass_min_m = 1.0;  // the match record's pass (config/match.toml)
+  double pass_min_m = 1.0;  // a pass: the ball this far from the passer's touch (as config/match.toml's pass_min_m)
   // A log frame every this many steps (0: no log).
   int log_every_steps = 5;
 };
@@ -34,6 +34,7 @@ struct GameResult {
   field2d::MatchResult match;
   std::array<int, 2> kicks{};  // kicks released per side
   double seconds = 0.0;        // wall time of the game
+  bool remote = false;         // played on another rank: only the scores, passes and kicks came back
 };
 
 // Writes one 2D game as JSON lines: a header ({"format": "nomo-tactics-log", "version": 1, field,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -14,7 +15,7 @@ double StudentT975(int dof) {
   static const double kTable[] = {0.0,   12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
                                   2.201, 2.179,  2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080,
                                   2.074, 2.069,  2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof <= 0) return 0.0;
+  if (dof <= 0) return std::numeric_limits<double>::quiet_NaN();  // one game: no interval
   if (dof <= 30) return kTable[dof];
   // Beyond the table: the normal quantile with the first terms of the Cornish-Fisher expansion.
   const double z = 1.959964, d = dof;
@@ -37,7 +38,7 @@ GameResult DecodeGame(double code, std::uint64_t seed) {
   g.match.score_right = byte(1);
   g.match.passes = {byte(2), byte(3)};
   g.kicks = {byte(4), byte(5)};
-  g.match.game_time_s = -1.0;  // not sent
+  g.remote = true;
   return g;
 }
 
@@ -74,7 +75,11 @@ Result<std::vector<GameResult>> RunRemote(const LabWorld& world, const TeamSpec&
 Result<std::vector<GameResult>> RunTournament(const LabWorld& world, const TeamSpec& left, const TeamSpec& right,
                                               const TournamentOptions& o) {
   if (o.games < 1) return Error{"tournament: --games must be at least 1"};
-  if (o.remote) return RunRemote(world, left, right, o);
+  if (o.remote) {
+    // A seed travels to the ranks as a double.
+    if (o.first_seed + static_cast<std::uint64_t>(o.games) > (1ULL << 53)) return Error{"tournament: with --mpi the seeds must stay below 2^53"};
+    return RunRemote(world, left, right, o);
+  }
   std::vector<GameResult> results(static_cast<std::size_t>(o.games));
   std::vector<std::string> errors;
   std::atomic<int> next{0};
@@ -200,6 +205,9 @@ nlohmann::json ToJson(const TournamentSummary& s) {
 
 nlohmann::json ToJson(const GameResult& g) {
   const field2d::MatchResult& m = g.match;
+  if (g.remote) {
+    return {{"seed", g.seed}, {"score", {m.score_left, m.score_right}}, {"passes", {m.passes[0], m.passes[1]}}, {"kicks", {g.kicks[0], g.kicks[1]}}};
+  }
   return {{"seed", g.seed},
           {"score", {m.score_left, m.score_right}},
           {"passes", {m.passes[0], m.passes[1]}},

@@ -78,6 +78,12 @@ std::string Join(const std::vector<std::string>& lines) {
 
 std::string Name(const std::string& table, const std::string& key) { return table.empty() ? key : table + "." + key; }
 
+std::string lo_hi_format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 }  // namespace
 
 Result<double> TomlNumber(const std::string& text, const std::string& table, const std::string& key) {
@@ -99,7 +105,7 @@ Result<std::string> SetTomlNumber(const std::string& text, const std::string& ta
   if (integer) {
     std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(std::llround(value)));
   } else {
-    std::snprintf(buf, sizeof buf, "%.4g", value);
+    std::snprintf(buf, sizeof buf, "%.6g", value);
     // TOML needs a float to look like one where the file had a float.
     if (std::string(buf).find_first_of(".eE") == std::string::npos) std::strcat(buf, ".0");
   }
@@ -133,7 +139,10 @@ Result<std::vector<TunedKey>> ParseTunedKeys(const std::string& list, const std:
     if (!lo_ok || !hi_ok || !(k.low < k.high)) return Error{"--params " + path + ": the range must be LOW:HIGH with LOW < HIGH"};
     auto v = TomlNumber(text, k.table, k.key);
     if (!v) return Error{"--params " + path + ": " + v.error().message + " (" + file_name + ")"};
-    k.start = std::clamp(*v, k.low, k.high);
+    if (*v < k.low || *v > k.high) {
+      return Error{"--params " + path + ": the team file's value " + lo_hi_format(*v) + " is outside the range " + lo + ":" + hi};
+    }
+    k.start = *v;
     const std::vector<std::string> lines = Lines(text);
     const Place p = Find(lines, k.table, k.key);
     const std::string literal = lines[static_cast<std::size_t>(p.line)].substr(p.begin, p.end - p.begin);
@@ -175,6 +184,11 @@ Result<std::pair<TeamSpec, std::string>> Candidate(const std::string& team_name,
   return std::make_pair(spec, t);
 }
 
+// The games' seeds: each search its own block of 10^9, the generations 10^5 apart within its first
+// half, the held-out games in its second half (so they never meet, within the limits CheckTuneOptions sets).
+std::uint64_t SearchSeed(std::uint64_t seed, int generation) { return 1 + seed * 1000000000ULL + static_cast<std::uint64_t>(generation) * 100000ULL; }
+std::uint64_t HeldOutSeed(std::uint64_t seed) { return 1 + seed * 1000000000ULL + 500000000ULL; }
+
 std::vector<double> Values(const std::vector<TunedKey>& keys, const Eigen::VectorXd& x) {
   const Eigen::VectorXd u = tune::CmaEs::ToUnitBox(x);
   std::vector<double> v;
@@ -188,9 +202,26 @@ std::vector<double> Values(const std::vector<TunedKey>& keys, const Eigen::Vecto
 
 }  // namespace
 
+Status CheckTuneOptions(const TuneOptions& o) {
+  if (o.generations < 1 || o.generations > kMaxGenerations) return Error{"--generations must be 1.." + std::to_string(kMaxGenerations)};
+  if (o.games < 1 || o.games > kMaxGamesPerCandidate) return Error{"--games must be 1.." + std::to_string(kMaxGamesPerCandidate)};
+  if (o.final_games < 1 || o.final_games > kMaxFinalGames) return Error{"--final-games must be 1.." + std::to_string(kMaxFinalGames)};
+  if (o.population == 1 || o.population < 0) return Error{"--population must be 0 (CMA-ES's default) or at least 2"};
+  if (o.seed > kMaxSeed) return Error{"--seed must be at most " + std::to_string(kMaxSeed)};
+  return Ok{};
+}
+
 Result<TuneResult> Tune(const LabWorld& world, const std::string& team_name, const std::string& config_dir, const TeamSpec& against,
                         const std::vector<TunedKey>& keys, const std::string& text, const TuneOptions& o) {
+  if (auto st = CheckTuneOptions(o); !st) return st.error();
   const std::string scratch = (std::filesystem::temp_directory_path() / ("nomo-tactics-tune-" + std::to_string(::getpid()) + ".toml")).string();
+  struct Remove {
+    std::string file;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove(file, ec);
+    }
+  } remove_scratch{scratch};
   Eigen::VectorXd unit(static_cast<Eigen::Index>(keys.size()));
   for (std::size_t i = 0; i < keys.size(); ++i) {
     unit[static_cast<Eigen::Index>(i)] = (keys[i].start - keys[i].low) / (keys[i].high - keys[i].low);
@@ -213,7 +244,7 @@ Result<TuneResult> Tune(const LabWorld& world, const std::string& team_name, con
       if (!cand) return cand.error();
       TournamentOptions to;
       to.games = o.games;
-      to.first_seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(gen) * 10007ULL + 1;  // shared within the generation
+      to.first_seed = SearchSeed(o.seed, gen);  // shared within the generation
       to.workers = o.workers;
       to.lab = o.lab;
       if (o.progress) to.progress = [&](int d, int) { o.progress(done_before + d, total); };
@@ -241,12 +272,11 @@ Result<TuneResult> Tune(const LabWorld& world, const std::string& team_name, con
   if (!tuned) return tuned.error();
   auto start = Candidate(team_name, config_dir, world.field, keys, text, result.start, scratch);
   if (!start) return start.error();
-  std::filesystem::remove(scratch);
   result.tuned_text = tuned->second;
   // Both on seeds the search never played.
   TournamentOptions fo;
   fo.games = o.final_games;
-  fo.first_seed = 900000001ULL + o.seed * 100003ULL;
+  fo.first_seed = HeldOutSeed(o.seed);
   fo.workers = o.workers;
   fo.lab = o.lab;
   auto a = RunTournament(world, start->first, against, fo);

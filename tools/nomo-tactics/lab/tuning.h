@@ -1,8 +1,9 @@
 #pragma once
 // Tactic tuning: CMA-ES (optim/, the project's own) over chosen keys of a team file, the fitness the
 // mean goal difference of a 2D tournament against a fixed opponent. A key is `table.key` of
-// team.toml (`name` alone for a top-level one) with the range to search, `team_play.lurk_ahead_m=0:4`;
-// an integer key is searched as a real number and rounded. The team file is edited as text, so its
+// team.toml (`name` alone for a top-level one) with the range to search, `team_play.lurk_ahead_m=0:4`
+// (the file's value must lie in it); a key whose value the file writes without a decimal point or
+// exponent is an integer key, searched as a real number and rounded. The team file is edited as text, so its
 // comments and layout survive, and every candidate is read back through the team loader, so a value
 // the loader refuses is an error, not a silent clamp.
 
@@ -53,6 +54,13 @@ struct TuneResult {
   std::vector<double> generation_best;          // the best candidate's mean goal difference per generation
   std::vector<double> generation_mean;          // the mean candidate's
 };
+
+// The limits that keep the search's seeds and the held-out ones apart (and exact in a double).
+constexpr int kMaxGenerations = 4999;
+constexpr int kMaxGamesPerCandidate = 99999;
+constexpr int kMaxFinalGames = 499999999;
+constexpr std::uint64_t kMaxSeed = 1000000;
+Status CheckTuneOptions(const TuneOptions& options);
 
 Result<TuneResult> Tune(const LabWorld& world, const std::string& team_name, const std::string& config_dir, const TeamSpec& against,
                         const std::vector<TunedKey>& keys, const std::string& team_text, const TuneOptions& options);

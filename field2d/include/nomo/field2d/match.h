@@ -8,9 +8,10 @@
 // that move a player without taking it off, as nomo-sim's referee (and rcssserver3d 0.7.3's) judge
 // them: touching (robots in contact form groups; a robot alone the step before whose joining makes a
 // group larger than max_touch_group_size is moved agent_radius_m straight away from the group's
-// centre, or the last opponent in it is, if the other team has the majority; goalies exempt) and
-// illegal defence (more than max_players_in_own_area in the own penalty area: the latest non-goalie
-// entrant is put agent_radius_m outside its nearest edge).
+// centre, or the last opponent in it is, if the other team has the majority; goalies exempt; a group
+// still too large has every member checked) and illegal defence (more than max_players_in_own_area in
+// the own penalty area: the latest non-goalie entrant is put agent_radius_m outside its nearest edge),
+// illegal defence first, as the 3D referee judges them.
 
 #include <array>
 #include <cstdint>
@@ -35,7 +36,8 @@ struct MatchResult {
   double game_time_s = 0.0;
   int steps = 0;
   int kick_ins = 0, corners = 0, goal_kicks = 0, drop_balls = 0;
-  // Per side (0 left, 1 right): steps in which a robot of the side touched or kicked the ball; passes
+  // Per side (0 left, 1 right): robot touches of the ball (each robot in each step it touched or
+  // kicked it); passes
   // (a touch followed by a team-mate's next touch, pass_min_m or more on, as nomo-match's record
   // counts them); robots felled by contacts.
   std::array<int, 2> touches{}, passes{}, falls{};

@@ -3,8 +3,9 @@
 // Price and Stone, "SCRAM: Scalable Collision-avoiding Role Assignment with Minimal-makespan for
 // formational positioning", AAAI 2015): first minimise the longest cost (the time the slowest player
 // needs to reach its target), then, among the assignments that achieve it, the sum of squared costs.
-// Exact: the bottleneck is the smallest cost threshold that still admits a perfect matching (bisection
-// over the sorted costs, a matching check each), then the Hungarian algorithm on the squared costs with
+// Exact: the bottleneck is the smallest cost threshold that still admits a perfect matching (first the
+// dearest of the rows' and columns' cheapest costs, a lower bound that mostly is it; else galloping and
+// bisection over the sorted costs above it, a matching check each), then the Hungarian algorithm on the squared costs with
 // the edges above the threshold forbidden. A pure function: every team-mate that computes it from the
 // same beliefs gets the same assignment.
 
