@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -39,6 +40,26 @@ void PrintSummary(const std::string& left, const std::string& right, const Tourn
               s.kicks_per_game_left, s.kicks_per_game_right);
   if (s.seconds_per_game > 0.0) std::printf("; %.3f s a game on one core", s.seconds_per_game);  // (not timed on remote ranks)
   std::printf("\n");
+}
+
+// The lab's world and two teams, or the reason on stderr (prefixed with `who`).
+struct Loaded {
+  LabWorld world;
+  TeamSpec a, b;
+};
+std::optional<Loaded> LoadAll(const char* who, const std::string& config_dir, const std::string& a, const std::string& b) {
+  auto world = LoadLabWorld(config_dir);
+  if (!world) {
+    std::fprintf(stderr, "%s: %s\n", who, world.error().message.c_str());
+    return std::nullopt;
+  }
+  auto ta = LoadTeam(a, config_dir, world->field);
+  auto tb = LoadTeam(b, config_dir, world->field);
+  if (!ta || !tb) {
+    std::fprintf(stderr, "%s: %s\n", who, (!ta ? ta.error() : tb.error()).message.c_str());
+    return std::nullopt;
+  }
+  return Loaded{*world, *ta, *tb};
 }
 
 }  // namespace
@@ -114,18 +135,14 @@ int LabCommands::StartMpi(int& argc, char**& argv, tune::GenerationEvaluator*& r
     return -1;
   }
   // Another rank: the same world and teams as rank 0; a game is a seed.
-  auto world = LoadLabWorld(config_dir_);
-  auto left = world ? LoadTeam(left_, config_dir_, world->field) : Result<TeamSpec>(world.error());
-  auto right = world ? LoadTeam(right_, config_dir_, world->field) : Result<TeamSpec>(world.error());
-  if (!left || !right) {
-    std::fprintf(stderr, "nomo-tactics (rank %d): %s\n", session->rank(), (!left ? left.error() : right.error()).message.c_str());
-    return 2;
-  }
+  const std::string who = "nomo-tactics (rank " + std::to_string(session->rank()) + ")";
+  auto loaded = LoadAll(who.c_str(), config_dir_, left_, right_);
+  if (!loaded) return 2;
   LabOptions lab;
   lab.decide_every_s = decide_every_s_;
   lab.noise = !no_noise_;
   lab.log_every_steps = 0;
-  if (!session->ServeAsWorker(GameFitness(*world, *left, *right, lab))) {
+  if (!session->ServeAsWorker(GameFitness(loaded->world, loaded->a, loaded->b, lab))) {
     mpi_session_.reset();
     std::fflush(nullptr);
     std::_Exit(0);
@@ -152,17 +169,10 @@ int LabCommands::StopMpi(int code) { return code; }
 #endif
 
 int LabCommands::Match() {
-  auto world = LoadLabWorld(config_dir_);
-  if (!world) {
-    std::fprintf(stderr, "nomo-tactics match: %s\n", world.error().message.c_str());
-    return 2;
-  }
-  auto left = LoadTeam(left_, config_dir_, world->field);
-  auto right = LoadTeam(right_, config_dir_, world->field);
-  if (!left || !right) {
-    std::fprintf(stderr, "nomo-tactics match: %s\n", (!left ? left.error() : right.error()).message.c_str());
-    return 2;
-  }
+  auto loaded = LoadAll("nomo-tactics match", config_dir_, left_, right_);
+  if (!loaded) return 2;
+  const LabWorld& world = loaded->world;
+  const TeamSpec &left = loaded->a, &right = loaded->b;
   LabOptions lab;
   lab.decide_every_s = decide_every_s_;
   lab.noise = !no_noise_;
@@ -175,7 +185,7 @@ int LabCommands::Match() {
     }
     log = std::move(l).value();
   }
-  auto g = PlayGame(*world, *left, *right, seed_, lab, log.get());
+  auto g = PlayGame(world, left, right, seed_, lab, log.get());
   if (log) {
     if (auto st = log->Close(); !st) {
       std::fprintf(stderr, "nomo-tactics match: %s %s\n", log_.c_str(), st.error().message.c_str());
@@ -194,17 +204,8 @@ int LabCommands::Match() {
 }
 
 int LabCommands::Tournament(tune::GenerationEvaluator* remote) {
-  auto world = LoadLabWorld(config_dir_);
-  if (!world) {
-    std::fprintf(stderr, "nomo-tactics tournament: %s\n", world.error().message.c_str());
-    return 2;
-  }
-  auto left = LoadTeam(left_, config_dir_, world->field);
-  auto right = LoadTeam(right_, config_dir_, world->field);
-  if (!left || !right) {
-    std::fprintf(stderr, "nomo-tactics tournament: %s\n", (!left ? left.error() : right.error()).message.c_str());
-    return 2;
-  }
+  auto loaded = LoadAll("nomo-tactics tournament", config_dir_, left_, right_);
+  if (!loaded) return 2;
   if (!plot_.empty() && json_.empty()) {
     std::fprintf(stderr, "nomo-tactics tournament: --plot needs --json (the plot is drawn from it)\n");
     return 2;
@@ -219,7 +220,7 @@ int LabCommands::Tournament(tune::GenerationEvaluator* remote) {
   o.remote = remote;
   Progress bar("games", !quiet_);
   o.progress = [&](int d, int t) { bar.Update(d, t); };
-  auto games = RunTournament(*world, *left, *right, o);
+  auto games = RunTournament(loaded->world, loaded->a, loaded->b, o);
   if (!games) {
     std::fprintf(stderr, "nomo-tactics tournament: %s\n", games.error().message.c_str());
     return 1;
@@ -256,17 +257,9 @@ int LabCommands::Tournament(tune::GenerationEvaluator* remote) {
 }
 
 int LabCommands::Tune() {
-  auto world = LoadLabWorld(config_dir_);
-  if (!world) {
-    std::fprintf(stderr, "nomo-tactics tune: %s\n", world.error().message.c_str());
-    return 2;
-  }
-  auto team = LoadTeam(team_, config_dir_, world->field);
-  auto against = LoadTeam(against_, config_dir_, world->field);
-  if (!team || !against) {
-    std::fprintf(stderr, "nomo-tactics tune: %s\n", (!team ? team.error() : against.error()).message.c_str());
-    return 2;
-  }
+  auto loaded = LoadAll("nomo-tactics tune", config_dir_, team_, against_);
+  if (!loaded) return 2;
+  const TeamSpec* team = &loaded->a;
   std::ifstream in(team->team_file);
   std::stringstream text;
   text << in.rdbuf();
@@ -302,7 +295,7 @@ int LabCommands::Tune() {
   o.report = [](const std::string& line) { std::fprintf(stderr, "nomo-tactics tune: %s\n", line.c_str()); };
   Progress bar("games", !quiet_);
   o.progress = [&](int d, int t) { bar.Update(d, t); };
-  auto r = nomo::tactics::Tune(*world, team_, config_dir_, *against, *keys, text.str(), o);
+  auto r = nomo::tactics::Tune(loaded->world, team_, config_dir_, loaded->b, *keys, text.str(), o);
   if (!r) {
     std::fprintf(stderr, "nomo-tactics tune: %s\n", r.error().message.c_str());
     return 1;
