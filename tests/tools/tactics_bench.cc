@@ -32,10 +32,13 @@ void WholeGameFullStrategy(benchmark::State& state) { Game(state, "nomo", "nomo"
 // Every player deciding every 20 ms step, as the agents do.
 void WholeGameFullStrategyEveryStep(benchmark::State& state) { Game(state, "nomo", "nomo", 0.02); }
 void WholeGameAgainstChase(benchmark::State& state) { Game(state, "nomo", "chase", 0.1); }
+// Every player deciding every 0.2 s (nomo-tactics --decide-every 0.2).
+void WholeGameFullStrategyEvery200ms(benchmark::State& state) { Game(state, "nomo", "nomo", 0.2); }
 
 BENCHMARK(WholeGameFullStrategy)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(WholeGameFullStrategyEveryStep)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(WholeGameAgainstChase)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(WholeGameFullStrategyEvery200ms)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 

@@ -66,6 +66,17 @@ TEST_F(TacticsLabTest, BuiltInTeamsFoldersAndFilesLoadWithTheirStrategy) {
   EXPECT_EQ(Team((dir_ / "mine" / "team.toml").string()).kind, strategy::StrategyKind::kSimple);
 }
 
+TEST_F(TacticsLabTest, TheShippedTunedDefenceLoadsAsTheTeamWithItsFiveKeysChanged) {
+  const TeamSpec defence = Team(kConfig + "/../docs/tuning/tactics/defence");
+  const TeamSpec nomo = Team("nomo");
+  EXPECT_EQ(defence.kind, strategy::StrategyKind::kPlay);
+  EXPECT_EQ(defence.team.play.markers, 6);
+  EXPECT_NEAR(defence.team.play.mark_max_x_m, -9.95, 0.01);
+  EXPECT_NE(defence.team.play.support_behind_m, nomo.team.play.support_behind_m);
+  EXPECT_EQ(defence.team.play.goalie_out_m, nomo.team.play.goalie_out_m);  // the rest is the team's
+  EXPECT_EQ(defence.team.kickoff_taker, nomo.team.kickoff_taker);
+}
+
 TEST_F(TacticsLabTest, ABadTeamIsRefusedNamingTheKeyOrThePlace) {
   std::string text = Read(kConfig + "/team.toml");
   std::string bad = text;
