@@ -9,6 +9,7 @@
 
 #include "nomo/core/angles.h"
 #include "nomo/core/rng.h"
+#include "nomo/core/sim_clock.h"
 #include "nomo/field2d/world_state.h"
 #include "nomo/strategy/player.h"
 
@@ -19,6 +20,23 @@ using field2d::Command2d;
 using field2d::Robot2d;
 using field2d::RobotTypeModel;
 using field2d::State2d;
+
+// The 2D skill layer's settings (how it steers, not what the robot can do: that is field2d.toml's).
+constexpr double kNearM = 0.5;               // closer than this a robot steps omnidirectionally, facing its heading
+constexpr double kTurnGainPerS = 2.0;        // turn rate per radian of heading error (1/s)
+constexpr double kCycleSecondsGainPerS = 2.0;        // step speed per metre of error when near (1/s)
+constexpr double kWalkMaxErrorRad = 1.0;     // farther off the way than this it turns on the spot
+constexpr double kArrivedM = 0.05;           // within this of its target it keeps its heading
+constexpr double kMinSpeedFraction = 0.05;   // the slowest walk an intent may ask for
+constexpr double kRoundBallSideM = 0.25;     // rounding the ball: this far beside it past touching ...
+constexpr double kRoundBallBackM = 0.1;      // ... and this far behind the ball's spot
+constexpr double kBehindMinSideM = 0.15;     // behind the ball: at most this far (or 0.6 of the way back) off the aim line
+constexpr double kBehindSideFraction = 0.6;
+constexpr double kDribbleLeadM = 1.0;        // a dribble walks through where the ball goes, this far ahead
+constexpr double kKickStartMaxErrorRad = 0.35;  // a kick's line-up starts facing the aim within this ...
+constexpr double kKickKeepMaxErrorRad = 0.5;    // ... and is given up beyond this
+constexpr double kMinFineLineUpS = 0.4;      // the line-up's last standing still (the kick skill's 0.4 s)
+constexpr double kLineUpFromM = 1.0;         // the measured line-up started this far from the ball
 
 double HeadingToWorld(Side side, double team_rad) { return side == Side::kLeft ? team_rad : NormalizeAngle(team_rad + kPi); }
 
@@ -43,17 +61,17 @@ Command2d WalkTo(const Robot2d& r, const RobotTypeModel& t, const Eigen::Vector2
   const double dist = d.norm();
   const double ch = std::cos(r.pose.heading()), sh = std::sin(r.pose.heading());
   const Eigen::Vector2d local(ch * d.x() + sh * d.y(), -sh * d.x() + ch * d.y());
-  const double top = t.max_forward_m_s * std::clamp(speed_fraction, 0.05, 1.0);
-  if (dist > 0.5) {
+  const double top = t.max_forward_m_s * std::clamp(speed_fraction, kMinSpeedFraction, 1.0);
+  if (dist > kNearM) {
     const double err = NormalizeAngle(std::atan2(d.y(), d.x()) - r.pose.heading());
-    c.turn_rad_s = std::clamp(2.0 * err, -t.max_turn_rad_s, t.max_turn_rad_s);
-    c.forward_m_s = std::abs(err) < 1.0 ? top * std::cos(err) : 0.0;
-    c.side_m_s = std::clamp(local.y(), -t.max_side_m_s, t.max_side_m_s) * (std::abs(err) < 1.0 ? 1.0 : 0.0);
+    c.turn_rad_s = std::clamp(kTurnGainPerS * err, -t.max_turn_rad_s, t.max_turn_rad_s);
+    c.forward_m_s = std::abs(err) < kWalkMaxErrorRad ? top * std::cos(err) : 0.0;
+    c.side_m_s = std::clamp(local.y(), -t.max_side_m_s, t.max_side_m_s) * (std::abs(err) < kWalkMaxErrorRad ? 1.0 : 0.0);
   } else {
-    c.forward_m_s = std::clamp(2.0 * local.x(), -t.max_backward_m_s, top);
-    c.side_m_s = std::clamp(2.0 * local.y(), -t.max_side_m_s, t.max_side_m_s);
-    const double want = heading ? *heading : (dist > 0.05 ? std::atan2(d.y(), d.x()) : r.pose.heading());
-    c.turn_rad_s = std::clamp(2.0 * NormalizeAngle(want - r.pose.heading()), -t.max_turn_rad_s, t.max_turn_rad_s);
+    c.forward_m_s = std::clamp(kCycleSecondsGainPerS * local.x(), -t.max_backward_m_s, top);
+    c.side_m_s = std::clamp(kCycleSecondsGainPerS * local.y(), -t.max_side_m_s, t.max_side_m_s);
+    const double want = heading ? *heading : (dist > kArrivedM ? std::atan2(d.y(), d.x()) : r.pose.heading());
+    c.turn_rad_s = std::clamp(kTurnGainPerS * NormalizeAngle(want - r.pose.heading()), -t.max_turn_rad_s, t.max_turn_rad_s);
   }
   return c;
 }
@@ -63,7 +81,7 @@ class Team2d {
  public:
   Team2d(const LabWorld& world, const TeamSpec& spec, Side side, std::uint64_t seed, const LabOptions& options)
       : world_(world), spec_(spec), side_(side), options_(options), rng_(seed) {
-    decide_every_ = std::max(1, static_cast<int>(std::lround(options.decide_every_s / kStep)));
+    decide_every_ = std::max(1, static_cast<int>(std::lround(options.decide_every_s / kCycleSeconds)));
   }
 
   // The robots on their kick-off spots (world frame), as their beam intents put them.
@@ -101,7 +119,7 @@ class Team2d {
       }
       p.motion.getting_up = false;
       if (p.phase == Phase::kKicking) {
-        p.phase_left_s -= kStep;
+        p.phase_left_s -= kCycleSeconds;
         if (p.phase_left_s > 0.0) continue;
         p.phase = Phase::kFree;
         p.motion.kicking = false;
@@ -122,7 +140,6 @@ class Team2d {
   std::array<int, 2>& kicks() { return kicks_; }
 
  private:
-  static constexpr double kStep = 0.02;
   enum class Phase { kFree, kLiningUp, kKicking };
   struct Player {
     strategy::PlayerMemory memory;
@@ -188,26 +205,26 @@ class Team2d {
     const double aim_heading = std::atan2(u.y(), u.x());
     const bool can_kick = in.kind == Intent::Kind::kKick && !t.kicks.empty() && t.kick_distance_m > 0.0;
     // Round the ball to its back first: never walk through it.
-    if (behind < 0.5 * contact || std::abs(beside) > std::max(0.15, 0.6 * behind)) {
+    if (behind < 0.5 * contact || std::abs(beside) > std::max(kBehindMinSideM, kBehindSideFraction * behind)) {
       p.phase = Phase::kFree;
       const double s_side = beside >= 0.0 ? 1.0 : -1.0;
-      const Eigen::Vector2d via = behind < 0.5 * contact ? Eigen::Vector2d(ball + n * s_side * (contact + 0.25) - u * 0.1)
-                                                         : Eigen::Vector2d(ball - u * (contact + 0.1));
+      const Eigen::Vector2d via = behind < 0.5 * contact ? Eigen::Vector2d(ball + n * s_side * (contact + kRoundBallSideM) - u * kRoundBallBackM)
+                                                         : Eigen::Vector2d(ball - u * (contact + kRoundBallBackM));
       return WalkTo(r, t, via, aim_heading, 1.0);
     }
     if (!can_kick) {
       // Push the ball along the aim: walk at the dribble's speed through where it is going.
       p.phase = Phase::kFree;
-      Command2d c = WalkTo(r, t, ball + u * 1.0, std::nullopt, in.speed_fraction);
+      Command2d c = WalkTo(r, t, ball + u * kDribbleLeadM, std::nullopt, in.speed_fraction);
       return c;
     }
     const double heading_err = std::abs(NormalizeAngle(aim_heading - r.pose.heading()));
     const double dist = rel.norm();
     if (p.phase == Phase::kLiningUp) {
-      if (dist > t.kick_reach_m || heading_err > 0.5) {
+      if (dist > t.kick_reach_m || heading_err > kKickKeepMaxErrorRad) {
         p.phase = Phase::kFree;  // the ball got away: start again
       } else {
-        p.phase_left_s -= kStep;
+        p.phase_left_s -= kCycleSeconds;
         if (p.phase_left_s > 0.0) return Command2d{};
         Command2d c;
         c.kick_velocity_m_s = field2d::KickVelocity(world_.model, r.type, aim_heading, &rng_);
@@ -219,10 +236,10 @@ class Team2d {
         return c;
       }
     }
-    if (dist <= t.kick_reach_m && heading_err < 0.35) {
+    if (dist <= t.kick_reach_m && heading_err < kKickStartMaxErrorRad) {
       // On the spot: the rest of the measured line-up (it was measured from 1 m away), standing.
       p.phase = Phase::kLiningUp;
-      p.phase_left_s = std::max(0.4, t.kick_lineup_s - 1.0 / std::max(0.05, t.max_forward_m_s));
+      p.phase_left_s = std::max(kMinFineLineUpS, t.kick_lineup_s - kLineUpFromM / std::max(kMinSpeedFraction, t.max_forward_m_s));
       return Command2d{};
     }
     // The kick spot: touching the ball, within reach of it (the reach is a few millimetres past touching).
