@@ -34,6 +34,7 @@ if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_match_recorder_test SOURCES tools/match_recorder_test.cc DEPS nomo::match_recorder)
   nomo_add_test(nomo_getup_encoding_test SOURCES tools/getup_encoding_test.cc DEPS nomo::getup_encoding)
   nomo_add_test(nomo_tactics_lab_test SOURCES tools/tactics_lab_test.cc DEPS nomo::tactics_lab)
+  nomo_add_test(nomo_scenario_test SOURCES tools/scenario_test.cc DEPS nomo::scenario)
   add_test(NAME tools.nomo_getup_search_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/getup_search_cli_test.sh
            $<TARGET_FILE:nomo-getup-search> ${CMAKE_SOURCE_DIR}/config)
 endif()
@@ -96,4 +97,15 @@ endif()
 if(NOMO_BUILD_TESTS)
   add_test(NAME tools.nomo_bus_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_bus_cli_test.sh
            $<TARGET_FILE:nomo-bus> $<TARGET_FILE:nomo-coach> $<TARGET_FILE:nomo_mcap_sample> ${CMAKE_SOURCE_DIR}/config)
+endif()
+
+if(NOMO_BUILD_TESTS)
+  # nomo-scenario from the command line (validation, a failing scenario's exit code, JUnit and kept
+  # logs, the 2d engine), and the CI suite of scenarios on nomo-sim.
+  add_test(NAME tools.nomo_scenario_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_scenario_cli_test.sh
+           $<TARGET_FILE:nomo-scenario> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools.nomo_scenario_cli PROPERTIES TIMEOUT 300)
+  add_test(NAME scenarios.ci COMMAND $<TARGET_FILE:nomo-scenario> run ${CMAKE_SOURCE_DIR}/scenarios/ci --workers 2
+           --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios-ci --junit ${CMAKE_CURRENT_BINARY_DIR}/scenarios-ci/junit.xml)
+  set_tests_properties(scenarios.ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

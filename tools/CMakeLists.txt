@@ -54,8 +54,8 @@ set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 
 find_package(nlohmann_json 3 REQUIRED)
 # nomo-match's parts: the match recorder (monitor stream -> the game's events, live and from a monitor
-# log) and the process supervisor.
-add_library(nomo_match_recorder STATIC match/match_recorder.cc match/process_supervisor.cc)
+# log), the process supervisor and the monitor link.
+add_library(nomo_match_recorder STATIC match/match_recorder.cc match/process_supervisor.cc match/monitor_link.cc)
 add_library(nomo::match_recorder ALIAS nomo_match_recorder)
 target_include_directories(nomo_match_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nomo_match_recorder PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json)
@@ -102,3 +102,18 @@ if(NOMO_WITH_MPI)
   target_link_libraries(nomo-tactics PRIVATE nomo_gait_tune_mpi)
   target_compile_definitions(nomo-tactics PRIVATE NOMO_WITH_MPI)
 endif()
+
+# Scripted match scenarios: the file format, the predicates, the runs on a server and in field2d,
+# JUnit output.
+add_library(nomo_scenario STATIC scenario/scenario.cc scenario/predicates.cc scenario/frames.cc scenario/run_server.cc
+            scenario/run_2d.cc scenario/junit.cc)
+add_library(nomo::scenario ALIAS nomo_scenario)
+target_include_directories(nomo_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_scenario PUBLIC nomo::match_recorder nomo::tactics_lab nomo::field2d nomo::simserver_client nomo::bus
+                      nlohmann_json::nlohmann_json)
+nomo_target_options(nomo_scenario)
+
+nomo_add_executable(nomo-scenario SOURCES nomo-scenario/main.cc DEPS nomo::scenario CLI11::CLI11)
+target_compile_definitions(nomo-scenario PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(nomo-scenario nomo-sim nomo-agent nomo-coach)

@@ -187,8 +187,9 @@ void Skills::Dribble(const WorldState& w, const Eigen::Vector2d& target, Locomot
   const double heading = std::atan2(g.y(), g.x());
   const double corridor = config_.dribble_corridor_m + config_.dribble_corridor_widening * std::max(0.0, -along - config_.dribble_corridor_from_m);
   if (along < -config_.dribble_behind_m && std::abs(across) < corridor && std::abs(AngleDifference(heading, me.heading())) < config_.dribble_heading_rad) {
-    // Behind the ball and facing the target: walk through it.
-    GoTo(me, Pose2(ball + g * config_.through_ball_m, heading), 1.0, r);
+    // Behind the ball and facing the target: walk through it (round the robots on the way there: the
+    // corridor widens with the distance, so this is also the walk to a ball far ahead).
+    GoTo(me, Around(w, Pose2(ball + g * config_.through_ball_m, heading), false), 1.0, r);
     r.motion = LocomotionRequest::Motion::kWalk;
     r.forward_m_s = std::max(r.forward_m_s, config_.dribble_min_speed_fraction * limits_.max_forward_m_s);
     return;

@@ -225,6 +225,30 @@ std::vector<std::string> ConfigTable::StringArray(std::string_view key, std::vec
   return out;
 }
 
+std::vector<std::int64_t> ConfigTable::IntArray(std::string_view key, std::int64_t min, std::int64_t max) {
+  const toml::node* node = Get(key);
+  if (!node) {
+    MissingKey(key);
+    return {};
+  }
+  const auto* arr = node->as_array();
+  if (!arr) {
+    doc_->AddError(Where(node) + ": " + KeyPath(key) + " must be an array of integers");
+    return {};
+  }
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto* v = arr->get(i)->as_integer();
+    if (!v || v->get() < min || v->get() > max) {
+      doc_->AddError(Where(arr->get(i)) + ": " + KeyPath(key) + "[" + std::to_string(i) + "] must be an integer in [" +
+                     std::to_string(min) + ", " + std::to_string(max) + "]");
+      return {};
+    }
+    out.push_back(v->get());
+  }
+  return out;
+}
+
 bool ConfigTable::Numbers(std::string_view key, double min, double max, std::size_t n, double* out) {
   const toml::node* node = Get(key);
   if (!node) {

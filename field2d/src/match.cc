@@ -35,7 +35,15 @@ void Match2d::SetState(const State2d& state, PlayMode mode) {
   State2d s = state;
   s.time_s = world_.state().time_s;
   world_.Reset(s);
+  last_toucher_ = -1;
   Mode(mode);
+}
+
+std::optional<std::pair<Side, int>> Match2d::last_toucher() const {
+  const auto& robots = world_.state().robots;
+  if (last_toucher_ < 0 || static_cast<std::size_t>(last_toucher_) >= robots.size()) return std::nullopt;
+  const Robot2d& r = robots[static_cast<std::size_t>(last_toucher_)];
+  return std::make_pair(r.side, r.unum);
 }
 
 void Match2d::Mode(PlayMode m) {

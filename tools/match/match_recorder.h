@@ -66,6 +66,12 @@ class MatchRecorder {
   int score_left() const { return score_[0]; }
   int score_right() const { return score_[1]; }
   const wire::FoulIncidents& fouls() const { return fouls_; }
+  // The player on the ball last (since the recording began), the touches counted (a touch: another
+  // player on the ball than the last) and the passes of a side (0 left, 1 right).
+  const std::optional<std::pair<Side, int>>& last_toucher() const { return last_toucher_; }
+  int touches() const { return touches_; }
+  int passes(int side) const { return passes_[static_cast<std::size_t>(side)]; }
+  const RecorderSettings& settings() const { return settings_; }
 
   // teams, score, goals, fouls, foul_counts, play_modes, ball, robots; team names as given.
   nlohmann::json Events(const std::array<std::string, 2>& team_names) const;

@@ -70,4 +70,11 @@ void ProcessSupervisor::StopAll() {
   }
 }
 
+bool ProcessSupervisor::Signal(const std::string& name, int sig) {
+  for (const Child& c : children_) {
+    if (c.name == name && c.running) return kill(-c.pid, sig) == 0;
+  }
+  return false;
+}
+
 }  // namespace nomo::match

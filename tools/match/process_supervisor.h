@@ -36,6 +36,8 @@ class ProcessSupervisor {
   // Records which children have exited since, at `game_time_s`.
   void Reap(double game_time_s);
   void StopAll();
+  // Sends `sig` to the running child named `name` (its process group); false when there is none.
+  bool Signal(const std::string& name, int sig);
   const std::vector<Child>& children() const { return children_; }
 
  private:

@@ -41,6 +41,7 @@ struct Options {
   int connect_attempts = 20;
   int trace_every = 0;
   std::string bus;  // the team's bus endpoint ("": no bus, the team plays on `say` alone)
+  bool start_lying = false;
 };
 
 // The exit code when the program ends here (--help, bad arguments), nullopt to go on.
@@ -60,6 +61,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
   app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
+  app.add_flag("--start-lying", o.start_lying, "scenarios: at the first cycle of play the robot lets itself fall (hips bent hard), then plays on (gets up)");
   app.add_option("--bus", o.bus, "the team's bus (tcp://127.0.0.1:PORT, ipc://PATH, or \"config\": the team's in CONFIG/bus.toml): publish beliefs, follow the coach's plan");
   try {
     app.parse(argc, argv);
@@ -168,6 +170,41 @@ std::optional<BusLink> ConnectBus(Options o, const std::string& who) {
   return link;
 }
 
+// --start-lying: from the first cycle out of BeforeKickOff the hips are driven to a hard bend and the
+// knees straight, which topples the robot; once the agent has seen itself fallen for kLyingCycles in a
+// row (a trainer's move shakes the IMU for a cycle or two) it plays as ever, its get-up first. A
+// scenario's way to start a robot on the ground on any server.
+class LetFall {
+ public:
+  explicit LetFall(bool on) : active_(on) {}
+  void Apply(const nomo::Perception& p, const nomo::agent::Agent& agent, nomo::Actions& actions) {
+    if (!active_) return;
+    if (p.game.play_mode == nomo::PlayMode::kBeforeKickOff) return;
+    fallen_cycles_ = agent.world().self.fallen ? fallen_cycles_ + 1 : 0;
+    if (fallen_cycles_ >= kLyingCycles) {
+      active_ = false;
+      return;
+    }
+    using nomo::JointId;
+    const auto drive = [&](JointId j, double target_rad) {
+      if (!p.joint_angle_rad.Has(j)) return;
+      actions.joint_velocity_rad_s.Set(j, std::clamp(kGain * (target_rad - p.joint_angle_rad[j]), -kMaxRadS, kMaxRadS));
+    };
+    drive(JointId::kLHipPitch, kHipRad);
+    drive(JointId::kRHipPitch, kHipRad);
+    drive(JointId::kLKneePitch, 0.0);
+    drive(JointId::kRKneePitch, 0.0);
+  }
+
+ private:
+  static constexpr double kHipRad = 1.5;   // the hip bend that topples the robot
+  static constexpr double kGain = 8.0;     // 1/s
+  static constexpr double kMaxRadS = 6.0;
+  static constexpr int kLyingCycles = 25;
+  bool active_;
+  int fallen_cycles_ = 0;
+};
+
 // How a run ended, and the agent's think time of every cycle.
 struct RunResult {
   std::vector<double> think_ms;
@@ -177,7 +214,7 @@ struct RunResult {
 
 // The per-cycle pipeline until SIGINT/SIGTERM, the server closes the connection, or a receive or send fails.
 RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace_every, const std::string& who, BusLink* bus,
-               const std::string& team) {
+               const std::string& team, LetFall& let_fall) {
   RunResult run;
   run.think_ms.reserve(40000);
   bool was_lost = false;
@@ -203,7 +240,8 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
         agent.SetCoachPlan(nomo::bus::PlanFromMessage(static_cast<const nomo::bus::TeamPlan&>(*r->message)));
       }
     }
-    const nomo::Actions& actions = agent.Step(*p);
+    nomo::Actions actions = agent.Step(*p);
+    let_fall.Apply(*p, agent, actions);
     if (bus) {
       nomo::bus::FillBelief(agent.world(), agent.intent(), team, agent.robot_type(), agent.role(), agent.follows_plan(), bus->belief);
       bus->publisher->Publish(bus->topic, bus->belief, p->server_time_s);
@@ -270,7 +308,8 @@ int main(int argc, char** argv) {
     bus = ConnectBus(options, who);
     if (!bus) return 2;
   }
-  RunResult run = Play(*agent, *link, options.trace_every, who, bus ? &*bus : nullptr, options.agent.team_name);
+  LetFall let_fall(options.start_lying);
+  RunResult run = Play(*agent, *link, options.trace_every, who, bus ? &*bus : nullptr, options.agent.team_name, let_fall);
   if (bus) {
     std::fprintf(stderr, "nomo-agent %s: bus: %s; plans: %s\n", who.c_str(), nomo::bus::CountersText(bus->publisher->counters()).c_str(),
                  nomo::bus::CountersText(bus->plans->counters()).c_str());

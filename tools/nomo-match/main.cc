@@ -3,9 +3,6 @@
 // (progress line, goals, fouls, play modes), writes the monitor log and a JSON match record, and
 // always cleans up its processes, also on Ctrl-C. Exit code: 0 for a complete game without agent
 // crashes or disconnects, 1 otherwise, 2 for bad arguments, 130 when interrupted.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -33,6 +30,7 @@
 
 #include "nomo/core/play_mode.h"
 #include "match/match_recorder.h"
+#include "match/monitor_link.h"
 #include "match/process_supervisor.h"
 #include "nomo/simserver_client/monitor_scene.h"
 #include "nomo/simserver_client/tcp_connection.h"
@@ -42,22 +40,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_interrupted{false};
 void OnSignal(int) { g_interrupted = true; }
-
-int FreePort() {
-  // Bind to port 0 and read the number back; the small race is acceptable for a local tool.
-  const int s = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof(a);
-  int port = 0;
-  if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0 && getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) == 0) {
-    port = ntohs(a.sin_port);
-  }
-  close(s);
-  return port;
-}
 
 std::string Name(nomo::PlayMode m) { return std::string(nomo::ToWireString(m)); }
 
@@ -348,8 +330,8 @@ std::optional<Server> StartServer(const MatchOptions& o, nomo::match::ProcessSup
     child.server = true;
     processes.Spawn({"/bin/sh", "-c", o.server_cmd}, o.out + "/logs/server.log", child);
   } else {
-    server.agent_port = FreePort();
-    server.monitor_port = FreePort();
+    server.agent_port = nomo::match::FreePort();
+    server.monitor_port = nomo::match::FreePort();
     std::vector<std::string> cmd = {o.bin_dir + "/nomo-sim", "--agent-port", std::to_string(server.agent_port),
                                     "--monitor-port", std::to_string(server.monitor_port), "--seed",
                                     std::to_string(o.seed), "--config-dir", o.config_dir, "--physics-threads",
@@ -368,51 +350,31 @@ std::optional<Server> StartServer(const MatchOptions& o, nomo::match::ProcessSup
   return server;
 }
 
-// The monitor/trainer connection: every message goes to the monitor log and into the scene, and a full
-// state is asked for whenever the scene needs one.
+// The monitor link, with its read errors on stderr as they come.
 class MonitorLink {
  public:
-  // Connects (retrying while the server starts) or reports why not and returns null.
   static std::unique_ptr<MonitorLink> Connect(const Server& server, const std::string& log_file) {
-    nomo::wire::ConnectOptions mo;
-    mo.host = server.host;
-    mo.port = server.monitor_port;
-    mo.attempts = 40;
-    auto connection = nomo::wire::TcpConnection::Connect(mo);
-    if (!connection) {
-      std::fprintf(stderr, "nomo-match: no monitor port: %s\n", connection.error().message.c_str());
+    auto link = nomo::match::MonitorLink::Connect(server.host, server.monitor_port, log_file);
+    if (!link) {
+      std::fprintf(stderr, "nomo-match: %s\n", link.error().message.c_str());
       return nullptr;
     }
-    return std::unique_ptr<MonitorLink>(new MonitorLink(std::move(connection).value(), log_file));
+    return std::unique_ptr<MonitorLink>(new MonitorLink(std::move(link).value()));
   }
-
-  // Waits up to `timeout_ms` for a message; false when the connection is gone.
   bool Poll(int timeout_ms) {
-    const nomo::wire::Received r = connection_->Receive(std::chrono::milliseconds(timeout_ms));
-    if (r.status == nomo::wire::ReceiveStatus::kMessage) {
-      log_ << r.payload << '\n';
-      ++messages_;
-      if (auto st = scene_.Apply(r.payload); !st) {
-        std::fprintf(stderr, "nomo-match: monitor: %s\n", st.error().message.c_str());
-      }
-      if (scene_.needs_full_state()) Send(nomo::wire::trainer::RequestFullState());
-      return true;
-    }
-    return r.status == nomo::wire::ReceiveStatus::kTimeout;
+    const std::int64_t bad = link_->bad_messages();
+    const bool ok = link_->Poll(timeout_ms);
+    if (link_->bad_messages() != bad) std::fprintf(stderr, "nomo-match: monitor: %s\n", link_->last_error().c_str());
+    return ok;
   }
-  void Send(const std::string& command) { (void)connection_->Send(command); }
-  bool OnField(nomo::Side side, int unum) const { return scene_.Truth().Find(side, unum) != nullptr; }
-  const nomo::wire::MonitorScene& scene() const { return scene_; }
-  std::int64_t messages() const { return messages_; }
+  void Send(const std::string& command) { (void)link_->Send(command); }
+  bool OnField(nomo::Side side, int unum) const { return link_->OnField(side, unum); }
+  const nomo::wire::MonitorScene& scene() const { return link_->scene(); }
+  std::int64_t messages() const { return link_->messages(); }
 
  private:
-  MonitorLink(std::unique_ptr<nomo::wire::TcpConnection> connection, const std::string& log_file)
-      : connection_(std::move(connection)), log_(log_file) {}
-
-  std::unique_ptr<nomo::wire::TcpConnection> connection_;
-  std::ofstream log_;
-  nomo::wire::MonitorScene scene_;
-  std::int64_t messages_ = 0;
+  explicit MonitorLink(std::unique_ptr<nomo::match::MonitorLink> link) : link_(std::move(link)) {}
+  std::unique_ptr<nomo::match::MonitorLink> link_;
 };
 
 void SpawnAgent(const MatchOptions& o, const TeamSpec& team, const std::string& side_name, int unum,

@@ -111,6 +111,8 @@ class Team2d {
       if (r.side != side_) continue;
       Player& p = PlayerOf(r);
       const RobotTypeModel& t = field2d::TypeOf(world_.model, r.type);
+      const auto& standing = options_.standing[side_ == Side::kLeft ? 0 : 1];
+      if (std::find(standing.begin(), standing.end(), r.unum) != standing.end()) continue;
       if (r.fallen_s > 0.0) {
         p.phase = Phase::kFree;  // a fall ends a line-up or a kick motion
         p.motion.kicking = false;
@@ -331,6 +333,24 @@ Result<GameResult> PlayGame(const LabWorld& world, const TeamSpec& left, const T
   g.kicks = {l.kicks()[0], r.kicks()[1]};
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;
+}
+
+Status PlayFrom(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, const State2d& start, PlayMode mode,
+                std::uint64_t seed, const LabOptions& options, const std::function<bool(const field2d::Match2d&)>& on_step, GameLog* log) {
+  Team2d l(world, left, Side::kLeft, seed * 3 + 1, options), r(world, right, Side::kRight, seed * 3 + 2, options);
+  field2d::Match2d match(world.field, world.model, world.rules, start, seed * 3 + 3);
+  match.set_pass_min_m(options.pass_min_m);
+  match.SetState(start, mode);
+  const field2d::Policy lp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { l.Act(s, g, c); };
+  const field2d::Policy rp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { r.Act(s, g, c); };
+  if (log) log->Header(world.field, left.label, right.label, seed);
+  while (match.game().play_mode != PlayMode::kGameOver) {
+    if (log && options.log_every_steps > 0 && match.result().steps % options.log_every_steps == 0) log->Frame(match.state(), match.game());
+    if (auto st = match.Step(lp, rp); !st) return st.error();
+    if (!on_step(match)) break;
+  }
+  if (log) log->Frame(match.state(), match.game());
+  return Ok{};
 }
 
 }  // namespace nomo::tactics

@@ -6,7 +6,9 @@
 // type's measured line-up on the ball, then holds the robot for the kick motion; a dribble pushes the
 // ball with the robot's disc.
 
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +29,8 @@ struct LabOptions {
   double pass_min_m = 1.0;  // a pass: the ball this far from the passer's touch (as config/match.toml's pass_min_m)
   // A log frame every this many steps (0: no log).
   int log_every_steps = 5;
+  // Players who stand still whatever happens (scenarios), per side (0 left, 1 right).
+  std::array<std::vector<int>, 2> standing;
 };
 
 struct GameResult {
@@ -58,6 +62,13 @@ struct LabWorld {
   field2d::Field2dModel model;
 };
 Result<LabWorld> LoadLabWorld(const std::string& config_dir);
+
+// A 2D game from a given start (a scenario's): `start` holds the robots on the field and the ball, in
+// play mode `mode`; a later kick-off puts the robots back where `start` had them. `on_step` is called
+// after every step and returns false to stop. Deterministic for its seed.
+Status PlayFrom(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, const field2d::State2d& start, PlayMode mode,
+                std::uint64_t seed, const LabOptions& options, const std::function<bool(const field2d::Match2d&)>& on_step,
+                GameLog* log = nullptr);
 
 // One full game (both halves of the rules' half time), deterministic for its seed.
 Result<GameResult> PlayGame(const LabWorld& world, const TeamSpec& left, const TeamSpec& right, std::uint64_t seed,

@@ -36,6 +36,7 @@ class ConfigTable {
   bool Bool(std::string_view key, bool fallback = false);
   std::string String(std::string_view key, std::string fallback = {});
   std::vector<std::string> StringArray(std::string_view key, std::vector<std::string> fallback = {});  // non-empty
+  std::vector<std::int64_t> IntArray(std::string_view key, std::int64_t min, std::int64_t max);  // may be empty
   Eigen::Vector3d Vector3(std::string_view key, double min = -1e9, double max = 1e9);
   Eigen::Vector2d Vector2(std::string_view key, double min = -1e9, double max = 1e9);
 

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "nomo/core/field.h"
@@ -65,6 +66,8 @@ class Match2d {
   const GameState& game() const { return game_; }
   State2d state() const { return world_.state(); }
   const MatchResult& result() const { return result_; }
+  // The robot last on the ball since the last kick-off or SetState (side, uniform number), if any.
+  std::optional<std::pair<Side, int>> last_toucher() const;
   // A pass is counted from this far on (config/match.toml's pass_min_m).
   void set_pass_min_m(double m) { pass_min_m_ = m; }
 
