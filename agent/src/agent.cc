@@ -6,6 +6,10 @@
 #include "nomo/core/sim_clock.h"
 
 namespace nomo::agent {
+namespace {
+// --deterministic: a time budget no plan reaches; the iteration budget ends every plan.
+constexpr double kNoPlanTimeBudgetS = 3600.0;
+}  // namespace
 
 Result<std::unique_ptr<Agent>> Agent::Create(const AgentOptions& o) {
   std::unique_ptr<Agent> a(new Agent());
@@ -41,7 +45,9 @@ Result<std::unique_ptr<Agent>> Agent::Create(const AgentOptions& o) {
   a->motion_ = std::move(motion).value();
   auto skills = LoadSkillConfig(o.config_dir + "/skills.toml");
   if (!skills) return skills.error();
-  a->skills_ = std::make_unique<Skills>(a->motion_->Limits(), *skills);
+  SkillConfig skill_config = *skills;
+  if (o.deterministic) skill_config.path.max_time_s = kNoPlanTimeBudgetS;
+  a->skills_ = std::make_unique<Skills>(a->motion_->Limits(), skill_config);
   return a;
 }
 

@@ -5,6 +5,7 @@
 
 #include "nomo/core/angles.h"
 #include "nomo/core/config.h"
+#include "nomo/strategy/decision.h"
 
 namespace nomo::agent {
 
@@ -79,6 +80,7 @@ Result<SkillConfig> LoadSkillConfig(const std::string& file) {
   k.margin_m = path.Double("margin_m", 0.0, 2.0, k.margin_m);
   k.teammate_margin_m = path.Double("teammate_margin_m", -0.5, 2.0, k.teammate_margin_m);
   k.ball_margin_m = path.Double("ball_margin_m", 0.0, 2.0, k.ball_margin_m);
+  k.set_piece_ball_clearance_m = path.Double("set_piece_ball_clearance_m", 0.0, 10.0, k.set_piece_ball_clearance_m);
   k.max_age_s = path.Double("max_age_s", 0.0, 10.0, k.max_age_s);
   k.goal_tolerance_m = path.Double("goal_tolerance_m", 0.0, 10.0, k.goal_tolerance_m);
   k.max_iterations = static_cast<int>(path.Int("max_iterations", 1, 1000000, k.max_iterations));
@@ -119,6 +121,11 @@ Pose2 Skills::Around(const WorldState& w, const Pose2& target, bool ball_in_way)
     b.position_m = w.ball.position_in_team_m;
     b.radius_m = 0.042;
     b.margin_m = k.ball_margin_m;
+    if (strategy::IsTheirSetPiece(w.game.play_mode, w.side)) {
+      // The planner adds our own radius to an obstacle's.
+      b.radius_m = std::max(0.042, k.set_piece_ball_clearance_m - k.robot_radius_m);
+      b.margin_m = 0.0;
+    }
     r.obstacles.push_back(b);
   }
   const strategy::PlannedPath& p = path_.Update(r);

@@ -1,5 +1,7 @@
 // Scenario files (validation with the key named), the predicates over frames, JUnit XML, and a
 // scenario played in field2d.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +24,9 @@ FieldGeometry Field() { return *LoadFieldGeometry(kConfig + "/field.toml"); }
 
 std::string Write(const std::string& text) {
   static int n = 0;
-  const std::string file = (std::filesystem::temp_directory_path() / ("nomo_scenario_test_" + std::to_string(n++) + ".toml")).string();
+  // Each test runs as its own process, two at a time: the process id keeps their files apart.
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("nomo_scenario_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".toml")).string();
   std::ofstream(file) << text;
   return file;
 }
@@ -37,7 +41,10 @@ unum = 9
 pose = [0.0, 0.0, 0]
 )";
 
-Result<Scenario> Load(const std::string& extra) { return LoadScenario(Write(std::string(kMinimal) + extra), Field()); }
+// `top`: root keys (before the file's tables), `extra`: tables after them.
+Result<Scenario> Load(const std::string& extra, const std::string& top = "") {
+  return LoadScenario(Write(top + std::string(kMinimal) + extra), Field());
+}
 
 TEST(ScenarioFile, ReadsPlayersPredicatesAndNamedAreas) {
   auto s = Load(R"(
@@ -73,6 +80,7 @@ TEST(ScenarioFile, BadKeysAndValuesAreErrorsNamingTheKey) {
   struct Case {
     const char* extra;
     const char* expected;
+    const char* top = "";
   };
   const Case cases[] = {
       {"[[expect]]\npredicate = \"goal\"\nteam = \"left\"\nwithin_s = 5\nwhithin = 3\n", "expect[0].whithin"},  // unknown key
@@ -83,8 +91,8 @@ TEST(ScenarioFile, BadKeysAndValuesAreErrorsNamingTheKey) {
       {"[[expect]]\npredicate = \"no_foul\"\nkinds = [\"rudeness\"]\n", "unknown foul kind \"rudeness\""},
       {"[[expect]]\npredicate = \"keeps_out\"\nteam = \"left\"\narea = \"moon\"\n", "area = \"moon\""},
       {"[[expect]]\npredicate = \"keeps_out\"\nteam = \"left\"\narea = \"field\"\nmodes = [\"Recess\"]\n", "unknown play mode \"Recess\""},
-      {"seeds = 2\nmust_pass = 3\n[[expect]]\npredicate = \"game_running\"\n", "must_pass"},
-      {"play_mode = \"BeforeKickOff\"\n[[expect]]\npredicate = \"game_running\"\n", "the game clock stands"},
+      {"[[expect]]\npredicate = \"game_running\"\n", "must_pass", "seeds = 2\nmust_pass = 3\n"},
+      {"[[expect]]\npredicate = \"game_running\"\n", "the game clock stands", "play_mode = \"BeforeKickOff\"\n"},
       {"[[player]]\nteam = \"left\"\nunum = 9\npose = [1, 1, 0]\n[[expect]]\npredicate = \"game_running\"\n", "listed twice"},
       {"[[event]]\nat_s = 1\nkill = \"coach\"\nteam = \"left\"\n[[expect]]\npredicate = \"game_running\"\n", "has no coach"},
       {"[[event]]\nat_s = 1\nkill = \"agent\"\nteam = \"left\"\nunum = 4\n[[expect]]\npredicate = \"game_running\"\n", "not in the scenario"},
@@ -92,7 +100,7 @@ TEST(ScenarioFile, BadKeysAndValuesAreErrorsNamingTheKey) {
       {"", "at least one [[expect]]"},
   };
   for (const Case& c : cases) {
-    auto s = Load(c.extra);
+    auto s = Load(c.extra, c.top);
     ASSERT_FALSE(s) << c.extra;
     EXPECT_NE(s.error().message.find(c.expected), std::string::npos) << c.extra << "\n-> " << s.error().message;
   }
@@ -294,6 +302,27 @@ TEST(Judge, ExitRecordsAndGameRunningAreDecidedAtTheEnd) {
   EXPECT_EQ(two_d.results()[0].verdict, Verdict::kNotJudged);
 }
 
+TEST(Judge, ARefereesMoveIsAJumpBetweenCloseFramesAWalkIsNot) {
+  Predicate p;
+  p.kind = PredicateKind::kNotMoved;
+  p.name = "not_moved_by_referee";
+  p.side = Side::kLeft;
+  const Scenario s = With(p);
+  Judge j(s, {}, 0.3);
+  const auto at = [](double t, double x) {
+    Frame f = At(t);
+    f.robots = {{Side::kLeft, 4, {x, 0.0}, false}, {Side::kRight, 9, {1.0 + 10.0 * t, 0.0}, false}};
+    return f;
+  };
+  for (int k = 0; k <= 50; ++k) j.Observe(at(0.04 * k, -3.0 + 0.02 * k));  // a walk at 0.5 m/s; the opponent's jumps are not ours
+  EXPECT_EQ(j.results()[0].verdict, Verdict::kOpen);
+  j.Observe(at(5.0, 0.0));  // frames 3 s apart: not compared
+  EXPECT_EQ(j.results()[0].verdict, Verdict::kOpen);
+  j.Observe(at(5.04, 0.5));
+  EXPECT_EQ(j.results()[0].verdict, Verdict::kFail);
+  EXPECT_NE(j.results()[0].detail.find("left 4 moved 0.50 m at 5.04 s"), std::string::npos) << j.results()[0].detail;
+}
+
 TEST(Judge, AFoulKindTheEngineCannotSeeIsNotJudgedNeverPassed) {
   Predicate p;
   p.kind = PredicateKind::kNoFoul;
@@ -344,12 +373,12 @@ TEST(JUnit, FailuresSkipsAndEscaping) {
   EXPECT_EQ(EscapeXml(std::string("a\x01z")), "a?z");
 }
 
-TEST(Run2d, ASlowShotWithoutAGoalieGoesInAndTheGoalieStopsIt) {
+TEST(Run2d, AShotGoesInUnlessARobotStandsInItsWay) {
   const std::string base = R"(
 duration_s = 12
 [ball]
-pos = [-11.5, 0.4]
-vel = [-2.2, -0.1, 0.0]
+pos = [-13.0, 0.3]
+vel = [-3.5, -0.1, 0.0]
 [[expect]]
 predicate = "no_goal"
 team = "right"
@@ -358,7 +387,8 @@ within_s = 12
 predicate = "no_foul"
 kinds = ["charging"]
 )";
-  const std::string goalie = "[[player]]\nteam = \"left\"\nunum = 1\npose = [-14.4, 0.0, 0]\n";
+  // A robot standing in the ball's way stops it; the ball rolls into the goal without one.
+  const std::string goalie = "[[player]]\nteam = \"left\"\nunum = 1\npose = [-14.0, 0.27, 0]\nbehavior = \"stand\"\n";
   const std::string elsewhere = "[[player]]\nteam = \"left\"\nunum = 1\npose = [-10.0, 8.0, 0]\n";
   auto with = LoadScenario(Write(base + goalie), Field());
   auto without = LoadScenario(Write(base + elsewhere), Field());
@@ -368,7 +398,7 @@ kinds = ["charging"]
   ASSERT_TRUE(recorder);
   RunOptions o;
   o.config_dir = kConfig;
-  o.out_dir = (std::filesystem::temp_directory_path() / "nomo_scenario_test_2d").string();
+  o.out_dir = (std::filesystem::temp_directory_path() / ("nomo_scenario_test_2d_" + std::to_string(getpid()))).string();
   const RunResult saved = Run2d(*with, o, *recorder);
   ASSERT_TRUE(saved.error.empty()) << saved.error;
   EXPECT_EQ(saved.results[0].verdict, Verdict::kPass) << saved.lines[0];

@@ -61,6 +61,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
   app.add_option("--connect-attempts", o.connect_attempts, "connection tries before giving up")->check(CLI::Range(1, 1000));
   app.add_option("--trace-every", o.trace_every, "print the belief and the decision every N cycles (0: never)")->check(CLI::NonNegativeNumber);
   app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
+  app.add_flag("--deterministic", o.agent.deterministic, "plan paths by iterations only (no time budget): a sync-mode run repeats exactly under any load");
   app.add_flag("--start-lying", o.start_lying, "scenarios: at the first cycle of play the robot lets itself fall (hips bent hard), then plays on (gets up)");
   app.add_option("--bus", o.bus, "the team's bus (tcp://127.0.0.1:PORT, ipc://PATH, or \"config\": the team's in CONFIG/bus.toml): publish beliefs, follow the coach's plan");
   try {

@@ -23,6 +23,16 @@ std::string At(const Eigen::Vector2d& p) {
   return b;
 }
 
+// Frames further apart than this are not compared for jumps (a walk covers a few centimetres between
+// monitor messages, 0.04 s apart; a referee's move a metre or more).
+constexpr double kMaxJumpGapS = 0.1;
+
+std::string Fixed2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
 bool Within(const Predicate& p, double t) { return !p.within_s || t <= *p.within_s + 1e-9; }
 
 }  // namespace
@@ -90,7 +100,6 @@ void Judge::Observe(const Frame& f) {
     for (State& s : state_) s.score0 = f.score;
     first_ = false;
   }
-  last_t_ = f.t_s;
   for (std::size_t i = 0; i < scenario_.expect.size(); ++i) {
     if (results_[i].verdict != Verdict::kOpen) continue;
     const Predicate& p = scenario_.expect[i];
@@ -200,8 +209,26 @@ void Judge::Observe(const Frame& f) {
         break;
       case PredicateKind::kExitReported:
         break;  // at Finish
+      case PredicateKind::kNotMoved: {
+        if (!in_time) {
+          Decide(i, Verdict::kPass, "none by " + Seconds(*p.within_s));
+          break;
+        }
+        if (f.t_s - last_t_ > kMaxJumpGapS) break;
+        for (const RobotFrame& r : f.robots) {
+          if (!is_player(r)) continue;
+          for (const RobotFrame& b : last_robots_) {
+            if (b.side != r.side || b.unum != r.unum) continue;
+            const double d = (r.position_m - b.position_m).norm();
+            if (d > p.jump_m) Decide(i, Verdict::kFail, Player(r.side, r.unum) + " moved " + Fixed2(d) + " m at " + Seconds(f.t_s) + " (" + std::string(ToWireString(f.mode)) + ")");
+          }
+        }
+        break;
+      }
     }
   }
+  last_t_ = f.t_s;
+  last_robots_ = f.robots;
 }
 
 bool Judge::AllDecided() const {
@@ -223,6 +250,7 @@ void Judge::Finish(double end_s, const std::vector<ExitRecord>& exits) {
       case PredicateKind::kNoFoul:
       case PredicateKind::kKeepsOut:
       case PredicateKind::kNoContact:
+      case PredicateKind::kNotMoved:
         // A "never" holds if the run lasted as long as it asks.
         if (p.within_s && end_s + 1e-9 < *p.within_s) {
           Decide(i, Verdict::kFail, "the run ended at " + Seconds(end_s) + ", before " + Seconds(*p.within_s));

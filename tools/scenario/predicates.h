@@ -104,6 +104,7 @@ class Judge {
   std::vector<State> state_;
   bool first_ = true;
   double last_t_ = 0.0;
+  std::vector<RobotFrame> last_robots_;  // the frame before's, for kNotMoved
 };
 
 std::string Describe(const Predicate& p);

@@ -118,7 +118,8 @@ RunResult RunOnServer(const Scenario& sc, const RunOptions& o, const match::Reco
     std::vector<std::string> cmd = {o.bin_dir + "/nomo-agent", "--host", host, "--port", std::to_string(agent_port), "--team",
                                     sc.team_names[s], "--unum", std::to_string(p.unum), "--config", o.config_dir, "--stats-file",
                                     file + ".json", "--strategy", p.strategy.empty() ? sc.team_strategy[s] : p.strategy, "--behavior", p.behavior};
-    if (embedded) cmd.push_back("--sync");
+    // On nomo-sim a seed repeats exactly: sync mode, and paths planned by iterations, not time.
+    if (embedded) cmd.insert(cmd.end(), {"--sync", "--deterministic"});
     if (p.robot_type) cmd.insert(cmd.end(), {"--type", std::to_string(*p.robot_type)});
     if (p.lying) cmd.push_back("--start-lying");
     if (!bus[s].empty()) cmd.insert(cmd.end(), {"--bus", bus[s]});

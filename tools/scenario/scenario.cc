@@ -32,6 +32,7 @@ const std::map<std::string, PredicateInfo>& Predicates() {
       {"no_contact", {PredicateKind::kNoContact, true, false, false, false}},
       {"game_running", {PredicateKind::kGameRunning, false, false, false, false}},
       {"exit_reported", {PredicateKind::kExitReported, true, false, false, false}},
+      {"not_moved_by_referee", {PredicateKind::kNotMoved, true, false, false, false}},
   };
   return k;
 }
@@ -148,7 +149,8 @@ Predicate ReadPredicate(ConfigTable& t, const FieldGeometry& f, double duration_
     if (coach == p.unum.has_value()) t.Fail("unum", "exit_reported names a player (unum = N) or the coach (coach = true)");
     if (coach) p.unum = 0;
   }
-  if (p.kind == PredicateKind::kGameRunning) p.until_s = t.Double("until_s", 0.02, duration_s, duration_s);
+  if (p.kind == PredicateKind::kGameRunning) p.until_s = t.Has("until_s") ? t.Double("until_s", 0.02, duration_s, duration_s) : duration_s;
+  if (t.Has("jump_m")) p.jump_m = t.Double("jump_m", 0.05, 5.0, 0.25);
   if (t.Has("contact_m")) p.contact_m = t.Double("contact_m", 0.01, 5.0, 0.3);
   if (info.needs_area || t.Has("area") || t.Has("x") || t.Has("y") || t.Has("centre") || t.Has("radius")) p.area = ReadArea(t, f, info.needs_area);
   if (t.Has("except")) {

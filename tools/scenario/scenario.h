@@ -62,6 +62,7 @@ enum class PredicateKind {
   kNoContact,     // no player of side (unum if set) within contact_m of an opponent, torso to torso
   kGameRunning,   // the game time reaches until_s with the server up
   kExitReported,  // the run's record reports player side/unum as exited with a problem
+  kNotMoved,      // no player of side (unum if set) moved by the referee: no jump of jump_m between frames
 };
 
 struct Predicate {
@@ -73,6 +74,7 @@ struct Predicate {
   double hold_s = 1.0;
   double until_s = 0.0;
   std::optional<double> contact_m;  // default: config/match.toml's contact_distance_m
+  double jump_m = 0.25;             // kNotMoved: more than this between two frames 0.1 s or less apart
   std::optional<Area> area;
   std::vector<int> except;
   std::vector<int> foul_kinds;      // FoulType indices

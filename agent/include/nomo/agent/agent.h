@@ -37,6 +37,9 @@ struct AgentOptions {
   int robot_type = -1;  // -1: the team file's type for this uniform number
   strategy::StrategyKind strategy = strategy::StrategyKind::kPlay;
   Behavior behavior = Behavior::kPlay;
+  // Plan paths by the planner's iteration budget only, without its time budget, so that a run in
+  // sync mode repeats exactly whatever the machine's load (scenarios, tests).
+  bool deterministic = false;
 };
 
 class Agent {
