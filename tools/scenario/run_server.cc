@@ -143,10 +143,15 @@ RunResult RunOnServer(const Scenario& sc, const RunOptions& o, const match::Reco
     if (!monitor.Poll(kMonitorTimeoutMs)) return fail("the server closed the monitor connection before the set-up");
   }
 
-  // The set-up, in one trainer message: the robots (each at its standing torso height, the heading in
-  // the trainer's convention: 0 faces +y), the ball, then the play mode, so that a set piece's spot is
-  // where the ball now is (the referee takes it from the ball when the mode changes).
-  std::string setup;
+  // The set-up, in one trainer message. rcssserver3d holds a set piece's ball at the spot its referee
+  // last moved the ball to, not where a trainer put it: so the ball is put and dropped first (a drop
+  // ball is the referee's move, and it clears the robots within 2 m of it, which are placed after),
+  // then the play mode, the robots (each at its standing torso height, the heading in the trainer's
+  // convention: 0 faces +y) and the ball again with its velocity (the drop stopped it).
+  // The game clock goes back to 0 (a running server's clock has gone on from its earlier runs, and
+  // its half would end in the middle of one).
+  std::string setup = wire::trainer::SetTime(0.0) + wire::trainer::BallPos(sc.ball_m) + wire::trainer::DropBall() +
+                      wire::trainer::SetPlayMode(sc.play_mode);
   const wire::GroundTruth truth0 = monitor.scene().Truth();
   for (const PlayerSetup& p : sc.players) {
     double z = 0.35;
@@ -156,7 +161,6 @@ RunResult RunOnServer(const Scenario& sc, const RunOptions& o, const match::Reco
     setup += wire::trainer::AgentMove(p.side, p.unum, Eigen::Vector3d(p.pose.x(), p.pose.y(), z), NormalizeAngle(p.pose.z() - kPi / 2.0));
   }
   setup += wire::trainer::BallPosVel(sc.ball_m, sc.ball_vel_m_s);
-  setup += wire::trainer::SetPlayMode(sc.play_mode);
   if (!monitor.Send(setup)) return fail("the trainer command could not be sent");
 
   // Until the set-up shows.
