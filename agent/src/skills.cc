@@ -128,6 +128,7 @@ Pose2 Skills::Around(const WorldState& w, const Pose2& target, bool ball_in_way)
     }
     r.obstacles.push_back(b);
   }
+  path_obstacles_ = static_cast<int>(r.obstacles.size());
   const strategy::PlannedPath& p = path_.Update(r);
   if (p.waypoints.size() < 2 || p.status == strategy::PlanStatus::kStraight || p.status == strategy::PlanStatus::kNoPath) return target;
   // The next point at least lookahead_m on; the last one keeps the target's heading.

@@ -131,6 +131,11 @@ void TraceCycle(const nomo::agent::Agent& agent, const nomo::Perception& p) {
                w.self.fallen ? " FALLEN" : "", w.ball.known ? "" : "unknown ", w.ball.position_in_team_m.x(),
                w.ball.position_in_team_m.y(), w.ball.age_s, static_cast<int>(agent.intent().kind),
                static_cast<int>(r.motion), r.forward_m_s, r.side_m_s, r.turn_rad_s);
+  const nomo::strategy::PlannedPath& path = agent.skills().path();
+  if (!path.waypoints.empty()) {
+    std::fprintf(stderr, "  path %s round %d, %zu points to (%.2f %.2f), %.2f m\n", nomo::strategy::PlanStatusName(path.status),
+                 agent.skills().path_obstacles(), path.waypoints.size(), path.waypoints.back().x(), path.waypoints.back().y(), path.length_m);
+  }
 }
 
 // The agent on its team's bus: its belief out every cycle, the coach's latest plan in (latest value

@@ -65,6 +65,7 @@ class Agent {
   const RobotModel& model() const { return model_; }
   int robot_type() const { return model_.type; }
   const loco::MotionController& motion() const { return *motion_; }
+  const Skills& skills() const { return *skills_; }
   std::int64_t cycles() const { return cycles_; }
   std::int64_t beams() const { return memory_.beams; }
   const MotionStatus& motion_status() const { return motion_status_; }

@@ -107,6 +107,9 @@ class Skills {
 
   // `time_s`: the perception's time (for timers and the head scan); `kick_busy`: a kick is running.
   LocomotionRequest Execute(const Intent& intent, const WorldState& world, double time_s);
+  // The last path planned round robots, and how many robots (and the ball) it went round.
+  const strategy::PlannedPath& path() const { return path_.path(); }
+  int path_obstacles() const { return path_obstacles_; }
 
  private:
   void GoTo(const Pose2& me, const Pose2& target, double speed_fraction, LocomotionRequest& r);
@@ -123,6 +126,7 @@ class Skills {
   LocomotionLimits limits_;
   SkillConfig config_;
   strategy::PathKeeper path_;
+  int path_obstacles_ = 0;
   double lineup_started_s_ = -1.0;
   double in_window_since_s_ = -1.0;  // the ball has been in the kick's window since
   double dribble_until_s_ = -1.0;

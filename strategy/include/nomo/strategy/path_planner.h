@@ -100,6 +100,7 @@ class PathKeeper {
   const PlannedPath& Update(const PlanRequest& request);
   int plans() const { return plans_; }  // planner runs (one seed each; straight lines included)
   int reuses() const { return reuses_; }
+  const PlannedPath& path() const { return path_; }  // the last one Update returned
 
  private:
   PlannedPath PlanOneSeed(const PlanRequest& request);
