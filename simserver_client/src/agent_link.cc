@@ -1,6 +1,28 @@
 #include "nomo/simserver_client/agent_link.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <string_view>
+
 namespace nomo::wire {
+namespace {
+
+// The wire text round the byte a decoder's error names ("byte N: ..."), for the log.
+std::string Excerpt(std::string_view payload, const std::string& error) {
+  constexpr std::size_t kBefore = 60, kLength = 160;
+  std::size_t at = 0;
+  if (const auto b = error.find("byte "); b != std::string::npos) {
+    at = static_cast<std::size_t>(std::strtoull(error.c_str() + b + 5, nullptr, 10));
+  }
+  const std::size_t from = std::min(payload.size(), at > kBefore ? at - kBefore : 0);
+  std::string out(payload.substr(from, kLength));
+  for (char& c : out) {
+    if (c == '"' || static_cast<unsigned char>(c) < 0x20) c = '?';
+  }
+  return out;
+}
+
+}  // namespace
 
 AgentLink::AgentLink(std::unique_ptr<MessageChannel> channel, RobotModel model, ServerMode mode)
     : channel_(std::move(channel)), model_(std::move(model)), mode_(mode) {
@@ -43,7 +65,9 @@ AgentLink::Received AgentLink::Receive(std::chrono::milliseconds timeout) {
     case ReceiveStatus::kError:
       return {Event::kError, nullptr, r.error};
   }
-  if (auto s = decoder_.Decode(r.payload, perception_); !s) return {Event::kBadMessage, nullptr, "perception: " + s.error().message};
+  if (auto s = decoder_.Decode(r.payload, perception_); !s) {
+    return {Event::kBadMessage, nullptr, "perception: " + s.error().message + " in \"" + Excerpt(r.payload, s.error().message) + "\""};
+  }
   return {Event::kPerception, &perception_, {}};
 }
 

@@ -75,5 +75,19 @@ TEST(ReplayChannelTest, MissingFileIsAnError) {
   EXPECT_EQ(channel.error().message, "/no/such/trace.txt: cannot open trace");
 }
 
+TEST(ReplayChannelTest, ABadPerceptionIsReportedWithTheWireTextRoundItsFault) {
+  const std::string good = "(time (now 10.00))(GS (t 0.00) (pm BeforeKickOff))";
+  const std::string bad = "(time (now 10.02))(GS (t 0.00) (pm BeforeKickOff))(hear Opp zero self hi)";
+  auto model = LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  ASSERT_TRUE(model.ok());
+  AgentLink link(std::make_unique<ReplayChannel>(std::vector<std::string>{good, bad, good}), *model, ServerMode::kSync);
+  EXPECT_EQ(link.Receive(std::chrono::milliseconds(0)).event, AgentLink::Event::kPerception);
+  const AgentLink::Received r = link.Receive(std::chrono::milliseconds(0));
+  ASSERT_EQ(r.event, AgentLink::Event::kBadMessage);
+  EXPECT_NE(r.error.find("time must be a number"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("(hear Opp zero self hi)"), std::string::npos) << r.error;  // the text, to find out why
+  EXPECT_EQ(link.Receive(std::chrono::milliseconds(0)).event, AgentLink::Event::kPerception);  // and the next is read
+}
+
 }  // namespace
 }  // namespace nomo::wire
