@@ -11,6 +11,9 @@ namespace nomo::wire {
 namespace {
 
 bool IsTokenChar(char c) { return c > 0x20 && c < 0x7f && c != '(' && c != ')'; }
+// A character rcssserver3d's S-expression parser keeps inside an atom ('!', '#'-'&', '*'-'~'); '"'
+// and '\'' would start a string or a quote there, '\\' escapes the next character.
+bool IsAtomChar(char c) { return c == '!' || (c >= '#' && c <= '&') || (c >= '*' && c <= '~' && c != '\\'); }
 
 void AppendNumber(std::string& out, double v, int precision) {
   char buf[64];
@@ -30,7 +33,12 @@ Status ValidateSayMessage(std::string_view message) {
     if (!IsTokenChar(message[i])) {
       return Error{"say: character " + std::to_string(i) + " is not printable ASCII without space or parentheses"};
     }
+    if (!IsAtomChar(message[i])) {
+      return Error{"say: character " + std::to_string(i) + " ('" + std::string(1, message[i]) +
+                   "') would cut the message in rcssserver3d's parser (\" ' and \\ start a string, a quote, an escape)"};
+    }
   }
+  if (message.front() == ';') return Error{"say: a message starting with ';' is a comment to rcssserver3d's parser"};
   return Ok{};
 }
 

@@ -52,6 +52,19 @@ std::optional<PolarMeasurement> ReadPolar(const Sexp& pol) {
   return PolarMeasurement{v[0], DegToRad(v[1]), DegToRad(v[2])};
 }
 
+// (pol nan nan nan): rcssserver3d 0.7.3 sends this for a field line's end point now and then (seen
+// on the wire), a measurement that is not one.
+bool IsNanPolar(const Sexp& pol) {
+  if (!pol.is_list() || pol.head() != "pol") return false;
+  for (Sexp c = pol.first().next(); c.valid(); c = c.next()) {
+    if (!c.is_atom()) return false;
+    std::string_view a = c.atom();
+    if (!a.empty() && (a.front() == '-' || a.front() == '+')) a.remove_prefix(1);
+    if (a.size() == 3 && (a[0] | 0x20) == 'n' && (a[1] | 0x20) == 'a' && (a[2] | 0x20) == 'n') return true;
+  }
+  return false;
+}
+
 template <std::size_t N>
 int IndexOf(const std::array<const char*, N>& names, std::string_view name) {
   for (std::size_t i = 0; i < N; ++i) {
@@ -101,6 +114,8 @@ Status DecodeVision(const Sexp& see, Vision& vision, int& unknown) {
     if (!obj.is_list()) return Bad(obj, "See", "expected an object list");
     const std::string_view name = obj.head();
     if (name == "L") {
+      // A line with a not-a-number end point is skipped; the rest of the message is read.
+      if ((IsNanPolar(obj.child(1)) || IsNanPolar(obj.child(2))) && !obj.child(3).valid()) continue;
       const auto a = ReadPolar(obj.child(1));
       const auto b = ReadPolar(obj.child(2));
       if (!a || !b || obj.child(3).valid()) return Bad(obj, "See", "L needs two (pol d h v) end points");
@@ -158,6 +173,9 @@ Status DecodeHear(const Sexp& hear, Perception& out) {
     args[static_cast<std::size_t>(n++)] = c;
   }
   if (n != 3 && n != 4) return Bad(hear, "hear", "expected (hear TEAM TIME DIR MSG)");
+  // (hear TEAM TIME DIR ): rcssserver3d passes on a message its parser emptied (one that began with a
+  // '"' or a ';'): nothing was heard.
+  if (n == 3 && !ParseDouble(args[0].atom()) && ParseDouble(args[1].atom())) return Ok{};
   const int base = n == 4 ? 1 : 0;
   HeardMessage msg;
   if (n == 4) msg.team.assign(args[0].atom());

@@ -9,22 +9,45 @@
 namespace nomo::strategy {
 namespace {
 
-// The server's characters for a message, in code order: 0x21-0x7E without '(' and ')'.
-constexpr int kBase = 92;
+// The characters a say message carries whole through rcssserver3d's S-expression parser, in code
+// order: those it reads inside an atom ('!', '#'-'&', '*'-'~'), without '\\' (an escape) and ';' (a
+// comment at an atom's start). '"' and '\'' start a string or a quote: a message with one arrives cut
+// or empty.
+constexpr bool IsMessageChar(int c) { return c == '!' || (c >= '#' && c <= '&') || (c >= '*' && c <= '~' && c != '\\' && c != ';'); }
+constexpr int CountMessageChars() {
+  int n = 0;
+  for (int c = 0; c < 128; ++c) n += IsMessageChar(c) ? 1 : 0;
+  return n;
+}
+constexpr int kBase = CountMessageChars();
+static_assert(kBase == 88);
 constexpr double kPositionStepM = 0.01;
 constexpr int kPositionX = 1600, kPositionY = 1100;  // steps either side: +-16 m, +-11 m
 constexpr double kAgeStepS = 0.1;
 constexpr int kTeamSize = 11;
+static_assert(kBase * kBase > 2 * kPositionX && kBase > 11);
 
-char Digit(int v) {
-  const int c = 0x21 + v;
-  return static_cast<char>(c < '(' ? c : c + 2);  // skip '(' 0x28 and ')' 0x29
-}
+struct Alphabet {
+  char digit[128] = {};
+  int value[128] = {};
+  constexpr Alphabet() {
+    int n = 0;
+    for (int c = 0; c < 128; ++c) {
+      value[c] = -1;
+      if (IsMessageChar(c)) {
+        digit[n] = static_cast<char>(c);
+        value[c] = n++;
+      }
+    }
+  }
+};
+constexpr Alphabet kAlphabet;
+
+char Digit(int v) { return kAlphabet.digit[v]; }
 
 int Value(char ch) {
   const auto c = static_cast<unsigned char>(ch);
-  if (c < 0x21 || c > 0x7E || c == '(' || c == ')') return -1;
-  return c < '(' ? c - 0x21 : c - 0x21 - 2;
+  return c < 128 ? kAlphabet.value[c] : -1;
 }
 
 void Put(std::string& out, int v, int digits) {

@@ -55,6 +55,13 @@ TEST(ActionEncodeTest, InvalidInputIsAnErrorAndNothingIsWritten) {
   EXPECT_FALSE(EncodeActions(a, m, out).ok());
   a.say = "tab\tx";
   EXPECT_FALSE(EncodeActions(a, m, out).ok());
+  // rcssserver3d's S-expression parser cuts or empties these (a string, a quote, an escape, a comment).
+  for (const char* cut : {"a\"b", "\"ab", "it's", "a\\b", ";ab"}) {
+    a.say = cut;
+    EXPECT_FALSE(EncodeActions(a, m, out).ok()) << cut;
+  }
+  a.say = "a;b!#$%&*~";
+  EXPECT_TRUE(ValidateSayMessage(*a.say).ok());
   a.say = "ok_20_chars_exactly!";
   a.joint_velocity_rad_s.Set(JointId::kLToePitch, 1.0);  // type 0 has no toes
   EXPECT_FALSE(EncodeActions(a, m, out).ok());

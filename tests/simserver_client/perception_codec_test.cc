@@ -88,6 +88,36 @@ TEST(PerceptionTraceTest, HearMessagesWithTeamLabel) {
   EXPECT_DOUBLE_EQ(heard[1].game_time_s, 0.44);
 }
 
+TEST(PerceptionTraceTest, AHearTheRealServerEmptiedIsNothingHeardAndTheRestIsRead) {
+  // As rcssserver3d 0.7.3 sent it for a say that began with '"' (its parser read a string there).
+  const std::string m = "(time (now 180.92))(GS (sl 0) (sr 0) (t 89.60) (pm PlayOn))(hear NomoFC 89.60 -90.02 )"
+                        "(hear NomoFC 89.60 self ok)(GYR (n torso) (rt 29.71 -27.86 -0.85))";
+  PerceptionDecoder decoder;
+  Perception p;
+  ASSERT_TRUE(decoder.Decode(m, p).ok());
+  ASSERT_EQ(p.heard.size(), 1u);
+  EXPECT_EQ(p.heard[0].message, "ok");
+  ASSERT_TRUE(p.gyro_in_torso_rad_s.has_value());
+  EXPECT_NEAR(p.gyro_in_torso_rad_s->x(), DegToRad(29.71), 1e-9);
+  // Without a team label, three parts are TIME DIR MSG as before.
+  ASSERT_TRUE(decoder.Decode("(time (now 1.00))(hear 0.44 self hi)", p).ok());
+  ASSERT_EQ(p.heard.size(), 1u);
+  EXPECT_EQ(p.heard[0].message, "hi");
+}
+
+TEST(PerceptionTraceTest, ALineWithANanEndPointIsSkippedAndTheRestIsRead) {
+  // As rcssserver3d 0.7.3 sent it now and then.
+  const std::string m = "(time (now 20.00))(GS (t 10.00) (pm PlayOn))(See (L (pol 30.67 25.81 34.53) (pol 30.13 60.21 20.37)) "
+                        "(L (pol 30.68 25.75 34.51) (pol nan nan nan)) (L (pol 27.48 52.64 24.68) (pol 27.47 39.89 30.05)))";
+  PerceptionDecoder decoder;
+  Perception p;
+  ASSERT_TRUE(decoder.Decode(m, p).ok());
+  ASSERT_TRUE(p.vision.has_value());
+  EXPECT_EQ(p.vision->lines.size(), 2u);
+  // A malformed line is still an error.
+  EXPECT_FALSE(decoder.Decode("(time (now 20.00))(See (L (pol 30.68 25.75 34.51) (pol x y z)))", p).ok());
+}
+
 TEST(PerceptionTraceTest, Agent2ShowsToesAndToePressure) {
   const auto msgs = ReadTrace("agent2_trace.txt");
   ASSERT_EQ(msgs.size(), 300u);

@@ -20,17 +20,19 @@ TEST(TeamMessageTest, RoundTripWithinItsSteps) {
     m.plays_ball = i % 5 == 1;
     m.ball_known = i % 2 == 0;
     m.ball_in_team_m = Eigen::Vector2d(rng.Uniform(-15.9, 15.9), rng.Uniform(-10.9, 10.9));
-    m.ball_age_s = rng.Uniform(0.0, 9.0);
+    m.ball_age_s = rng.Uniform(0.0, 8.6);
     const std::string text = EncodeTeamMessage(m);
     ASSERT_EQ(text.size(), kTeamMessageLength);
     for (char c : text) {
-      ASSERT_TRUE(c >= 0x21 && c <= 0x7E && c != '(' && c != ')') << "'" << c << "' in " << text;
+      // What rcssserver3d's S-expression parser keeps whole inside an atom; no ';' (a comment at the start).
+      const bool atom = c == '!' || (c >= '#' && c <= '&') || (c >= '*' && c <= '~' && c != '\\');
+      ASSERT_TRUE(atom && c != ';') << "'" << c << "' in " << text;
     }
     const auto d = DecodeTeamMessage(text);
     ASSERT_TRUE(d.has_value()) << text;
     EXPECT_EQ(d->unum, m.unum);
     EXPECT_LE((d->position_in_team_m - m.position_in_team_m).cwiseAbs().maxCoeff(), 0.005 + 1e-9);
-    EXPECT_LE(std::abs(AngleDifference(d->heading_in_team_rad, m.heading_in_team_rad)), kPi / 92 + 1e-9);
+    EXPECT_LE(std::abs(AngleDifference(d->heading_in_team_rad, m.heading_in_team_rad)), kPi / 88 + 1e-9);
     EXPECT_EQ(d->fallen, m.fallen);
     EXPECT_EQ(d->plays_ball, m.plays_ball);
     EXPECT_EQ(d->ball_known, m.ball_known);
@@ -48,7 +50,7 @@ TEST(TeamMessageTest, ValuesBeyondTheRangesAreClampedNotWrapped) {
   ASSERT_TRUE(d.has_value());
   EXPECT_DOUBLE_EQ(d->position_in_team_m.x(), 16.0);
   EXPECT_DOUBLE_EQ(d->position_in_team_m.y(), -11.0);
-  EXPECT_NEAR(d->ball_age_s, 9.1, 1e-9);
+  EXPECT_NEAR(d->ball_age_s, 8.7, 1e-9);
   EXPECT_EQ(d->unum, 11);
 }
 

@@ -32,6 +32,8 @@ constexpr int kSettleMessages = 25;
 // The last monitor message of a run is awaited this long (wall) before the server counts as gone.
 constexpr int kMonitorTimeoutMs = 5000;
 constexpr int kServerAttempts = 4;
+// The set-up has landed when the game clock, set back to 0 with it, shows less than this.
+constexpr double kSetUpClockS = 1.0;
 
 std::string ChildName(Side side, int unum) { return SideWord(side) + " " + std::to_string(unum); }
 std::string CoachName(Side side) { return SideWord(side) + " coach"; }
@@ -143,15 +145,16 @@ RunResult RunOnServer(const Scenario& sc, const RunOptions& o, const match::Reco
     if (!monitor.Poll(kMonitorTimeoutMs)) return fail("the server closed the monitor connection before the set-up");
   }
 
-  // The set-up, in one trainer message. rcssserver3d holds a set piece's ball at the spot its referee
-  // last moved the ball to, not where a trainer put it: so the ball is put and dropped first (a drop
-  // ball is the referee's move, and it clears the robots within 2 m of it, which are placed after),
-  // then the play mode, the robots (each at its standing torso height, the heading in the trainer's
-  // convention: 0 faces +y) and the ball again with its velocity (the drop stopped it).
-  // The game clock goes back to 0 (a running server's clock has gone on from its earlier runs, and
-  // its half would end in the middle of one).
-  std::string setup = wire::trainer::SetTime(0.0) + wire::trainer::BallPos(sc.ball_m) + wire::trainer::DropBall() +
-                      wire::trainer::SetPlayMode(sc.play_mode);
+  // The set-up, in one trainer message:
+  // - the game clock back to 0 (a running server's clock has gone on from its earlier runs, and its
+  //   half would end in the middle of one);
+  // - the ball put and dropped: rcssserver3d holds a set piece's ball at the spot its referee last
+  //   moved the ball to, not where a trainer put it, and a drop ball is such a move (it also clears
+  //   the robots within 2 m of the ball and starts play, so no beam is taken after it);
+  // - the robots, each at its standing torso height (the heading in the trainer's convention: 0 faces
+  //   +y), and the ball again with its velocity (the drop stopped it);
+  // - the play mode last, with everything in place (a kick-off's taker may touch the ball at once).
+  std::string setup = wire::trainer::SetTime(0.0) + wire::trainer::BallPos(sc.ball_m) + wire::trainer::DropBall();
   const wire::GroundTruth truth0 = monitor.scene().Truth();
   for (const PlayerSetup& p : sc.players) {
     double z = 0.35;
@@ -160,14 +163,17 @@ RunResult RunOnServer(const Scenario& sc, const RunOptions& o, const match::Reco
     }
     setup += wire::trainer::AgentMove(p.side, p.unum, Eigen::Vector3d(p.pose.x(), p.pose.y(), z), NormalizeAngle(p.pose.z() - kPi / 2.0));
   }
-  setup += wire::trainer::BallPosVel(sc.ball_m, sc.ball_vel_m_s);
+  setup += wire::trainer::BallPosVel(sc.ball_m, sc.ball_vel_m_s) + wire::trainer::SetPlayMode(sc.play_mode);
   if (!monitor.Send(setup)) return fail("the trainer command could not be sent");
 
-  // Until the set-up shows.
+  // Until the set-up shows: the clock back near 0 and the play mode set (or already moved on from it:
+  // a kick-off's first touch ends it within a cycle). The first message may predate the command.
   double t0 = -1.0;
+  if (!monitor.Poll(kMonitorTimeoutMs)) return fail("the server closed the monitor connection at the set-up");
   for (int k = 0; k < 50 && t0 < 0.0; ++k) {
     if (!monitor.Poll(kMonitorTimeoutMs)) return fail("the server closed the monitor connection at the set-up");
-    if (monitor.scene().header().play_mode == sc.play_mode) t0 = monitor.scene().header().game_time_s;
+    const wire::MonitorHeader& h = monitor.scene().header();
+    if (h.game_time_s < kSetUpClockS && (h.play_mode == sc.play_mode || h.play_mode != PlayMode::kBeforeKickOff)) t0 = h.game_time_s;
   }
   if (t0 < 0.0) return fail("the server did not take the play mode " + std::string(ToWireString(sc.play_mode)));
 

@@ -29,7 +29,7 @@ struct PathConfig {
   double ball_margin_m = 0.1;
   // At their set pieces (their kick-off too) a go-to keeps this far off the ball, centre to centre:
   // the referee moves a player that comes inside the free-kick distance.
-  double set_piece_ball_clearance_m = 2.2;
+  double set_piece_ball_clearance_m = 2.6;
   double max_age_s = 1.0;
   double goal_tolerance_m = 0.3;  // a target moved less than this keeps the path
   int max_iterations = 2000;
