@@ -261,6 +261,22 @@ class Team2d {
   std::array<int, 2> kicks_{};
 };
 
+// Steps `match` with the two teams until GameOver or `on_step` says stop, logging a frame every
+// log_every_steps and the last.
+Status Run(field2d::Match2d& match, Team2d& l, Team2d& r, const LabOptions& options, const std::function<bool(const field2d::Match2d&)>& on_step,
+           GameLog* log, const FieldGeometry& field, const std::string& left, const std::string& right, std::uint64_t seed) {
+  const field2d::Policy lp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { l.Act(s, g, c); };
+  const field2d::Policy rp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { r.Act(s, g, c); };
+  if (log) log->Header(field, left, right, seed);
+  while (match.game().play_mode != PlayMode::kGameOver) {
+    if (log && options.log_every_steps > 0 && match.result().steps % options.log_every_steps == 0) log->Frame(match.state(), match.game());
+    if (auto st = match.Step(lp, rp); !st) return st.error();
+    if (!on_step(match)) break;
+  }
+  if (log) log->Frame(match.state(), match.game());
+  return Ok{};
+}
+
 }  // namespace
 
 Result<std::unique_ptr<GameLog>> GameLog::Open(const std::string& file) {
@@ -319,14 +335,9 @@ Result<GameResult> PlayGame(const LabWorld& world, const TeamSpec& left, const T
   r.KickOff(kick_off);
   field2d::Match2d match(world.field, world.model, world.rules, kick_off, seed * 3 + 3);
   match.set_pass_min_m(options.pass_min_m);
-  const field2d::Policy lp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { l.Act(s, g, c); };
-  const field2d::Policy rp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { r.Act(s, g, c); };
-  if (log) log->Header(world.field, left.label, right.label, seed);
-  while (match.game().play_mode != PlayMode::kGameOver) {
-    if (log && options.log_every_steps > 0 && match.result().steps % options.log_every_steps == 0) log->Frame(match.state(), match.game());
-    if (auto st = match.Step(lp, rp); !st) return st.error();
+  if (auto st = Run(match, l, r, options, [](const field2d::Match2d&) { return true; }, log, world.field, left.label, right.label, seed); !st) {
+    return st.error();
   }
-  if (log) log->Frame(match.state(), match.game());
   GameResult g;
   g.seed = seed;
   g.match = match.result();
@@ -341,16 +352,7 @@ Status PlayFrom(const LabWorld& world, const TeamSpec& left, const TeamSpec& rig
   field2d::Match2d match(world.field, world.model, world.rules, start, seed * 3 + 3);
   match.set_pass_min_m(options.pass_min_m);
   match.SetState(start, mode);
-  const field2d::Policy lp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { l.Act(s, g, c); };
-  const field2d::Policy rp = [&](const State2d& s, const GameState& g, std::vector<Command2d>& c) { r.Act(s, g, c); };
-  if (log) log->Header(world.field, left.label, right.label, seed);
-  while (match.game().play_mode != PlayMode::kGameOver) {
-    if (log && options.log_every_steps > 0 && match.result().steps % options.log_every_steps == 0) log->Frame(match.state(), match.game());
-    if (auto st = match.Step(lp, rp); !st) return st.error();
-    if (!on_step(match)) break;
-  }
-  if (log) log->Frame(match.state(), match.game());
-  return Ok{};
+  return Run(match, l, r, options, on_step, log, world.field, left.label, right.label, seed);
 }
 
 }  // namespace nomo::tactics
