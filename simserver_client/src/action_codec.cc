@@ -6,14 +6,12 @@
 #include <cstdlib>
 
 #include "nomo/core/angles.h"
+#include "nomo/core/say.h"
 
 namespace nomo::wire {
 namespace {
 
 bool IsTokenChar(char c) { return c > 0x20 && c < 0x7f && c != '(' && c != ')'; }
-// A character rcssserver3d's S-expression parser keeps inside an atom ('!', '#'-'&', '*'-'~'); '"'
-// and '\'' would start a string or a quote there, '\\' escapes the next character.
-bool IsAtomChar(char c) { return c == '!' || (c >= '#' && c <= '&') || (c >= '*' && c <= '~' && c != '\\'); }
 
 void AppendNumber(std::string& out, double v, int precision) {
   char buf[64];
@@ -33,7 +31,7 @@ Status ValidateSayMessage(std::string_view message) {
     if (!IsTokenChar(message[i])) {
       return Error{"say: character " + std::to_string(i) + " is not printable ASCII without space or parentheses"};
     }
-    if (!IsAtomChar(message[i])) {
+    if (!IsSayChar(message[i])) {
       return Error{"say: character " + std::to_string(i) + " ('" + std::string(1, message[i]) +
                    "') would cut the message in rcssserver3d's parser (\" ' and \\ start a string, a quote, an escape)"};
     }

@@ -4,16 +4,14 @@
 #include <cmath>
 
 #include "nomo/core/angles.h"
+#include "nomo/core/say.h"
 #include "nomo/core/sim_clock.h"
 
 namespace nomo::strategy {
 namespace {
 
-// The characters a say message carries whole through rcssserver3d's S-expression parser, in code
-// order: those it reads inside an atom ('!', '#'-'&', '*'-'~'), without '\\' (an escape) and ';' (a
-// comment at an atom's start). '"' and '\'' start a string or a quote: a message with one arrives cut
-// or empty.
-constexpr bool IsMessageChar(int c) { return c == '!' || (c >= '#' && c <= '&') || (c >= '*' && c <= '~' && c != '\\' && c != ';'); }
+// The digits: the say characters (core/say.h) in code order, without ';' (a comment at the start).
+constexpr bool IsMessageChar(int c) { return c > 0 && c < 128 && IsSayChar(static_cast<char>(c)) && c != ';'; }
 constexpr int CountMessageChars() {
   int n = 0;
   for (int c = 0; c < 128; ++c) n += IsMessageChar(c) ? 1 : 0;

@@ -183,14 +183,16 @@ std::optional<BusLink> ConnectBus(Options o, const std::string& who) {
 class LetFall {
  public:
   explicit LetFall(bool on) : active_(on) {}
-  void Apply(const nomo::Perception& p, const nomo::agent::Agent& agent, nomo::Actions& actions) {
-    if (!active_) return;
-    if (p.game.play_mode == nomo::PlayMode::kBeforeKickOff) return;
+  // The cycle's actions: the agent's own, or, while it lets itself fall, a copy with the legs' commands.
+  const nomo::Actions& Apply(const nomo::Perception& p, const nomo::agent::Agent& agent, const nomo::Actions& stepped) {
+    if (!active_ || p.game.play_mode == nomo::PlayMode::kBeforeKickOff) return stepped;
     fallen_cycles_ = agent.world().self.fallen ? fallen_cycles_ + 1 : 0;
     if (fallen_cycles_ >= kLyingCycles) {
       active_ = false;
-      return;
+      return stepped;
     }
+    actions_ = stepped;
+    nomo::Actions& actions = actions_;
     using nomo::JointId;
     const auto drive = [&](JointId j, double target_rad) {
       if (!p.joint_angle_rad.Has(j)) return;
@@ -200,6 +202,7 @@ class LetFall {
     drive(JointId::kRHipPitch, kHipRad);
     drive(JointId::kLKneePitch, 0.0);
     drive(JointId::kRKneePitch, 0.0);
+    return actions_;
   }
 
  private:
@@ -209,6 +212,7 @@ class LetFall {
   static constexpr int kLyingCycles = 25;
   bool active_;
   int fallen_cycles_ = 0;
+  nomo::Actions actions_;
 };
 
 // How a run ended, and the agent's think time of every cycle.
@@ -246,8 +250,7 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
         agent.SetCoachPlan(nomo::bus::PlanFromMessage(static_cast<const nomo::bus::TeamPlan&>(*r->message)));
       }
     }
-    nomo::Actions actions = agent.Step(*p);
-    let_fall.Apply(*p, agent, actions);
+    const nomo::Actions& actions = let_fall.Apply(*p, agent, agent.Step(*p));
     if (bus) {
       nomo::bus::FillBelief(agent.world(), agent.intent(), team, agent.robot_type(), agent.role(), agent.follows_plan(), bus->belief);
       bus->publisher->Publish(bus->topic, bus->belief, p->server_time_s);

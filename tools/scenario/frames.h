@@ -25,7 +25,7 @@ class FrameBuilder {
 
   // After `recorder` has observed `scene`.
   Frame FromMonitor(const wire::MonitorScene& scene, const match::MatchRecorder& recorder, double t_s);
-  // A field2d match after a step; `last_toucher`: its player last on the ball, if any.
+  // A field2d match after a step.
   Frame From2d(const field2d::Match2d& match, double t_s);
 
  private:

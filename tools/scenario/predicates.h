@@ -61,7 +61,6 @@ struct EngineAbilities {
   bool foul_kinds[8] = {true, true, true, true, true, true, true, true};
   bool pass_players = true;  // from/to known
   bool processes = true;     // kills and exit records
-  bool foul_players = true;
 };
 
 enum class Verdict { kOpen, kPass, kFail, kNotJudged };

@@ -1,7 +1,7 @@
 // A scenario in field2d: the tactics lab's players (the agents' strategy on their own noisy views,
 // the 2D skill layer) from the scenario's set-up, judged by the same predicates. What 2D cannot show
-// is not judged (fouls other than touching and illegal defence, who passed to whom); what it cannot
-// play is not run (Why2dCannot).
+// is not judged (fouls other than touching and illegal defence); what it cannot play is not run
+// (Why2dCannot).
 #include <chrono>
 #include <filesystem>
 
@@ -71,7 +71,6 @@ RunResult Run2d(const Scenario& sc, const RunOptions& o, const match::RecorderSe
   for (bool& k : abilities.foul_kinds) k = false;
   abilities.foul_kinds[1] = abilities.foul_kinds[2] = true;  // touching, illegal defence
   abilities.processes = false;
-  abilities.foul_players = false;
   Judge judge(sc, abilities, recorder.contact_distance_m);
   FrameBuilder frames(recorder.fallen_torso_m);
   std::unique_ptr<tactics::GameLog> log;
