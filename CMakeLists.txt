@@ -47,6 +47,7 @@ add_subdirectory(strategy)
 add_subdirectory(agent)
 add_subdirectory(coach)
 if(NOT NOMO_FUZZ)
+  add_subdirectory(viewer)
   add_subdirectory(tools)
 endif()
 

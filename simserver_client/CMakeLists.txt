@@ -14,6 +14,7 @@ nomo_add_library(simserver_client
     src/perception_decoder.cc
     src/perception_formatter.cc
     src/replay_channel.cc
+    src/roboviz_draw.cc
     src/sexp.cc
     src/trainer_command.cc
     src/tcp_connection.cc

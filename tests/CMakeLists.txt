@@ -35,6 +35,7 @@ if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_getup_encoding_test SOURCES tools/getup_encoding_test.cc DEPS nomo::getup_encoding)
   nomo_add_test(nomo_tactics_lab_test SOURCES tools/tactics_lab_test.cc DEPS nomo::tactics_lab)
   nomo_add_test(nomo_scenario_test SOURCES tools/scenario_test.cc DEPS nomo::scenario)
+  nomo_add_test(nomo_view_test SOURCES tools/view_test.cc DEPS nomo::view)
   add_test(NAME tools.nomo_getup_search_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/getup_search_cli_test.sh
            $<TARGET_FILE:nomo-getup-search> ${CMAKE_SOURCE_DIR}/config)
 endif()
@@ -108,4 +109,20 @@ if(NOMO_BUILD_TESTS)
   add_test(NAME scenarios.ci COMMAND $<TARGET_FILE:nomo-scenario> run ${CMAKE_SOURCE_DIR}/scenarios/ci --workers 2
            --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios-ci --junit ${CMAKE_CURRENT_BINARY_DIR}/scenarios-ci/junit.xml)
   set_tests_properties(scenarios.ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
+if(NOMO_BUILD_TESTS)
+  # The viewer: a short game recorded on nomo-sim (a fixture), nomo-view from the command line (replay,
+  # live with an agent's drawings), and the page in headless Chromium.
+  add_test(NAME viewer.record_game COMMAND $<TARGET_FILE:nomo-scenario> run ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/viewer_short_game.toml
+           --keep --out ${CMAKE_CURRENT_BINARY_DIR}/viewer-game)
+  set_tests_properties(viewer.record_game PROPERTIES FIXTURES_SETUP viewer_game TIMEOUT 120)
+  set(NOMO_VIEWER_GAME_LOG ${CMAKE_CURRENT_BINARY_DIR}/viewer-game/viewer_short_game/seed_1/monitor.log)
+  add_test(NAME tools.nomo_view_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nomo_view_cli_test.sh
+           $<TARGET_FILE_DIR:nomo-view> ${NOMO_VIEWER_GAME_LOG} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(tools.nomo_view_cli PROPERTIES FIXTURES_REQUIRED viewer_game TIMEOUT 180)
+  find_program(NOMO_NODE node)
+  add_test(NAME viewer.browser COMMAND ${NOMO_NODE} ${CMAKE_SOURCE_DIR}/viewer/test/browser.test.mjs
+           $<TARGET_FILE:nomo-view> ${NOMO_VIEWER_GAME_LOG} ${CMAKE_CURRENT_BINARY_DIR}/viewer-browser)
+  set_tests_properties(viewer.browser PROPERTIES FIXTURES_REQUIRED viewer_game TIMEOUT 180)
 endif()

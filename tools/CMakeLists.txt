@@ -1,6 +1,7 @@
 # Executables (layer 4). Binary names are part of the interface.
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 # The simulator's stability run: the agent server driven by agents over TCP (it uses the client's
 # connection classes, so it lives here and not in simserver/).
@@ -48,7 +49,13 @@ set(NOMO_WITH_MPI ${NOMO_WITH_MPI} PARENT_SCOPE)
 target_compile_definitions(nomo-gait-tune PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-gait-tune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-nomo_add_executable(nomo-agent SOURCES nomo-agent/main.cc DEPS nomo::agent nomo::bus nomo::simserver_client CLI11::CLI11)
+# nomo-agent --draw: the belief and plan as RoboViz drawings.
+add_library(nomo_agent_drawing STATIC nomo-agent/debug_drawing.cc)
+add_library(nomo::agent_drawing ALIAS nomo_agent_drawing)
+target_include_directories(nomo_agent_drawing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_agent_drawing PUBLIC nomo::agent nomo::simserver_client PRIVATE Boost::headers)
+nomo_target_options(nomo_agent_drawing)
+nomo_add_executable(nomo-agent SOURCES nomo-agent/main.cc DEPS nomo::agent nomo::agent_drawing nomo::bus nomo::simserver_client CLI11::CLI11)
 target_compile_definitions(nomo-agent PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -117,3 +124,16 @@ nomo_add_executable(nomo-scenario SOURCES nomo-scenario/main.cc DEPS nomo::scena
 target_compile_definitions(nomo-scenario PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-scenario nomo-sim nomo-agent nomo-coach)
+
+# nomo-view: the browser viewer's server (Boost.Beast HTTP + WebSocket), its frame sources (monitor
+# logs, tactics-lab logs, a live monitor stream) and the agents' RoboViz drawings. The web app itself
+# is viewer/ (npm), built into ${CMAKE_BINARY_DIR}/viewer.
+add_library(nomo_view STATIC view/frames.cc view/sources.cc view/drawings.cc view/server.cc)
+add_library(nomo::view ALIAS nomo_view)
+target_include_directories(nomo_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_view PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json PRIVATE nomo::match_recorder Boost::headers Threads::Threads)
+nomo_target_options(nomo_view)
+nomo_add_executable(nomo-view SOURCES nomo-view/main.cc DEPS nomo::view CLI11::CLI11 Threads::Threads)
+target_compile_definitions(nomo-view PRIVATE NOMO_VIEWER_DIR="${CMAKE_BINARY_DIR}/viewer" NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(nomo-view nomo-viewer-web)

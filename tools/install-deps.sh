@@ -14,6 +14,8 @@ packages=(
   openmpi-bin libopenmpi-dev libboost-mpi-dev
   # plots and reference checks
   python3 python3-matplotlib python3-cmaes
+  # the viewer's browser test (headless)
+  chromium
 )
 
 missing=()
@@ -30,9 +32,16 @@ if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
 fi
 
 npm_test_deps() {
-  local dir
-  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/bus/mcap_reference"
+  local root dir
+  root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  dir="$root/tests/bus/mcap_reference"
   if [ ! -d "$dir/node_modules/@mcap/core" ]; then
+    echo "install-deps: npm ci in $dir"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+  # The viewer: three.js and Vite to build it, playwright-core for its browser test.
+  dir="$root/viewer"
+  if [ ! -f "$dir/node_modules/.package-lock.json" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
     echo "install-deps: npm ci in $dir"
     (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
   fi

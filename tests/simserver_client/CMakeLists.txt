@@ -7,6 +7,7 @@ nomo_add_test(nomo_simserver_client_test
     monitor_scene_test.cc
     perception_codec_test.cc
     replay_channel_test.cc
+    roboviz_draw_test.cc
     sexp_test.cc
     tcp_connection_test.cc
     trainer_command_test.cc

@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "nomo-agent/debug_drawing.h"
 #include "nomo/agent/agent.h"
 #include "nomo/bus/bus.h"
 #include "nomo/bus/convert.h"
@@ -40,6 +41,7 @@ struct Options {
   std::string strategy, behavior = "play", stats_file;  // strategy "": the team file's
   int connect_attempts = 20;
   int trace_every = 0;
+  std::string draw;
   std::string bus;  // the team's bus endpoint ("": no bus, the team plays on `say` alone)
   bool start_lying = false;
 };
@@ -63,6 +65,7 @@ std::optional<int> ParseOptions(int argc, char** argv, Options& o) {
   app.add_option("--stats-file", o.stats_file, "write the think-time statistics (JSON) here at exit");
   app.add_flag("--deterministic", o.agent.deterministic, "plan paths by iterations only (no time budget): a sync-mode run repeats exactly under any load");
   app.add_flag("--start-lying", o.start_lying, "scenarios: at the first cycle of play the robot lets itself fall (hips bent hard), then plays on (gets up)");
+  app.add_option("--draw", o.draw, "send the belief, target and planned path as RoboViz drawings (UDP) to HOST:PORT, e.g. 127.0.0.1:32769 (nomo-view live or RoboViz)");
   app.add_option("--bus", o.bus, "the team's bus (tcp://127.0.0.1:PORT, ipc://PATH, or \"config\": the team's in CONFIG/bus.toml): publish beliefs, follow the coach's plan");
   try {
     app.parse(argc, argv);
@@ -224,7 +227,7 @@ struct RunResult {
 
 // The per-cycle pipeline until SIGINT/SIGTERM, the server closes the connection, or a receive or send fails.
 RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace_every, const std::string& who, BusLink* bus,
-               const std::string& team, LetFall& let_fall) {
+               const std::string& team, LetFall& let_fall, nomo::agent_tool::DrawSender* draw) {
   RunResult run;
   run.think_ms.reserve(40000);
   bool was_lost = false;
@@ -262,6 +265,7 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
     }
     was_lost = lost;
     if (trace_every > 0 && agent.cycles() % trace_every == 0) TraceCycle(agent, *p);
+    if (draw) draw->Send(nomo::agent_tool::DebugDrawing(agent, team));
     if (auto st = link.SendActions(actions); !st) {
       run.reason = "send failed: " + st.error().message;
       run.exit_code = 1;
@@ -317,8 +321,17 @@ int main(int argc, char** argv) {
     bus = ConnectBus(options, who);
     if (!bus) return 2;
   }
+  std::unique_ptr<nomo::agent_tool::DrawSender> draw;
+  if (!options.draw.empty()) {
+    auto d = nomo::agent_tool::DrawSender::Open(options.draw);
+    if (!d) {
+      std::fprintf(stderr, "nomo-agent %s: %s\n", who.c_str(), d.error().message.c_str());
+      return 2;
+    }
+    draw = std::move(d).value();
+  }
   LetFall let_fall(options.start_lying);
-  RunResult run = Play(*agent, *link, options.trace_every, who, bus ? &*bus : nullptr, options.agent.team_name, let_fall);
+  RunResult run = Play(*agent, *link, options.trace_every, who, bus ? &*bus : nullptr, options.agent.team_name, let_fall, draw.get());
   if (bus) {
     std::fprintf(stderr, "nomo-agent %s: bus: %s; plans: %s\n", who.c_str(), nomo::bus::CountersText(bus->publisher->counters()).c_str(),
                  nomo::bus::CountersText(bus->plans->counters()).c_str());
