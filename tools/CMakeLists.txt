@@ -62,7 +62,7 @@ set_target_properties(nomo-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 find_package(nlohmann_json 3 REQUIRED)
 # nomo-match's parts: the match recorder (monitor stream -> the game's events, live and from a monitor
 # log), the process supervisor and the monitor link.
-add_library(nomo_match_recorder STATIC match/match_recorder.cc match/process_supervisor.cc match/monitor_link.cc)
+add_library(nomo_match_recorder STATIC match/match_recorder.cc match/match_report.cc match/process_supervisor.cc match/monitor_link.cc)
 add_library(nomo::match_recorder ALIAS nomo_match_recorder)
 target_include_directories(nomo_match_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nomo_match_recorder PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json)
@@ -133,7 +133,7 @@ add_library(nomo::view ALIAS nomo_view)
 target_include_directories(nomo_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nomo_view PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json PRIVATE nomo::match_recorder Boost::headers Threads::Threads)
 nomo_target_options(nomo_view)
-nomo_add_executable(nomo-view SOURCES nomo-view/main.cc DEPS nomo::view CLI11::CLI11 Threads::Threads)
+nomo_add_executable(nomo-view SOURCES nomo-view/main.cc DEPS nomo::view nomo::match_recorder CLI11::CLI11 Threads::Threads)
 target_compile_definitions(nomo-view PRIVATE NOMO_VIEWER_DIR="${CMAKE_BINARY_DIR}/viewer" NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-view nomo-viewer-web)

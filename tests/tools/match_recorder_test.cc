@@ -1,4 +1,5 @@
 #include "match/match_recorder.h"
+#include "match/match_report.h"
 
 #include <gtest/gtest.h>
 
@@ -64,6 +65,37 @@ TEST(MatchRecorderTest, CountsAPassWhenATeamMateTouchesTheBallNext) {
   EXPECT_EQ(e["passes"]["left"], 1);
   EXPECT_EQ(e["passes"]["right"], 1);
   EXPECT_EQ(e["ball"]["touches"], 6);
+  // The logs a report draws from: each new player on the ball, each pass with both ends, and the ball
+  // in play every ball_sample_s (0.2 s: all of this is within 0.2 s of the first sample).
+  ASSERT_EQ(e["touch_log"].size(), 6u);
+  EXPECT_EQ(e["touch_log"][1], nlohmann::json({0.06, "left", 9, 3.0, 0.0}));
+  ASSERT_EQ(e["pass_log"].size(), 2u);
+  EXPECT_EQ(e["pass_log"][0], nlohmann::json({0.06, "left", 7, 9, 0.1, 0.0, 3.0, 0.0}));
+  EXPECT_EQ(e["pass_log"][1][1], "right");
+  EXPECT_EQ(e["ball_track"].size(), 1u);  // 0.02 only: the others are closer than 0.2 s to it
+}
+
+TEST(MatchRecorderTest, ReportsEveryPlayersWalkAndFalls) {
+  MatchRecorder recorder;
+  const auto truth = [](double x, double z) {
+    wire::GroundTruth g;
+    wire::RobotTruth r;
+    r.side = Side::kRight;
+    r.unum = 4;
+    r.robot_type = 2;
+    r.parts["torso"] = Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, 0.0, z));
+    g.robots.push_back(r);
+    return g;
+  };
+  recorder.ObserveContacts(truth(0.0, 0.35), 1.0);
+  recorder.ObserveContacts(truth(0.0, 0.1), 2.0);
+  recorder.ObserveContacts(truth(0.0, 0.35), 4.0);
+  recorder.ObserveContacts(truth(0.0, 0.1), 6.0);
+  const nlohmann::json e = recorder.Events({"A", "B"});
+  ASSERT_EQ(e["players"].size(), 1u);
+  EXPECT_EQ(e["players"][0]["side"], "right");
+  EXPECT_EQ(e["players"][0]["falls"], 2);
+  EXPECT_EQ(e["players"][0]["falls_after_contact"], 0);
 }
 
 // A shot: after a touch near the other goal the ball rolls into the goal mouth at speed, counted once;
@@ -96,6 +128,8 @@ TEST(MatchRecorderTest, CountsAShotOncePerTouch) {
   const nlohmann::json e = recorder.Events({"A", "B"});
   EXPECT_EQ(e["shots"]["left"], 1);
   EXPECT_EQ(e["shots"]["right"], 0);
+  ASSERT_EQ(e["shot_log"].size(), 1u);
+  EXPECT_EQ(e["shot_log"][0], nlohmann::json({0.5, "left", 9, 12.0, 0.2}));  // when it was seen, where the shooter touched it
 }
 
 // Two robots in play come within the contact distance; one of them is on the ground a second later
@@ -124,6 +158,46 @@ TEST(MatchRecorderTest, CountsContactsAndTheFallsAfterThem) {
   EXPECT_EQ(e["contacts"]["robot_contacts"], 2);
   EXPECT_EQ(e["contacts"]["falls"], 2);
   EXPECT_EQ(e["contacts"]["falls_after_contact"], 1);
+  ASSERT_EQ(e["players"].size(), 2u);
+  EXPECT_EQ(e["players"][0]["falls_after_contact"], 1);  // left 1
+  EXPECT_EQ(e["players"][1]["falls"], 1);
+  EXPECT_EQ(e["players"][1]["falls_after_contact"], 0);
+}
+
+// The report: one page, every section, the names escaped, goals with their scorer, and no outside
+// resource (a CI artefact opens offline).
+TEST(MatchReportTest, OnePageWithEverySection) {
+  nlohmann::json record = {
+      {"teams", {{"left", "Nomo<FC>"}, {"right", "Chase"}}},
+      {"score", {{"left", 1}, {"right", 0}}},
+      {"game_time_s", 600.0},
+      {"complete", true},
+      {"goals", {{{"time", 125.5}, {"side", "left"}, {"team", "Nomo<FC>"}, {"last_touch", {{"side", "left"}, {"unum", 9}}}, {"own_goal", false}}}},
+      {"touch_log", {{10.0, "left", 9, 1.0, 2.0}, {20.0, "left", 7, 5.0, 2.0}, {30.0, "right", 3, -4.0, 0.0}}},
+      {"pass_log", {{20.0, "left", 9, 7, 1.0, 2.0, 5.0, 2.0}}},
+      {"shot_log", {{125.0, "left", 9, 12.0, 0.5}}},
+      {"ball_track", {{10.0, 1.0, 2.0}, {15.0, 3.0, 2.0}, {25.0, 5.0, 2.0}, {35.0, -4.0, 0.0}}},
+      {"players", {{{"side", "left"}, {"unum", 9}, {"type", 0}, {"walked_m", 123.4}, {"falls", 2}, {"falls_after_contact", 1}}}},
+      {"fouls", {{{"time", 50.0}, {"type", "charging"}, {"side", "left"}, {"unum", 9}}}},
+      {"agents", {{{"side", "left"}, {"unum", 9}, {"stats", {{"think_ms", {{"p50", 0.1}, {"p99", 0.9}, {"max", 3.0}}}}}}}}};
+  const std::string html = MatchReportHtml(record);
+  for (const char* id : {"id=\"score\"", "id=\"goals\"", "id=\"possession\"", "id=\"heatmap\"", "id=\"passes\"", "id=\"shots\"",
+                         "id=\"players\"", "id=\"fouls\""}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  EXPECT_NE(html.find("Nomo&lt;FC&gt;"), std::string::npos);
+  EXPECT_EQ(html.find("Nomo<FC>"), std::string::npos);
+  EXPECT_NE(html.find("<td>2:05.5</td>"), std::string::npos);  // the goal's time
+  EXPECT_NE(html.find("#9"), std::string::npos);               // its scorer
+  EXPECT_NE(html.find("75 %"), std::string::npos);             // 3 of 4 samples: the left team's ball
+  EXPECT_NE(html.find("1 pass<"), std::string::npos);
+  EXPECT_NE(html.find("<td>123.4</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>0.900</td>"), std::string::npos);   // think p99
+  EXPECT_EQ(html.find("http"), std::string::npos);             // nothing fetched
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  // An empty record still makes a page.
+  const std::string empty = MatchReportHtml(nlohmann::json::object());
+  EXPECT_NE(empty.find("No goal."), std::string::npos);
 }
 
 TEST(MatchRecorderTest, SettingsLoadAndBadOnesNameTheKey) {

@@ -1,5 +1,6 @@
 #include "match/match_recorder.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "nomo/core/config.h"
@@ -27,6 +28,7 @@ Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
   s.contact_distance_m = r.Double("contact_distance_m", 0.01, 2.0, s.contact_distance_m);
   s.fallen_torso_m = r.Double("fallen_torso_m", 0.01, 1.0, s.fallen_torso_m);
   s.fall_after_contact_s = r.Double("fall_after_contact_s", 0.0, 60.0, s.fall_after_contact_s);
+  s.ball_sample_s = r.Double("ball_sample_s", 0.02, 60.0, s.ball_sample_s);
   if (auto st = (*doc)->Finish(); !st) return st.error();
   const std::string dir = std::filesystem::path(file).parent_path().string();
   auto field = LoadFieldGeometry((dir.empty() ? std::string(".") : dir) + "/field.toml");
@@ -62,6 +64,19 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
       }
     }
   }
+  // Each player's walk in play (both halves), for the report.
+  for (const wire::RobotTruth& r : truth.robots) {
+    auto torso = r.parts.find("torso");
+    if (!r.side || torso == r.parts.end()) continue;
+    Player& p = players_[{*r.side, r.unum}];
+    p.type = r.robot_type;
+    const Eigen::Vector2d xy = torso->second.translation().head<2>();
+    if (mode_ == PlayMode::kPlayOn && p.last_m) {
+      const double step = (xy - *p.last_m).norm();
+      if (step < 1.0) p.walked_m += step;  // a larger jump is the referee moving the robot
+    }
+    p.last_m = xy;
+  }
   ObserveBall(truth, mode_, h.game_time_s);
   if (mode_ == PlayMode::kPlayOn) ObserveContacts(truth, h.game_time_s);
   if (h.score_left != score_[0] || h.score_right != score_[1]) {
@@ -75,6 +90,9 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
 void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode, double t) {
   if (!truth.ball_in_world_m) return;
   if (last_ball_ && mode == PlayMode::kPlayOn) ball_travel_m_ += (*truth.ball_in_world_m - *last_ball_).head<2>().norm();
+  if (mode == PlayMode::kPlayOn && (ball_track_.empty() || t - ball_track_.back()[0] >= settings_.ball_sample_s - 1e-9 || t < ball_track_.back()[0])) {
+    ball_track_.push_back({t, truth.ball_in_world_m->x(), truth.ball_in_world_m->y()});
+  }
   // A shot by the last toucher's team: its velocity since the last observation takes it into the
   // other team's goal (the left team shoots at x = +15).
   const double dt = t - last_ball_s_;
@@ -90,6 +108,7 @@ void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode, d
       if (std::abs(y_at_line) < settings_.goal_half_width_m + settings_.shot_post_margin_m) {
         ++shots_[last_toucher_->first == Side::kLeft ? 0 : 1];
         shot_counted_ = true;
+        shot_log_.push_back(Touch{t, *last_toucher_, last_touch_ball_m_});
       }
     }
   }
@@ -105,11 +124,13 @@ void MatchRecorder::ObserveBall(const wire::GroundTruth& truth, PlayMode mode, d
       shot_counted_ = false;  // a new touch may make a new shot
       if (!last_toucher_ || *last_toucher_ != toucher) {
         ++touches_;
+        touch_log_.push_back(Touch{t, toucher, ball});
         // A pass: the next player on the ball is a team-mate of the last, and the ball went some way
         // between them (in a scrum team-mates touch it in turn without passing).
         if (last_toucher_ && last_toucher_->first == *r.side && mode == PlayMode::kPlayOn &&
             (ball - last_touch_ball_m_).norm() >= settings_.pass_min_m) {
           ++passes_[*r.side == Side::kLeft ? 0 : 1];
+          pass_log_.push_back(Pass{t, *r.side, last_toucher_->second, r.unum, last_touch_ball_m_, ball});
         }
       }
       last_toucher_ = toucher;
@@ -141,8 +162,13 @@ void MatchRecorder::ObserveContacts(const wire::GroundTruth& truth, double t) {
     bool& was = down_[key];
     if (down && !was) {
       ++falls_;
+      Player& player = players_[key];
+      ++player.falls;
       auto c = last_contact_s_.find(key);
-      if (c != last_contact_s_.end() && t - c->second <= settings_.fall_after_contact_s) ++falls_after_contact_;
+      if (c != last_contact_s_.end() && t - c->second <= settings_.fall_after_contact_s) {
+        ++falls_after_contact_;
+        ++player.falls_after_contact;
+      }
     }
     was = down;
   }
@@ -193,6 +219,25 @@ nlohmann::json MatchRecorder::Events(const std::array<std::string, 2>& team_name
                       {"forward_m_s", dt > 0 ? forward / dt : 0.0}});
   }
   e["robots"] = robots;
+  const auto round = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  nlohmann::json touches = nlohmann::json::array(), shots = nlohmann::json::array(), passes = nlohmann::json::array();
+  for (const Touch& x : touch_log_) touches.push_back({round(x.t), SideName(x.who.first), x.who.second, round(x.at.x()), round(x.at.y())});
+  for (const Touch& x : shot_log_) shots.push_back({round(x.t), SideName(x.who.first), x.who.second, round(x.at.x()), round(x.at.y())});
+  for (const Pass& x : pass_log_) {
+    passes.push_back({round(x.t), SideName(x.side), x.from, x.to, round(x.from_m.x()), round(x.from_m.y()), round(x.to_m.x()), round(x.to_m.y())});
+  }
+  e["touch_log"] = touches;
+  e["shot_log"] = shots;
+  e["pass_log"] = passes;
+  nlohmann::json track = nlohmann::json::array();
+  for (const auto& b : ball_track_) track.push_back({round(b[0]), round(b[1]), round(b[2])});
+  e["ball_track"] = track;
+  nlohmann::json players = nlohmann::json::array();
+  for (const auto& [key, p] : players_) {
+    players.push_back({{"side", SideName(key.first)}, {"unum", key.second}, {"type", p.type}, {"walked_m", round(p.walked_m)},
+                       {"falls", p.falls}, {"falls_after_contact", p.falls_after_contact}});
+  }
+  e["players"] = players;
   e["game_time_s"] = game_time_s_;
   return e;
 }

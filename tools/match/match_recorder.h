@@ -44,6 +44,7 @@ struct RecorderSettings {
   double contact_distance_m = 0.3;   // two robots' torso centres this close: a contact (in play)
   double fallen_torso_m = 0.25;      // a torso centre this low: the robot is on the ground
   double fall_after_contact_s = 2.0; // a fall this soon after a contact counts as the contact's
+  double ball_sample_s = 0.2;        // the ball track's spacing (game time, in play)
 };
 // `file`'s [recorder] table, and the goals from field.toml in the same folder.
 Result<RecorderSettings> LoadRecorderSettings(const std::string& file);
@@ -73,7 +74,11 @@ class MatchRecorder {
   int passes(int side) const { return passes_[static_cast<std::size_t>(side)]; }
   const RecorderSettings& settings() const { return settings_; }
 
-  // teams, score, goals, fouls, foul_counts, play_modes, ball, robots; team names as given.
+  // teams, score, goals, fouls, foul_counts, play_modes, ball, robots, and for a match report:
+  // touch_log [[t, side, unum, x, y]] (each new player on the ball), pass_log [[t, side, from, to, x0,
+  // y0, x1, y1]], shot_log [[t seen, side, unum, x, y of the touch]], ball_track [[t, x, y]] (in play, every
+  // ball_sample_s), players [{side, unum, type, walked_m (in play, both halves), falls,
+  // falls_after_contact}]; team names as given.
   nlohmann::json Events(const std::array<std::string, 2>& team_names) const;
   // "NAME: charging 2, touching 1; NAME: none"
   std::string FoulSummary(const std::array<std::string, 2>& team_names) const;
@@ -83,6 +88,24 @@ class MatchRecorder {
     double game_time_s = 0.0;
     Side side = Side::kLeft;
     std::optional<std::pair<Side, int>> last_touch;
+  };
+  using RobotKey = std::pair<Side, int>;
+  struct Player {
+    int type = 0;
+    std::optional<Eigen::Vector2d> last_m;
+    double walked_m = 0.0;
+    int falls = 0, falls_after_contact = 0;
+  };
+  struct Touch {
+    double t = 0.0;
+    RobotKey who;
+    Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  };
+  struct Pass {
+    double t = 0.0;
+    Side side = Side::kLeft;
+    int from = 0, to = 0;
+    Eigen::Vector2d from_m = Eigen::Vector2d::Zero(), to_m = Eigen::Vector2d::Zero();
   };
   struct RobotTrack {
     int type = 0;
@@ -110,7 +133,10 @@ class MatchRecorder {
   std::size_t fouls_seen_ = 0;
   wire::FoulIncidents fouls_;
   std::map<std::pair<Side, int>, RobotTrack> tracks_;
-  using RobotKey = std::pair<Side, int>;
+  std::map<RobotKey, Player> players_;
+  std::vector<Touch> touch_log_, shot_log_;
+  std::vector<Pass> pass_log_;
+  std::vector<std::array<double, 3>> ball_track_;
   std::set<std::pair<RobotKey, RobotKey>> in_contact_;
   std::map<RobotKey, double> last_contact_s_;
   std::map<RobotKey, bool> down_;

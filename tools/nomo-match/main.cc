@@ -30,6 +30,7 @@
 
 #include "nomo/core/play_mode.h"
 #include "match/match_recorder.h"
+#include "match/match_report.h"
 #include "match/monitor_link.h"
 #include "match/process_supervisor.h"
 #include "nomo/simserver_client/monitor_scene.h"
@@ -48,7 +49,15 @@ std::string Name(nomo::PlayMode m) { return std::string(nomo::ToWireString(m)); 
 constexpr int kKickOffAfterMessages = 50;
 
 // --from-log: the match record again, offline, from a monitor log (one message a line).
-int RecordFromLog(const std::string& log, const std::string& out, const nomo::match::RecorderSettings& settings) {
+// OUT/report.html from the record, when asked for.
+void WriteReport(const nlohmann::json& record, const std::string& out) {
+  const std::string file = out + "/report.html";
+  std::ofstream f(file);
+  f << nomo::match::MatchReportHtml(record);
+  std::printf("nomo-match: report %s%s\n", file.c_str(), f ? "" : " (could not be written)");
+}
+
+int RecordFromLog(const std::string& log, const std::string& out, const nomo::match::RecorderSettings& settings, bool report) {
   std::ifstream in(log);
   if (!in) {
     std::fprintf(stderr, "nomo-match: %s: cannot open the monitor log\n", log.c_str());
@@ -75,6 +84,7 @@ int RecordFromLog(const std::string& log, const std::string& out, const nomo::ma
   record["bad_messages"] = bad;
   std::filesystem::create_directories(out);
   std::ofstream(out + "/match.json") << record.dump(2) << '\n';
+  if (report) WriteReport(record, out);
   std::printf("nomo-match: %s: %lld messages (%lld bad), %s %d:%d %s at %.1f s; fouls (incidents) %s; record %s/match.json\n", log.c_str(),
               static_cast<long long>(n), static_cast<long long>(bad), names[0].c_str(), recorder.score_left(), recorder.score_right(),
               names[1].c_str(), recorder.game_time_s(), recorder.FoulSummary(names).c_str(), out.c_str());
@@ -108,6 +118,7 @@ struct MatchOptions {
   bool coach = false;      // a coach for every NomoFC team ...
   std::string coach_only;  // ... or for this side's only
   bool record_bus = false;
+  bool report = false;
 };
 
 // The exit code when the program ends here (--help, bad arguments), nullopt to go on.
@@ -134,6 +145,7 @@ std::optional<int> ParseOptions(int argc, char** argv, MatchOptions& o) {
   app.add_flag("--real-time", o.real_time, "run nomo-sim at 50 Hz instead of sync mode (as fast as the agents allow)");
   app.add_flag("--coach", o.coach, "run a nomo-coach for every NomoFC team (its agents follow the plan on their team's bus)");
   app.add_option("--coach-only", o.coach_only, "a coach for this side only")->check(CLI::IsMember({"left", "right"}));
+  app.add_flag("--report", o.report, "also write OUT/report.html: score, goals, possession, heat map, pass networks, shots, players (one self-contained page)");
   app.add_flag("--record-bus", o.record_bus, "record every NomoFC team's bus to OUT/bus.mcap (MCAP, Protobuf schemas embedded)");
   app.add_option("--agent-arg", o.agent_args, "an extra argument for every nomo-agent (repeatable)")->allow_extra_args(false);
   app.add_option("--connect-timeout", o.connect_timeout_s, "seconds to wait for each agent to appear")
@@ -619,6 +631,7 @@ void WriteRecord(const MatchOptions& o, const std::array<TeamSpec, 2>& teams, co
     if (t.coach) record["coached"].push_back(t.name);
   }
   std::ofstream(o.out + "/match.json") << record.dump(2) << '\n';
+  if (o.report) WriteReport(record, o.out);
   std::printf("nomo-match: final score %s %d:%d %s (%s, %.0f s game time in %.0f s wall, %.0f cycles/s, %d problem%s); record %s/match.json\n",
               names[0].c_str(), recorder.score_left(), recorder.score_right(), names[1].c_str(),
               game.game_over ? "complete" : "INCOMPLETE", game_time, wall_s, game.cycles_per_s, report.problems,
@@ -636,7 +649,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nomo-match: %s\n", recorder_settings.error().message.c_str());
     return 2;
   }
-  if (!options.from_log.empty()) return RecordFromLog(options.from_log, options.out, *recorder_settings);
+  if (!options.from_log.empty()) return RecordFromLog(options.from_log, options.out, *recorder_settings, options.report);
   if (options.bin_dir.empty()) options.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
   std::filesystem::create_directories(options.out + "/logs");
   const std::array<TeamSpec, 2> teams = MakeTeams(options);

@@ -7,12 +7,15 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
+#include "match/match_recorder.h"
+#include "match/match_report.h"
 #include "nomo/simserver_client/roboviz_draw.h"
 #include "view/drawings.h"
 #include "view/frames.h"
@@ -61,6 +64,55 @@ int Serve(nomo::view::FrameStore& store, nomo::view::DrawingBoard* drawings, con
   return 0;
 }
 
+// A match record from `file`: the JSON record itself, or the monitor log run through the recorder.
+nomo::Result<nlohmann::json> LoadRecord(const std::string& file, const std::string& config_dir) {
+  std::ifstream in(file);
+  const int first = in.peek();
+  if (first == '{') {
+    try {
+      nlohmann::json j = nlohmann::json::parse(in);
+      if (!j.is_object() || !j.contains("score") || !j.contains("teams")) return nomo::Error{file + ": a JSON file but not a match record (no \"score\" and \"teams\")"};
+      return j;
+    } catch (const nlohmann::json::exception& e) {
+      return nomo::Error{file + ": not valid JSON: " + e.what()};
+    }
+  }
+  auto settings = nomo::match::LoadRecorderSettings(config_dir + "/match.toml");
+  if (!settings) return settings.error();
+  nomo::wire::MonitorScene scene;
+  nomo::match::MatchRecorder recorder(*settings);
+  std::string line;
+  std::int64_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (auto st = scene.Apply(line); !st) return nomo::Error{file + ":" + std::to_string(n) + ": " + st.error().message};
+    recorder.Observe(scene);
+  }
+  if (!scene.has_scene()) return nomo::Error{file + ": no monitor message in it"};
+  const nomo::wire::MonitorHeader& h = scene.header();
+  nlohmann::json record = recorder.Events({h.team_left.empty() ? "Left" : h.team_left, h.team_right.empty() ? "Right" : h.team_right});
+  record["monitor_log"] = file;
+  return record;
+}
+
+int WriteReport(const std::string& file, std::string out, const std::string& config_dir) {
+  auto record = LoadRecord(file, config_dir);
+  if (!record) {
+    std::fprintf(stderr, "nomo-view: %s\n", record.error().message.c_str());
+    return 1;
+  }
+  if (out.empty()) out = (std::filesystem::path(file).parent_path() / "report.html").string();
+  std::ofstream f(out);
+  f << nomo::match::MatchReportHtml(*record);
+  if (!f) {
+    std::fprintf(stderr, "nomo-view: %s: cannot be written\n", out.c_str());
+    return 1;
+  }
+  std::printf("nomo-view: report %s\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,7 +146,13 @@ int main(int argc, char** argv) {
     c->add_option("--config", config_dir, "config folder (robots/ for the body shapes)")->check(CLI::ExistingDirectory);
     c->add_option("--rate", src.max_rate_hz, "frames kept per second of game time (default 25)")->check(CLI::Range(0.5, 1000.0));
   }
+  CLI::App* report = app.add_subcommand("report", "write a match report (one self-contained HTML page) from a match record or a monitor log");
+  std::string report_out;
+  report->add_option("file", file, "match.json (nomo-match's record) or a monitor log / sparkmonitor.log")->required()->check(CLI::ExistingFile);
+  report->add_option("--out", report_out, "the page to write (default: report.html beside FILE)");
+  report->add_option("--config", config_dir, "config folder (match.toml's [recorder] for a monitor log)")->check(CLI::ExistingDirectory);
   CLI11_PARSE(app, argc, argv);
+  if (*report) return WriteReport(file, report_out, config_dir);
 
   signal(SIGINT, OnSignal);
   signal(SIGTERM, OnSignal);

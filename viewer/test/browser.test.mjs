@@ -1,7 +1,8 @@
 // The viewer in a real browser (Debian's headless Chromium through playwright-core): nomo-view opens a
 // short recorded monitor log; the page must show the log's score, time and play mode, draw each robot
 // where the log says (pixels of a top-down screenshot), move them when the timeline is scrubbed, and log
-// no error. Then a log cut short: the page shows what it read and where it stopped.
+// no error. Then a log cut short: the page shows what it read and where it stopped. Last, the match
+// report of the game (nomo-view report) opened from its file.
 // Usage: node test/browser.test.mjs NOMO_VIEW MONITOR_LOG [OUT_DIR]
 import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -178,6 +179,33 @@ try {
   await page2.waitForFunction(() => window.nomoView.shown() === 0, null, { timeout: 10000 });
   check(errors2.length === 0, 'no page error on the cut-short log');
   writeFileSync(join(outDir, 'cut.png'), await page2.screenshot());
+  await page2.close();
+
+  // The match report of the same game: one page that opens from a file, shows the score and every
+  // section, draws its charts, and fetches nothing.
+  const reportFile = join(outDir, 'report.html');
+  await new Promise((resolve, reject) => {
+    const p = spawn(viewBin, ['report', logFile, '--out', reportFile], { stdio: 'inherit' });
+    p.on('exit', (code) => (code === 0 ? resolve() : reject(new Error(`nomo-view report exited ${code}`))));
+  });
+  const page3 = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const errors3 = [], requests = [];
+  page3.on('console', (m) => { if (m.type() === 'error') errors3.push(m.text()); });
+  page3.on('pageerror', (e) => errors3.push(String(e)));
+  page3.on('request', (r) => { if (!r.url().startsWith('file:')) requests.push(r.url()); });
+  await page3.goto(`file://${reportFile}`);
+  const heading = (await page3.textContent('#score')).replace(/\s+/g, ' ').trim();
+  const want = `${status.teams[0]} ${frame.score[0]} : ${frame.score[1]} ${status.teams[1]}`;
+  check(heading === want, `the report's score: "${heading}"`);
+  for (const id of ['goals', 'possession', 'heatmap', 'passes', 'shots', 'players', 'fouls']) {
+    check(await page3.isVisible(`#${id}`), `the report shows its ${id} section`);
+  }
+  const fields = await page3.$$eval('svg.field', (els) => els.map((e) => e.getBoundingClientRect().width));
+  check(fields.length === 4 && fields.every((w) => w > 300), `its field charts are drawn (${fields.map(Math.round).join(', ')} px wide)`);
+  const rows = await page3.$$eval('#players tbody tr', (els) => els.length);
+  check(rows === 4, `a row for each of the game's ${rows} players`);
+  check(errors3.length === 0 && requests.length === 0, `the report logs no error and fetches nothing${requests.length ? ': ' + requests.join(' ') : ''}`);
+  writeFileSync(join(outDir, 'report.png'), await page3.screenshot({ fullPage: true }));
 } catch (e) {
   failures.push(String(e && e.stack || e));
   console.log(`FAIL ${e && e.stack || e}`);
