@@ -35,6 +35,7 @@ rv::Shape Make(rv::ShapeKind kind, std::vector<Eigen::Vector3d> points, rv::Rgba
 
 std::string DebugDrawing(const agent::Agent& agent, const std::string& team) {
   const WorldState& w = agent.world();
+  if (w.unum <= 0) return "";  // before the server said who and which side we are: no frame to draw in
   const ToWorld world{w.side == Side::kRight};
   const std::string prefix = team + "." + std::to_string(w.unum) + ".";
   const rv::Rgba mine = w.side == Side::kLeft ? rv::Rgba{80, 150, 255, 255} : rv::Rgba{255, 110, 100, 255};
@@ -105,6 +106,7 @@ Result<std::unique_ptr<DrawSender>> DrawSender::Open(const std::string& host_por
 }
 
 void DrawSender::Send(const std::string& datagram) {
+  if (datagram.empty()) return;
   boost::system::error_code ec;  // nobody listening, a full buffer: the drawing is lost, the game goes on
   impl_->socket.send_to(boost::asio::buffer(datagram), impl_->to, 0, ec);
 }

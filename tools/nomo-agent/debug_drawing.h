@@ -12,7 +12,7 @@
 
 namespace nomo::agent_tool {
 
-// The datagram of this cycle's drawings.
+// The datagram of this cycle's drawings; empty until the server has told the agent its number and side.
 std::string DebugDrawing(const agent::Agent& agent, const std::string& team);
 
 // A UDP sender to HOST:PORT; sending never blocks the cycle and a lost datagram is not an error.

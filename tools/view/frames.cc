@@ -25,7 +25,11 @@ int PartIndex(const std::string& name) {
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
-double Round(double v, double step) { return std::round(v / step) * step; }  // for the timeline
+// For the timeline: v to a multiple of step (divided, so that 2.28 stays 2.28 and not 2.2800000000000002).
+double Round(double v, double step) {
+  const double per_unit = std::round(1.0 / step);
+  return std::round(v * per_unit) / per_unit;
+}
 
 }  // namespace
 
