@@ -128,10 +128,10 @@ add_dependencies(nomo-scenario nomo-sim nomo-agent nomo-coach)
 # nomo-view: the browser viewer's server (Boost.Beast HTTP + WebSocket), its frame sources (monitor
 # logs, tactics-lab logs, a live monitor stream) and the agents' RoboViz drawings. The web app itself
 # is viewer/ (npm), built into ${CMAKE_BINARY_DIR}/viewer.
-add_library(nomo_view STATIC view/frames.cc view/sources.cc view/drawings.cc view/server.cc)
+add_library(nomo_view STATIC view/frames.cc view/sources.cc view/drawings.cc view/beliefs.cc view/server.cc)
 add_library(nomo::view ALIAS nomo_view)
 target_include_directories(nomo_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nomo_view PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json PRIVATE nomo::match_recorder Boost::headers Threads::Threads)
+target_link_libraries(nomo_view PUBLIC nomo::simserver_client nlohmann_json::nlohmann_json PRIVATE nomo::match_recorder nomo::bus Boost::headers Threads::Threads)
 nomo_target_options(nomo_view)
 nomo_add_executable(nomo-view SOURCES nomo-view/main.cc DEPS nomo::view nomo::match_recorder CLI11::CLI11 Threads::Threads)
 target_compile_definitions(nomo-view PRIVATE NOMO_VIEWER_DIR="${CMAKE_BINARY_DIR}/viewer" NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # nomo-view from the command line: bad input named; `dump` of a recorded game; `open` serving its
 # status and frames over HTTP; `live` following nomo-sim's monitor stream while an agent sends its
-# RoboViz drawings (nomo-agent --draw) to the viewer's drawing port.
+# RoboViz drawings (nomo-agent --draw) to the viewer's drawing port; `open --bus` serving a bus
+# recording's beliefs.
 #   nomo_view_cli_test.sh BIN_DIR MONITOR_LOG SOURCE_DIR
 set -euo pipefail
 bin="$1"; log="$2"; src="$3"
@@ -30,6 +31,8 @@ grep -q "expected HOST:PORT" "$out/err" || fail "bad --monitor not explained: $(
 if "$view" open "$log" --port 0 --web /no/such/dir 2>"$out/err"; then fail "a missing web folder accepted"; fi
 grep -q "has no index.html" "$out/err" || fail "missing web folder not explained"
 echo "not a log" > "$out/bad.log"
+if "$view" open "$log" --bus "$out/bad.log" --port 0 2>"$out/err"; then fail "a bad bus recording accepted"; fi
+grep -q "bad.log" "$out/err" || fail "the bad bus recording not named: $(cat "$out/err")"
 if "$view" dump "$out/bad.log" > /dev/null 2>"$out/err"; then fail "dump of a bad file exited 0"; fi
 grep -q "line 1: neither a monitor log" "$out/err" || fail "dump's error: $(cat "$out/err")"
 
@@ -53,6 +56,13 @@ done
 curl -s "http://127.0.0.1:$port/api/frames?from=3&count=2" | json 'd["from"], len(d["frames"])' | grep -qx "3 2" || fail "frames range"
 curl -s "http://127.0.0.1:$port/" | grep -q "<title>nomo-view</title>" || fail "the page"
 [ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/frames?from=-1")" = "400" ] || fail "a bad range not refused"
+
+# open --bus: a short game with its bus recorded; the beliefs served by game time.
+"$bin/nomo-match" --players 2 --duration 6 --left nomo --right chase --record-bus --out "$out/m" > "$out/match.log" 2>&1 || fail "nomo-match: $(tail -3 "$out/match.log")"
+"$view" open "$out/m/monitor.log" --bus "$out/m/bus.mcap" --port 0 > "$out/openb.out" 2>&1 & pids+=($!)
+bport=$(view_port "$out/openb.out")
+[ "$(curl -s "http://127.0.0.1:$bport/api/status" | json 'd["status"]["beliefs"] > 100')" = "True" ] || fail "no beliefs read from the bus recording"
+curl -s "http://127.0.0.1:$bport/api/beliefs?t=4" | json 'sorted(b[1] for b in d["beliefs"])' | grep -qx "\[1, 10\]" || fail "beliefs at t=4: $(curl -s "http://127.0.0.1:$bport/api/beliefs?t=4" | head -c 300)"
 
 # live: nomo-sim at 50 Hz, the viewer on its monitor port, one agent drawing to the viewer.
 aport=$(free_port); mport=$(free_port); dport=$(free_port)

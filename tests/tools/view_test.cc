@@ -18,6 +18,9 @@
 
 #include "nomo/simserver_client/monitor_scene.h"
 #include "nomo/simserver_client/roboviz_draw.h"
+#include "nomo/bus/bus.h"
+#include "nomo/bus/recording.h"
+#include "view/beliefs.h"
 #include "view/drawings.h"
 #include "view/frames.h"
 #include "view/server.h"
@@ -311,6 +314,50 @@ TEST(ViewServer, ServesTheApiTheFilesAndPushesOverTheWebSocket) {
 
   stop = true;
   t.join();
+}
+
+TEST(ViewBeliefs, ABusRecordingsBeliefsInTheWorldFrameAtAGameTime) {
+  const std::string path = (std::filesystem::temp_directory_path() / "nomo_view_test_beliefs.mcap").string();
+  {
+    auto rec = bus::Recorder::Open(path);
+    ASSERT_TRUE(rec.ok()) << rec.error().message;
+    const auto belief = [&](int unum, const char* side, double t, double x, double y) {
+      bus::AgentBelief b;
+      b.set_team("NomoFC");
+      b.set_unum(static_cast<std::uint32_t>(unum));
+      b.set_side(side);
+      b.set_game_time_s(t);
+      b.set_x_m(x);
+      b.set_y_m(y);
+      b.set_heading_rad(0.5);
+      b.set_ball_known(true);
+      b.mutable_ball_m()->set_x(1.0);
+      b.mutable_ball_m()->set_y(2.0);
+      b.set_role("ball");
+      ASSERT_TRUE((*rec)->Record(bus::BeliefTopic("NomoFC", unum), bus::Kind::kBelief, b.SerializeAsString(), t).ok());
+    };
+    belief(7, "left", 1.0, -3.0, 1.0);
+    belief(7, "left", 2.0, -2.5, 1.0);
+    belief(9, "right", 1.5, 4.0, -2.0);  // the right team's frame: the world's turned half a turn
+    ASSERT_TRUE((*rec)->Close().ok());
+  }
+  auto log = BeliefLog::Read(path);
+  ASSERT_TRUE(log.ok()) << log.error().message;
+  EXPECT_EQ(log->size(), 3u);
+  EXPECT_TRUE(log->At(0.5).empty());  // nobody had a belief yet
+  nlohmann::json at = log->At(1.7);
+  ASSERT_EQ(at.size(), 2u);
+  EXPECT_EQ(at[0][1], 7);
+  EXPECT_DOUBLE_EQ(at[0][2].get<double>(), -3.0);  // the belief of t = 1.0, not the later one
+  EXPECT_EQ(at[1][0], 1);
+  EXPECT_DOUBLE_EQ(at[1][2].get<double>(), -4.0);
+  EXPECT_DOUBLE_EQ(at[1][3].get<double>(), 2.0);
+  EXPECT_NEAR(at[1][4].get<double>(), 0.5 + M_PI, 1e-3);
+  EXPECT_DOUBLE_EQ(at[1][8].get<double>(), -1.0);  // its ball, turned too
+  EXPECT_EQ(at[1][10], "ball");
+  EXPECT_DOUBLE_EQ(log->At(5.0)[0][2].get<double>(), -2.5);
+
+  EXPECT_FALSE(BeliefLog::Read(TempFile("not.mcap", "not an mcap file")).ok());
 }
 
 TEST(ViewServer, AMissingWebFolderIsAClearError) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "match/match_recorder.h"
 #include "match/match_report.h"
 #include "nomo/simserver_client/roboviz_draw.h"
+#include "view/beliefs.h"
 #include "view/drawings.h"
 #include "view/frames.h"
 #include "view/server.h"
@@ -128,6 +130,8 @@ int main(int argc, char** argv) {
 
   CLI::App* open = app.add_subcommand("open", "replay a file in the browser");
   open->add_option("file", file, "monitor log, sparkmonitor.log or tactics-lab log (JSON lines)")->required()->check(CLI::ExistingFile);
+  std::string bus_file;
+  open->add_option("--bus", bus_file, "a bus recording of the same game (nomo-match --record-bus): each agent's belief beside the truth")->check(CLI::ExistingFile);
   CLI::App* live = app.add_subcommand("live", "follow a running game (nomo-sim or rcssserver3d) and the agents' drawings");
   live->add_option("--monitor", monitor, "the server's monitor port HOST:PORT (default 127.0.0.1:3200)");
   live->add_option("--record", record, "also write the monitor stream here (a monitor log that `open` replays)");
@@ -177,6 +181,17 @@ int main(int argc, char** argv) {
     nomo::view::FrameStore::Status st;
     st.source = file;
     st.bodies = nomo::view::BodyShapes(config_dir);
+    std::optional<nomo::view::BeliefLog> beliefs;
+    if (!bus_file.empty()) {
+      auto b = nomo::view::BeliefLog::Read(bus_file);
+      if (!b) {
+        std::fprintf(stderr, "nomo-view: --bus %s\n", b.error().message.c_str());
+        return 1;
+      }
+      beliefs = std::move(b).value();
+      st.beliefs = static_cast<std::int64_t>(beliefs->size());
+      so.beliefs = &*beliefs;
+    }
     nomo::view::FrameStore store(st);
     std::thread reader([&] {
       nomo::view::ReadLogFile(file, store, src, g_stop);

@@ -217,7 +217,7 @@ nlohmann::json FrameStore::Timeline() const {
 nlohmann::json FrameStore::StatusJson() const {
   const Status s = status();
   nlohmann::json j = {{"source", s.source}, {"kind", s.kind},   {"live", s.live},   {"done", s.done},
-                      {"teams", s.teams},   {"frames", s.frames}, {"lines", s.lines},
+                      {"teams", s.teams},   {"frames", s.frames}, {"lines", s.lines}, {"beliefs", s.beliefs},
                       {"field", {{"length", s.field_length_m}, {"width", s.field_width_m}, {"goal_width", s.goal_width_m}}},
                       {"parts", PartNames()}, {"bodies", s.bodies}};
   j["stopped"] = s.stopped.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped);

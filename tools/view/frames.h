@@ -67,6 +67,7 @@ class FrameStore {
     double field_length_m = 30.0, field_width_m = 20.0, goal_width_m = 2.1;
     std::int64_t frames = 0;
     std::int64_t lines = 0;    // lines or messages read
+    std::int64_t beliefs = 0;  // agent beliefs from a bus recording (0: none given)
     // Each robot type's body shapes from config/robots (index = type): {part: ["box", x, y, z] |
     // ["sphere", r] | ["capsule", r, length]}, in the part's own frame, metres.
     nlohmann::json bodies = nlohmann::json::array();

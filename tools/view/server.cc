@@ -1,6 +1,8 @@
 #include "view/server.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -108,6 +110,14 @@ http::response<http::string_body> Respond(const ViewServer::Impl& s, const http:
       return error(http::status::bad_request, "frames: from=N (and count=M) as whole numbers");
     }
     return reply(http::status::ok, "application/json", FramesMessage(*s.frames, from, count));
+  }
+  if (path == "/api/beliefs") {
+    const std::string t = QueryValue(query, "t");
+    char* end = nullptr;
+    const double at = std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(at)) return error(http::status::bad_request, "beliefs: t=GAME_TIME in seconds");
+    const nlohmann::json beliefs = s.options.beliefs ? s.options.beliefs->At(at) : nlohmann::json::array();
+    return reply(http::status::ok, "application/json", nlohmann::json{{"t", at}, {"beliefs", beliefs}}.dump());
   }
   if (path == "/api/drawings") {
     return reply(http::status::ok, "application/json",

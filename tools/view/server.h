@@ -5,6 +5,7 @@
 //   GET /api/status            {"status": FrameStore status, "timeline": [[frame, t, mode, l, r], ...]}
 //   GET /api/frames?from=N&count=M   {"from": N, "frames": [frame, ...]} (M <= 2000)
 //   GET /api/drawings          the drawings shown now (DrawingBoard::Shown)
+//   GET /api/beliefs?t=T       {"t": T, "beliefs": BeliefLog::At(T)} (empty without a bus recording)
 //   WS  /ws                    {"type": "status"|"frames"|"draw", ...}: status when it changes, every new
 //                              frame of a live game, the drawings at each new version
 
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "nomo/core/error.h"
+#include "view/beliefs.h"
 #include "view/drawings.h"
 #include "view/frames.h"
 
@@ -22,6 +24,7 @@ struct ServerOptions {
   std::string host = "127.0.0.1";
   int port = 8300;  // 0: any free port (the bound one is port())
   std::string web_dir;
+  const BeliefLog* beliefs = nullptr;  // a bus recording's beliefs, when given
 };
 
 class ViewServer {

@@ -22,6 +22,10 @@ const state = {
   hiddenAgents: new Set(),
   errors: [],
   lastShown: -1,
+  beliefs: null,        // the beliefs at beliefsT (a bus recording given to nomo-view open --bus)
+  beliefsT: null,
+  beliefsPending: false,
+  showBeliefs: true,
 };
 
 const canvas = $('view');
@@ -54,6 +58,7 @@ function setStatus(status, timeline) {
   }
   document.body.dataset.loaded = status.done ? 'done' : 'loading';
   $('follow-live').parentElement.hidden = !status.live;
+  $('show-beliefs').parentElement.hidden = !(status.beliefs > 0);
 }
 
 async function fetchJson(url) {
@@ -100,6 +105,7 @@ function show() {
     if (g) trail.push(g);
   }
   scene.showFrame(f, trail);
+  updateBeliefs(f);
   $('score').textContent = `${f.score[0]} : ${f.score[1]}`;
   $('time').textContent = fmtTime(f.t);
   $('half').textContent = f.half === 2 ? '2nd half' : '1st half';
@@ -107,6 +113,24 @@ function show() {
   document.body.dataset.frame = String(state.index);
   state.lastShown = state.index;
   return true;
+}
+
+// The beliefs at the shown frame's time: one request at a time, the newest time wins.
+async function updateBeliefs(f) {
+  if (!(state.status && state.status.beliefs > 0) || !state.showBeliefs) { scene.showBeliefs(null); return; }
+  if (state.beliefsT === f.t) { scene.showBeliefs(state.beliefs, f); return; }
+  if (state.beliefsPending) return;
+  state.beliefsPending = true;
+  try {
+    const got = await fetchJson(`api/beliefs?t=${f.t}`);
+    state.beliefs = got.beliefs;
+    state.beliefsT = got.t;
+  } finally {
+    state.beliefsPending = false;
+  }
+  const now = frameAt(state.index);
+  if (now) scene.showBeliefs(state.beliefs, now);
+  if (now && now.t !== state.beliefsT) state.lastShown = -1;  // ask again for the frame shown now
 }
 
 let lastTick = performance.now();
@@ -217,6 +241,7 @@ $('speed').addEventListener('change', (e) => { state.speed = Number(e.target.val
 $('timeline').addEventListener('input', (e) => { state.followLive = false; $('follow-live').checked = false; seek(Number(e.target.value)); });
 $('camera').addEventListener('change', (e) => { scene.cameraMode = e.target.value; });
 $('follow-live').addEventListener('change', (e) => { state.followLive = e.target.checked; });
+$('show-beliefs').addEventListener('change', (e) => { state.showBeliefs = e.target.checked; state.lastShown = -1; });
 window.addEventListener('keydown', (e) => {
   if (e.target.tagName === 'INPUT' && e.target.type !== 'range') return;
   if (e.code === 'Space') { e.preventDefault(); setPlaying(!state.playing); }

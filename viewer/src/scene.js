@@ -26,6 +26,8 @@ export class Scene {
     this.scene.add(this.robotGroup);
     this.drawGroup = new THREE.Group();
     this.scene.add(this.drawGroup);
+    this.beliefGroup = new THREE.Group();
+    this.scene.add(this.beliefGroup);
     this.robots = new Map(); // "side:unum" -> {group, parts: Map(part index -> mesh), ring, label}
     this.bodies = [];
     this.partNames = [];
@@ -181,6 +183,36 @@ export class Scene {
     const pts = trailFrames.filter((f) => f.ball).map((f) => new THREE.Vector3(f.ball[0], f.ball[1], 0.02));
     this.trail.geometry.dispose();
     this.trail.geometry = new THREE.BufferGeometry().setFromPoints(pts);
+  }
+
+  // The agents' beliefs (a bus recording) beside the truth: a ring at the believed position with its
+  // heading, a pink line from the robot's true torso to it, and the believed ball as a small orange ring.
+  showBeliefs(beliefs, frame) {
+    this.beliefGroup.clear();
+    if (!beliefs) return;
+    const truth = new Map();
+    for (const [side, unum, , , parts] of frame ? frame.robots : []) {
+      const t = parts.find((p) => p[0] === 0);
+      if (t) truth.set(`${side}:${unum}`, t);
+    }
+    for (const [side, unum, x, y, heading, lost, , ballKnown, bx, by] of beliefs) {
+      const color = lost ? 0xff00ff : side === 0 ? 0x9cc2ff : 0xffb0ac;
+      const ring = new THREE.Mesh(new THREE.RingGeometry(0.24, 0.29, 32), new THREE.MeshBasicMaterial({ color }));
+      ring.position.set(x, y, 0.012);
+      this.beliefGroup.add(ring);
+      const nose = [new THREE.Vector3(x, y, 0.013), new THREE.Vector3(x + 0.45 * Math.cos(heading), y + 0.45 * Math.sin(heading), 0.013)];
+      this.beliefGroup.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(nose), new THREE.LineBasicMaterial({ color })));
+      const t = truth.get(`${side}:${unum}`);
+      if (t) {
+        const err = [new THREE.Vector3(t[1], t[2], 0.014), new THREE.Vector3(x, y, 0.014)];
+        this.beliefGroup.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(err), new THREE.LineBasicMaterial({ color: 0xff66ff })));
+      }
+      if (ballKnown) {
+        const ball = new THREE.Mesh(new THREE.RingGeometry(0.06, 0.08, 20), new THREE.MeshBasicMaterial({ color: 0xff9000 }));
+        ball.position.set(bx, by, 0.012);
+        this.beliefGroup.add(ball);
+      }
+    }
   }
 
   // The RoboViz drawings shown now, minus the sets switched off.
