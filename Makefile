@@ -26,14 +26,14 @@ test: build
 
 # The main job: a full 2 x 300 s game, 11 NomoFC agents against 11 of the chase baseline, on the
 # embedded simulator in sync mode. Prints a progress line and the final score; the match record
-# (JSON), the monitor log and every process's log go to MATCH_OUT.
+# (JSON), the match report (report.html), the monitor log and every process's log go to MATCH_OUT.
 MATCH_OUT ?= $(BUILD_DIR)/match
 MATCH_PLAYERS ?= 11
 MATCH_DURATION ?= 600
 MATCH_ARGS ?=
 match: build
 	@$(BUILD_DIR)/bin/nomo-match --players $(MATCH_PLAYERS) --duration $(MATCH_DURATION) --left nomo --right chase \
-	  --out $(MATCH_OUT) $(MATCH_ARGS)
+	  --out $(MATCH_OUT) --report $(MATCH_ARGS)
 
 # One robot walking over TCP, printed with the simulator's ground truth.
 demo: build

@@ -358,6 +358,9 @@ std::optional<Server> StartServer(const MatchOptions& o, nomo::match::ProcessSup
     sim.name = "sim";
     sim.server = true;
     processes.Spawn(cmd, o.out + "/logs/sim.log", sim);
+    std::printf("nomo-match: nomo-sim on 127.0.0.1:%d (agents), 127.0.0.1:%d (monitors; to watch: nomo-view live --monitor 127.0.0.1:%d)\n",
+                server.agent_port, server.monitor_port, server.monitor_port);
+    std::fflush(stdout);
   }
   return server;
 }
