@@ -36,6 +36,7 @@ if(NOMO_BUILD_TESTS)
   nomo_add_test(nomo_tactics_lab_test SOURCES tools/tactics_lab_test.cc DEPS nomo::tactics_lab)
   nomo_add_test(nomo_scenario_test SOURCES tools/scenario_test.cc DEPS nomo::scenario)
   nomo_add_test(nomo_view_test SOURCES tools/view_test.cc DEPS nomo::view nomo::bus)
+  nomo_add_test(nomo_kick_search_test SOURCES tools/kick_search_test.cc DEPS nomo::kick_search)
   add_test(NAME tools.nomo_getup_search_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/getup_search_cli_test.sh
            $<TARGET_FILE:nomo-getup-search> ${CMAKE_SOURCE_DIR}/config)
 endif()

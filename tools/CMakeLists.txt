@@ -137,3 +137,13 @@ nomo_add_executable(nomo-view SOURCES nomo-view/main.cc DEPS nomo::view nomo::ma
 target_compile_definitions(nomo-view PRIVATE NOMO_VIEWER_DIR="${CMAKE_BINARY_DIR}/viewer" NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
 set_target_properties(nomo-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(nomo-view nomo-viewer-web)
+
+# The long-kick search: the kick's encoding and one trial (a library, for tests), and the tool.
+add_library(nomo_kick_search STATIC kick_search/kick_encoding.cc)
+add_library(nomo::kick_search ALIAS nomo_kick_search)
+target_include_directories(nomo_kick_search PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nomo_kick_search PUBLIC nomo::locomotion PRIVATE nomo::simserver)
+nomo_target_options(nomo_kick_search)
+nomo_add_executable(nomo-kick-search SOURCES kick-search/main.cc DEPS nomo::kick_search nomo::optim nomo::locomotion CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(nomo-kick-search PRIVATE NOMO_DEFAULT_CONFIG_DIR="${NOMO_CONFIG_DIR}")
+set_target_properties(nomo-kick-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -26,6 +26,18 @@ Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotMo
     m.ball_in_foot_m = Eigen::Vector2d(ball.Double("forward_m", -0.5, 0.5), ball.Double("left_m", -0.5, 0.5));
     m.kick_distance_m = ball.Double("kick_distance_m", 0.0, 30.0);
   }
+  if (root.Has("balance")) {
+    ConfigTable b = root.Table("balance");
+    MotionBalance mb;
+    mb.pitch_gain = b.Double("pitch_gain", -20.0, 20.0, 0.0);
+    mb.pitch_rate_gain = b.Double("pitch_rate_gain", -5.0, 5.0, 0.0);
+    mb.roll_gain = b.Double("roll_gain", -20.0, 20.0, 0.0);
+    mb.roll_rate_gain = b.Double("roll_rate_gain", -5.0, 5.0, 0.0);
+    const std::string support = b.String("support", "left");
+    if (support != "left" && support != "right") return Error{file + ": [balance] support must be \"left\" or \"right\", not \"" + support + "\""};
+    mb.support_left = support == "left";
+    m.balance = mb;
+  }
   for (ConfigTable f : root.TableArray("frame")) {
     Keyframe k;
     k.duration_s = f.Double("duration_s", 0.02, 10.0, 0.5);
@@ -85,6 +97,9 @@ KeyframeMotion Mirrored(const KeyframeMotion& motion) {
   KeyframeMotion out = motion;
   out.name = motion.name + "_mirrored";
   if (out.ball_in_foot_m) out.ball_in_foot_m->y() = -out.ball_in_foot_m->y();
+  // The mirror stands on the other foot; its roll error and its ankle-roll joint both change sign, so
+  // the gains stay as they are.
+  if (out.balance) out.balance->support_left = !out.balance->support_left;
   for (std::size_t f = 0; f < motion.frames.size(); ++f) {
     out.frames[f].target_rad = PerJoint<double>{};
     for (std::size_t i = 0; i < kJointCount; ++i) {
@@ -136,6 +151,23 @@ bool MotionPlayer::Step(double dt, PerJoint<double>& targets) {
     frame_time_ = 0.0;
   }
   return true;
+}
+
+}  // namespace nomo::loco
+
+namespace nomo::loco {
+
+void AddBalance(const MotionBalance& b, const Attitude& now, const Attitude& start, const RobotModel& model, PerJoint<double>& targets) {
+  if (!b.active() || !now.valid || !start.valid) return;
+  const JointId pitch = b.support_left ? JointId::kLAnklePitch : JointId::kRAnklePitch;
+  const JointId roll = b.support_left ? JointId::kLAnkleRoll : JointId::kRAnkleRoll;
+  const auto add = [&](JointId j, double delta) {
+    const JointModel* jm = model.Joint(j);
+    if (!jm || !targets.Has(j)) return;
+    targets.Set(j, std::clamp(targets[j] + delta, jm->min_rad, jm->max_rad));
+  };
+  add(pitch, b.pitch_gain * (now.pitch_rad - start.pitch_rad) + b.pitch_rate_gain * now.rate_rad_s.x());
+  add(roll, b.roll_gain * (now.roll_rad - start.roll_rad) + b.roll_rate_gain * now.rate_rad_s.y());
 }
 
 }  // namespace nomo::loco

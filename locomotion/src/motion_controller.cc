@@ -195,12 +195,14 @@ MotionStatus MotionController::Step(const LocomotionRequest& request, const Perc
                (request.motion == LocomotionRequest::Motion::kKickRight || request.motion == LocomotionRequest::Motion::kKickLeft)) {
       const KeyframeMotion* m = request.motion == LocomotionRequest::Motion::kKickRight ? kick_right_.get() : kick_left_.get();
       StartMotion(m, p, m->p_gain);
+      kick_start_attitude_ = attitude;
       ++kicks_;
     }
   }
 
   if (player_.active()) {
     if (player_.Step(dt, targets_)) {
+      if (kicking() && current_->balance) AddBalance(*current_->balance, attitude, kick_start_attitude_, model_, targets_);
       motion_pd_.Command(targets_, p.joint_angle_rad, dt, velocities);
       return Status();
     }

@@ -91,3 +91,53 @@ TEST(KeyframeMotionTest, TakeoverEasesIntoTheStanceAfterTheLastFrame) {
 
 }  // namespace
 }  // namespace nomo::loco
+
+namespace nomo::loco {
+namespace {
+
+// A kick's [balance]: loaded and checked, swapped to the other foot by the mirror, and its ankle
+// corrections proportional to the attitude error and rate, within the joint limits.
+TEST(MotionBalanceTest, LoadsMirrorsAndCorrectsTheSupportAnkle) {
+  const std::string text =
+      "name = \"k\"\n[ball]\nforward_m = 0.1\nleft_m = 0.0\nkick_distance_m = 5\n[balance]\npitch_gain = 2.0\npitch_rate_gain = 0.1\n"
+      "roll_gain = -1.0\nroll_rate_gain = 0.0\nsupport = \"left\"\n[[frame]]\nduration_s = 0.2\n[frame.joints_deg]\nllj5 = 0\nllj6 = 0\n";
+  const RobotModel model = *LoadRobotModel(NOMO_CONFIG_DIR, 0);
+  auto m = LoadKeyframeMotion(Write("balance.toml", text), model);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  ASSERT_TRUE(m->balance.has_value());
+  EXPECT_TRUE(m->balance->support_left);
+  EXPECT_DOUBLE_EQ(m->balance->pitch_gain, 2.0);
+  EXPECT_FALSE(Mirrored(*m).balance->support_left);
+  EXPECT_DOUBLE_EQ(Mirrored(*m).balance->roll_gain, -1.0);
+
+  Attitude start, now;
+  start.valid = now.valid = true;
+  start.pitch_rad = 0.01;
+  now.pitch_rad = 0.06;  // 0.05 rad nose-up since the start
+  now.roll_rad = 0.02;
+  now.rate_rad_s = Eigen::Vector3d(0.5, 0.0, 0.0);
+  PerJoint<double> targets;
+  targets.Set(JointId::kLAnklePitch, 0.1);
+  targets.Set(JointId::kLAnkleRoll, 0.0);
+  targets.Set(JointId::kRAnklePitch, 0.0);
+  AddBalance(*m->balance, now, start, model, targets);
+  EXPECT_NEAR(targets[JointId::kLAnklePitch], 0.1 + 2.0 * 0.05 + 0.1 * 0.5, 1e-12);
+  EXPECT_NEAR(targets[JointId::kLAnkleRoll], -1.0 * 0.02, 1e-12);
+  EXPECT_DOUBLE_EQ(targets[JointId::kRAnklePitch], 0.0);  // the kicking foot is left alone
+  // Far past the joint's range: clamped to it.
+  now.pitch_rad = 5.0;
+  AddBalance(*m->balance, now, start, model, targets);
+  EXPECT_DOUBLE_EQ(targets[JointId::kLAnklePitch], model.Joint(JointId::kLAnklePitch)->max_rad);
+  // Without an IMU reading nothing changes.
+  now.valid = false;
+  const double before = targets[JointId::kLAnkleRoll];
+  AddBalance(*m->balance, now, start, model, targets);
+  EXPECT_DOUBLE_EQ(targets[JointId::kLAnkleRoll], before);
+
+  auto bad = LoadKeyframeMotion(Write("balance_bad.toml", "name = \"k\"\n[balance]\nsupport = \"middle\"\n[[frame]]\nduration_s = 0.2\n[frame.joints_deg]\nllj5 = 0\n"), model);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("support must be \"left\" or \"right\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nomo::loco

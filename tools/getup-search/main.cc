@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 
+#include "common/parallel_map.h"
 #include "getup_search/motion_encoding.h"
 #include "nomo/optim/cmaes.h"
 #include "nomo/core/angles.h"
@@ -191,16 +192,7 @@ double RunRoll(const nomo::RobotModel& model, const nomo::PerJoint<double>& fall
 
 // Runs score(c) for c in [0, n) on `workers` threads (each trial builds its own simulator world).
 std::vector<double> Parallel(int n, int workers, const std::function<double(int)>& score) {
-  std::vector<double> out(static_cast<std::size_t>(n));
-  std::atomic<int> next{0};
-  std::vector<std::thread> pool;
-  for (int w = 0; w < std::max(1, workers); ++w) {
-    pool.emplace_back([&] {
-      for (int c = next++; c < n; c = next++) out[static_cast<std::size_t>(c)] = score(c);
-    });
-  }
-  for (auto& t : pool) t.join();
-  return out;
+  return nomo::tools::ParallelMap<double>(n, workers, score);
 }
 
 void Write(const std::string& file, const nomo::loco::KeyframeMotion& m, const std::string& comment) {

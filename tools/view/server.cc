@@ -143,6 +143,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void Start(http::request<http::string_body> req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.read_message_max(64 * 1024);  // the page sends nothing large; a bigger message closes the socket
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       // A live game pushes from its newest frame on; a replay's frames are fetched by the page.

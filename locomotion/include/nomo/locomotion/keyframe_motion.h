@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "nomo/core/attitude.h"
 #include "nomo/core/error.h"
 #include "nomo/core/pose3.h"
 #include "nomo/core/joint_id.h"
@@ -24,6 +25,16 @@ struct Keyframe {
   bool mirror = false;      // unused at run time; set when a frame was written for one side
 };
 
+// Kicks: the support foot's ankle corrects the torso's attitude error against its attitude when the
+// motion started (a PD on pitch and on roll, in radians of ankle per radian and per rad/s), so that a
+// harder swing does not topple the robot. All gains zero: the motion plays open loop.
+struct MotionBalance {
+  double pitch_gain = 0.0, pitch_rate_gain = 0.0;
+  double roll_gain = 0.0, roll_rate_gain = 0.0;
+  bool support_left = true;  // the right kick stands on the left foot (Mirrored swaps it)
+  bool active() const { return pitch_gain != 0.0 || pitch_rate_gain != 0.0 || roll_gain != 0.0 || roll_rate_gain != 0.0; }
+};
+
 struct KeyframeMotion {
   std::string name;
   double p_gain = 0.8;  // tracking gain for this motion
@@ -32,8 +43,13 @@ struct KeyframeMotion {
   // how far the kick sends it from there (measured in nomo-sim; strategy reads it as data).
   std::optional<Eigen::Vector2d> ball_in_foot_m;
   double kick_distance_m = 0.0;
+  std::optional<MotionBalance> balance;  // [balance] of the file, for kicks
   double Duration() const;
 };
+
+// This cycle's ankle corrections of `b` (the attitude now against the one at the motion's start),
+// added to `targets` and kept within `model`'s joint limits.
+void AddBalance(const MotionBalance& b, const Attitude& now, const Attitude& start, const RobotModel& model, PerJoint<double>& targets);
 
 Result<KeyframeMotion> LoadKeyframeMotion(const std::string& file, const RobotModel& model);
 // The same motion for the other side: left and right joints swapped, roll and yaw angles negated.

@@ -60,6 +60,7 @@ class MotionController {
   void LeaveSprint();
 
   RobotModel model_;
+  Attitude kick_start_attitude_;  // the kick's balance (if its file has one) holds the torso to this
   CpgWalk walk_;
   PdController walk_pd_;
   PdController motion_pd_;
