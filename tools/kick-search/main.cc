@@ -28,6 +28,7 @@ struct Options {
   int type = 0, generations = 60, trials = 3, lambda = 16, workers = 2;
   std::uint64_t seed = 1;
   double sigma = 0.25, max_contact_s = 1.2, fall_cost = 10.0;
+  bool fresh = false;
 };
 
 std::vector<nomo::kick::Trial> Parallel(int n, int workers, const std::function<nomo::kick::Trial(int)>& run) {
@@ -178,7 +179,10 @@ int Search(const Options& o, const nomo::RobotModel& model) {
     std::vector<nomo::loco::KeyframeMotion> motions;
     for (int c = 0; c < pop.cols(); ++c) motions.push_back(nomo::kick::BuildKick(model, nomo::tune::CmaEs::ToUnitBox(pop.col(c)), name));
     const std::vector<nomo::kick::Trial> ts = Parallel(static_cast<int>(motions.size()) * o.trials, o.workers, [&](int j) {
-      return nomo::kick::RunTrial(model, motions[static_cast<std::size_t>(j / o.trials)], false, j % o.trials, o.seed);
+      // --fresh: new perturbations every generation (trial 0, the exact spot, stays), so that the search
+      // cannot fit a handful of fixed trials.
+      return nomo::kick::RunTrial(model, motions[static_cast<std::size_t>(j / o.trials)], false, j % o.trials,
+                                  o.fresh ? o.seed + 7 * static_cast<std::uint64_t>(g + 1) : o.seed);
     });
     std::vector<double> fitness;
     for (int c = 0; c < pop.cols(); ++c) {
@@ -227,6 +231,7 @@ int main(int argc, char** argv) {
   app.add_option("--workers", o.workers, "threads")->check(CLI::Range(1, 64));
   app.add_option("--seed", o.seed, "seed of the search and its trials");
   app.add_option("--sigma", o.sigma, "initial step size (unit box)")->check(CLI::Range(0.001, 1.0));
+  app.add_flag("--fresh", o.fresh, "new trial perturbations every generation");
   app.add_option("--fall-cost", o.fall_cost, "score lost by a trial that falls, and again by one not standing at the end (default 10; lower lets a first search through far kicks that fall)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--max-contact-s", o.max_contact_s, "a contact later than this after the motion starts costs score")->check(CLI::Range(0.1, 5.0));
   CLI11_PARSE(app, argc, argv);

@@ -32,10 +32,10 @@ const std::array<Param, kParamCount> kParams = {{
     {"ball_left_m", -0.08, 0.06},    // 15 and to its left
     {"p_gain", 0.6, 2.0},            // 16 the motion's tracking gain
     {"support_knee_deg", -40.0, 0.0},  // 17 the support knee, bent from the wind-up to the follow-through
-    {"balance_pitch_gain", -3.0, 3.0},      // 18 MotionBalance: rad of ankle per rad of pitch error
-    {"balance_pitch_rate_gain", -0.3, 0.3},  // 19 ... per rad/s of pitch rate
-    {"balance_roll_gain", -3.0, 3.0},       // 20 ... per rad of roll error
-    {"balance_roll_rate_gain", -0.3, 0.3},   // 21 ... per rad/s of roll rate
+    {"balance_pitch_gain", -1.5, 1.5},      // 18 MotionBalance: rad of ankle per rad of pitch error
+    {"balance_pitch_rate_gain", -0.15, 0.15},  // 19 ... per rad/s of pitch rate
+    {"balance_roll_gain", -1.5, 1.5},       // 20 ... per rad of roll error
+    {"balance_roll_rate_gain", -0.15, 0.15},   // 21 ... per rad/s of roll rate
 }};
 
 namespace {
