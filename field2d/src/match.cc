@@ -107,12 +107,22 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
     return x;
   };
   for (const auto& [a, b] : events.robot_contacts) parent[find(static_cast<std::size_t>(a))] = find(static_cast<std::size_t>(b));
-  std::vector<std::vector<std::size_t>> groups(n);
-  for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
+  // Group sizes only; a group's members (in index order) are gathered when one is too large, which is
+  // rare: this runs every step.
+  std::vector<int> group_size(n, 0);
+  for (std::size_t i = 0; i < n; ++i) ++group_size[find(i)];
+  const auto member_count = [&](std::size_t i) {
+    const std::size_t root = find(i);
+    if (group_size[root] <= 1) return moved[i] ? 0 : 1;
+    int c = 0;
+    for (std::size_t k = 0; k < n; ++k) c += !moved[k] && find(k) == root;
+    return c;
+  };
   const auto members_of = [&](std::size_t i) {
     std::vector<std::size_t> m;
-    for (const std::size_t k : groups[find(i)]) {
-      if (!moved[k]) m.push_back(k);
+    const std::size_t root = find(i);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!moved[k] && find(k) == root) m.push_back(k);
     }
     return m;
   };
@@ -127,8 +137,8 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
     for (std::size_t k = team.size(); k > 1; --k) std::swap(team[k - 1], team[rng_.NextU64() % k]);
     for (const std::size_t me : team) {
       if (moved[me] || (!every && !alone_[me])) continue;
+      if (member_count(me) <= max_size) continue;
       std::vector<std::size_t> members = members_of(me);
-      if (static_cast<int>(members.size()) <= max_size) continue;
       for (std::size_t k = members.size(); k > 1; --k) std::swap(members[k - 1], members[rng_.NextU64() % k]);
       int own = 0;
       std::optional<std::size_t> last_teammate, last_opponent;
@@ -161,10 +171,10 @@ void Match2d::Fouls(const State2d& s, const StepEvents& events) {
     analyse(side, false);
     // A group still too large (two pairs that merged: nobody was alone): every member is checked.
     bool still_large = false;
-    for (std::size_t i = 0; i < n && !still_large; ++i) still_large = !moved[i] && static_cast<int>(members_of(i).size()) > max_size;
+    for (std::size_t i = 0; i < n && !still_large; ++i) still_large = !moved[i] && member_count(i) > max_size;
     if (still_large) analyse(side, true);
   }
-  for (std::size_t i = 0; i < n; ++i) alone_[i] = groups[find(i)].size() <= 1;
+  for (std::size_t i = 0; i < n; ++i) alone_[i] = group_size[find(i)] <= 1;
 }
 
 void Match2d::KeepOpponentsOff(Side kicking, const Eigen::Vector2d& spot) {
@@ -231,10 +241,11 @@ Status Match2d::Step(const Policy& left, const Policy& right, double dt) {
     }
   }
   contacts_ = events->robot_contacts;
-  if (!paused && !events->goal_for) Fouls(world_.state(), *events);  // a goal pauses play before the referee looks
+  const State2d after = world_.state();
+  if (!paused && !events->goal_for) Fouls(after, *events);  // a goal pauses play before the referee looks
 
   const PlayMode mode = game_.play_mode;
-  const Eigen::Vector2d ball = world_.state().ball.position_m;
+  const Eigen::Vector2d ball = after.ball.position_m;  // the referee's moves are robots only
   if (mode == PlayMode::kGoalLeft || mode == PlayMode::kGoalRight) {
     if (mode_time_s_ >= rules_.goal_pause_s) KickOff(mode == PlayMode::kGoalLeft ? Side::kRight : Side::kLeft);
   } else if (events->goal_for && mode != PlayMode::kKickOffLeft && mode != PlayMode::kKickOffRight) {

@@ -224,6 +224,7 @@ State2d World2d::state() const {
   s.time_s = w.time_s;
   s.ball.position_m = FromB2(w.ball->GetPosition());
   s.ball.velocity_m_s = FromB2(w.ball->GetLinearVelocity());
+  s.robots.reserve(w.robots.size());
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
     Robot2d r = w.meta[i];
     r.pose = Pose2(FromB2(w.robots[i]->GetPosition()), w.robots[i]->GetAngle());

@@ -32,6 +32,8 @@ WorldState ToWorldState(const State2d& s, std::size_t index, const GameState& ga
   w.ball.position_in_team_m = WorldToTeam(me.side, s.ball.position_m);
   w.ball.velocity_in_team_m_s = DirectionToTeam(me.side, s.ball.velocity_m_s);
   w.ball.distance_m = (s.ball.position_m - me.pose.translation()).norm();
+  w.teammates.reserve(s.robots.size());  // once, not as they grow: this runs for every decision of every player
+  w.opponents.reserve(s.robots.size());
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     if (i == index) continue;
     const Robot2d& r = s.robots[i];

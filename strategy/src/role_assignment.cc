@@ -39,11 +39,13 @@ std::vector<int> MinimumSum(const Eigen::MatrixXd& w) {
   // 1-based rows and columns, column 0 the virtual start.
   std::vector<double> u(static_cast<std::size_t>(n + 1), 0.0), v(static_cast<std::size_t>(n + 1), 0.0);
   std::vector<int> p(static_cast<std::size_t>(n + 1), 0), way(static_cast<std::size_t>(n + 1), 0);
+  std::vector<double> minv(static_cast<std::size_t>(n + 1));
+  std::vector<char> used(static_cast<std::size_t>(n + 1));
   for (int i = 1; i <= n; ++i) {
     p[0] = i;
     int j0 = 0;
-    std::vector<double> minv(static_cast<std::size_t>(n + 1), kInf);
-    std::vector<char> used(static_cast<std::size_t>(n + 1), 0);
+    std::fill(minv.begin(), minv.end(), kInf);
+    std::fill(used.begin(), used.end(), 0);
     do {
       used[static_cast<std::size_t>(j0)] = 1;
       const int i0 = p[static_cast<std::size_t>(j0)];
