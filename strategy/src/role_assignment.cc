@@ -107,43 +107,45 @@ Assignment Evaluate(const Eigen::MatrixXd& cost, const std::vector<int>& target_
   return a;
 }
 
-Assignment AssignRoles(const Eigen::MatrixXd& cost) {
-  assert(cost.rows() == cost.cols());
-  const auto n = static_cast<std::size_t>(cost.rows());
-  if (n == 0) return {};
-  // The bottleneck: the smallest of the costs at which a perfect matching exists. No perfect matching
-  // has one below the dearest of the rows' (or columns') cheapest edges, and it is mostly that bound
-  // itself; else gallop up the sorted costs from it, then bisect.
+namespace {
+
+// The bottleneck: the smallest of the costs at which a perfect matching exists. No perfect matching has
+// one below the dearest of the rows' (or columns') cheapest edges, and it is mostly that bound itself;
+// else gallop up the sorted costs from it, then bisect.
+double Bottleneck(const Eigen::MatrixXd& cost) {
   double bound = -std::numeric_limits<double>::infinity();
   for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
   for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
-  double bottleneck = bound;
-  if (!PerfectMatching(cost, bound)) {
-    std::vector<double> values(cost.data(), cost.data() + cost.size());
-    std::sort(values.begin(), values.end());
-    values.erase(std::unique(values.begin(), values.end()), values.end());
-    std::size_t lo = static_cast<std::size_t>(std::upper_bound(values.begin(), values.end(), bound) - values.begin());
-    std::size_t hi = values.size() - 1;
-    for (std::size_t step = 1; lo < hi; step *= 2) {
-      const std::size_t probe = std::min(hi, lo + step - 1);
-      if (PerfectMatching(cost, values[probe])) {
-        hi = probe;
-        break;
-      }
-      lo = probe + 1;
+  if (PerfectMatching(cost, bound)) return bound;
+  std::vector<double> values(cost.data(), cost.data() + cost.size());
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  std::size_t lo = static_cast<std::size_t>(std::upper_bound(values.begin(), values.end(), bound) - values.begin());
+  std::size_t hi = values.size() - 1;
+  for (std::size_t step = 1; lo < hi; step *= 2) {
+    const std::size_t probe = std::min(hi, lo + step - 1);
+    if (PerfectMatching(cost, values[probe])) {
+      hi = probe;
+      break;
     }
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (PerfectMatching(cost, values[mid])) {
-        hi = mid;
-      } else {
-        lo = mid + 1;
-      }
-    }
-    bottleneck = values[lo];
+    lo = probe + 1;
   }
-  // Among those, the least sum of squares: an edge above the bottleneck costs more than any assignment
-  // within it could. A tiny index term breaks exact ties, the same way on every team-mate.
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (PerfectMatching(cost, values[mid])) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return values[lo];
+}
+
+// Among the assignments within the bottleneck, the least sum of squares: an edge above the bottleneck
+// costs more than any assignment within it could. A tiny index term breaks exact ties, the same way on
+// every team-mate.
+Assignment MinimumSumWithin(const Eigen::MatrixXd& cost, double bottleneck) {
+  const auto n = static_cast<std::size_t>(cost.rows());
   const double forbidden = 1.0 + static_cast<double>(n) * bottleneck * bottleneck * 4.0 + 1e6;
   Eigen::MatrixXd w(cost.rows(), cost.cols());
   for (Eigen::Index r = 0; r < cost.rows(); ++r) {
@@ -154,11 +156,25 @@ Assignment AssignRoles(const Eigen::MatrixXd& cost) {
   return Evaluate(cost, MinimumSum(w));
 }
 
+}  // namespace
+
+Assignment AssignRoles(const Eigen::MatrixXd& cost) {
+  assert(cost.rows() == cost.cols());
+  if (cost.rows() == 0) return {};
+  return MinimumSumWithin(cost, Bottleneck(cost));
+}
+
 Assignment AssignRolesWithHysteresis(const Eigen::MatrixXd& cost, const std::vector<int>& previous, double margin) {
-  Assignment best = AssignRoles(cost);
-  if (!IsPermutation(previous, static_cast<std::size_t>(cost.rows()))) return best;
-  Assignment kept = Evaluate(cost, previous);
-  return kept.max_cost <= best.max_cost + margin ? kept : best;
+  assert(cost.rows() == cost.cols());
+  if (cost.rows() == 0) return {};
+  const double bottleneck = Bottleneck(cost);  // the best assignment's longest walk
+  if (IsPermutation(previous, static_cast<std::size_t>(cost.rows()))) {
+    // The roles stay while the longest walk they ask is within the margin of the best one's; the
+    // minimum sum is only worked out when they change.
+    Assignment kept = Evaluate(cost, previous);
+    if (kept.max_cost <= bottleneck + margin) return kept;
+  }
+  return MinimumSumWithin(cost, bottleneck);
 }
 
 }  // namespace nomo::strategy
