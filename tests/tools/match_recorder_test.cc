@@ -195,9 +195,18 @@ TEST(MatchReportTest, OnePageWithEverySection) {
   EXPECT_NE(html.find("<td>0.900</td>"), std::string::npos);   // think p99
   EXPECT_EQ(html.find("http"), std::string::npos);             // nothing fetched
   EXPECT_EQ(html.find("<script"), std::string::npos);
-  // An empty record still makes a page.
+  // 59.96 s is a minute, not "0:60.0".
+  record["goals"][0]["time"] = 59.96;
+  EXPECT_NE(MatchReportHtml(record).find("<td>1:00.0</td>"), std::string::npos);
+  // An empty record still makes a page, and so does one with rows cut short or of the wrong kind.
   const std::string empty = MatchReportHtml(nlohmann::json::object());
   EXPECT_NE(empty.find("No goal."), std::string::npos);
+  const nlohmann::json broken = {{"teams", "x"}, {"goals", {5, {{"time", "soon"}}}}, {"ball_track", {{1.0}, "x"}},
+                                 {"touch_log", {{1.0}}}, {"pass_log", {{}}}, {"shot_log", {{2.0, "left"}}},
+                                 {"players", {{{"unum", 3}}, 7}}, {"fouls", {{{"side", 4}}}}, {"agents", {1, {{"stats", 2}}}}};
+  const std::string page = MatchReportHtml(broken);
+  EXPECT_NE(page.find("id=\"players\""), std::string::npos);
+  EXPECT_NE(MatchReportHtml(nlohmann::json::array()).find("No goal."), std::string::npos);
 }
 
 TEST(MatchRecorderTest, SettingsLoadAndBadOnesNameTheKey) {

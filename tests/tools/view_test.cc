@@ -111,6 +111,8 @@ TEST(ViewLog, AGarbageLineStopsTheReadingThere) {
   EXPECT_EQ(Read(TempFile("empty.log", "\n\n"))->status().stopped, "line 1: the file is empty");
   EXPECT_EQ(Read(TempFile("text.log", "hello\n"))->status().stopped,
             "line 1: neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)");
+  EXPECT_EQ(Read(TempFile("text2.log", "\n\nxyz\n"))->status().stopped,
+            "line 3: neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)");
   EXPECT_EQ(Read("/nonexistent/nomo.log")->status().stopped, "/nonexistent/nomo.log: cannot be opened");
 }
 
@@ -130,9 +132,12 @@ TEST(ViewLog, ATacticsLabLogIsRead) {
   EXPECT_EQ(f.robots[0].type, 2);
   EXPECT_FALSE(f.robots[0].fallen);
   EXPECT_TRUE(f.robots[1].fallen);
-  // Heading pi/2 about z: w = cos(pi/4), z = sin(pi/4).
-  EXPECT_NEAR(f.robots[0].parts[0].q[0], std::sqrt(0.5), 1e-6);
-  EXPECT_NEAR(f.robots[0].parts[0].q[3], std::sqrt(0.5), 1e-6);
+  // A body's forward axis is its y: heading pi/2 (facing +y) is no turn at all; heading pi (facing -x)
+  // is a quarter turn about z.
+  EXPECT_NEAR(f.robots[0].parts[0].q[0], 1.0, 1e-6);
+  EXPECT_NEAR(f.robots[0].parts[0].q[3], 0.0, 1e-6);
+  EXPECT_NEAR(f.robots[1].parts[0].q[0], std::sqrt(0.5), 1e-5);
+  EXPECT_NEAR(f.robots[1].parts[0].q[3], std::sqrt(0.5), 1e-5);
   EXPECT_FLOAT_EQ(f.robots[0].parts[0].p_m[0], -3.0f);
 
   const auto bad = Read(TempFile("lab_bad.jsonl", header + "\n" + f1 + "\n{\"t\": oops}\n" + f2 + "\n"));
@@ -140,6 +145,8 @@ TEST(ViewLog, ATacticsLabLogIsRead) {
   EXPECT_EQ(bad->size(), 1);
   const auto wrong = Read(TempFile("lab_wrong.jsonl", header + "\n" + R"({"t": 1, "robots": [[0, 1]]})" + "\n"));
   EXPECT_EQ(wrong->status().stopped, "line 2: a robot is not [side, unum, type, x, y, heading, fallen]");
+  EXPECT_EQ(Read(TempFile("lab_score.jsonl", header + "\n" + R"({"t": 1, "score": [1], "robots": []})" + "\n"))->status().stopped,
+            "line 2: \"score\" is not [left, right]");
   EXPECT_EQ(Read(TempFile("lab_header.jsonl", "{\"format\": \"other\"}\n"))->status().stopped,
             "line 1: not a tactics-lab log header (\"format\": \"nomo-tactics-log\")");
 }
@@ -163,6 +170,27 @@ TEST(ViewFrames, TheSamplerThinsByGameTimeAndKeepsEveryChange) {
   EXPECT_EQ(standing, 4);
 }
 
+TEST(ViewFrames, ALiveStoreKeepsItsNewestFrames) {
+  FrameStore::Status st;
+  st.max_frames = 3;
+  FrameStore store(st);
+  Frame f;
+  f.mode = "PlayOn";
+  for (int i = 0; i < 5; ++i) {
+    f.t_s = i;
+    store.Append(f);
+  }
+  EXPECT_EQ(store.size(), 5);  // indices go on
+  EXPECT_EQ(store.status().first, 2);
+  std::int64_t at = -1;
+  const std::vector<Frame> got = store.Range(0, 10, &at);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(at, 2);
+  EXPECT_DOUBLE_EQ(got[0].t_s, 2.0);
+  EXPECT_TRUE(store.Range(7, 2).empty());
+  EXPECT_TRUE(store.Range(0, -5).empty());
+}
+
 TEST(ViewFrames, FrameJsonIsCompactAndExact) {
   Frame f;
   f.t_s = 12.3456;
@@ -183,6 +211,13 @@ TEST(ViewFrames, FrameJsonIsCompactAndExact) {
   std::string out;
   AppendFrameJson(out, f);
   EXPECT_EQ(out, R"({"t":12.346,"half":1,"mode":"PlayOn","score":[2,1],"ball":[1,0,0.042],"robots":[[1,11,4,1,[[0,-14.25,0.5,0.1,1,0,0,0]]]]})");
+  // A name that is not UTF-8 and a number no field has: still JSON a browser reads.
+  f.mode = "Play\xffOn";
+  f.t_s = 1e300;
+  out.clear();
+  AppendFrameJson(out, f);
+  const nlohmann::json parsed = nlohmann::json::parse(out);
+  EXPECT_DOUBLE_EQ(parsed["t"].get<double>(), 1e9);
   const nlohmann::json j = nlohmann::json::parse(FramesJson({f, f}));
   EXPECT_EQ(j.size(), 2u);
 }
@@ -211,10 +246,17 @@ TEST(ViewDrawings, ShapesShowAtTheSwapOfTheirSet) {
   shown = board.Shown();
   EXPECT_FALSE(shown["sets"].contains("NomoFC.7.path"));
   EXPECT_TRUE(shown["sets"].contains("NomoFC.8.pose"));
+  rv::Shape note;
+  note.kind = rv::ShapeKind::kAnnotation;
+  note.points_m = {{0, 0, 0}};
+  note.text = std::string(1000, 'a');
+  note.set = "NomoFC.7.note";
+  board.Receive(rv::Encode(note) + rv::Encode(rv::BufferSwap{"NomoFC.7."}));
+  EXPECT_EQ(board.Shown()["sets"]["NomoFC.7.note"][0]["text"].get<std::string>().size(), DrawingBoard::kMaxTextBytes);
   board.Receive(std::string("\x09\x09", 2));
   EXPECT_EQ(board.bad_datagrams(), 1);
   EXPECT_EQ(board.last_error(), "byte 0: unknown command 9/9");
-  EXPECT_EQ(board.datagrams(), 4);
+  EXPECT_EQ(board.datagrams(), 5);
 }
 
 TEST(ViewDrawings, ARunawaySenderIsBounded) {
@@ -276,6 +318,8 @@ TEST(ViewServer, ServesTheApiTheFilesAndPushesOverTheWebSocket) {
   EXPECT_EQ(index.status, 200);
   EXPECT_NE(index.body.find("<title>t</title>"), std::string::npos);
   EXPECT_EQ(Get(port, "/../../etc/passwd").status, 400);
+  EXPECT_EQ(Get(port, "//etc/passwd").status, 400);  // an absolute path would replace the root
+  EXPECT_EQ(Get(port, "/\xff").status, 404);          // not UTF-8: an answer, not an exception
   EXPECT_EQ(Get(port, "/missing.js").status, 404);
   const nlohmann::json status = nlohmann::json::parse(Get(port, "/api/status").body);
   EXPECT_EQ(status["status"]["frames"], 1);

@@ -34,13 +34,24 @@ std::string Fmt(const char* format, double v) {
 }
 
 std::string Clock(double t) {
-  const int m = static_cast<int>(t / 60.0);
+  // To the tenth first, so that 59.96 s is 1:00.0 and not 0:60.0.
+  const long tenths = std::lround(std::max(0.0, t) * 10.0);
   char text[32];
-  std::snprintf(text, sizeof text, "%d:%04.1f", m, t - 60.0 * m);
+  std::snprintf(text, sizeof text, "%ld:%02ld.%ld", tenths / 600, (tenths / 10) % 60, tenths % 10);
   return text;
 }
 
 int SideIndex(const nlohmann::json& side) { return side.is_string() && side.get<std::string>() == "right" ? 1 : 0; }
+
+// Element i of a log row, or the fallback when the row is too short or holds something else: a record
+// edited by hand or cut short still makes a page.
+double Num(const nlohmann::json& row, std::size_t i, double fallback = 0.0) {
+  return row.is_array() && i < row.size() && row[i].is_number() ? row[i].get<double>() : fallback;
+}
+int Int(const nlohmann::json& row, std::size_t i) { return static_cast<int>(Num(row, i)); }
+int SideAt(const nlohmann::json& row, std::size_t i) { return row.is_array() && i < row.size() ? SideIndex(row[i]) : 0; }
+// The side named by an object's "side" key (left when there is none).
+int SideOf(const nlohmann::json& obj) { return obj.is_object() && obj.contains("side") ? SideIndex(obj["side"]) : 0; }
 
 template <typename T>
 T Get(const nlohmann::json& j, const char* key, T fallback) {
@@ -98,8 +109,8 @@ std::vector<std::pair<double, int>> Possession(const nlohmann::json& record) {
   std::size_t k = 0;
   int holder = -1;
   for (const auto& b : Array(record, "ball_track")) {
-    const double t = b[0].get<double>();
-    while (k < touches.size() && touches[k][0].get<double>() <= t) holder = SideIndex(touches[k++][1]);
+    const double t = Num(b, 0);
+    while (k < touches.size() && Num(touches[k], 0) <= t) holder = SideAt(touches[k++], 1);
     if (holder >= 0) out.emplace_back(t, holder);
   }
   return out;
@@ -156,8 +167,8 @@ std::string HeatMapSection(const nlohmann::json& record, const Field& f) {
   const int nx = static_cast<int>(std::ceil(f.length)), ny = static_cast<int>(std::ceil(f.width));
   std::vector<int> cells(static_cast<std::size_t>(nx * ny), 0);
   for (const auto& b : track) {
-    const int i = std::clamp(static_cast<int>(std::floor(b[1].get<double>() + f.length / 2)), 0, nx - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(b[2].get<double>() + f.width / 2)), 0, ny - 1);
+    const int i = std::clamp(static_cast<int>(std::floor(Num(b, 1) + f.length / 2)), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(Num(b, 2) + f.width / 2)), 0, ny - 1);
     ++cells[static_cast<std::size_t>(j * nx + i)];
   }
   const int most = *std::max_element(cells.begin(), cells.end());
@@ -186,18 +197,18 @@ std::string PassNetworkSection(const nlohmann::json& record, const Field& f, con
     // passed, as thick as their passes.
     std::map<int, std::array<double, 3>> spots;  // unum -> sum x, sum y, touches
     for (const auto& t : Array(record, "touch_log")) {
-      if (SideIndex(t[1]) != side) continue;
-      auto& s = spots[t[2].get<int>()];
-      s[0] += t[3].get<double>();
-      s[1] += t[4].get<double>();
+      if (SideAt(t, 1) != side) continue;
+      auto& s = spots[Int(t, 2)];
+      s[0] += Num(t, 3);
+      s[1] += Num(t, 4);
       s[2] += 1;
     }
     std::map<std::pair<int, int>, int> links;
     int passes = 0;
     for (const auto& p : Array(record, "pass_log")) {
-      if (SideIndex(p[1]) != side) continue;
+      if (SideAt(p, 1) != side) continue;
       ++passes;
-      ++links[std::minmax(p[2].get<int>(), p[3].get<int>())];
+      ++links[std::minmax(Int(p, 2), Int(p, 3))];
     }
     o << "<figure>" << f.Open(teams[static_cast<std::size_t>(side)] + ": passes") << f.Lines();
     for (const auto& [pair, n] : links) {
@@ -225,16 +236,16 @@ std::string ShotsSection(const nlohmann::json& record, const Field& f, const std
   std::ostringstream o;
   const nlohmann::json& shots = Array(record, "shot_log");
   std::array<int, 2> n{0, 0};
-  for (const auto& s : shots) ++n[static_cast<std::size_t>(SideIndex(s[1]))];
+  for (const auto& s : shots) ++n[static_cast<std::size_t>(SideAt(s, 1))];
   o << "<section id=\"shots\"><h2>Shots</h2><p><span class=\"left\">" << Escape(teams[0]) << " " << n[0] << "</span> &middot; <span class=\"right\">"
     << Escape(teams[1]) << " " << n[1] << "</span></p>" << f.Open("shots: where the shooter touched the ball") << f.Lines();
   for (const auto& s : shots) {
-    const int side = SideIndex(s[1]);
-    const double x = f.X(s[3].get<double>()), y = f.Y(s[4].get<double>());
+    const int side = SideAt(s, 1);
+    const double x = f.X(Num(s, 3)), y = f.Y(Num(s, 4));
     const double gx = f.X(side == 0 ? f.length / 2 : -f.length / 2);
     o << "<line x1=\"" << x << "\" y1=\"" << y << "\" x2=\"" << gx << "\" y2=\"" << f.Y(0) << "\" stroke=\"" << kColor[side]
       << "\" stroke-dasharray=\"4 3\" opacity=\"0.7\"/><circle class=\"shot\" cx=\"" << x << "\" cy=\"" << y << "\" r=\"6\" fill=\"" << kColor[side]
-      << "\" stroke=\"#fff\"><title>" << Clock(s[0].get<double>()) << " #" << s[2].get<int>() << "</title></circle>";
+      << "\" stroke=\"#fff\"><title>" << Clock(Num(s, 0)) << " #" << Int(s, 2) << "</title></circle>";
   }
   o << "</svg></section>";
   return o.str();
@@ -244,24 +255,24 @@ std::string PlayersSection(const nlohmann::json& record, const std::array<std::s
   // Fouls per player, think times per agent.
   std::map<std::pair<int, int>, int> fouls;
   for (const auto& fl : Array(record, "fouls")) {
-    if (Get<std::string>(fl, "side", "").empty()) continue;
-    ++fouls[{SideIndex(fl["side"]), Get(fl, "unum", 0)}];
+    if (Get<std::string>(fl, "side", "").empty()) continue;  // a foul without a player
+    ++fouls[{SideOf(fl), Get(fl, "unum", 0)}];
   }
   std::map<std::pair<int, int>, nlohmann::json> stats;
   for (const auto& a : Array(record, "agents")) {
-    if (a.contains("stats")) stats[{SideIndex(a["side"]), Get(a, "unum", 0)}] = a["stats"];
+    if (a.is_object() && a.contains("stats")) stats[{SideOf(a), Get(a, "unum", 0)}] = a["stats"];
   }
   std::ostringstream o;
   o << "<section id=\"players\"><h2>Players</h2><table><thead><tr><th>team</th><th>#</th><th>type</th><th>walked in play (m)</th>"
        "<th>falls</th><th>after a contact</th><th>fouls</th><th>think p50 (ms)</th><th>think p99 (ms)</th><th>think max (ms)</th></tr></thead><tbody>";
   for (const auto& p : Array(record, "players")) {
-    const int side = SideIndex(p["side"]);
+    const int side = SideOf(p);
     const int unum = Get(p, "unum", 0);
     o << "<tr class=\"" << (side == 0 ? "left" : "right") << "\"><td>" << Escape(teams[static_cast<std::size_t>(side)]) << "</td><td>" << unum
       << "</td><td>" << Get(p, "type", 0) << "</td><td>" << Fmt("%.1f", Get(p, "walked_m", 0.0)) << "</td><td>" << Get(p, "falls", 0)
       << "</td><td>" << Get(p, "falls_after_contact", 0) << "</td><td>" << fouls[{side, unum}] << "</td>";
     const auto st = stats.find({side, unum});
-    if (st != stats.end() && st->second.contains("think_ms")) {
+    if (st != stats.end() && st->second.is_object() && st->second.contains("think_ms")) {
       const auto& t = st->second["think_ms"];
       o << "<td>" << Fmt("%.3f", Get(t, "p50", 0.0)) << "</td><td>" << Fmt("%.3f", Get(t, "p99", 0.0)) << "</td><td>"
         << Fmt("%.2f", Get(t, "max", 0.0)) << "</td>";
@@ -276,7 +287,9 @@ std::string PlayersSection(const nlohmann::json& record, const std::array<std::s
 
 }  // namespace
 
-std::string MatchReportHtml(const nlohmann::json& record) {
+std::string MatchReportHtml(const nlohmann::json& given) {
+  static const nlohmann::json kEmpty = nlohmann::json::object();
+  const nlohmann::json& record = given.is_object() ? given : kEmpty;
   const std::array<std::string, 2> teams{Get<std::string>(record.value("teams", nlohmann::json::object()), "left", "left"),
                                          Get<std::string>(record.value("teams", nlohmann::json::object()), "right", "right")};
   const nlohmann::json score = record.value("score", nlohmann::json::object());
@@ -303,7 +316,7 @@ std::string MatchReportHtml(const nlohmann::json& record) {
   } else {
     o << "<table><thead><tr><th>time</th><th>for</th><th>scorer (last touch)</th></tr></thead><tbody>";
     for (const auto& g : goals) {
-      const int side = SideIndex(g.value("side", nlohmann::json("left")));
+      const int side = SideOf(g);
       std::string scorer = "unknown";
       if (g.contains("last_touch")) {
         scorer = "#";
@@ -332,7 +345,7 @@ std::string MatchReportHtml(const nlohmann::json& record) {
     for (const auto& fl : fouls) {
       const std::string side = Get<std::string>(fl, "side", "");
       o << "<tr><td>" << Clock(Get(fl, "time", 0.0)) << "</td><td class=\"" << Escape(side) << "\">"
-        << (side.empty() ? std::string("-") : Escape(teams[static_cast<std::size_t>(SideIndex(fl["side"]))])) << "</td><td>" << Get(fl, "unum", 0)
+        << (side.empty() ? std::string("-") : Escape(teams[static_cast<std::size_t>(SideOf(fl))])) << "</td><td>" << Get(fl, "unum", 0)
         << "</td><td>" << Escape(Get<std::string>(fl, "type", "")) << "</td></tr>";
     }
     o << "</tbody></table>";

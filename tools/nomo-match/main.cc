@@ -52,8 +52,15 @@ constexpr int kKickOffAfterMessages = 50;
 // OUT/report.html from the record, when asked for.
 void WriteReport(const nlohmann::json& record, const std::string& out) {
   const std::string file = out + "/report.html";
+  std::string html;
+  try {
+    html = nomo::match::MatchReportHtml(record);
+  } catch (const std::exception& e) {
+    std::printf("nomo-match: no report: %s\n", e.what());
+    return;
+  }
   std::ofstream f(file);
-  f << nomo::match::MatchReportHtml(record);
+  f << html;
   std::printf("nomo-match: report %s%s\n", file.c_str(), f ? "" : " (could not be written)");
 }
 

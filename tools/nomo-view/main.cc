@@ -105,8 +105,15 @@ int WriteReport(const std::string& file, std::string out, const std::string& con
     return 1;
   }
   if (out.empty()) out = (std::filesystem::path(file).parent_path() / "report.html").string();
+  std::string html;
+  try {
+    html = nomo::match::MatchReportHtml(*record);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nomo-view: %s: the record could not be reported: %s\n", file.c_str(), e.what());
+    return 1;
+  }
   std::ofstream f(out);
-  f << nomo::match::MatchReportHtml(*record);
+  f << html;
   if (!f) {
     std::fprintf(stderr, "nomo-view: %s: cannot be written\n", out.c_str());
     return 1;
@@ -137,6 +144,9 @@ int main(int argc, char** argv) {
   live->add_option("--record", record, "also write the monitor stream here (a monitor log that `open` replays)");
   live->add_option("--draw-port", draw_port, "UDP port for RoboViz drawings (default 32769; 0: none)")->check(CLI::Range(0, 65535));
   live->add_option("--draw-host", draw_host, "address the drawing port binds (default 127.0.0.1)");
+  std::int64_t keep_frames = 45000;
+  live->add_option("--keep-frames", keep_frames, "frames kept to scrub back through, the oldest dropped (default 45000: 30 min at 25 a second; 0: all)")
+      ->check(CLI::NonNegativeNumber);
   for (CLI::App* c : {open, live}) {
     c->add_option("--host", so.host, "address the web server binds (default 127.0.0.1)");
     c->add_option("--port", so.port, "web server port (default 8300; 0: any free port)")->check(CLI::Range(0, 65535));
@@ -171,7 +181,7 @@ int main(int argc, char** argv) {
     nomo::view::ReadLogFile(file, store, src, never);
     nlohmann::json out = {{"status", store.StatusJson()}, {"timeline", store.Timeline()}};
     out["frames"] = nlohmann::json::parse(nomo::view::FramesJson(store.Range(from, count)));
-    std::cout << out.dump() << "\n";
+    std::cout << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     const std::string stopped = store.status().stopped;
     if (!stopped.empty()) std::fprintf(stderr, "nomo-view: %s: %s\n", file.c_str(), stopped.c_str());
     return stopped.empty() ? 0 : 2;
@@ -213,6 +223,7 @@ int main(int argc, char** argv) {
   nomo::view::FrameStore::Status st;
   st.source = monitor;
   st.live = true;
+  st.max_frames = keep_frames;
   st.bodies = nomo::view::BodyShapes(config_dir);
   nomo::view::FrameStore store(st);
   nomo::view::DrawingBoard board;

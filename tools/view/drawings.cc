@@ -22,15 +22,24 @@ void DrawingBoard::Receive(std::string_view datagram) {
   for (rv::Command& c : d.commands) {
     if (auto* swap = std::get_if<rv::BufferSwap>(&c)) {
       bool any = false;
-      for (auto it = sets_.lower_bound(swap->set); it != sets_.end() && it->first.compare(0, swap->set.size(), swap->set) == 0; ++it) {
+      for (auto it = sets_.lower_bound(swap->set); it != sets_.end() && it->first.compare(0, swap->set.size(), swap->set) == 0;) {
+        back_shapes_ -= it->second.back.size();
         it->second.shown = std::move(it->second.back);
         it->second.back.clear();
         any = true;
+        // A set swapped empty is shown as nothing: forget it, so that new names always find room.
+        it = it->second.shown.empty() ? sets_.erase(it) : std::next(it);
       }
       if (any) ++version_;
       continue;
     }
     rv::Shape& s = std::get<rv::Shape>(c);
+    if (s.set.size() > kMaxTextBytes) s.set.resize(kMaxTextBytes);
+    if (s.text.size() > kMaxTextBytes) s.text.resize(kMaxTextBytes);
+    if (back_shapes_ >= kMaxShapes) {
+      ++dropped_;
+      continue;
+    }
     auto it = sets_.find(s.set);
     if (it == sets_.end()) {
       if (sets_.size() >= kMaxSets) {
@@ -44,6 +53,7 @@ void DrawingBoard::Receive(std::string_view datagram) {
       continue;
     }
     it->second.back.push_back(std::move(s));
+    ++back_shapes_;
   }
 }
 

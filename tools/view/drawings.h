@@ -20,6 +20,8 @@ class DrawingBoard {
  public:
   static constexpr std::size_t kMaxSets = 512;
   static constexpr std::size_t kMaxShapesPerSet = 4096;
+  static constexpr std::size_t kMaxShapes = 65536;     // in all sets' back buffers together
+  static constexpr std::size_t kMaxTextBytes = 256;    // an annotation's text, a set's name (longer: cut)
 
   // One datagram; its reading error, if any, is counted and kept.
   void Receive(std::string_view datagram);
@@ -39,6 +41,7 @@ class DrawingBoard {
   mutable std::mutex mutex_;
   std::map<std::string, Set> sets_;
   std::int64_t version_ = 0, datagrams_ = 0, bad_ = 0, dropped_ = 0;
+  std::size_t back_shapes_ = 0;  // shapes waiting in back buffers
   std::string last_error_;
 };
 

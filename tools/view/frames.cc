@@ -92,6 +92,7 @@ namespace {
 
 void Number(std::string& out, double v, const char* format) {
   if (!std::isfinite(v)) v = 0.0;
+  v = std::clamp(v, -1e9, 1e9);  // nothing on a field is farther; and "%.3f" of it fits the buffer
   char text[32];
   const int n = std::snprintf(text, sizeof text, format, v);
   // "-0.000" and trailing zeros cost bytes and say nothing.
@@ -104,7 +105,10 @@ void Number(std::string& out, double v, const char* format) {
   out += s;
 }
 
-void JsonString(std::string& out, const std::string& s) { out += nlohmann::json(s).dump(); }
+// A play-mode name from the log; bytes that are not UTF-8 become U+FFFD rather than an exception.
+void JsonString(std::string& out, const std::string& s) {
+  out += nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 }  // namespace
 
@@ -162,10 +166,14 @@ void FrameStore::Append(Frame f) {
   const bool changed = frames_.empty() || frames_.back().mode != f.mode || frames_.back().score != f.score ||
                        frames_.back().half != f.half;
   if (changed) {
-    timeline_.push_back({static_cast<std::int64_t>(frames_.size()), Round(f.t_s, 1e-3), f.mode, f.score[0], f.score[1]});
+    timeline_.push_back({status_.first + static_cast<std::int64_t>(frames_.size()), Round(f.t_s, 1e-3), f.mode, f.score[0], f.score[1]});
   }
   frames_.push_back(std::move(f));
-  status_.frames = static_cast<std::int64_t>(frames_.size());
+  if (status_.max_frames > 0 && static_cast<std::int64_t>(frames_.size()) > status_.max_frames) {
+    frames_.pop_front();
+    ++status_.first;
+  }
+  status_.frames = status_.first + static_cast<std::int64_t>(frames_.size());
 }
 
 void FrameStore::SetTeams(const std::array<std::string, 2>& teams) {
@@ -198,15 +206,17 @@ FrameStore::Status FrameStore::status() const {
 
 std::int64_t FrameStore::size() const {
   std::lock_guard lock(mutex_);
-  return static_cast<std::int64_t>(frames_.size());
+  return status_.first + static_cast<std::int64_t>(frames_.size());
 }
 
-std::vector<Frame> FrameStore::Range(std::int64_t from, std::int64_t count) const {
+std::vector<Frame> FrameStore::Range(std::int64_t from, std::int64_t count, std::int64_t* at) const {
   std::lock_guard lock(mutex_);
   const std::int64_t n = static_cast<std::int64_t>(frames_.size());
-  from = std::clamp<std::int64_t>(from, 0, n);
-  const std::int64_t to = std::clamp<std::int64_t>(from + std::max<std::int64_t>(count, 0), from, n);
-  return {frames_.begin() + from, frames_.begin() + to};
+  const std::int64_t begin = std::clamp<std::int64_t>(from - status_.first, 0, n);
+  const std::int64_t want = std::clamp<std::int64_t>(count, 0, 1 << 20);
+  const std::int64_t end = std::clamp<std::int64_t>(from - status_.first + want, begin, n);
+  if (at) *at = status_.first + begin;
+  return {frames_.begin() + begin, frames_.begin() + end};
 }
 
 nlohmann::json FrameStore::Timeline() const {
@@ -217,7 +227,7 @@ nlohmann::json FrameStore::Timeline() const {
 nlohmann::json FrameStore::StatusJson() const {
   const Status s = status();
   nlohmann::json j = {{"source", s.source}, {"kind", s.kind},   {"live", s.live},   {"done", s.done},
-                      {"teams", s.teams},   {"frames", s.frames}, {"lines", s.lines}, {"beliefs", s.beliefs},
+                      {"teams", s.teams},   {"frames", s.frames}, {"first", s.first}, {"lines", s.lines}, {"beliefs", s.beliefs},
                       {"field", {{"length", s.field_length_m}, {"width", s.field_width_m}, {"goal_width", s.goal_width_m}}},
                       {"parts", PartNames()}, {"bodies", s.bodies}};
   j["stopped"] = s.stopped.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped);

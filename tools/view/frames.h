@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -68,6 +69,8 @@ class FrameStore {
     std::int64_t frames = 0;
     std::int64_t lines = 0;    // lines or messages read
     std::int64_t beliefs = 0;  // agent beliefs from a bus recording (0: none given)
+    std::int64_t max_frames = 0;  // a live game keeps at most this many, the oldest dropped (0: all)
+    std::int64_t first = 0;       // the index of the oldest frame kept
     // Each robot type's body shapes from config/robots (index = type): {part: ["box", x, y, z] |
     // ["sphere", r] | ["capsule", r, length]}, in the part's own frame, metres.
     nlohmann::json bodies = nlohmann::json::array();
@@ -82,9 +85,10 @@ class FrameStore {
   void Finish(std::string stopped);  // stopped: empty when the source ended normally
 
   Status status() const;
-  std::int64_t size() const;
-  // Frames [from, from + count) clipped to what exists.
-  std::vector<Frame> Range(std::int64_t from, std::int64_t count) const;
+  std::int64_t size() const;  // one past the newest frame's index
+  // Frames [from, from + count) clipped to what is kept (indices count from the first frame ever).
+  // `at`, when given, gets the index of the first frame returned.
+  std::vector<Frame> Range(std::int64_t from, std::int64_t count, std::int64_t* at = nullptr) const;
   // Play-mode and score changes: [[frame, t, mode, left, right], ...] for the timeline.
   nlohmann::json Timeline() const;
   nlohmann::json StatusJson() const;
@@ -92,7 +96,7 @@ class FrameStore {
  private:
   mutable std::mutex mutex_;
   Status status_;
-  std::vector<Frame> frames_;
+  std::deque<Frame> frames_;  // indices status_.first ..
   nlohmann::json timeline_ = nlohmann::json::array();
 };
 

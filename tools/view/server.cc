@@ -35,6 +35,10 @@ struct ViewServer::Impl {
 namespace {
 
 constexpr std::int64_t kMaxFramesPerRequest = 2000;
+
+// JSON text that never throws: names from a log or a datagram may not be UTF-8 (a Latin-1 team name,
+// a byte 0xff in a set name); such bytes become U+FFFD.
+std::string Dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 constexpr std::size_t kMaxQueuedMessages = 64;  // a browser that falls behind a live game skips frames
 
 std::string ContentType(const std::filesystem::path& p) {
@@ -73,8 +77,10 @@ bool ParseInt(const std::string& s, std::int64_t& v) {
 std::string FramesMessage(const FrameStore& store, std::int64_t from, std::int64_t count, const char* type = nullptr) {
   std::string out = "{";
   if (type) out += std::string("\"type\":\"") + type + "\",";
-  out += "\"from\":" + std::to_string(from) + ",\"frames\":";
-  out += FramesJson(store.Range(from, std::min(count, kMaxFramesPerRequest)));
+  std::int64_t at = from;
+  const std::vector<Frame> frames = store.Range(from, std::min(count, kMaxFramesPerRequest), &at);
+  out += "\"from\":" + std::to_string(frames.empty() ? from : at) + ",\"frames\":";
+  out += FramesJson(frames);
   return out + "}";
 }
 
@@ -90,18 +96,16 @@ http::response<http::string_body> Respond(const ViewServer::Impl& s, const http:
     return res;
   };
   const auto error = [&](http::status status, const std::string& why) {
-    return reply(status, "application/json", nlohmann::json{{"error", why}}.dump());
+    return reply(status, "application/json", Dump(nlohmann::json{{"error", why}}));
   };
-  if (req.method() != http::verb::get && req.method() != http::verb::head) {
-    return error(http::status::method_not_allowed, "only GET");
-  }
+  if (req.method() != http::verb::get) return error(http::status::method_not_allowed, "only GET");
   const std::string target(req.target());
   const std::size_t q = target.find('?');
   const std::string path = target.substr(0, q);
   const std::string query = q == std::string::npos ? "" : target.substr(q + 1);
   if (path == "/api/status") {
     return reply(http::status::ok, "application/json",
-                 nlohmann::json{{"status", s.frames->StatusJson()}, {"timeline", s.frames->Timeline()}}.dump());
+                 Dump(nlohmann::json{{"status", s.frames->StatusJson()}, {"timeline", s.frames->Timeline()}}));
   }
   if (path == "/api/frames") {
     std::int64_t from = 0, count = 1;
@@ -117,21 +121,27 @@ http::response<http::string_body> Respond(const ViewServer::Impl& s, const http:
     const double at = std::strtod(t.c_str(), &end);
     if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(at)) return error(http::status::bad_request, "beliefs: t=GAME_TIME in seconds");
     const nlohmann::json beliefs = s.options.beliefs ? s.options.beliefs->At(at) : nlohmann::json::array();
-    return reply(http::status::ok, "application/json", nlohmann::json{{"t", at}, {"beliefs", beliefs}}.dump());
+    return reply(http::status::ok, "application/json", Dump(nlohmann::json{{"t", at}, {"beliefs", beliefs}}));
   }
   if (path == "/api/drawings") {
     return reply(http::status::ok, "application/json",
-                 (s.drawings ? s.drawings->Shown() : nlohmann::json{{"version", 0}, {"sets", nlohmann::json::object()}}).dump());
+                 Dump(s.drawings ? s.drawings->Shown() : nlohmann::json{{"version", 0}, {"sets", nlohmann::json::object()}}));
   }
-  // A static file of the web folder, never outside it.
-  if (path.find("..") != std::string::npos || path.find('\\') != std::string::npos || path.empty() || path[0] != '/') {
+  // A static file of the web folder, never outside it: no "..", no "//" (an absolute path would replace
+  // the root), and what it names must be a regular file under the root.
+  if (path.empty() || path[0] != '/' || path.find("..") != std::string::npos || path.find("//") != std::string::npos ||
+      path.find('\\') != std::string::npos) {
     return error(http::status::bad_request, "bad path");
   }
-  std::filesystem::path file = s.web_root / (path == "/" ? std::string("index.html") : path.substr(1));
+  std::filesystem::path file = (s.web_root / (path == "/" ? std::string("index.html") : path.substr(1))).lexically_normal();
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) file /= "index.html";
+  const std::string root = s.web_root.string() + "/";
+  if (file.string().compare(0, root.size(), root) != 0 || !std::filesystem::is_regular_file(file, ec)) {
+    return error(http::status::not_found, "not in the viewer's folder");
+  }
   std::ifstream in(file, std::ios::binary);
-  if (!in) return error(http::status::not_found, path + ": not in " + s.web_root.string());
+  if (!in) return error(http::status::not_found, "not in the viewer's folder");
   std::ostringstream body;
   body << in.rdbuf();
   return reply(http::status::ok, ContentType(file), body.str());
@@ -169,7 +179,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void Tick() {
     if (closed_) return;
-    Poll();
+    try {
+      Poll();
+    } catch (const std::exception& e) {  // never out of the io thread: this client is closed, the rest go on
+      std::fprintf(stderr, "nomo-view: a WebSocket client dropped: %s\n", e.what());
+      closed_ = true;
+      return;
+    }
     timer_.expires_after(std::chrono::milliseconds(40));
     timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
       if (!ec) self->Tick();
@@ -181,11 +197,12 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (st.frames != status_frames_ || st.done != status_done_) {
       const auto now = std::chrono::steady_clock::now();
       if (st.done != status_done_ || now - status_sent_ > std::chrono::milliseconds(500)) {
-        status_frames_ = st.frames;
-        status_done_ = st.done;
-        status_sent_ = now;
         nlohmann::json j = {{"type", "status"}, {"status", s_.frames->StatusJson()}, {"timeline", s_.frames->Timeline()}};
-        Send(j.dump());
+        if (Send(Dump(j))) {  // a full queue: tried again next tick, so the last status is never lost
+          status_frames_ = st.frames;
+          status_done_ = st.done;
+          status_sent_ = now;
+        }
       }
     }
     if (st.live && st.frames > sent_frames_) {
@@ -194,18 +211,18 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       }
       sent_frames_ = st.frames;
     }
-    if (s_.drawings && s_.drawings->version() != drawing_version_) {
+    if (s_.drawings && s_.drawings->version() != drawing_version_ && queue_.size() < kMaxQueuedMessages / 2) {
       nlohmann::json j = s_.drawings->Shown();
-      drawing_version_ = j["version"].get<std::int64_t>();
       j["type"] = "draw";
-      Send(j.dump());
+      if (Send(Dump(j))) drawing_version_ = j["version"].get<std::int64_t>();
     }
   }
 
-  void Send(std::string message) {
-    if (queue_.size() >= kMaxQueuedMessages) return;
+  bool Send(std::string message) {
+    if (queue_.size() >= kMaxQueuedMessages) return false;
     queue_.push_back(std::move(message));
     if (queue_.size() == 1) Write();
+    return true;
   }
 
   void Write() {
@@ -252,7 +269,16 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
         std::make_shared<WsSession>(self->stream_.release_socket(), self->s_)->Start(std::move(self->req_));
         return;
       }
-      self->res_ = std::make_shared<http::response<http::string_body>>(Respond(self->s_, self->req_));
+      try {
+        self->res_ = std::make_shared<http::response<http::string_body>>(Respond(self->s_, self->req_));
+      } catch (const std::exception& e) {
+        http::response<http::string_body> res{http::status::internal_server_error, self->req_.version()};
+        res.set(http::field::content_type, "text/plain");
+        res.keep_alive(false);
+        res.body() = std::string("nomo-view: ") + e.what();
+        res.prepare_payload();
+        self->res_ = std::make_shared<http::response<http::string_body>>(std::move(res));
+      }
       http::async_write(self->stream_, *self->res_, [self](beast::error_code ec2, std::size_t) {
         if (ec2 || !self->res_->keep_alive()) {
           beast::error_code ignored;
@@ -273,7 +299,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void Accept(ViewServer::Impl& s) {
   s.acceptor.async_accept(net::make_strand(s.io), [&s](beast::error_code ec, tcp::socket socket) {
     if (!ec) std::make_shared<HttpSession>(std::move(socket), s)->Start();
-    if (s.acceptor.is_open()) Accept(s);
+    if (!s.acceptor.is_open()) return;
+    if (!ec) {
+      Accept(s);
+      return;
+    }
+    // Out of file descriptors and the like: try again shortly instead of spinning.
+    auto timer = std::make_shared<net::steady_timer>(s.io, std::chrono::milliseconds(100));
+    timer->async_wait([&s, timer](beast::error_code) { Accept(s); });
   });
 }
 

@@ -81,22 +81,29 @@ Result<Frame> Frame2d(const nlohmann::json& j) {
   try {
     f.t_s = j["t"].get<double>();
     f.mode = j.value("mode", std::string("PlayOn"));
-    if (j.contains("score")) f.score = {j["score"][0].get<int>(), j["score"][1].get<int>()};
+    if (j.contains("score")) {
+      const nlohmann::json& sc = j["score"];
+      if (!sc.is_array() || sc.size() < 2) return Error{"\"score\" is not [left, right]"};
+      f.score = {sc.at(0).get<int>(), sc.at(1).get<int>()};
+    }
     f.half = j.value("half", 1);
     if (j.contains("ball") && j["ball"].is_array() && j["ball"].size() >= 2) {
-      f.ball_m = std::array<float, 3>{j["ball"][0].get<float>(), j["ball"][1].get<float>(), 0.042f};
+      f.ball_m = std::array<float, 3>{j["ball"].at(0).get<float>(), j["ball"].at(1).get<float>(), 0.042f};
     }
     for (const auto& r : j["robots"]) {
       if (!r.is_array() || r.size() < 7) return Error{"a robot is not [side, unum, type, x, y, heading, fallen]"};
       RobotFrame rf;
-      rf.side = r[0].get<int>();
-      rf.unum = r[1].get<int>();
-      rf.type = r[2].get<int>();
-      const double heading = r[5].get<double>();
-      rf.fallen = r[6].is_boolean() ? r[6].get<bool>() : r[6].get<int>() != 0;
+      rf.side = r.at(0).get<int>();
+      rf.unum = r.at(1).get<int>();
+      rf.type = r.at(2).get<int>();
+      const double heading = r.at(5).get<double>();
+      rf.fallen = r.at(6).is_boolean() ? r.at(6).get<bool>() : r.at(6).get<int>() != 0;
       PartPose torso;
-      torso.p_m = {r[3].get<float>(), r[4].get<float>(), rf.fallen ? 0.1f : 0.36f};
-      torso.q = {static_cast<float>(std::cos(heading / 2)), 0.f, 0.f, static_cast<float>(std::sin(heading / 2))};
+      torso.p_m = {r.at(3).get<float>(), r.at(4).get<float>(), rf.fallen ? 0.1f : 0.36f};
+      // The 2D heading is the x axis' direction; a robot body's forward axis is its y axis (the NAO
+      // models), so the torso turns by heading - 90 deg about z.
+      const double turn = heading - M_PI / 2.0;
+      torso.q = {static_cast<float>(std::cos(turn / 2)), 0.f, 0.f, static_cast<float>(std::sin(turn / 2))};
       rf.parts.push_back(torso);
       f.robots.push_back(std::move(rf));
     }
@@ -163,7 +170,7 @@ void ReadLogFile(const std::string& path, FrameStore& store, const SourceOptions
   } else if (head.front() == '(') {
     stopped = ReadMonitorLines(in, first, store, options, stop);
   } else {
-    stopped = "line " + std::to_string(skipped + 1) + ": neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)";
+    stopped = "line 1: neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)";  // shifted below
   }
   if (!stopped.empty() && skipped > 0 && stopped.rfind("line ", 0) == 0) {
     // Line numbers count from the first non-empty line; say them as the file has them.

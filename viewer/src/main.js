@@ -32,7 +32,9 @@ const canvas = $('view');
 const scene = new Scene(canvas);
 
 function fmtTime(t) {
-  const m = Math.floor(t / 60), s = t - 60 * m;
+  // To the tenth first, so that 59.96 s is 1:00.0 and not 0:60.0.
+  const tenths = Math.round(Math.max(0, t) * 10);
+  const m = Math.floor(tenths / 600), s = (tenths % 600) / 10;
   return `${m}:${s.toFixed(1).padStart(4, '0')}`;
 }
 
@@ -45,6 +47,7 @@ function setStatus(status, timeline) {
   $('team-left').textContent = status.teams[0] || 'left';
   $('team-right').textContent = status.teams[1] || 'right';
   const slider = $('timeline');
+  slider.min = String(status.first || 0);  // a long live game keeps only its newest frames
   slider.max = String(Math.max(0, state.total - 1));
   let text = status.live ? (status.done ? 'live game ended' : 'live') : status.done ? 'loaded' : 'loading';
   text += ` · ${state.total} frames`;
@@ -69,6 +72,7 @@ async function fetchJson(url) {
 
 async function ensureFrames(index) {
   const start = Math.floor(index / CHUNK) * CHUNK;
+  if (start >= state.total || index < 0) return;  // nothing there yet (the live edge) or before the start
   if (state.pending.has(start) || (state.cache.has(start) && state.cache.has(Math.min(start + CHUNK, state.total) - 1))) return;
   state.pending.add(start);
   try {

@@ -9,6 +9,21 @@ const LIMB_COLOR = 0xd9dde1;
 const FALLEN_RING = 0xffa000;
 export const TOP_MARGIN_M = 1.5; // seen around the field in the top-down camera
 
+// Frees what a removed object holds on the GPU (three.js keeps geometries, materials and textures
+// until they are disposed), then empties the group.
+function clearGroup(group) {
+  group.traverse((o) => {
+    if (o === group) return;
+    if (o.geometry) o.geometry.dispose();
+    const materials = Array.isArray(o.material) ? o.material : o.material ? [o.material] : [];
+    for (const m of materials) {
+      if (m.map) m.map.dispose();
+      m.dispose();
+    }
+  });
+  group.clear();
+}
+
 export class Scene {
   constructor(canvas) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
@@ -61,7 +76,7 @@ export class Scene {
 
   buildField() {
     const g = this.fieldGroup;
-    g.clear();
+    clearGroup(g);
     const L = this.field.length, W = this.field.width, GW = this.field.goal_width;
     const grass = new THREE.Mesh(new THREE.PlaneGeometry(L + 2 * TOP_MARGIN_M, W + 2 * TOP_MARGIN_M), new THREE.MeshLambertMaterial({ color: FIELD_GREEN }));
     g.add(grass);
@@ -99,7 +114,10 @@ export class Scene {
     const key = `${side}:${unum}`;
     let r = this.robots.get(key);
     if (r && r.type === type) return r;
-    if (r) this.robotGroup.remove(r.group);
+    if (r) {
+      clearGroup(r.group);
+      this.robotGroup.remove(r.group);
+    }
     const group = new THREE.Group();
     const team = new THREE.MeshLambertMaterial({ color: TEAM_COLORS[side] });
     const limb = new THREE.MeshLambertMaterial({ color: LIMB_COLOR });
@@ -188,7 +206,7 @@ export class Scene {
   // The agents' beliefs (a bus recording) beside the truth: a ring at the believed position with its
   // heading, a pink line from the robot's true torso to it, and the believed ball as a small orange ring.
   showBeliefs(beliefs, frame) {
-    this.beliefGroup.clear();
+    clearGroup(this.beliefGroup);
     if (!beliefs) return;
     const truth = new Map();
     for (const [side, unum, , , parts] of frame ? frame.robots : []) {
@@ -217,7 +235,7 @@ export class Scene {
 
   // The RoboViz drawings shown now, minus the sets switched off.
   showDrawings(sets, hidden) {
-    this.drawGroup.clear();
+    clearGroup(this.drawGroup);
     for (const [name, shapes] of Object.entries(sets)) {
       if (hidden(name)) continue;
       for (const s of shapes) {

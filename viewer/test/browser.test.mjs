@@ -87,7 +87,8 @@ try {
   await page.evaluate((i) => window.nomoView.seek(i), last);
   await page.waitForFunction((i) => window.nomoView.shown() === i, last, { timeout: 10000 });
   const time = frame.t;
-  const mm = Math.floor(time / 60), ss = (time - 60 * mm).toFixed(1).padStart(4, '0');
+  const tenths = Math.round(time * 10);
+  const mm = Math.floor(tenths / 600), ss = ((tenths % 600) / 10).toFixed(1).padStart(4, '0');
   check((await page.textContent('#time')) === `${mm}:${ss}`, `time shown ${mm}:${ss}`);
   check((await page.textContent('#mode')) === frame.mode, `play mode shown: ${frame.mode}`);
   check((await page.textContent('#score')) === `${frame.score[0]} : ${frame.score[1]}`, `score shown ${frame.score.join(':')}`);
