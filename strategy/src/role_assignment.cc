@@ -1,6 +1,9 @@
 #include "nomo/strategy/role_assignment.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -8,8 +11,43 @@
 namespace nomo::strategy {
 namespace {
 
-// Kuhn's augmenting paths: whether every row can be matched to a column with cost <= threshold.
+// Kuhn's augmenting paths: whether every row can be matched to a column with cost <= threshold. Up to 64
+// columns the rows' allowed columns are bit masks (a team is 10 or 11): the same answer, a fraction of
+// the work, which matters because every player solves this for every decision.
+bool PerfectMatchingSmall(const Eigen::MatrixXd& cost, double threshold) {
+  const auto n = static_cast<int>(cost.rows());
+  std::array<std::uint64_t, 64> allowed{};
+  for (int r = 0; r < n; ++r) {
+    std::uint64_t m = 0;
+    for (int c = 0; c < n; ++c) m |= static_cast<std::uint64_t>(cost(r, c) <= threshold) << c;
+    if (m == 0) return false;
+    allowed[static_cast<std::size_t>(r)] = m;
+  }
+  std::array<int, 64> row_of;
+  row_of.fill(-1);
+  std::uint64_t seen = 0;
+  const auto augment = [&](auto&& self, int r) -> bool {
+    for (std::uint64_t free = allowed[static_cast<std::size_t>(r)] & ~seen; free != 0; free &= free - 1) {
+      const int c = std::countr_zero(free);
+      if (seen >> c & 1U) continue;  // taken by a deeper call since `free` was read
+      seen |= std::uint64_t{1} << c;
+      int& owner = row_of[static_cast<std::size_t>(c)];
+      if (owner < 0 || self(self, owner)) {
+        owner = r;
+        return true;
+      }
+    }
+    return false;
+  };
+  for (int r = 0; r < n; ++r) {
+    seen = 0;
+    if (!augment(augment, r)) return false;
+  }
+  return true;
+}
+
 bool PerfectMatching(const Eigen::MatrixXd& cost, double threshold) {
+  if (cost.rows() <= 64) return PerfectMatchingSmall(cost, threshold);
   const auto n = static_cast<int>(cost.rows());
   std::vector<int> row_of(static_cast<std::size_t>(n), -1);
   std::vector<char> seen;
