@@ -9,10 +9,6 @@
 
 namespace nomo::field2d {
 
-const RobotTypeModel& TypeOf(const Field2dModel& model, int type) {
-  return model.types[static_cast<std::size_t>(std::clamp(type, 0, kRobotTypeCount - 1))];
-}
-
 Result<Field2dModel> LoadField2dModel(const std::string& file) {
   auto doc = ConfigDocument::Load(file);
   if (!doc) return doc.error();

@@ -169,7 +169,9 @@ Result<StepEvents> World2d::Step(double dt, const std::vector<Command2d>& comman
     v += dv.norm() > max_dv ? Eigen::Vector2d(dv.normalized() * max_dv) : dv;
     body->SetLinearVelocity(ToB2(v));
     const double turn = std::clamp(c.turn_rad_s, -t.max_turn_rad_s, t.max_turn_rad_s);
-    body->SetTransform(body->GetPosition(), static_cast<float>(NormalizeAngle(heading + turn * dt)));
+    // Not turning: the same transform again would only cost Box2D a fixture sync (the angle is a float
+    // already in range, so it would come back the same).
+    if (turn != 0.0) body->SetTransform(body->GetPosition(), static_cast<float>(NormalizeAngle(heading + turn * dt)));
     if (c.kick_velocity_m_s && (FromB2(w.ball->GetPosition()) - FromB2(body->GetPosition())).norm() <= t.kick_reach_m) {
       w.ball->SetLinearVelocity(ToB2(*c.kick_velocity_m_s));
       w.ball->SetAwake(true);
@@ -242,3 +244,14 @@ double World2d::KineticEnergy() const {
 }
 
 }  // namespace nomo::field2d
+
+// Box2D times every b2World::Step for its b2Profile (it reads the clock about eight times a step).
+// field2d never reads the profile, and on the VMs this project runs on a clock read costs enough that
+// those reads were an eighth of a whole 2D game's time (perf). These definitions take the place of
+// the shared library's own: libbox2d calls b2Timer through the PLT, so a program's definitions win at
+// load time (ELF symbol interposition) and the profile reads 0 ms. Nothing else in Box2D depends on
+// the timer. They live here, beside the world that steps Box2D, so that every program using the
+// world links them.
+b2Timer::b2Timer() : m_start_sec(0), m_start_usec(0) {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }

@@ -155,28 +155,31 @@ double Bottleneck(const Eigen::MatrixXd& cost) {
   for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
   for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
   if (PerfectMatching(cost, bound)) return bound;
-  std::vector<double> values(cost.data(), cost.data() + cost.size());
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
-  std::size_t lo = static_cast<std::size_t>(std::upper_bound(values.begin(), values.end(), bound) - values.begin());
-  std::size_t hi = values.size() - 1;
-  for (std::size_t step = 1; lo < hi; step *= 2) {
-    const std::size_t probe = std::min(hi, lo + step - 1);
-    if (PerfectMatching(cost, values[probe])) {
-      hi = probe;
-      break;
-    }
-    lo = probe + 1;
+  // The smallest cost above the bound at which a matching exists (the largest always has one), by
+  // bisection over the candidates with a selection at each step instead of a sort of them all.
+  std::vector<double> c;
+  c.reserve(static_cast<std::size_t>(cost.size()));
+  for (Eigen::Index i = 0; i < cost.size(); ++i) {
+    if (cost.data()[i] > bound) c.push_back(cost.data()[i]);
   }
-  while (lo < hi) {
-    const std::size_t mid = (lo + hi) / 2;
-    if (PerfectMatching(cost, values[mid])) {
-      hi = mid;
-    } else {
-      lo = mid + 1;
+  std::size_t lo = 0, hi = c.size();
+  // Gallop up from the smallest (the bottleneck is mostly just above the bound), then bisect; the
+  // candidates are only ever partitioned around the one probed.
+  const auto probe = [&](std::size_t rank) {
+    std::nth_element(c.begin() + static_cast<std::ptrdiff_t>(lo), c.begin() + static_cast<std::ptrdiff_t>(rank),
+                     c.begin() + static_cast<std::ptrdiff_t>(hi));
+    if (PerfectMatching(cost, c[rank])) {
+      hi = rank + 1;  // the answer is among [lo, rank], all <= c[rank]
+      return true;
     }
+    lo = rank + 1;  // among (rank, hi), all >= c[rank], which failed
+    return false;
+  };
+  for (std::size_t step = 1; hi - lo > 1; step *= 2) {
+    if (probe(std::min(hi - 1, lo + step - 1))) break;
   }
-  return values[lo];
+  while (hi - lo > 1) probe(lo + (hi - lo - 1) / 2);
+  return c[lo];
 }
 
 // Among the assignments within the bottleneck, the least sum of squares: an edge above the bottleneck

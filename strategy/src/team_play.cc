@@ -232,8 +232,12 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
 
   // The targets: the ball, the support (the set play's receiver at our set pieces), markers in
   // defence, and the formation's spots nearest to them dropped to make room.
-  std::vector<Eigen::Vector2d> special = {ball};
-  std::vector<const char*> names = {"ball"};
+  std::vector<Eigen::Vector2d> special;  // reserved once: every player builds this every decision
+  std::vector<const char*> names;
+  special.reserve(kFormationSpots);
+  names.reserve(kFormationSpots);
+  special.push_back(ball);
+  names.push_back("ball");
   const bool ours_to_take = pic.situation == Situation::kOurKickOff || pic.situation == Situation::kOurSetPiece;
   if (ours_to_take) {
     special.push_back(OnBallSide(ball, SetPlayFor(c.set_plays, w.game.play_mode).receiver_at_m));
@@ -252,6 +256,7 @@ TeamPicture Picture(const WorldState& w, const TeamContext& c, TeamMemory& memor
   if (pic.situation == Situation::kDefence) {
     // Mark the opponents nearest our goal, other than the one at the ball, in our half.
     std::vector<std::pair<double, Eigen::Vector2d>> threats;
+    threats.reserve(w.opponents.size());
     for (const PlayerState& o : w.opponents) {
       if (o.age_s > c.decision.team.teammate_max_age_s || o.position_in_team_m.x() > k.mark_max_x_m) continue;
       if ((o.position_in_team_m - ball).norm() < kMarkNotNearBallM) continue;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+
 namespace nomo {
 namespace {
 
@@ -32,4 +35,24 @@ TEST(AnglesTest, DifferenceTakesShortWay) {
 }
 
 }  // namespace
+// The one-turn shortcut gives remainder's result to the bit, near the turn's edges too.
+TEST(AnglesTest, NormalizeAngleMatchesRemainderToTheBit) {
+  const auto reference = [](double rad) {
+    if (rad > -kPi && rad <= kPi) return rad;
+    double w = std::remainder(rad, kTwoPi);
+    if (w <= -kPi) w += kTwoPi;
+    return w;
+  };
+  std::uint64_t state = 12345;
+  for (int i = 0; i < 200000; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double x = (static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5) * 8.0 * kPi;  // (-4 pi, 4 pi)
+    ASSERT_EQ(NormalizeAngle(x), reference(x)) << x;
+  }
+  for (double edge : {kPi, 3.0 * kPi, -kPi, -3.0 * kPi}) {
+    for (double x = edge, k = 0; k < 4; ++k, x = std::nextafter(x, 10.0)) ASSERT_EQ(NormalizeAngle(x), reference(x)) << x;
+    for (double x = edge, k = 0; k < 4; ++k, x = std::nextafter(x, -10.0)) ASSERT_EQ(NormalizeAngle(x), reference(x)) << x;
+  }
+}
+
 }  // namespace nomo

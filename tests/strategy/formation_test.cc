@@ -73,7 +73,8 @@ TEST(DelaunayTest, TooFewOrCollinearPointsGiveNoTriangles) {
 class FormationTest : public StrategyFixture {
  protected:
   std::string Write(const std::string& text) {
-    const std::string file = ::testing::TempDir() + "/formation_test.toml";
+    // One file per test: ctest runs the tests of this file side by side.
+    const std::string file = ::testing::TempDir() + "/formation_test_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml";
     std::ofstream(file) << text;
     return file;
   }

@@ -15,6 +15,10 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 // Wraps an angle into (-pi, pi].
 inline double NormalizeAngle(double rad) {
   if (rad > -kPi && rad <= kPi) return rad;
+  // One turn out (most calls: the difference of two normalised angles): the subtraction is exact
+  // (Sterbenz), so the result is remainder's to the bit, at a fraction of its cost.
+  if (rad > kPi && rad < 3.0 * kPi) return rad - kTwoPi;
+  if (rad <= -kPi && rad > -3.0 * kPi) return rad + kTwoPi;
   double wrapped = std::remainder(rad, kTwoPi);  // in [-pi, pi]
   if (wrapped <= -kPi) wrapped += kTwoPi;
   return wrapped;

@@ -3,6 +3,7 @@
 // from the embedded simulator: how the ball slows, what each robot type's walk can do. Data, so a new
 // walk or a new ball model is one command away from a new 2D model.
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -96,7 +97,10 @@ struct Field2dModel {
 };
 
 // The model of robot type `type` (clamped to the known types).
-const RobotTypeModel& TypeOf(const Field2dModel& model, int type);
+// Inline: the strategy asks for a type's model millions of times a 2D game.
+inline const RobotTypeModel& TypeOf(const Field2dModel& model, int type) {
+  return model.types[static_cast<std::size_t>(std::clamp(type, 0, kRobotTypeCount - 1))];
+}
 
 Result<Field2dModel> LoadField2dModel(const std::string& file);
 // The TOML text of a model (the calibration tool writes it; LoadField2dModel reads it back exactly).
