@@ -2,9 +2,11 @@
 // short recorded monitor log; the page must show the log's score, time and play mode, draw each robot
 // where the log says (pixels of a top-down screenshot), move them when the timeline is scrubbed, and log
 // no error. Then a log cut short: the page shows what it read and where it stopped. Last, the match
-// report of the game (nomo-view report) opened from its file.
+// report of the game (nomo-view report) opened from its file. Last, `nomo-view live`: RoboViz drawing
+// datagrams drawn over the field and switched off by their agent's box.
 // Usage: node test/browser.test.mjs NOMO_VIEW MONITOR_LOG [OUT_DIR]
 import { spawn } from 'node:child_process';
+import { createSocket } from 'node:dgram';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -22,10 +24,10 @@ function check(ok, what) {
   if (!ok) failures.push(what);
 }
 
-// Starts `nomo-view open FILE --port 0` and resolves with its URL once it prints it.
-function startView(file) {
+// Starts `nomo-view open FILE --port 0` (or other arguments) and resolves with its URL once it prints it.
+function startView(file, args = ['open', file, '--port', '0']) {
   return new Promise((resolve, reject) => {
-    const p = spawn(viewBin, ['open', file, '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const p = spawn(viewBin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     let out = '', err = '';
     const timer = setTimeout(() => reject(new Error(`nomo-view did not start: ${out}${err}`)), 15000);
     p.stdout.on('data', (d) => {
@@ -207,6 +209,61 @@ try {
   check(rows === 4, `a row for each of the game's ${rows} players`);
   check(errors3.length === 0 && requests.length === 0, `the report logs no error and fetches nothing${requests.length ? ': ' + requests.join(' ') : ''}`);
   writeFileSync(join(outDir, 'report.png'), await page3.screenshot({ fullPage: true }));
+  await page3.close();
+
+  // Live drawings: RoboViz datagrams (a filled square 2 m wide at (5, 5) from agent A.1, a buffer swap)
+  // sent to `nomo-view live`'s drawing port are drawn over the field, and its box switches them off.
+  // No server is running: the page says so and still draws.
+  // A UDP port that was free a moment ago.
+  const drawPort = await new Promise((res) => {
+    const probe = createSocket('udp4');
+    probe.bind(0, '127.0.0.1', () => {
+      const { port } = probe.address();
+      probe.close(() => res(port));
+    });
+  });
+  const live = await startView(null, ['live', '--monitor', '127.0.0.1:1', '--draw-port', String(drawPort), '--port', '0']);
+  views.push(live);
+  const six = (v) => v.toFixed(6).slice(0, 6);
+  const square = [[4, 4], [6, 4], [6, 6], [4, 6]];
+  const polygon = Buffer.concat([
+    Buffer.from([1, 4, square.length, 255, 0, 255, 255]),
+    Buffer.from(square.map(([x, y]) => six(x) + six(y) + six(0.05)).join(''), 'ascii'),
+    Buffer.from('A.1.area\0', 'ascii'),
+  ]);
+  const swap = Buffer.concat([Buffer.from([0, 0]), Buffer.from('A.1.\0', 'ascii')]);
+  const udp = createSocket('udp4');
+  const send = (b) => new Promise((res) => udp.send(b, drawPort, '127.0.0.1', () => res()));
+  const page4 = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+  const errors4 = [];
+  page4.on('pageerror', (e) => errors4.push(String(e)));
+  await page4.goto(live.url);
+  await page4.waitForFunction(() => window.nomoView.state.status !== null, null, { timeout: 10000 });
+  await send(Buffer.concat([polygon, swap]));
+  await page4.waitForFunction(() => Object.keys(window.nomoView.state.drawings.sets || {}).includes('A.1.area'), null, { timeout: 10000 });
+  await page4.waitForTimeout(300);
+  const canvas4 = await page4.$('#view');
+  const box4 = await canvas4.boundingBox();
+  const toPixel4 = (x, y) => {
+    const s4 = Math.min(box4.width / 33, box4.height / 23);
+    return [box4.width / 2 + x * s4, box4.height / 2 - y * s4];
+  };
+  const isMagenta = ([r, g, b]) => r > 200 && b > 200 && g < 80;
+  let png4 = await canvas4.screenshot();
+  writeFileSync(join(outDir, 'drawings.png'), png4);
+  let [inside] = await pixelsAt(page4, png4, [toPixel4(5, 5)]);
+  check(isMagenta(inside), `an agent's drawing is drawn where it says (rgb ${inside.slice(0, 3)})`);
+  check(await page4.isVisible('#drawings') && (await page4.textContent('#drawing-sets')).includes('A.1'), 'the drawings panel lists the agent');
+  await page4.click('#drawing-sets input[value="A.1"]');
+  await page4.waitForTimeout(300);
+  png4 = await canvas4.screenshot();
+  [inside] = await pixelsAt(page4, png4, [toPixel4(5, 5)]);
+  check(isGrass(inside), `switched off, it is gone (rgb ${inside.slice(0, 3)})`);
+  // The monitor connection is retried for a few seconds before the viewer gives up on it.
+  const said = await page4.waitForFunction(() => !document.getElementById('banner').hidden, null, { timeout: 20000 }).then(() => true, () => false);
+  check(said, `with no server, the live page says so ("${await page4.textContent('#banner')}")`);
+  check(errors4.length === 0, 'no page error in the live page');
+  udp.close();
 } catch (e) {
   failures.push(String(e && e.stack || e));
   console.log(`FAIL ${e && e.stack || e}`);
