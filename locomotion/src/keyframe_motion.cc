@@ -153,10 +153,6 @@ bool MotionPlayer::Step(double dt, PerJoint<double>& targets) {
   return true;
 }
 
-}  // namespace nomo::loco
-
-namespace nomo::loco {
-
 void AddBalance(const MotionBalance& b, const Attitude& now, const Attitude& start, const RobotModel& model, PerJoint<double>& targets) {
   if (!b.active() || !now.valid || !start.valid) return;
   const JointId pitch = b.support_left ? JointId::kLAnklePitch : JointId::kRAnklePitch;

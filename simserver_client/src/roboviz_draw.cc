@@ -15,10 +15,8 @@ void PutNumber(std::string& out, double v) {
   if (!std::isfinite(v)) v = 0.0;
   v = std::clamp(v, -99999.0, 999999.0);  // what six characters can hold
   char text[64];
-  std::snprintf(text, sizeof text, "%f", v);
-  std::string s(text);
-  s.resize(kNumberChars, '0');  // "%f" writes at least 8 characters; never shorter in practice
-  out += s;
+  const int n = std::snprintf(text, sizeof text, "%f", v);  // at least 8 characters ("0.000000")
+  out.append(text, static_cast<std::size_t>(std::min(n, kNumberChars)));
 }
 
 void PutColor(std::string& out, const Rgba& c, bool alpha) {
@@ -95,8 +93,7 @@ const char* KindName(ShapeKind k) {
 
 }  // namespace
 
-std::string Encode(const Shape& s) {
-  std::string out;
+void AppendEncoded(std::string& out, const Shape& s) {
   const auto point = [&](std::size_t i, bool with_z) {
     const Eigen::Vector3d p = i < s.points_m.size() ? s.points_m[i] : Eigen::Vector3d::Zero();
     PutNumber(out, p.x());
@@ -146,13 +143,22 @@ std::string Encode(const Shape& s) {
       break;
   }
   PutString(out, s.set);
+}
+
+void AppendEncoded(std::string& out, const BufferSwap& swap) {
+  out += '\0', out += '\0';
+  PutString(out, swap.set);
+}
+
+std::string Encode(const Shape& shape) {
+  std::string out;
+  AppendEncoded(out, shape);
   return out;
 }
 
 std::string Encode(const BufferSwap& swap) {
   std::string out;
-  out += '\0', out += '\0';
-  PutString(out, swap.set);
+  AppendEncoded(out, swap);
   return out;
 }
 

@@ -4,26 +4,26 @@
 #include <array>
 #include <bit>
 #include <cstdint>
-#include <cassert>
 #include <cmath>
 #include <limits>
+
+#include "nomo/core/check.h"
 
 namespace nomo::strategy {
 namespace {
 
-// Kuhn's augmenting paths: whether every row can be matched to a column with cost <= threshold. Up to 64
-// columns the rows' allowed columns are bit masks (a team is 10 or 11): the same answer, a fraction of
-// the work, which matters because every player solves this for every decision.
-bool PerfectMatchingSmall(const Eigen::MatrixXd& cost, double threshold) {
+// Kuhn's augmenting paths: whether every row can be matched to a column with cost <= threshold. Each
+// row's allowed columns are a bit mask, since every player solves this for every decision.
+bool PerfectMatching(const Eigen::MatrixXd& cost, double threshold) {
   const auto n = static_cast<int>(cost.rows());
-  std::array<std::uint64_t, 64> allowed{};
+  std::array<std::uint64_t, kMaxAssignmentSize> allowed{};
   for (int r = 0; r < n; ++r) {
     std::uint64_t m = 0;
     for (int c = 0; c < n; ++c) m |= static_cast<std::uint64_t>(cost(r, c) <= threshold) << c;
     if (m == 0) return false;
     allowed[static_cast<std::size_t>(r)] = m;
   }
-  std::array<int, 64> row_of;
+  std::array<int, kMaxAssignmentSize> row_of;
   row_of.fill(-1);
   std::uint64_t seen = 0;
   const auto augment = [&](auto&& self, int r) -> bool {
@@ -41,30 +41,6 @@ bool PerfectMatchingSmall(const Eigen::MatrixXd& cost, double threshold) {
   };
   for (int r = 0; r < n; ++r) {
     seen = 0;
-    if (!augment(augment, r)) return false;
-  }
-  return true;
-}
-
-bool PerfectMatching(const Eigen::MatrixXd& cost, double threshold) {
-  if (cost.rows() <= 64) return PerfectMatchingSmall(cost, threshold);
-  const auto n = static_cast<int>(cost.rows());
-  std::vector<int> row_of(static_cast<std::size_t>(n), -1);
-  std::vector<char> seen;
-  const auto augment = [&](auto&& self, int r) -> bool {
-    for (int c = 0; c < n; ++c) {
-      if (cost(r, c) > threshold || seen[static_cast<std::size_t>(c)]) continue;
-      seen[static_cast<std::size_t>(c)] = 1;
-      int& owner = row_of[static_cast<std::size_t>(c)];
-      if (owner < 0 || self(self, owner)) {
-        owner = r;
-        return true;
-      }
-    }
-    return false;
-  };
-  for (int r = 0; r < n; ++r) {
-    seen.assign(static_cast<std::size_t>(n), 0);
     if (!augment(augment, r)) return false;
   }
   return true;
@@ -149,14 +125,13 @@ namespace {
 
 // The bottleneck: the smallest of the costs at which a perfect matching exists. No perfect matching has
 // one below the dearest of the rows' (or columns') cheapest edges, and it is mostly that bound itself;
-// else gallop up the sorted costs from it, then bisect.
+// else gallop up the costs above it in order, then bisect.
 double Bottleneck(const Eigen::MatrixXd& cost) {
   double bound = -std::numeric_limits<double>::infinity();
   for (Eigen::Index r = 0; r < cost.rows(); ++r) bound = std::max(bound, cost.row(r).minCoeff());
   for (Eigen::Index c = 0; c < cost.cols(); ++c) bound = std::max(bound, cost.col(c).minCoeff());
   if (PerfectMatching(cost, bound)) return bound;
-  // The smallest cost above the bound at which a matching exists (the largest always has one), by
-  // bisection over the candidates with a selection at each step instead of a sort of them all.
+  // The smallest cost above the bound at which a matching exists (the largest always has one).
   std::vector<double> c;
   c.reserve(static_cast<std::size_t>(cost.size()));
   for (Eigen::Index i = 0; i < cost.size(); ++i) {
@@ -200,13 +175,13 @@ Assignment MinimumSumWithin(const Eigen::MatrixXd& cost, double bottleneck) {
 }  // namespace
 
 Assignment AssignRoles(const Eigen::MatrixXd& cost) {
-  assert(cost.rows() == cost.cols());
+  NOMO_CHECK(cost.rows() == cost.cols() && cost.rows() <= kMaxAssignmentSize);
   if (cost.rows() == 0) return {};
   return MinimumSumWithin(cost, Bottleneck(cost));
 }
 
 Assignment AssignRolesWithHysteresis(const Eigen::MatrixXd& cost, const std::vector<int>& previous, double margin) {
-  assert(cost.rows() == cost.cols());
+  NOMO_CHECK(cost.rows() == cost.cols() && cost.rows() <= kMaxAssignmentSize);
   if (cost.rows() == 0) return {};
   const double bottleneck = Bottleneck(cost);  // the best assignment's longest walk
   if (IsPermutation(previous, static_cast<std::size_t>(cost.rows()))) {

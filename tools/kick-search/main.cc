@@ -35,15 +35,24 @@ std::vector<nomo::kick::Trial> Parallel(int n, int workers, const std::function<
   return nomo::tools::ParallelMap<nomo::kick::Trial>(n, workers, run);
 }
 
+// A trial's score (higher is better), in metres of forward travel: the costs below are what a kick
+// that goes sideways, fouls, never meets the ball, meets it late or pushes it is worth less.
+constexpr double kSidewaysCost = 0.5;         // per metre of sideways travel
+constexpr double kSelfCollisionCost = 2.0;    // per self-collision foul (the limbs freeze for 1 s)
+constexpr double kNoContactCost = 5.0;        // the ball never moved
+constexpr double kLateCostPerS = 5.0;         // per second of contact after --max-contact-s
+constexpr double kPushCost = 3.0;             // the ball met before the swing began
+constexpr double kPushToleranceS = 0.02;      // one cycle: a contact this close to the swing's start is the swing's
+constexpr double kWorstTrialWeight = 0.5;     // how far a candidate's score leans from its mean to its worst trial
+
 double Score(const nomo::kick::Trial& t, double max_contact_s, double fall_cost) {
-  double s = t.forward_m - 0.5 * std::abs(t.lateral_m);
+  double s = t.forward_m - kSidewaysCost * std::abs(t.lateral_m);
   if (t.fell) s -= fall_cost;
   if (!t.standing) s -= fall_cost;
-  s -= 2.0 * t.self_collisions;
-  if (t.contact_s < 0) s -= 5.0;
-  else s -= 5.0 * std::max(0.0, t.contact_s - max_contact_s);
-  // The foot met the ball before the swing: a push (or the body fell onto it), not a kick.
-  if (t.contact_s >= 0 && t.contact_s < t.swing_start_s - 0.02) s -= 3.0;
+  s -= kSelfCollisionCost * t.self_collisions;
+  if (t.contact_s < 0) s -= kNoContactCost;
+  else s -= kLateCostPerS * std::max(0.0, t.contact_s - max_contact_s);
+  if (t.contact_s >= 0 && t.contact_s < t.swing_start_s - kPushToleranceS) s -= kPushCost;
   return s;
 }
 
@@ -194,7 +203,7 @@ int Search(const Options& o, const nomo::RobotModel& model) {
         lo = std::min(lo, sc);
       }
       const double mean = sum / o.trials;
-      const double score = mean - 0.5 * (mean - lo);  // the worst trial counts extra: a kick must be reliable
+      const double score = mean - kWorstTrialWeight * (mean - lo);  // a kick must be reliable
       fitness.push_back(-score);
       if (score > best) {
         best = score;

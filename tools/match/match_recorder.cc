@@ -29,6 +29,7 @@ Result<RecorderSettings> LoadRecorderSettings(const std::string& file) {
   s.fallen_torso_m = r.Double("fallen_torso_m", 0.01, 1.0, s.fallen_torso_m);
   s.fall_after_contact_s = r.Double("fall_after_contact_s", 0.0, 60.0, s.fall_after_contact_s);
   s.ball_sample_s = r.Double("ball_sample_s", 0.02, 60.0, s.ball_sample_s);
+  s.referee_move_m = r.Double("referee_move_m", 0.05, 30.0, s.referee_move_m);
   if (auto st = (*doc)->Finish(); !st) return st.error();
   const std::string dir = std::filesystem::path(file).parent_path().string();
   auto field = LoadFieldGeometry((dir.empty() ? std::string(".") : dir) + "/field.toml");
@@ -73,7 +74,7 @@ void MatchRecorder::Observe(const wire::MonitorScene& scene) {
     const Eigen::Vector2d xy = torso->second.translation().head<2>();
     if (mode_ == PlayMode::kPlayOn && p.last_m) {
       const double step = (xy - *p.last_m).norm();
-      if (step < 1.0) p.walked_m += step;  // a larger jump is the referee moving the robot
+      if (step < settings_.referee_move_m) p.walked_m += step;
     }
     p.last_m = xy;
   }

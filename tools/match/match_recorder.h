@@ -45,6 +45,7 @@ struct RecorderSettings {
   double fallen_torso_m = 0.25;      // a torso centre this low: the robot is on the ground
   double fall_after_contact_s = 2.0; // a fall this soon after a contact counts as the contact's
   double ball_sample_s = 0.2;        // the ball track's spacing (game time, in play)
+  double referee_move_m = 1.0;       // a torso this far from where it was a message before was moved, not walked
 };
 // `file`'s [recorder] table, and the goals from field.toml in the same folder.
 Result<RecorderSettings> LoadRecorderSettings(const std::string& file);

@@ -33,44 +33,43 @@ rv::Shape Make(rv::ShapeKind kind, std::vector<Eigen::Vector3d> points, rv::Rgba
 
 }  // namespace
 
-std::string DebugDrawing(const agent::Agent& agent, const std::string& team) {
+void DebugDrawing(const agent::Agent& agent, const std::string& team, std::string& out) {
+  out.clear();
   const WorldState& w = agent.world();
-  if (w.unum <= 0) return "";  // before the server said who and which side we are: no frame to draw in
+  if (w.unum <= 0) return;  // before the server said who and which side we are: no frame to draw in
   const ToWorld world{w.side == Side::kRight};
   const std::string prefix = team + "." + std::to_string(w.unum) + ".";
   const rv::Rgba mine = w.side == Side::kLeft ? rv::Rgba{80, 150, 255, 255} : rv::Rgba{255, 110, 100, 255};
   const rv::Rgba yellow{255, 230, 0, 255}, orange{255, 150, 0, 255}, cyan{0, 230, 230, 255}, magenta{240, 60, 240, 255};
-  std::string out;
 
   const Pose2& me = w.self.pose_in_team;
   const Eigen::Vector3d self = world(me.translation(), 0.0);
   const double heading = me.heading() + (world.flip ? M_PI : 0.0);
   const Eigen::Vector3d nose = self + 0.4 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0);
-  out += rv::Encode(Make(rv::ShapeKind::kCircle, {self}, mine, prefix + "pose", 0.25, 2.0));
-  out += rv::Encode(Make(rv::ShapeKind::kLine, {self, nose}, mine, prefix + "pose", 1.0, 3.0));
+  rv::AppendEncoded(out, Make(rv::ShapeKind::kCircle, {self}, mine, prefix + "pose", 0.25, 2.0));
+  rv::AppendEncoded(out, Make(rv::ShapeKind::kLine, {self, nose}, mine, prefix + "pose", 1.0, 3.0));
   rv::Shape role = Make(rv::ShapeKind::kAnnotation, {world(me.translation(), 0.9)}, mine, prefix + "pose");
   role.text = (agent.role().empty() ? std::string("-") : agent.role()) + (w.self.lost ? " (lost)" : "");
-  out += rv::Encode(role);
+  rv::AppendEncoded(out, role);
 
   if (w.ball.known) {
-    out += rv::Encode(Make(rv::ShapeKind::kSphere, {world(w.ball.position_in_team_m, 0.042)}, orange, prefix + "ball", 0.06));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kSphere, {world(w.ball.position_in_team_m, 0.042)}, orange, prefix + "ball", 0.06));
   }
   const Intent& in = agent.intent();
   if (in.kind == Intent::Kind::kGoTo) {
     const Eigen::Vector3d target = world(in.target_in_team.translation(), 0.0);
-    out += rv::Encode(Make(rv::ShapeKind::kLine, {self, target}, yellow, prefix + "target", 1.0, 1.0));
-    out += rv::Encode(Make(rv::ShapeKind::kCircle, {target}, yellow, prefix + "target", 0.15, 2.0));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kLine, {self, target}, yellow, prefix + "target", 1.0, 1.0));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kCircle, {target}, yellow, prefix + "target", 0.15, 2.0));
   } else if ((in.kind == Intent::Kind::kDribble || in.kind == Intent::Kind::kKick) && w.ball.known) {
     const Eigen::Vector3d from = world(w.ball.position_in_team_m, 0.0), to = world(in.ball_target_in_team_m, 0.0);
-    out += rv::Encode(Make(rv::ShapeKind::kLine, {from, to}, magenta, prefix + "target", 1.0, 2.0));
-    out += rv::Encode(Make(rv::ShapeKind::kCircle, {to}, magenta, prefix + "target", 0.2, 2.0));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kLine, {from, to}, magenta, prefix + "target", 1.0, 2.0));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kCircle, {to}, magenta, prefix + "target", 0.2, 2.0));
   }
   const auto& path = agent.skills().path().waypoints;
   for (std::size_t i = 1; i < path.size(); ++i) {
-    out += rv::Encode(Make(rv::ShapeKind::kLine, {world(path[i - 1], 0.02), world(path[i], 0.02)}, cyan, prefix + "path", 1.0, 2.0));
+    rv::AppendEncoded(out, Make(rv::ShapeKind::kLine, {world(path[i - 1], 0.02), world(path[i], 0.02)}, cyan, prefix + "path", 1.0, 2.0));
   }
-  out += rv::Encode(rv::BufferSwap{team + "." + std::to_string(w.unum) + "."});
-  return out;
+  rv::AppendEncoded(out, rv::BufferSwap{team + "." + std::to_string(w.unum) + "."});
 }
 
 struct DrawSender::Impl {

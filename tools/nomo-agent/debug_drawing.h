@@ -12,8 +12,9 @@
 
 namespace nomo::agent_tool {
 
-// The datagram of this cycle's drawings; empty until the server has told the agent its number and side.
-std::string DebugDrawing(const agent::Agent& agent, const std::string& team);
+// The datagram of this cycle's drawings, written into `out` (kept from cycle to cycle, so that it is
+// not allocated anew); empty until the server has told the agent its number and side.
+void DebugDrawing(const agent::Agent& agent, const std::string& team, std::string& out);
 
 // A UDP sender to HOST:PORT; sending never blocks the cycle and a lost datagram is not an error.
 class DrawSender {

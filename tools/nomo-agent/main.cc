@@ -230,6 +230,7 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
                const std::string& team, LetFall& let_fall, nomo::agent_tool::DrawSender* draw) {
   RunResult run;
   run.think_ms.reserve(40000);
+  std::string drawing;  // --draw: this cycle's datagram
   bool was_lost = false;
   while (!g_stop) {
     const nomo::wire::AgentLink::Received got = link.Receive(std::chrono::seconds(30));
@@ -265,7 +266,10 @@ RunResult Play(nomo::agent::Agent& agent, nomo::wire::AgentLink& link, int trace
     }
     was_lost = lost;
     if (trace_every > 0 && agent.cycles() % trace_every == 0) TraceCycle(agent, *p);
-    if (draw) draw->Send(nomo::agent_tool::DebugDrawing(agent, team));
+    if (draw) {
+      nomo::agent_tool::DebugDrawing(agent, team, drawing);
+      draw->Send(drawing);
+    }
     if (auto st = link.SendActions(actions); !st) {
       run.reason = "send failed: " + st.error().message;
       run.exit_code = 1;

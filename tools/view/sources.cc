@@ -8,11 +8,19 @@
 
 namespace nomo::view {
 
+namespace {
+
+// A 2D log has positions on the ground only; the viewer puts them at these heights (m): the ball's
+// centre at its radius, a torso standing or lying.
+constexpr float kBallCentreM = 0.042f, kStandingTorsoM = 0.36f, kLyingTorsoM = 0.1f;
+
+}  // namespace
+
 bool FrameSampler::Keep(const Frame& f) {
   const bool changed = first_ || f.mode != last_mode_ || f.score != last_score_ || f.half != last_half_ || f.t_s < last_t_s_;
   const bool clock_stands = std::abs(f.t_s - last_t_s_) < 1e-9;
   bool keep = changed || f.t_s - last_t_s_ >= min_dt_s_ - 1e-9;
-  if (!keep && clock_stands) keep = ++skipped_ >= 5;
+  if (!keep && clock_stands) keep = ++skipped_ >= kStandingClockEvery;
   if (!keep) return false;
   if (!clock_stands || changed) last_t_s_ = f.t_s;
   first_ = false;
@@ -42,12 +50,13 @@ void HeaderToStore(const wire::MonitorScene& scene, FrameStore& store) {
 }
 
 // The monitor-log lines from the first one on; returns the reason it stopped early, or "".
-std::string ReadMonitorLines(std::istream& in, std::string first, FrameStore& store, const SourceOptions& o,
+// `first` is line `first_n` of the file.
+std::string ReadMonitorLines(std::istream& in, std::string first, std::int64_t first_n, FrameStore& store, const SourceOptions& o,
                              const std::atomic<bool>& stop) {
   wire::MonitorScene scene;
   FrameSampler sampler(o.max_rate_hz);
   std::string line = std::move(first);
-  std::int64_t n = 1;
+  std::int64_t n = first_n;
   std::size_t teams_seen = 0;
   bool have_line = true;
   while (have_line && !stop) {
@@ -88,7 +97,7 @@ Result<Frame> Frame2d(const nlohmann::json& j) {
     }
     f.half = j.value("half", 1);
     if (j.contains("ball") && j["ball"].is_array() && j["ball"].size() >= 2) {
-      f.ball_m = std::array<float, 3>{j["ball"].at(0).get<float>(), j["ball"].at(1).get<float>(), 0.042f};
+      f.ball_m = std::array<float, 3>{j["ball"].at(0).get<float>(), j["ball"].at(1).get<float>(), kBallCentreM};
     }
     for (const auto& r : j["robots"]) {
       if (!r.is_array() || r.size() < 7) return Error{"a robot is not [side, unum, type, x, y, heading, fallen]"};
@@ -99,7 +108,7 @@ Result<Frame> Frame2d(const nlohmann::json& j) {
       const double heading = r.at(5).get<double>();
       rf.fallen = r.at(6).is_boolean() ? r.at(6).get<bool>() : r.at(6).get<int>() != 0;
       PartPose torso;
-      torso.p_m = {r.at(3).get<float>(), r.at(4).get<float>(), rf.fallen ? 0.1f : 0.36f};
+      torso.p_m = {r.at(3).get<float>(), r.at(4).get<float>(), rf.fallen ? kLyingTorsoM : kStandingTorsoM};
       // The 2D heading is the x axis' direction; a robot body's forward axis is its y axis (the NAO
       // models), so the torso turns by heading - 90 deg about z.
       const double turn = heading - M_PI / 2.0;
@@ -113,17 +122,20 @@ Result<Frame> Frame2d(const nlohmann::json& j) {
   return f;
 }
 
-std::string Read2dLines(std::istream& in, const std::string& first, FrameStore& store, const std::atomic<bool>& stop) {
-  std::int64_t n = 1;
+std::string Read2dLines(std::istream& in, const std::string& first, std::int64_t first_n, FrameStore& store,
+                        const std::atomic<bool>& stop) {
+  std::int64_t n = first_n;
   try {
     const nlohmann::json h = nlohmann::json::parse(first);
-    if (h.value("format", std::string()) != "nomo-tactics-log") return "line 1: not a tactics-lab log header (\"format\": \"nomo-tactics-log\")";
+    if (h.value("format", std::string()) != "nomo-tactics-log") {
+      return "line " + std::to_string(n) + ": not a tactics-lab log header (\"format\": \"nomo-tactics-log\")";
+    }
     if (h.contains("field")) {
       store.SetField(h["field"].value("length", 30.0), h["field"].value("width", 20.0), h["field"].value("goal_width", 2.1));
     }
     store.SetTeams({h.value("left", std::string()), h.value("right", std::string())});
   } catch (const nlohmann::json::exception& e) {
-    return "line 1: " + std::string(e.what());
+    return "line " + std::to_string(n) + ": " + std::string(e.what());
   }
   std::string line;
   while (!stop && std::getline(in, line)) {
@@ -157,8 +169,8 @@ void ReadLogFile(const std::string& path, FrameStore& store, const SourceOptions
     return;
   }
   std::string first;
-  std::int64_t skipped = 0;
-  while (std::getline(in, first) && Trim(first).empty()) ++skipped;
+  std::int64_t first_n = 1;  // empty leading lines are counted, so errors name lines as the file has them
+  while (std::getline(in, first) && Trim(first).empty()) ++first_n;
   const std::string_view head = Trim(first);
   if (head.empty()) {
     store.Finish("line 1: the file is empty");
@@ -166,17 +178,11 @@ void ReadLogFile(const std::string& path, FrameStore& store, const SourceOptions
   }
   std::string stopped;
   if (head.front() == '{') {
-    stopped = Read2dLines(in, first, store, stop);
+    stopped = Read2dLines(in, first, first_n, store, stop);
   } else if (head.front() == '(') {
-    stopped = ReadMonitorLines(in, first, store, options, stop);
+    stopped = ReadMonitorLines(in, first, first_n, store, options, stop);
   } else {
-    stopped = "line 1: neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)";  // shifted below
-  }
-  if (!stopped.empty() && skipped > 0 && stopped.rfind("line ", 0) == 0) {
-    // Line numbers count from the first non-empty line; say them as the file has them.
-    const std::size_t colon = stopped.find(':');
-    const long long at = std::stoll(stopped.substr(5, colon - 5)) + skipped;
-    stopped = "line " + std::to_string(at) + stopped.substr(colon);
+    stopped = "line " + std::to_string(first_n) + ": neither a monitor log (S-expressions) nor a tactics-lab log (JSON lines)";
   }
   store.Finish(stopped);
 }

@@ -22,6 +22,7 @@ class FrameSampler {
  public:
   explicit FrameSampler(double max_rate_hz) : min_dt_s_(max_rate_hz > 0 ? 1.0 / max_rate_hz : 0.0) {}
   bool Keep(const Frame& f);
+  static constexpr int kStandingClockEvery = 5;  // frames while the clock stands: one in this many
 
  private:
   double min_dt_s_;

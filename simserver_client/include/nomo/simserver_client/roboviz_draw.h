@@ -47,7 +47,10 @@ struct BufferSwap {
 
 using Command = std::variant<Shape, BufferSwap>;
 
-// The bytes of one command; numbers outside what six characters can hold are clamped.
+// The bytes of one command, appended to `out` (a sender builds a datagram in one buffer) or returned;
+// numbers outside what six characters can hold are clamped.
+void AppendEncoded(std::string& out, const Shape& shape);
+void AppendEncoded(std::string& out, const BufferSwap& swap);
 std::string Encode(const Shape& shape);
 std::string Encode(const BufferSwap& swap);
 

@@ -21,8 +21,10 @@ struct Assignment {
   double sum_sq_cost = 0.0;    // the sum of their squares
 };
 
-// `cost`: players x targets, square, finite and not negative (time to reach, s). Exact ties are broken
-// by the indices, so the result is a function of the matrix alone.
+inline constexpr int kMaxAssignmentSize = 64;  // players (a team is 11)
+
+// `cost`: players x targets, square (at most kMaxAssignmentSize), finite and not negative (time to
+// reach, s). Exact ties are broken by the indices, so the result is a function of the matrix alone.
 Assignment AssignRoles(const Eigen::MatrixXd& cost);
 
 // The costs of a given assignment (target_of a permutation of the columns).
