@@ -59,8 +59,10 @@ async function pixelsAt(page, png, points) {
   }, { b64: png.toString('base64'), points });
 }
 
-const isBlue = ([r, g, b]) => b > 150 && b > r + 60 && b > g + 30;
-const isRed = ([r, g, b]) => r > 150 && r > g + 80 && r > b + 80;
+// Team colours under the scene's lighting: a torso turned from the light is darker, so the checks are
+// by which channel dominates, not by brightness.
+const isBlue = ([r, g, b]) => b > 100 && b > r + 50 && b > g + 30;
+const isRed = ([r, g, b]) => r > 100 && r > g + 60 && r > b + 60;
 const isGrass = ([r, g, b]) => g > r + 20 && g > b + 20;
 
 const browser = await chromium.launch({
